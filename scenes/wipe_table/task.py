@@ -1,0 +1,167 @@
+"""wipe_table: "Wipe the table with the {color} towel".
+
+The towel is a folded cloth (a soft-looking box) the Panda grasps from the top and drags over the
+stain in contact with the table. Success: at least `success_fraction` of the stain cells wiped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
+
+HERE = Path(__file__).resolve().parent
+
+
+@dataclass(frozen=True)
+class WipeTableConfig:
+    """Randomization ranges (uniform, [m] / [rad]) and success threshold of wipe_table."""
+
+    instruction: str = "Wipe the table with the {color} towel"
+    colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink")
+    towel_size_x: tuple[float, float] = (0.045, 0.055)  # across the fingers
+    towel_size_y: tuple[float, float] = (0.085, 0.11)
+    towel_height: tuple[float, float] = (0.03, 0.04)
+    towel_x: tuple[float, float] = (0.38, 0.5)
+    towel_abs_y: tuple[float, float] = (0.17, 0.26)  # side (sign of y) drawn at random
+    towel_yaw: tuple[float, float] = (-0.25, 0.25)
+    towel_mass: float = 0.08
+    stain_x: tuple[float, float] = (0.45, 0.58)
+    stain_y: tuple[float, float] = (-0.06, 0.06)
+    stain_semi_x: tuple[float, float] = (0.045, 0.075)
+    stain_semi_y: tuple[float, float] = (0.05, 0.085)
+    stain_rgba: tuple[float, float, float, float] = (0.33, 0.2, 0.09, 1.0)
+    success_fraction: float = 0.8
+    horizon_s: float = 30.0
+    camera_jitter: bool = False
+
+
+class WipeTable(Task):
+    name = "wipe_table"
+    skill = "wipe"
+    camera = "front"
+
+    def __init__(self, config: WipeTableConfig | None = None):
+        self.config = config or WipeTableConfig()
+
+    @property
+    def horizon_s(self) -> float:
+        return self.config.horizon_s
+
+    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+        c = self.config
+        rng = rng_for(self.name, seed)
+        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
+        color = palette.pick(rng, c.colors)[0]
+        size = np.array([u(c.towel_size_x), u(c.towel_size_y), u(c.towel_height)])
+        side = 1.0 if rng.random() < 0.5 else -1.0
+        towel_xy = np.array([u(c.towel_x), side * u(c.towel_abs_y)])
+        towel_yaw = u(c.towel_yaw)
+        stain = StainShape(
+            center_xy=(u(c.stain_x), u(c.stain_y) - side * 0.02),
+            semi_axes=(u(c.stain_semi_x), u(c.stain_semi_y)),
+            phases=tuple(float(p) for p in rng.uniform(0, 2 * np.pi, 3)),
+        )
+
+        spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
+        body = spec.worldbody.add_body(
+            name="towel",
+            pos=[*towel_xy, TABLE_TOP_Z + size[2] / 2],
+            quat=[np.cos(towel_yaw / 2), 0, 0, np.sin(towel_yaw / 2)],
+        )
+        body.add_freejoint(name="towel_free")
+        body.add_geom(
+            name="towel",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=(size / 2).tolist(),
+            rgba=palette.rgba(color),
+            mass=c.towel_mass,
+            friction=[1.0, 0.01, 0.001],
+            condim=4,
+            group=0,
+        )
+        add_stain(spec, stain, c.stain_rgba, TABLE_TOP_Z)
+        jitter_lights(spec, rng)
+        if c.camera_jitter:
+            jitter_camera(spec, self.camera, rng)
+        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+
+        towel_geom = model.geom("towel").id
+        tracker = StainTracker(model, towel_geom, model.geom("table_top").id)
+        return Episode(
+            task_name=self.name,
+            seed=seed,
+            instruction=c.instruction.format(color=color),
+            model=model,
+            data=data,
+            robot=robot,
+            camera=self.camera,
+            affordance_geom_ids=(towel_geom,),
+            attributes={"color": color},
+            state={
+                "towel_size": size,
+                "towel_xy": towel_xy,
+                "towel_yaw": towel_yaw,
+                "stain": stain,
+                "tracker": tracker,
+            },
+        )
+
+    def expert(self, episode: Episode) -> Expert:
+        s = episode.state
+        geom = WipeGeometry(
+            grasp_xy=s["towel_xy"],
+            yaw=s["towel_yaw"],
+            object_height=float(s["towel_size"][2]),
+            support_z=TABLE_TOP_Z,
+        )
+        path_xy = stroke_path(s["stain"], s["towel_size"], s["towel_yaw"], s["towel_xy"])
+        plan, trace_world = wipe_plan(geom, path_xy)
+        return Expert(plan=plan, trace_world=trace_world)
+
+    def skill_params(self, episode: Episode) -> dict:
+        return {}
+
+    def on_control_step(self, episode: Episode) -> None:
+        episode.state["tracker"].update(episode.data)
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        tracker: StainTracker = episode.state["tracker"]
+        frac = tracker.fraction
+        return Outcome(
+            success=frac >= self.config.success_fraction,
+            progress=frac,
+            details={"wiped_fraction": frac, "stain_cells": int(tracker.wiped.size)},
+        )
+
+
+def stroke_path(stain: StainShape, towel_size, yaw: float, start_xy) -> np.ndarray:
+    """Boustrophedon strokes along x that cover the stain's bounding box with the towel footprint."""
+    hx, hy = towel_size[0] / 2, towel_size[1] / 2
+    hy_eff = hy * np.cos(yaw) - hx * abs(np.sin(yaw))  # footprint half-width along y when yawed
+    cx, cy = stain.center_xy
+    ax, ay = stain.semi_axes
+    inset = 0.7 * hy_eff  # strokes overlap: the outer ones reach 0.3 hy_eff past the stain edge
+    n = min(4, max(1, int(np.ceil((2 * ay - 2 * inset) / (2 * inset))) + 1))
+    ys = [cy] if n == 1 else np.linspace(cy - ay + inset, cy + ay - inset, n)
+    if start_xy[1] > cy:  # begin with the stroke nearest the towel
+        ys = ys[::-1]
+    x0, x1 = cx - ax, cx + ax
+    if abs(start_xy[0] - x1) < abs(start_xy[0] - x0):
+        x0, x1 = x1, x0
+    pts = []
+    for k, y in enumerate(ys):
+        a, b = (x0, x1) if k % 2 == 0 else (x1, x0)
+        pts += [(a, y), (b, y)]
+    return np.asarray(pts)
+
+
+TASK = WipeTable

@@ -1,0 +1,103 @@
+"""Benchmark: one oracle episode's wall time by stage, against the physical floor on this machine.
+
+The floor is what the episode cannot avoid: bare `mj_step` for the same number of physics steps,
+bare `mujoco.Renderer` renders of the same frames (RGB + depth + segmentation for the prompt, RGB
+for the final frame), and the same number of bare mink solves. Prints figures; asserts nothing.
+
+    python3 scripts/bench_episode.py [scene=wipe_table] [seed=0] [repeats=3]
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import sim2d3d  # noqa: F401  (selects the GL backend before mujoco is imported)
+import mink
+import mujoco
+import numpy as np
+
+from sim2d3d.config import load_config
+from sim2d3d.pipeline import run_episode
+from sim2d3d.tasks.registry import make_task
+
+
+def floor_seconds(scene: str, seed: int, n_steps: int, n_ik: int, width: int, height: int) -> dict:
+    """Seconds for the bare work an episode of this size needs."""
+    task = make_task(scene)
+    ep = task.build(seed)
+    m, d = ep.model, ep.data
+    t0 = time.perf_counter()
+    mujoco.mj_step(m, d, nstep=max(n_steps, 1))
+    physics = time.perf_counter() - t0
+
+    ep = task.build(seed)
+    m, d = ep.model, ep.data
+    r = mujoco.Renderer(m, height, width)
+    r.update_scene(d, ep.camera)
+    r.render()  # warm-up (context, textures)
+    t0 = time.perf_counter()
+    r.update_scene(d, ep.camera)
+    r.render()
+    r.enable_depth_rendering()
+    r.update_scene(d, ep.camera)
+    r.render()
+    r.disable_depth_rendering()
+    r.enable_segmentation_rendering()
+    r.update_scene(d, ep.camera)
+    r.render()
+    r.disable_segmentation_rendering()
+    r.update_scene(d, ep.camera)
+    r.render()
+    render = time.perf_counter() - t0
+    r.close()
+
+    cfg = mink.Configuration(m)
+    cfg.update(d.qpos)
+    task_tcp = mink.FrameTask(ep.robot.tcp_site, "site", position_cost=1.0, orientation_cost=1.0)
+    task_tcp.set_target(cfg.get_transform_frame_to_world(ep.robot.tcp_site, "site"))
+    posture = mink.PostureTask(m, cost=1e-2)
+    posture.set_target_from_configuration(cfg)
+    limits = [mink.ConfigurationLimit(m)]
+    t0 = time.perf_counter()
+    for _ in range(max(n_ik, 1)):
+        v = mink.solve_ik(cfg, [task_tcp, posture], 0.02, "daqp", 1e-3, limits=limits)
+        cfg.integrate_inplace(v, 0.02)
+    ik = time.perf_counter() - t0
+    return {"physics": physics, "render": render, "ik": ik}
+
+
+def main(argv: list[str]) -> None:
+    args = dict(a.split("=", 1) for a in argv)
+    repeats = int(args.pop("repeats", 3))
+    cfg = load_config([f"{k}={v}" for k, v in args.items()] + ["quiet=true"])
+    run_episode(cfg)  # warm-up: imports, GL context, first compile
+    runs = [run_episode(cfg).result for _ in range(repeats)]
+    best = min(runs, key=lambda r: r["timings_s"]["total"])
+    t = best["timings_s"]
+    ex = best["execution"] or {"n_physics_steps": 0, "n_ik_solves": 0}
+    fl = floor_seconds(cfg.scene, int(cfg.seed), ex["n_physics_steps"], ex["n_ik_solves"],
+                       cfg.render.width, cfg.render.height)
+    floor = sum(fl.values())
+    stages = {
+        "render": t.get("render", 0.0),
+        "lift": t.get("lift", 0.0),
+        "ik": t.get("ik", 0.0),
+        "physics": t.get("physics", 0.0),
+        "other": t["total"] - sum(t.get(k, 0.0) for k in ("render", "lift", "ik", "physics")),
+    }
+    print(f"scene {cfg.scene} seed {cfg.seed}: success={best['success']} sim_time={best['execution'] and best['execution']['sim_time_s']} s, "
+          f"{ex['n_physics_steps']} physics steps, {ex['n_ik_solves']} IK solves (best of {repeats})")
+    print(f"{'stage':10s} {'episode [ms]':>13s} {'floor [ms]':>11s} {'ratio':>6s}")
+    for k, v in stages.items():
+        f = fl.get(k)
+        print(f"{k:10s} {1000 * v:13.1f} {('%11.1f' % (1000 * f)) if f is not None else '          -'} "
+              f"{('%6.2f' % (v / f)) if f else '     -'}")
+    print(f"{'total':10s} {1000 * t['total']:13.1f} {1000 * floor:11.1f} {t['total'] / floor:6.2f}")
+    print(f"targets: ratio <= 2.0 -> {'met' if t['total'] <= 2 * floor else 'NOT met'}; "
+          f"<= 0.5 s per episode -> {'met' if t['total'] <= 0.5 else 'NOT met'}")
+    print("per-stage detail [ms]: " + ", ".join(f"{k} {1000 * v:.1f}" for k, v in t.items()))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,111 @@
+"""Typed run configuration and `key=value` command-line overrides (Hydra's convention).
+
+`policy=oracle` picks a group member (sets `policy.name`), `policy.noise_px=5` sets a field,
+lists are written `[a,b]`. Unknown keys fail with the list of valid ones.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from omegaconf import MISSING, OmegaConf  # noqa: F401
+from omegaconf.errors import OmegaConfBaseException
+
+
+@dataclass
+class PolicyConfig:
+    """Where answers come from. `oracle` answers with the ground truth, as text."""
+
+    name: str = "oracle"
+    preset: str = "default"
+    noise_px: float = 0.0  # oracle: std of Gaussian pixel noise added to box corners and trace
+
+
+@dataclass
+class RobotConfig:
+    """`ours` (assets/panda, primitive geoms) or `menagerie` (real meshes from `path`)."""
+
+    kind: str = "ours"
+    path: str | None = None
+
+
+@dataclass
+class RenderConfig:
+    width: int = 640
+    height: int = 480
+    shadows: bool = False
+
+
+@dataclass
+class ExecutionConfig:
+    """Control loop settings passed to sim2d3d.execute."""
+
+    control_dt: float = 0.02
+    reach_tol_m: float = 0.01
+
+
+@dataclass
+class RunConfig:
+    """One episode: `python -m sim2d3d.run scene=wipe_table seed=3 video=true`."""
+
+    scene: str = "wipe_table"
+    seed: int = 0
+    policy: PolicyConfig = field(default_factory=PolicyConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    render: RenderConfig = field(default_factory=RenderConfig)
+    execution: ExecutionConfig = field(default_factory=ExecutionConfig)
+    video: bool = False
+    video_fps: int = 25
+    out: str = "outputs/${scene}/seed${seed}"
+    quiet: bool = False
+
+
+GROUPS = {"policy": "name", "robot": "kind"}
+"""Config groups: `group=value` is shorthand for `group.<field>=value`."""
+
+
+class ConfigError(ValueError):
+    """A bad override; the message says what is valid."""
+
+
+def _expand_groups(overrides: Sequence[str]) -> list[str]:
+    out = []
+    for item in overrides:
+        if "=" not in item:
+            raise ConfigError(f"override {item!r} is not key=value")
+        key, value = item.split("=", 1)
+        key = key.lstrip("+")
+        if key in GROUPS:
+            key = f"{key}.{GROUPS[key]}"
+        out.append(f"{key}={value}")
+    return out
+
+
+def _valid_keys(node: Any, prefix: str = "") -> list[str]:
+    keys = []
+    for k, v in node.items():
+        name = f"{prefix}{k}"
+        if OmegaConf.is_config(v):
+            keys += _valid_keys(v, name + ".")
+        else:
+            keys.append(name)
+    return keys
+
+
+def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
+    """Structured config of `schema` with `key=value` overrides applied and interpolations resolved."""
+    base = OmegaConf.structured(schema)
+    try:
+        cli = OmegaConf.from_dotlist(_expand_groups(overrides))
+        cfg = OmegaConf.merge(base, cli)
+        OmegaConf.resolve(cfg)
+    except OmegaConfBaseException as e:
+        valid = ", ".join(_valid_keys(base) + [f"{g}=<name>" for g in GROUPS])
+        raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}\nvalid keys: {valid}") from None
+    return cfg
+
+
+def to_dict(cfg: Any) -> dict:
+    """Plain, JSON-serialisable dict of a config."""
+    return OmegaConf.to_container(cfg, resolve=True)

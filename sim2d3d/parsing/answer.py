@@ -1,0 +1,241 @@
+"""Answer text -> canonical box and/or trace + failure category; never raises on the text.
+
+Selection rules (documented because models often give several candidates):
+
+1. Regions: with ``<answer>`` tags, the answer blocks after the last ``</think>`` (latest block
+   first); without them, the text after the last ``</think>`` (numbers inside a closed think block
+   are never used).  Per wanted item, the latest block holding a usable candidate wins.
+2. In a region, the box is the last 4-number group keyed ``bbox_2d``/``box``/..., else the last
+   4-number group, else two (x, y) pairs (corners); the trace is the last keyed pair list
+   (``trace``/``points``/...), else the last whole bracketed pair list of acceptable length
+   (``min_points``..``max_points``), else the last pair run of acceptable length, else the last
+   pair run, else the last even flat list of >= 6 numbers read as pairs.
+3. Convention: values are converted to canonical [0, 1000); ``auto`` decides once per answer
+   from all its numbers (``coords.decide_convention``) and reports the decision.
+4. Range policy: canonical values within ``range_tol`` outside [0, 1000] are clipped to [0, 1000]
+   (note ``clipped``); beyond that the values are *kept* and the answer fails ``out_of_range``, so
+   a closed-loop run classifies the episode instead of moving to a silently clamped point.
+5. Box corners are sorted (note ``box_corners_swapped``).  Value failures (points count, range)
+   keep the arrays; structural ones (``failures.STRUCTURAL``) leave them ``None``.
+
+Invalid *settings* (unknown convention, missing image size) raise ``ValueError`` up front.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple, Sequence
+
+import numpy as np
+
+from . import coords
+from . import failures as F
+from .extract import BOX_KEYS, TRACE_KEYS, Candidates, answer_regions, find_candidates
+from .render import FORMATS, render_answer  # noqa: F401  (re-exported)
+
+WANTS = ("both", "box", "trace")
+DEFAULT_RANGE_TOL = 10.0  # canonical units (1 % of the image side)
+
+
+class ParsedAnswer(NamedTuple):
+    """A parsed answer in canonical [0, 1000) units (see module docstring for the rules)."""
+
+    box: np.ndarray | None  # (4,) xyxy
+    trace: np.ndarray | None  # (N, 2)
+    failure: str  # first of ``failures`` or "none"
+    failures: tuple  # every failure category found (box first, then trace)
+    convention: str  # the convention used (the decided one under ``auto``)
+    raw: str
+    box_failure: str = F.NONE
+    trace_failure: str = F.NONE
+    notes: tuple = ()  # non-fatal observations ("clipped", "auto:norm1 (all |v| <= 1)", ...)
+    has_think: bool = False
+    has_answer: bool = False
+
+    @property
+    def ok(self) -> bool:
+        return self.failure == F.NONE
+
+
+def _fail(raw: str, failure: str, convention: str, want: str) -> ParsedAnswer:
+    bf = failure if want in ("both", "box") else F.NONE
+    tf = failure if want in ("both", "trace") else F.NONE
+    return ParsedAnswer(None, None, failure, (failure,), convention, raw, bf, tf)
+
+
+def _pick_box(c: Candidates):
+    """(values, failure, notes) for the box in one region's candidates."""
+    fours = [b for b in c.boxes if len(b[0]) == 4]
+    if fours:
+        keyed = [b for b in fours if b[1] in BOX_KEYS]
+        untraced = [b for b in fours if b[1] not in TRACE_KEYS]
+        best = (keyed or untraced or fours)[-1]
+        notes = ("multiple_box_candidates",) if len(fours) > 1 else ()
+        return best[0], F.NONE, notes
+    pairs2 = [t for t in c.traces if len(t[0]) == 2]
+    if pairs2:
+        keyed = [t for t in pairs2 if t[1] in BOX_KEYS]
+        pts = (keyed or pairs2)[-1][0]
+        return (pts[0][0], pts[0][1], pts[1][0], pts[1][1]), F.NONE, ("box_from_corners",)
+    return None, (F.WRONG_ARITY if c.n_numbers else F.NO_NUMBERS), ()
+
+
+def _pick_trace(c: Candidates, min_points: int, max_points: int | None):
+    """(list of pairs, failure, notes) for the trace in one region's candidates."""
+    runs = c.traces
+    if runs:
+
+        def fits(r):
+            return len(r[0]) >= min_points and (max_points is None or len(r[0]) <= max_points)
+
+        keyed = [r for r in runs if r[1] in TRACE_KEYS]
+        whole_ok = [r for r in runs if r[2] and fits(r)]
+        any_ok = [r for r in runs if fits(r)]
+        best = (keyed or whole_ok or any_ok or runs)[-1]
+        notes = ("multiple_trace_candidates",) if len(runs) > 1 else ()
+        return best[0], F.NONE, notes
+    evens = [f for f in c.flats if len(f) >= 6 and len(f) % 2 == 0]
+    if evens:
+        f = evens[-1]
+        return [(f[i], f[i + 1]) for i in range(0, len(f), 2)], F.NONE, ("flat_trace",)
+    return None, (F.WRONG_ARITY if c.n_numbers else F.NO_NUMBERS), ()
+
+
+def _choose(cands: list, pick, *args):
+    """Latest region with a usable candidate; else the latest region's diagnosis."""
+    first = None
+    for c in reversed(cands):
+        got = pick(c, *args)
+        if got[0] is not None and all(math.isfinite(v) for v in np.ravel(got[0])):
+            return got
+        if first is None:
+            first = got
+    values, failure, notes = first
+    if values is not None:  # found, but holds nan/inf
+        return None, F.NON_FINITE, notes
+    return values, failure, notes
+
+
+def _range_check(arr: np.ndarray, tol: float):
+    """(array, failure, notes) after the range policy (module docstring, rule 4)."""
+    if not np.all(np.isfinite(arr)):
+        return None, F.NON_FINITE, ()
+    lo, hi = 0.0, coords.CANONICAL_EXTENT
+    if np.any(arr < lo - tol) or np.any(arr > hi + tol):
+        return arr, F.OUT_OF_RANGE, ()
+    clipped = np.clip(arr, lo, hi)
+    return clipped, F.NONE, (("clipped",) if np.any(clipped != arr) else ())
+
+
+def parse_answer(
+    text,
+    *,
+    want: str = "both",
+    convention: str = coords.NORM1000,
+    image_size: Sequence[float] | None = None,
+    min_points: int = 3,
+    max_points: int | None = 10,
+    range_tol: float = DEFAULT_RANGE_TOL,
+    require_tags: bool = False,
+    auto_fallback: str = coords.NORM1000,
+    min_pixels: int = coords.QWEN_MIN_PIXELS,
+    max_pixels: int = coords.QWEN_MAX_PIXELS,
+) -> ParsedAnswer:
+    """Parse ``text`` into a canonical box and/or trace (rules in the module docstring)."""
+    if want not in WANTS:
+        raise ValueError(f"want must be one of {WANTS}, got {want!r}")
+    if convention not in coords.ALL_CONVENTIONS:
+        raise ValueError(f"unknown convention {convention!r}; valid: {', '.join(coords.ALL_CONVENTIONS)}")
+    qwen = {"min_pixels": min_pixels, "max_pixels": max_pixels}
+    if convention in coords.NEEDS_IMAGE_SIZE:
+        coords.scale_to_canonical(convention, image_size, **qwen)  # validates image_size
+    if not isinstance(text, str):
+        try:
+            raw = repr(text)[:1000]
+        except Exception:  # a hostile __repr__ must not break parsing
+            raw = "<unrepresentable>"
+        return _fail(raw, F.NOT_A_STRING, convention, want)
+    if not text.strip():
+        return _fail(text, F.EMPTY, convention, want)
+
+    regions = answer_regions(text)
+    cands = [find_candidates(t) for t in regions.texts]
+    notes: list = []
+    box_vals = trace_vals = None
+    bf = tf = F.NONE
+    if want in ("both", "box"):
+        box_vals, bf, n = _choose(cands, _pick_box)
+        notes += n
+    if want in ("both", "trace"):
+        trace_vals, tf, n = _choose(cands, _pick_trace, min_points, max_points)
+        notes += n
+
+    used = convention
+    if convention == coords.AUTO:
+        pairs = [np.reshape(v, (-1, 2)) for v in (box_vals, trace_vals) if v is not None]
+        values = np.concatenate(pairs) if pairs else np.zeros((0, 2))
+        used, reason = coords.decide_convention(values, image_size, fallback=auto_fallback, **qwen)
+        notes.append(f"auto:{used} ({reason})")
+
+    box = trace = None
+    if box_vals is not None:
+        raw_box = np.asarray(box_vals, dtype=float)
+        with np.errstate(all="ignore"):
+            box = coords.to_canonical(raw_box, used, image_size, **qwen)
+        box, bf, n = _range_check(box, range_tol)
+        notes += n
+        if box is not None:
+            if box[0] > box[2] or box[1] > box[3]:
+                box = np.array([min(box[0], box[2]), min(box[1], box[3]), max(box[0], box[2]), max(box[1], box[3])])
+                notes.append("box_corners_swapped")
+            if box[0] == box[2] or box[1] == box[3]:
+                notes.append("degenerate_box")
+    if trace_vals is not None:
+        with np.errstate(all="ignore"):
+            trace = coords.to_canonical(np.asarray(trace_vals, dtype=float).reshape(-1, 2), used, image_size, **qwen)
+        trace, tf, n = _range_check(trace, range_tol)
+        notes += n
+        if trace is not None and tf == F.NONE:
+            if len(trace) < min_points:
+                tf = F.TOO_FEW_POINTS
+            elif max_points is not None and len(trace) > max_points:
+                tf = F.TOO_MANY_POINTS
+
+    fails = [f for f in (bf, tf) if f != F.NONE]
+    if require_tags and not regions.has_answer:
+        fails.insert(0, F.NO_ANSWER_TAG)
+    fails = tuple(dict.fromkeys(fails))
+    return ParsedAnswer(
+        box=box,
+        trace=trace,
+        failure=fails[0] if fails else F.NONE,
+        failures=fails,
+        convention=used,
+        raw=text,
+        box_failure=bf,
+        trace_failure=tf,
+        notes=tuple(notes),
+        has_think=regions.has_think,
+        has_answer=regions.has_answer,
+    )
+
+
+def combine(parsed_box: ParsedAnswer, parsed_trace: ParsedAnswer) -> ParsedAnswer:
+    """Merge the box of one call and the trace of another (two-call presets) into one answer."""
+    fails = tuple(dict.fromkeys(f for f in (parsed_box.box_failure, parsed_trace.trace_failure) if f != F.NONE))
+    conv = parsed_box.convention
+    if parsed_trace.convention != conv:
+        conv = f"{parsed_box.convention}+{parsed_trace.convention}"
+    return ParsedAnswer(
+        box=parsed_box.box,
+        trace=parsed_trace.trace,
+        failure=fails[0] if fails else F.NONE,
+        failures=fails,
+        convention=conv,
+        raw=f"{parsed_box.raw}\n---\n{parsed_trace.raw}",
+        box_failure=parsed_box.box_failure,
+        trace_failure=parsed_trace.trace_failure,
+        notes=tuple(f"box:{n}" for n in parsed_box.notes) + tuple(f"trace:{n}" for n in parsed_trace.notes),
+        has_think=parsed_box.has_think and parsed_trace.has_think,
+        has_answer=parsed_box.has_answer and parsed_trace.has_answer,
+    )

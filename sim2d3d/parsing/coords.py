@@ -1,0 +1,185 @@
+"""2D coordinate conventions and their conversion to the canonical [0, 1000) frame.
+
+Canonical (see docs/ARCHITECTURE.md): ``x_c = 1000 * x_px / W``, ``y_c = 1000 * y_px / H`` with
+continuous pixel coordinates (origin at the top-left corner of the top-left pixel).  Conventions:
+
+- ``pixels``: pixels of the original image (ShareRobot raw data, RoboBrain 2.0).
+- ``norm1``: [0, 1] per axis (RoboBrain 1.0).
+- ``norm1000``: [0, 1000) per axis, i.e. canonical (the seed paper, our default prompt).
+- ``qwen_resized``: pixels of the Qwen2.5-VL *resized* model input (:func:`smart_resize`).
+- ``auto``: decided per answer from its numbers by :func:`decide_convention` (rules there).
+
+Points are arrays whose last axis holds (x, y) pairs; an xyxy box ``(4,)`` is two such pairs.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+PIXELS = "pixels"
+NORM1 = "norm1"
+NORM1000 = "norm1000"
+QWEN_RESIZED = "qwen_resized"
+AUTO = "auto"
+CONVENTIONS = (PIXELS, NORM1, NORM1000, QWEN_RESIZED)
+ALL_CONVENTIONS = CONVENTIONS + (AUTO,)
+NEEDS_IMAGE_SIZE = frozenset({PIXELS, QWEN_RESIZED})
+
+CANONICAL_EXTENT = 1000.0
+
+QWEN_FACTOR = 28
+QWEN_MIN_PIXELS = 3136  # 56 * 56 = 4 * 28 * 28
+QWEN_MAX_PIXELS = 12845056  # 16384 * 28 * 28
+QWEN_MAX_RATIO = 200
+
+
+def smart_resize(
+    height: int,
+    width: int,
+    factor: int = QWEN_FACTOR,
+    min_pixels: int = QWEN_MIN_PIXELS,
+    max_pixels: int = QWEN_MAX_PIXELS,
+) -> tuple[int, int]:
+    """Qwen2.5-VL's input size ``(h, w)`` for an image of ``height x width`` (qwen_vl_utils algorithm).
+
+    Each side is rounded to the nearest multiple of ``factor``; if the pixel count then exceeds
+    ``max_pixels`` (or falls below ``min_pixels``) both sides are scaled by ``beta`` and floored
+    (ceiled) to multiples of ``factor``.  Python's ``round`` (half to even) as in the original.
+    """
+    if height <= 0 or width <= 0:
+        raise ValueError(f"image size must be positive, got height={height}, width={width}")
+    if max(height, width) / min(height, width) > QWEN_MAX_RATIO:
+        raise ValueError(f"aspect ratio must be <= {QWEN_MAX_RATIO}, got {height}x{width}")
+    h_bar = max(factor, round(height / factor) * factor)
+    w_bar = max(factor, round(width / factor) * factor)
+    if h_bar * w_bar > max_pixels:
+        beta = math.sqrt((height * width) / max_pixels)
+        h_bar = max(factor, math.floor(height / beta / factor) * factor)
+        w_bar = max(factor, math.floor(width / beta / factor) * factor)
+    elif h_bar * w_bar < min_pixels:
+        beta = math.sqrt(min_pixels / (height * width))
+        h_bar = math.ceil(height * beta / factor) * factor
+        w_bar = math.ceil(width * beta / factor) * factor
+    return h_bar, w_bar
+
+
+def _check_size(image_size: Sequence[float] | None, convention: str) -> tuple[float, float]:
+    if image_size is None:
+        raise ValueError(f"convention {convention!r} needs image_size=(W, H)")
+    w, h = float(image_size[0]), float(image_size[1])
+    if not (w > 0 and h > 0 and math.isfinite(w) and math.isfinite(h)):
+        raise ValueError(f"image_size must be two positive numbers (W, H), got {image_size!r}")
+    return w, h
+
+
+def scale_to_canonical(
+    convention: str,
+    image_size: Sequence[float] | None = None,
+    *,
+    min_pixels: int = QWEN_MIN_PIXELS,
+    max_pixels: int = QWEN_MAX_PIXELS,
+) -> tuple[float, float]:
+    """Per-axis factors ``(sx, sy)`` with ``canonical = value * (sx, sy)`` for ``convention``."""
+    if convention == NORM1000:
+        return 1.0, 1.0
+    if convention == NORM1:
+        return CANONICAL_EXTENT, CANONICAL_EXTENT
+    if convention == PIXELS:
+        w, h = _check_size(image_size, convention)
+        return CANONICAL_EXTENT / w, CANONICAL_EXTENT / h
+    if convention == QWEN_RESIZED:
+        w, h = _check_size(image_size, convention)
+        h_r, w_r = smart_resize(int(round(h)), int(round(w)), min_pixels=min_pixels, max_pixels=max_pixels)
+        return CANONICAL_EXTENT / w_r, CANONICAL_EXTENT / h_r
+    raise ValueError(f"unknown convention {convention!r}; valid: {', '.join(CONVENTIONS)}")
+
+
+def _as_pairs(points) -> tuple[np.ndarray, tuple[int, ...]]:
+    arr = np.asarray(points, dtype=float)
+    if arr.size % 2 or (arr.ndim and arr.shape[-1] % 2):
+        raise ValueError(f"points must have an even last axis of (x, y) pairs, got shape {arr.shape}")
+    return arr.reshape(-1, 2), arr.shape
+
+
+def to_canonical(points, convention: str, image_size: Sequence[float] | None = None, **qwen) -> np.ndarray:
+    """Convert points (or an xyxy box) from ``convention`` to canonical [0, 1000) units."""
+    pairs, shape = _as_pairs(points)
+    sx, sy = scale_to_canonical(convention, image_size, **qwen)
+    return (pairs * np.array([sx, sy])).reshape(shape)
+
+
+def from_canonical(points, convention: str, image_size: Sequence[float] | None = None, **qwen) -> np.ndarray:
+    """Inverse of :func:`to_canonical`: canonical points (or box) to ``convention``."""
+    pairs, shape = _as_pairs(points)
+    sx, sy = scale_to_canonical(convention, image_size, **qwen)
+    return (pairs / np.array([sx, sy])).reshape(shape)
+
+
+def canonical_to_pixels(points, image_size: Sequence[float]) -> np.ndarray:
+    """Canonical [0, 1000) -> continuous pixels of the original ``(W, H)`` image."""
+    return from_canonical(points, PIXELS, image_size)
+
+
+def pixels_to_canonical(points, image_size: Sequence[float]) -> np.ndarray:
+    """Continuous pixels of the original ``(W, H)`` image -> canonical [0, 1000)."""
+    return to_canonical(points, PIXELS, image_size)
+
+
+def decide_convention(
+    values,
+    image_size: Sequence[float] | None = None,
+    *,
+    fallback: str = NORM1000,
+    tol_frac: float = 0.01,
+    **qwen,
+) -> tuple[str, str]:
+    """Rules of ``auto`` on an answer's raw (x, y) pairs; returns ``(convention, reason)``.
+
+    1. every |value| <= 1 -> ``norm1`` (a [0,1000) or pixel answer that small is implausible);
+    2. else every x and y <= 1000 (+1 %) -> ``fallback`` (``norm1000``; [0,1000) and pixels of a
+       small image cannot be told apart from the numbers: set the convention explicitly);
+    3. else, with ``image_size``: fits the original image -> ``pixels``; else fits the Qwen-resized
+       input -> ``qwen_resized``; else ``pixels`` (the answer is then out of range);
+    4. else (no image size) -> ``fallback``.
+
+    Rule 3 can pick ``qwen_resized`` only for values just beyond the original image (the resized
+    input differs by < 14 px per side below ``max_pixels``, and is smaller above it): for Qwen
+    models set the convention explicitly (the ``qwen2_5_vl`` preset does).
+    """
+    pairs = np.asarray(values, dtype=float).reshape(-1, 2)
+    if pairs.size == 0 or not np.all(np.isfinite(pairs)):
+        return fallback, "no finite values"
+    if np.max(np.abs(pairs)) <= 1.0:
+        return NORM1, "all |v| <= 1"
+    max_x, max_y = float(np.max(pairs[:, 0])), float(np.max(pairs[:, 1]))
+    lim = CANONICAL_EXTENT * (1.0 + tol_frac)
+    if max_x <= lim and max_y <= lim:
+        return fallback, "max <= 1000"
+    if image_size is None:
+        return fallback, "max > 1000 but no image size"
+    w, h = _check_size(image_size, PIXELS)
+    if max_x <= w and max_y <= h:
+        return PIXELS, "max > 1000, fits the image"
+    h_r, w_r = smart_resize(int(round(h)), int(round(w)), **qwen)
+    if max_x <= w_r and max_y <= h_r:
+        return QWEN_RESIZED, "max > 1000, fits the Qwen-resized input"
+    return PIXELS, "max > 1000, exceeds the image"
+
+
+def gt_to_canonical(value, what: str, convention: str, image_size: Sequence[float] | None = None):
+    """Ground truth -> canonical array: ``what`` "box" (xyxy list, or ShareRobot's ``{x, y, width,
+    height}`` top-left + size) or "trace" (``[[x, y], ...]``, or ``{"points": [...]}``); None -> None."""
+    if value is None:
+        return None
+    if isinstance(value, dict):
+        if what == "box":
+            x, y = float(value["x"]), float(value["y"])
+            value = [x, y, x + float(value["width"]), y + float(value["height"])]
+        else:
+            value = value["points"]
+    arr = np.asarray(value, dtype=float)
+    arr = arr.reshape(4) if what == "box" else arr.reshape(-1, 2)
+    return to_canonical(arr, convention, image_size)

@@ -1,0 +1,1 @@
+"""Reporting: result.json, prompt/overlay images, episode video, console summary."""

@@ -1,0 +1,35 @@
+"""Scene assembly helpers shared by tasks: robot composition, light and camera jitter."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from sim2d3d import robot as robot_lib
+
+ROBOT_BASE_POS = (0.0, 0.0, 0.0)
+"""Where the robot base sits on the table [m] (world frame)."""
+
+
+def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None):
+    """Attaches the robot, compiles, and returns (model, data, RobotInfo) at the home pose."""
+    robot_spec, info = robot_lib.load_robot(kind, path)
+    info = robot_lib.attach_robot(spec, robot_spec, info, pos=ROBOT_BASE_POS)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    robot_lib.set_home(model, data, info)
+    mujoco.mj_forward(model, data)
+    return model, data, info
+
+
+def jitter_lights(spec: mujoco.MjSpec, rng: np.random.Generator, scale: float = 0.2) -> None:
+    """Randomizes light intensity (±scale) and position (±0.2 m) of every light in the scene."""
+    for light in spec.lights:
+        light.diffuse = np.clip(np.asarray(light.diffuse) * (1 + rng.uniform(-scale, scale)), 0, 1)
+        light.pos = np.asarray(light.pos) + rng.uniform(-0.2, 0.2, 3)
+
+
+def jitter_camera(spec: mujoco.MjSpec, name: str, rng: np.random.Generator, pos_m: float = 0.02) -> None:
+    """Moves the named camera by up to `pos_m` per axis (a small viewpoint change)."""
+    cam = spec.camera(name)
+    cam.pos = np.asarray(cam.pos) + rng.uniform(-pos_m, pos_m, 3)

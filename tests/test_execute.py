@@ -1,0 +1,260 @@
+"""sim2d3d.execute: mink IK + control loop on the Panda attached to a table scene."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sim2d3d.execute import (
+    ExecConfig,
+    TcpIK,
+    Waypoint,
+    execute,
+    quat_angle,
+    quat_to_mat,
+    top_down_quat,
+    wrap_yaw,
+)
+from sim2d3d.robot import attach_robot, load_robot, set_home
+
+import mujoco  # noqa: E402
+
+MENAGERIE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "menagerie" / "franka_emika_panda"
+if not MENAGERIE_DIR.is_dir():
+    MENAGERIE_DIR = Path("/work/shared/menagerie/franka_emika_panda")
+KINDS = [
+    "ours",
+    pytest.param("menagerie", marks=pytest.mark.skipif(
+        not (MENAGERIE_DIR / "panda.xml").is_file(), reason="no menagerie")),
+]
+T = 0.4  # table top height; robot base on the table's near edge
+DOWN = top_down_quat(0.0)
+
+
+def build_scene(kind: str = "ours", box_xy=(0.5, 0.0), box_half=0.025, box_mass=0.2):
+    robot_spec, info = load_robot(kind, MENAGERIE_DIR if kind == "menagerie" else None)
+    s = mujoco.MjSpec()
+    s.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    s.option.impratio = 10
+    s.worldbody.add_light(pos=[0.5, 0, 2.0], dir=[0, 0, -1])
+    s.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2, 2, 0.1])
+    s.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.35, 0.5, T / 2],
+                         pos=[0.45, 0, T / 2])
+    b = s.worldbody.add_body(name="box", pos=[box_xy[0], box_xy[1], T + box_half])
+    b.add_freejoint(name="box_free")
+    b.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[box_half] * 3, mass=box_mass, rgba=[1, 0, 0, 1])
+    info = attach_robot(s, robot_spec, info, pos=(0, 0, T))
+    m = s.compile()
+    d = mujoco.MjData(m)
+    set_home(m, d, info)
+    return m, d, info
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return build_scene("ours", box_xy=(0.3, 0.35))  # box out of the way
+
+
+def fresh(scene):
+    m, _, info = scene
+    d = mujoco.MjData(m)
+    set_home(m, d, info)
+    return m, d, info
+
+
+def test_top_down_quat():
+    for yaw in (0.0, 0.7, -2.0):
+        R = quat_to_mat(top_down_quat(yaw))
+        np.testing.assert_allclose(R[:, 2], [0, 0, -1], atol=1e-12)
+        np.testing.assert_allclose(R[:, 1], [np.cos(yaw), np.sin(yaw), 0], atol=1e-12)
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    assert abs(wrap_yaw(np.pi)) < 1e-12 and abs(wrap_yaw(3.0) - (3.0 - np.pi)) < 1e-12
+
+
+def test_home_tcp_is_top_down_yaw0(scene):
+    m, d, info = fresh(scene)
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, d.site(info.tcp_site).xmat)
+    assert quat_angle(q, DOWN) < 1e-3
+
+
+def test_square_tracking(scene):
+    m, d, info = fresh(scene)
+    c, h = np.array([0.5, 0.0, T + 0.2]), 0.1
+    corners = [c + [h, h, 0], c + [h, -h, 0], c + [-h, -h, 0], c + [-h, h, 0], c + [h, h, 0]]
+    plan = tuple(Waypoint(p, DOWN, 1.0, 0.1, 0.0) for p in corners)
+    r = execute(m, d, plan, info, ExecConfig())
+    assert r.status == "ok" and r.failed_waypoint == -1, r.message
+    T_steps = r.n_control_steps
+    assert r.tcp_path.shape == r.target_path.shape == (T_steps, 3) and r.times.shape == (T_steps,)
+    assert r.n_physics_steps == T_steps * 10
+    assert r.tracking_error_max < 0.01 and r.tracking_error_mean < 0.005
+    assert np.all(r.waypoint_errors < 0.01)
+    assert r.ik_converged_fraction > 0.9
+    assert 0 < r.time_ik_s and 0 < r.time_physics_s
+    ms = 1e3 * r.time_ik_s / r.n_ik_solves
+    print(f"\nsquare: track mean {r.tracking_error_mean * 1e3:.2f} mm max "
+          f"{r.tracking_error_max * 1e3:.2f} mm, {ms:.3f} ms/IK solve, "
+          f"{r.n_ik_solves / T_steps:.2f} solves/step, wall {r.wall_time_s:.2f} s for "
+          f"{r.sim_time:.1f} s sim")
+    assert ms < 2.0  # loose bound for slow CI; ~0.2 ms on a workstation core
+    # the path visits the corners, stays at height
+    for p in corners:
+        assert np.min(np.linalg.norm(r.tcp_path - p, axis=1)) < 0.01
+    k0 = int(np.argmax(np.linalg.norm(r.tcp_path - corners[0], axis=1) < 0.01))
+    assert k0 > 0 and np.abs(r.tcp_path[k0:, 2] - c[2]).max() < 0.01
+    assert sum(w.number for w in d.warning) == 0
+
+
+def test_gripper_close_open(scene):
+    m, d, info = fresh(scene)
+    fq = [m.joint(n).qposadr[0] for n in info.finger_joints]
+    p = d.site(info.tcp_site).xpos.copy()
+    seen = []
+    plan = (Waypoint(p, DOWN, 0.0, 0.1, 1.0), Waypoint(p, DOWN, 1.0, 0.1, 1.0))
+    r = execute(m, d, plan, info, on_control_step=lambda m_, d_, t: seen.append(d_.qpos[fq].copy()))
+    assert r.status == "ok", r.message
+    seen = np.array(seen)
+    assert len(seen) == r.n_control_steps
+    assert seen.min() < 0.003  # closed (nothing between the fingers)
+    np.testing.assert_allclose(seen[-1], 0.04, atol=2e-3)  # open again
+    assert np.abs(seen[:, 0] - seen[:, 1]).max() < 2e-3  # coupled fingers
+
+
+def test_unreachable_far_target(scene):
+    m, d, info = fresh(scene)
+    p0 = d.site(info.tcp_site).xpos.copy()
+    plan = (Waypoint(p0 + [0, 0, -0.05], DOWN, 1.0, 0.2, 0.0), Waypoint(np.array([1.5, 0, T + 0.2]), DOWN))
+    r = execute(m, d, plan, info)
+    assert r.status == "unreachable" and r.failed_waypoint == 1
+    assert "shoulder" in r.message
+    assert r.n_control_steps > 0  # the first waypoint ran
+
+
+def test_unreachable_by_ik(scene):
+    # inside the 0.855 m sphere but not reachable pointing straight down at shoulder height
+    m, d, info = fresh(scene)
+    sh = d.joint(info.arm_joints[1]).xanchor.copy()
+    plan = (Waypoint(sh + [0.84, 0.0, 0.0], DOWN, 1.0, 0.5, 0.0),)
+    r = execute(m, d, plan, info)
+    assert r.status == "unreachable" and r.failed_waypoint == 0, (r.status, r.message)
+    assert "IK stays" in r.message
+
+
+def test_nan_and_invalid_targets(scene):
+    m, d, info = fresh(scene)
+    q0 = d.qpos.copy()
+    p = d.site(info.tcp_site).xpos.copy()
+    for bad in (Waypoint(np.array([np.nan, 0, 0.5]), DOWN),
+                Waypoint(p, np.array([np.nan, 0, 0, 1.0])),
+                Waypoint(p, np.zeros(4)),
+                Waypoint(p, DOWN, speed=0.0),
+                Waypoint(p, DOWN, settle=-1.0)):
+        r = execute(m, d, (Waypoint(p, DOWN), bad), info)
+        assert r.status == "ik_failure" and r.failed_waypoint == 1, r
+        assert r.n_control_steps == 0 and r.tcp_path.shape == (0, 3)
+    assert np.array_equal(d.qpos, q0)
+    ik = TcpIK(m, info)
+    ik.reset(d)
+    res = ik.solve(np.array([np.nan, 0, 0]), DOWN, 0.02)
+    assert res.error is not None and not res.converged
+
+
+def test_unstable_classified(scene, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo's warning handler appends to ./MUJOCO_LOG.TXT
+    m, d, info = fresh(scene)
+    p = d.site(info.tcp_site).xpos.copy()
+
+    def poison(m_, d_, t):
+        if t > 0.1:
+            d_.qvel[:] = np.nan
+
+    r = execute(m, d, (Waypoint(p + [0, 0, -0.05], DOWN, 1.0, 0.1, 0.5),), info, on_control_step=poison)
+    assert r.status == "unstable" and r.failed_waypoint == 0, r.message
+
+
+def test_timeout(scene):
+    m, d, info = fresh(scene)
+    p = d.site(info.tcp_site).xpos.copy()
+    r = execute(m, d, (Waypoint(p + [0, 0.2, 0], DOWN, 1.0, 0.05, 0.0),), info, ExecConfig(max_time=0.5))
+    assert r.status == "timeout" and r.failed_waypoint == 0
+    assert r.sim_time == pytest.approx(0.5, abs=0.03)
+
+
+def test_ik_converges_and_matches_forward_kinematics(scene):
+    m, d, info = fresh(scene)
+    ik = TcpIK(m, info)
+    ik.reset(d)
+    check = mujoco.MjData(m)
+    rng = np.random.default_rng(0)
+    lo, hi = m.jnt_range[[m.joint(n).id for n in info.arm_joints]].T
+    for _ in range(5):
+        target = np.array([0.45, 0.0, T + 0.15]) + rng.uniform(-0.15, 0.15, 3)
+        quat = top_down_quat(rng.uniform(-1.0, 1.0))
+        res = ik.solve_converged(target, quat, 0.02, max_steps=60)
+        assert res.error is None and res.converged, res
+        for _ in range(100):  # let the posture (null space) settle too
+            res = ik.solve(target, quat, 0.02, pos_tol=0.0, ori_tol=0.0)
+        # independent forward kinematics of the IK solution
+        check.qpos[:] = d.qpos
+        check.qpos[ik.arm_qadr] = res.q_arm
+        mujoco.mj_kinematics(m, check)
+        assert np.linalg.norm(check.site(info.tcp_site).xpos - target) < 1e-3
+        q = np.zeros(4)
+        mujoco.mju_mat2Quat(q, check.site(info.tcp_site).xmat)
+        assert quat_angle(q, quat) < 1e-2
+        assert np.all(res.q_arm >= lo - 1e-9) and np.all(res.q_arm <= hi + 1e-9)
+        # finite-difference consistency: a 1 mm target step moves the FK TCP by that step
+        p0 = check.site(info.tcp_site).xpos.copy()
+        delta = rng.normal(size=3)
+        delta *= 1e-3 / np.linalg.norm(delta)
+        res2 = ik.solve(p0 + delta, quat, 0.02, max_iters=1)
+        check.qpos[ik.arm_qadr] = res2.q_arm
+        mujoco.mj_kinematics(m, check)
+        moved = check.site(info.tcp_site).xpos - p0
+        assert np.linalg.norm(moved - delta) < 2e-4
+
+
+def test_ik_leaves_free_body_untouched(scene):
+    m, d, info = fresh(scene)
+    adr = m.joint("box_free").qposadr[0]
+    box_q = d.qpos[adr:adr + 7].copy()
+    d_before = d.qpos.copy()
+    ik = TcpIK(m, info)
+    ik.reset(d)
+    fq = [m.joint(n).qposadr[0] for n in info.finger_joints]
+    for k in range(30):
+        ik.solve(np.array([0.4 + 0.005 * k, 0.1, T + 0.1]), top_down_quat(0.3), 0.02)
+    assert np.array_equal(ik.q[adr:adr + 7], box_q)  # frozen exactly in the IK configuration
+    assert np.array_equal(ik.q[fq], d.qpos[fq])  # fingers frozen too
+    assert np.array_equal(d.qpos, d_before)  # and the simulation state was not touched
+    assert np.abs(ik.q_arm - d.qpos[ik.arm_qadr]).max() > 0.05  # while the arm did move
+    # with physics: a resting box far from the arm stays put during a plan
+    r = execute(m, d, (Waypoint(np.array([0.5, -0.1, T + 0.15]), DOWN, 1.0, 0.2, 0.2),), info, ik=ik)
+    assert r.status == "ok"
+    np.testing.assert_allclose(d.qpos[adr:adr + 3], box_q[:3], atol=1e-3)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_grasp_and_lift_box(kind):
+    """5 cm, 0.2 kg box: top-down approach, close, lift 10 cm -> box rises > 8 cm."""
+    m, d, info = build_scene(kind, box_xy=(0.5, 0.0))
+    bx = np.array([0.5, 0.0, T + 0.025])
+    z0 = d.body("box").xpos[2]
+    plan = (
+        Waypoint(bx + [0, 0, 0.15], DOWN, 1.0, 0.25, 0.0),  # above, open
+        Waypoint(bx, DOWN, 1.0, 0.1, 0.2),  # descend, TCP at the box centre
+        Waypoint(bx, DOWN, 0.0, 0.1, 0.8),  # close
+        Waypoint(bx + [0, 0, 0.10], DOWN, 0.0, 0.1, 0.5),  # lift 10 cm
+    )
+    r = execute(m, d, plan, info)
+    assert r.status == "ok", r.message
+    dz = d.body("box").xpos[2] - z0
+    fq = [m.joint(n).qposadr[0] for n in info.finger_joints]
+    print(f"\n{kind}: box lifted {dz * 100:.2f} cm, fingers {d.qpos[fq]}")
+    assert dz > 0.08
+    assert np.all(d.qpos[fq] > 0.015)  # fingers stopped by the box
+    assert np.linalg.norm(d.body("box").xpos[:2] - bx[:2]) < 0.01
+    assert sum(w.number for w in d.warning) == 0

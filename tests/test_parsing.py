@@ -1,0 +1,325 @@
+"""Answer parsing: every published answer shape, failure categories, conventions, speed."""
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from sim2d3d.parsing import (
+    ParsedAnswer,
+    canonical_to_pixels,
+    combine,
+    decide_convention,
+    from_canonical,
+    parse_answer,
+    pixels_to_canonical,
+    smart_resize,
+    to_canonical,
+)
+from sim2d3d.parsing import failures as F
+
+SIZE = (640, 480)
+
+
+def box_of(text, **kw):
+    return parse_answer(text, want="box", **kw)
+
+
+def trace_of(text, **kw):
+    return parse_answer(text, want="trace", **kw)
+
+
+# --- shapes from model_formats.md ------------------------------------------------------------
+@pytest.mark.parametrize(
+    "text,expected",
+    [
+        ('<think>the cup</think><answer>{"bbox_2d": [100, 200, 300, 400]}</answer>', [100, 200, 300, 400]),
+        ('<think>x</think><answer>{"bbox_2d": [100.5, 200.25, 300, 400]}</answer>', [100.5, 200.25, 300, 400]),
+        ("[577, 224, 638, 310]", [577, 224, 638, 310]),
+        ('```json\n[{"bbox_2d": [10, 20, 30, 40], "label": "mug handle"}]\n```', [10, 20, 30, 40]),
+        ("Sure! The affordance area is (12, 34, 56, 78). Hope it helps.", [12, 34, 56, 78]),
+        ("box: 1e2, 2E2, 3.0e+2, 400", [100, 200, 300, 400]),
+        ("{'bbox_2d': [1, 2, 3, 4]}", [1, 2, 3, 4]),
+        ('{"bbox_2d": ["10", "20", "30", "40"]}', [10, 20, 30, 40]),
+        ("[[100, 200], [300, 400]]", [100, 200, 300, 400]),  # two corners
+        ("<answer>[300, 400, 100, 200]</answer>", [100, 200, 300, 400]),  # corners swapped -> sorted
+    ],
+)
+def test_box_shapes(text, expected):
+    p = box_of(text)
+    assert p.ok, p
+    np.testing.assert_allclose(p.box, expected)
+    assert p.box.shape == (4,) and p.box.dtype == float
+
+
+def test_robobrain1_normalized():
+    p = box_of("[0.733, 0.158, 0.845, 0.263]", convention="norm1")
+    np.testing.assert_allclose(p.box, [733, 158, 845, 263])
+    t = trace_of("[[0.375, 0.297], [0.4, 0.5], [0.5, 0.6]]", convention="norm1")
+    np.testing.assert_allclose(t.trace, [[375, 297], [400, 500], [500, 600]])
+
+
+TRACE = [[137, 116], [169, 94], [200, 50]]
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "<think>go</think><answer>[[137, 116], [169, 94], [200, 50]]</answer>",
+        "<answer>{[137, 116], [169, 94], [200, 50]}</answer>",  # ManipLVM-R1 brace list
+        "[(137, 116), (169, 94), (200, 50)]",  # RoboBrain 2.0 tuples
+        '{"trace": [[137, 116], [169, 94], [200, 50]]}',
+        '```json\n[{"point_2d": [137, 116], "label": "1"}, {"point_2d": [169, 94]}, {"point_2d": [200, 50]}]\n```',
+        "Step 1: move to (137, 116). Step 2: (169, 94). Step 3: (200, 50).",
+        "[[137.0, 116.0], [1.69e2, 94], [200, 5e1]]",
+        "[137, 116, 169, 94, 200, 50]",  # flat list of pairs
+        "[[[137, 116], [169, 94], [200, 50]]]",  # extra nesting
+        "<answer>[[137, 116], [169, 94], [200, 50]]",  # unclosed tag
+        "The answer is [[137, 116], [169, 94], [200, 50]",  # truncated list
+    ],
+)
+def test_trace_shapes(text):
+    p = trace_of(text)
+    assert p.ok, p
+    np.testing.assert_allclose(p.trace, TRACE)
+    assert p.trace.shape == (3, 2)
+
+
+def test_default_format_both():
+    text = '<think>reach</think><answer>{"box": [10, 20, 30, 40], "trace": [[1, 2], [3, 4], [5, 6]]}</answer>'
+    p = parse_answer(text)
+    assert p.ok and p.has_think and p.has_answer
+    np.testing.assert_allclose(p.box, [10, 20, 30, 40])
+    np.testing.assert_allclose(p.trace, [[1, 2], [3, 4], [5, 6]])
+
+
+def test_numbers_in_think_are_ignored():
+    text = "<think>maybe [1, 2, 3, 4] or [[9, 9], [8, 8], [7, 7]]</think><answer>[10, 20, 30, 40]</answer>"
+    np.testing.assert_allclose(box_of(text).box, [10, 20, 30, 40])
+    assert trace_of(text).failure == F.WRONG_ARITY  # the think block's trace is not used
+    assert box_of("<think>[1, 2, 3, 4]</think> I give up").failure == F.NO_NUMBERS
+
+
+def test_several_candidates_rules():
+    # latest answer block wins
+    p = box_of("<answer>[1, 2, 3, 4]</answer> wait <answer>[5, 6, 7, 8]</answer>")
+    np.testing.assert_allclose(p.box, [5, 6, 7, 8])
+    # a keyed candidate beats a later unkeyed one
+    p = box_of('{"bbox_2d": [1, 2, 3, 4]} and also [5, 6, 7, 8]')
+    np.testing.assert_allclose(p.box, [1, 2, 3, 4])
+    # without keys, the last one
+    p = box_of("first [1, 2, 3, 4], then [5, 6, 7, 8]")
+    np.testing.assert_allclose(p.box, [5, 6, 7, 8])
+    assert "multiple_box_candidates" in p.notes
+    # a whole list of acceptable length beats a later lone point
+    p = trace_of("trajectory [[1, 2], [3, 4], [5, 6]], ending at (5, 6).")
+    np.testing.assert_allclose(p.trace, [[1, 2], [3, 4], [5, 6]])
+    # the latest block with a usable trace is used when the last block has none
+    p = trace_of("<answer>[[1, 2], [3, 4], [5, 6]]</answer><answer>none</answer>")
+    np.testing.assert_allclose(p.trace, [[1, 2], [3, 4], [5, 6]])
+
+
+def test_tags_robobrain2_suffixes():
+    p = box_of("<think></think><answer>" + "[577, 224, 638, 310]")
+    assert p.ok and p.has_answer
+    p = box_of("[577, 224, 638, 310]</answer>")  # opening tag was in the prompt suffix
+    assert p.ok and p.has_answer
+    np.testing.assert_allclose(p.box, [577, 224, 638, 310])
+
+
+def test_words_with_digits_are_not_numbers():
+    # "x1", "2D", "3-10" in echoed prompt text must not pollute a box
+    p = box_of("Format [x1, y1, x2, y2] for the 2D image: [10, 20, 30, 40]")
+    np.testing.assert_allclose(p.box, [10, 20, 30, 40])
+    p = trace_of("3-10 points: [[-5, 10], [20, -3e0], [30, 40]]", range_tol=10)
+    np.testing.assert_allclose(p.trace, [[0, 10], [20, 0], [30, 40]])  # -5, -3 clipped (within tolerance)
+    assert "clipped" in p.notes
+
+
+# --- failure categories ------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "text,want,failure",
+    [
+        ("", "box", F.EMPTY),
+        ("   \n", "trace", F.EMPTY),
+        ("I cannot see the cup.", "box", F.NO_NUMBERS),
+        ("<answer></answer>", "trace", F.NO_NUMBERS),
+        ("[1, 2, 3]", "box", F.WRONG_ARITY),
+        ("[1, 2, 3, 4, 5]", "box", F.WRONG_ARITY),
+        ("[[1, 2, 3], [4, 5, 6], [7, 8, 9]]", "trace", F.WRONG_ARITY),
+        ("[1, 2, 3, 4, 5, 6, 7]", "trace", F.WRONG_ARITY),
+        ("[[1, 2], [3, 4]]", "trace", F.TOO_FEW_POINTS),
+        ("[" + ", ".join(f"[{i}, {i}]" for i in range(11)) + "]", "trace", F.TOO_MANY_POINTS),
+        ("[10, 20, 1500, 40]", "box", F.OUT_OF_RANGE),
+        ("[[10, 20], [30, -200], [5, 5]]", "trace", F.OUT_OF_RANGE),
+        ("[nan, 1, 2, 3]", "box", F.NON_FINITE),
+        ("[[inf, 1], [2, 3], [4, 5]]", "trace", F.NON_FINITE),
+        ("[1e999, 1, 2, 3]", "box", F.NON_FINITE),
+    ],
+)
+def test_failure_categories(text, want, failure):
+    p = parse_answer(text, want=want)
+    assert p.failure == failure and failure in p.failures
+    assert (p.box_failure if want == "box" else p.trace_failure) == failure
+    arr = p.box if want == "box" else p.trace
+    assert (arr is None) == (failure in F.STRUCTURAL)
+    assert not p.ok
+
+
+def test_value_failures_keep_arrays():
+    p = trace_of("[[1, 2], [3, 4]]")
+    np.testing.assert_allclose(p.trace, [[1, 2], [3, 4]])
+    p = box_of("[10, 20, 1500, 40]")
+    np.testing.assert_allclose(p.box, [10, 20, 1500, 40])  # kept unclipped: the episode is classified
+
+
+def test_out_of_range_tolerance():
+    assert box_of("[0, 0, 1005, 1000]").ok  # within 10 units: clipped
+    np.testing.assert_allclose(box_of("[0, 0, 1005, 1000]").box, [0, 0, 1000, 1000])
+    assert box_of("[0, 0, 1011, 1000]").failure == F.OUT_OF_RANGE
+    assert box_of("[0, 0, 1005, 1000]", range_tol=0).failure == F.OUT_OF_RANGE
+
+
+def test_point_limits_configurable():
+    assert trace_of("[[1, 2], [3, 4]]", min_points=2).ok
+    many = "[" + ", ".join(f"[{i}, {i}]" for i in range(50)) + "]"
+    assert trace_of(many, max_points=None).ok
+
+
+def test_require_tags():
+    p = box_of("[1, 2, 3, 4]", require_tags=True)
+    assert p.failure == F.NO_ANSWER_TAG and p.box is not None
+    assert box_of("<answer>[1, 2, 3, 4]</answer>", require_tags=True).ok
+
+
+@pytest.mark.parametrize("bad", [None, 12, b"[1, 2, 3, 4]", ["[1,2,3,4]"], {"a": 1}, 3.5, object()])
+def test_non_string_input(bad):
+    p = parse_answer(bad)
+    assert isinstance(p, ParsedAnswer) and p.failure == F.NOT_A_STRING and p.box is None and p.trace is None
+    assert isinstance(p.raw, str)
+
+
+def test_partial_failure_both():
+    p = parse_answer('{"box": [10, 20, 30, 40], "trace": [[1, 2]]}')
+    assert p.box_failure == F.NONE and p.trace_failure == F.TOO_FEW_POINTS and p.failure == F.TOO_FEW_POINTS
+    np.testing.assert_allclose(p.box, [10, 20, 30, 40])
+
+
+def test_bad_settings_raise():
+    with pytest.raises(ValueError, match="convention"):
+        parse_answer("[1,2,3,4]", convention="percent")
+    with pytest.raises(ValueError, match="image_size"):
+        parse_answer("[1,2,3,4]", convention="pixels")
+    with pytest.raises(ValueError):
+        parse_answer("[1,2,3,4]", want="boxes")
+
+
+def test_combine_two_calls():
+    b = parse_answer("[64, 96, 192, 192]", want="box", convention="pixels", image_size=SIZE)
+    t = parse_answer("[[1, 2]]", want="trace", convention="norm1000")
+    c = combine(b, t)
+    np.testing.assert_allclose(c.box, [100, 200, 300, 400])
+    assert c.trace_failure == F.TOO_FEW_POINTS and c.box_failure == F.NONE and c.failure == F.TOO_FEW_POINTS
+    assert c.convention == "pixels+norm1000"
+    assert combine(b, parse_answer("[[1, 2], [3, 4], [5, 6]]", want="trace", convention="pixels", image_size=SIZE)).ok
+
+
+# --- coordinates -------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "hw,expected",
+    [
+        ((480, 640), (476, 644)),  # 17.14 -> 17, 22.86 -> 23 multiples of 28
+        ((28, 28), (56, 56)),  # below min_pixels 3136: scaled up (beta = 2)
+        ((1000, 1000), (1008, 1008)),
+        ((10, 1000), (28, 1008)),  # each side at least one factor
+    ],
+)
+def test_smart_resize_known(hw, expected):
+    assert smart_resize(*hw) == expected
+
+
+def test_smart_resize_clamps_pixels():
+    h, w = smart_resize(4000, 6000)  # 24 M pixels > 12845056
+    assert h % 28 == 0 and w % 28 == 0 and h * w <= 12845056
+    beta = math.sqrt(4000 * 6000 / 12845056)
+    assert (h, w) == (math.floor(4000 / beta / 28) * 28, math.floor(6000 / beta / 28) * 28)
+    h, w = smart_resize(480, 640, max_pixels=1280 * 28 * 28)
+    assert h * w <= 1280 * 28 * 28 and h % 28 == 0
+    with pytest.raises(ValueError):
+        smart_resize(1, 500)  # aspect ratio > 200
+
+
+@pytest.mark.parametrize("conv", ["pixels", "norm1", "norm1000", "qwen_resized"])
+def test_conversion_roundtrip(conv):
+    pts = np.array([[0.0, 0.0], [123.4, 567.8], [999.0, 1.0]])
+    back = to_canonical(from_canonical(pts, conv, SIZE), conv, SIZE)
+    np.testing.assert_allclose(back, pts)
+
+
+def test_conversion_values():
+    np.testing.assert_allclose(pixels_to_canonical([[320, 240]], SIZE), [[500, 500]])
+    np.testing.assert_allclose(canonical_to_pixels([1000, 1000, 0, 500], SIZE), [640, 480, 0, 240])
+    np.testing.assert_allclose(to_canonical([[0.5, 0.25]], "norm1"), [[500, 250]])
+    # Qwen: 640x480 is resized to 644x476
+    np.testing.assert_allclose(to_canonical([[644, 476]], "qwen_resized", SIZE), [[1000, 1000]])
+
+
+@pytest.mark.parametrize(
+    "values,size,expected",
+    [
+        ([[0.1, 0.2], [0.9, 1.0]], SIZE, "norm1"),
+        ([[100, 200], [900, 999]], SIZE, "norm1000"),
+        ([[100, 200], [1800, 1000]], (1920, 1080), "pixels"),
+        ([[100, 200], [1930, 1000]], (1920, 1080), "qwen_resized"),  # beyond 1920, fits 1932x1092
+        ([[100, 200], [5000, 1000]], (1920, 1080), "pixels"),
+        ([[100, 200], [5000, 1000]], None, "norm1000"),
+    ],
+)
+def test_auto_rules(values, size, expected):
+    conv, reason = decide_convention(values, size)
+    assert conv == expected and reason
+
+
+def test_auto_in_parse_reports_decision():
+    p = box_of("[0.733, 0.158, 0.845, 0.263]", convention="auto", image_size=SIZE)
+    assert p.convention == "norm1" and any(n.startswith("auto:norm1") for n in p.notes)
+    np.testing.assert_allclose(p.box, [733, 158, 845, 263])
+    p = box_of("[100, 200, 1800, 1000]", convention="auto", image_size=(1920, 1080))
+    assert p.convention == "pixels" and p.ok
+    p = box_of("[100, 200, 5000, 1000]", convention="auto", image_size=(1920, 1080))
+    assert p.failure == F.OUT_OF_RANGE  # decided pixels, still beyond the image
+
+
+# --- speed -------------------------------------------------------------------------------------
+def test_ten_thousand_points_fast():
+    text = "<answer>[" + ", ".join(f"[{i % 1000}, {(7 * i) % 1000}]" for i in range(10_000)) + "]</answer>"
+    t0 = time.perf_counter()
+    p = trace_of(text, max_points=None)
+    assert time.perf_counter() - t0 < 2.0
+    assert p.ok and p.trace.shape == (10_000, 2)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "[" * 50_000,
+        "(" * 20_000 + "1" + ")" * 20_000,
+        "1" * 50_000,
+        '"' * 50_000,
+        '"a"' + " " * 50_000,
+        "1." * 20_000,
+        "-" * 50_000 + "1",
+        "<answer>" * 10_000,
+        "</think>" * 10_000 + "[1,2,3,4]",
+        "9e" * 20_000,
+        "nan" * 20_000,
+        "[1, 2]," * 20_000,
+    ],
+)
+def test_adversarial_inputs_fast(text):
+    t0 = time.perf_counter()
+    for want in ("box", "trace", "both"):
+        p = parse_answer(text, want=want)
+        assert isinstance(p, ParsedAnswer)
+    assert time.perf_counter() - t0 < 3.0
