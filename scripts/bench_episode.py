@@ -1,6 +1,7 @@
 """Benchmark: one oracle episode's wall time by stage, against the physical floor on this machine.
 
-The floor is what the episode cannot avoid: bare `mj_step` for the same number of physics steps,
+The floor is what the episode cannot avoid: bare `mj_step` replaying the episode's own actuator
+commands (same simulated time, same contacts),
 bare `mujoco.Renderer` renders of the same frames (RGB + depth + segmentation for the prompt, RGB
 for the final frame), and the same number of bare mink solves. Prints figures; asserts nothing.
 
@@ -22,16 +23,42 @@ from sim2d3d.pipeline import run_episode
 from sim2d3d.tasks.registry import make_task
 
 
-def floor_seconds(scene: str, seed: int, n_steps: int, n_ik: int, width: int, height: int) -> dict:
+def record_controls(cfg) -> list[np.ndarray]:
+    """Runs the episode once, recording the actuator commands of every control step."""
+    import sim2d3d.pipeline as pipeline
+
+    ctrls: list[np.ndarray] = []
+    real_execute = pipeline.execute
+
+    def recording_execute(model, data, plan, info, exec_cfg, on_control_step=None, **kw):
+        def cb(m, d, t):
+            ctrls.append(d.ctrl.copy())
+            if on_control_step is not None:
+                on_control_step(m, d, t)
+
+        return real_execute(model, data, plan, info, exec_cfg, on_control_step=cb, **kw)
+
+    pipeline.execute = recording_execute
+    try:
+        run_episode(cfg)
+    finally:
+        pipeline.execute = real_execute
+    return ctrls
+
+
+def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: int) -> dict:
     """Seconds for the bare work an episode of this size needs."""
-    task = make_task(scene)
-    ep = task.build(seed)
+    task = make_task(cfg.scene)
+    ep = task.build(int(cfg.seed))
     m, d = ep.model, ep.data
+    nsub = int(round(float(cfg.execution.control_dt) / m.opt.timestep))
     t0 = time.perf_counter()
-    mujoco.mj_step(m, d, nstep=max(n_steps, 1))
+    for u in ctrls:
+        d.ctrl[:] = u
+        mujoco.mj_step(m, d, nstep=nsub)
     physics = time.perf_counter() - t0
 
-    ep = task.build(seed)
+    ep = task.build(int(cfg.seed))
     m, d = ep.model, ep.data
     r = mujoco.Renderer(m, height, width)
     r.update_scene(d, ep.camera)
@@ -76,8 +103,7 @@ def main(argv: list[str]) -> None:
     best = min(runs, key=lambda r: r["timings_s"]["total"])
     t = best["timings_s"]
     ex = best["execution"] or {"n_physics_steps": 0, "n_ik_solves": 0}
-    fl = floor_seconds(cfg.scene, int(cfg.seed), ex["n_physics_steps"], ex["n_ik_solves"],
-                       cfg.render.width, cfg.render.height)
+    fl = floor_seconds(cfg, record_controls(cfg), ex["n_ik_solves"], cfg.render.width, cfg.render.height)
     floor = sum(fl.values())
     stages = {
         "render": t.get("render", 0.0),

@@ -7,21 +7,10 @@ import pytest
 
 from sim2d3d.config import load_config, to_dict
 from sim2d3d.pipeline import run_episode
-from sim2d3d.policies import Policy
 from sim2d3d.report.result import write_episode
 from sim2d3d.run import main
 
-
-class FixedAnswer(Policy):
-    """A policy that always gives the same text (a model with a fixed reply)."""
-
-    name = "fixed"
-
-    def __init__(self, text):
-        self.text = text
-
-    def respond(self, requests):
-        return [self.text(r) if callable(self.text) else self.text for r in requests]
+from answers import FixedAnswer, default_answer as _answer
 
 
 def _strip(result):
@@ -53,10 +42,6 @@ def test_bad_answers_are_invalid_output_not_exceptions(text):
     r = run_episode(load_config(["seed=0"]), policy=FixedAnswer(text)).result
     assert r["failure"] == "invalid_output" and r["success"] is False
     assert r["parse"]["failure"] != "none"
-
-
-def _answer(box, trace):
-    return "<think>x</think><answer>" + json.dumps({"box": box, "trace": trace}) + "</answer>"
 
 
 def test_trace_into_the_sky_is_classified():

@@ -15,6 +15,7 @@ import numpy as np
 from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
 
@@ -41,6 +42,7 @@ class WipeTableConfig:
     stain_rgba: tuple[float, float, float, float] = (0.33, 0.2, 0.09, 1.0)
     success_fraction: float = 0.8
     horizon_s: float = 30.0
+    n_distractors: int = 2
     camera_jitter: bool = False
 
 
@@ -89,6 +91,9 @@ class WipeTable(Task):
             group=0,
         )
         add_stain(spec, stain, c.stain_rgba, TABLE_TOP_Z)
+        keep = [Keepout(*towel_xy, 0.1), Keepout(*stain.center_xy, float(np.hypot(*stain.semi_axes)) + 0.08)]
+        keep += segment_keepouts(towel_xy, stain.center_xy, 0.09)
+        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=(color,))
         jitter_lights(spec, rng)
         if c.camera_jitter:
             jitter_camera(spec, self.camera, rng)
@@ -112,6 +117,7 @@ class WipeTable(Task):
                 "towel_yaw": towel_yaw,
                 "stain": stain,
                 "tracker": tracker,
+                "distractors": distractors,
             },
         )
 

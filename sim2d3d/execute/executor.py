@@ -145,7 +145,7 @@ def execute(
     times: list[float] = []
     wp_err = np.full(len(plan), np.nan)
     counters = {"ik": 0.0, "phys": 0.0, "steps": 0, "conv": 0, "solves": 0}
-    warn0 = np.array([w.number for w in data.warning])
+    warn0 = data.warning.number.copy()
 
     def result(status: str, index: int, message: str) -> ExecResult:
         tp = np.array(tcp_path).reshape(-1, 3)
@@ -218,7 +218,7 @@ def execute(
         mujoco.mj_step(model, data, nstep=nsub)
         counters["phys"] += time.perf_counter() - t0
         counters["steps"] += 1
-        warn = np.array([w.number for w in data.warning])
+        warn = data.warning.number.copy()
         if np.any(warn > warn0) or not (
             np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
         ):

@@ -57,6 +57,18 @@ def draw_overlay(rgb, *, gt_box_px=None, gt_trace_px=None, pred_box_px=None, pre
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
 
 
+def before_after(prompt_rgb, final_rgb, *, title: str = "", **geometry) -> np.ndarray:
+    """Side by side: the prompt image with GT, prediction and executed path | the final frame."""
+    left = draw_overlay(prompt_rgb, title="before (what the model saw)", **geometry)
+    right = draw_overlay(final_rgb, exec_path_px=geometry.get("exec_path_px"), title="after")
+    out = np.concatenate([left, right], axis=1)
+    if title:
+        bar = np.full((26, out.shape[1], 3), 30, np.uint8)
+        cv2.putText(bar, title, (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+        out = np.concatenate([bar, out], axis=0)
+    return out
+
+
 def write_png(path, rgb) -> None:
     """Writes an RGB uint8 image as PNG."""
     if not cv2.imwrite(str(path), cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR)):

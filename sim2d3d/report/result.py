@@ -6,7 +6,7 @@ import json
 import os
 from pathlib import Path
 
-from sim2d3d.report.overlay import draw_overlay, write_png
+from sim2d3d.report.overlay import before_after, write_png
 
 
 def write_json_atomic(path: Path, record: dict) -> None:
@@ -28,7 +28,7 @@ def write_episode(out_dir: str | Path, output) -> dict[str, Path]:
     write_png(paths["prompt"], output.prompt_rgb)
     r = output.result
     title = f"{r['instruction']} | success={r['success']} progress={r['progress']:.2f} failure={r['failure']}"
-    write_png(paths["overlay"], draw_overlay(output.final_rgb, title=title, **output.overlay))
+    write_png(paths["overlay"], before_after(output.prompt_rgb, output.final_rgb, title=title, **output.overlay))
     if output.video is not None and output.video.frames:
         paths["video"] = output.video.write(out / "episode.mp4")
     write_json_atomic(paths["result"], r)

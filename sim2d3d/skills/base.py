@@ -37,10 +37,20 @@ def register(skill: Skill) -> Skill:
     return skill
 
 
+def _import_all() -> None:
+    """Imports every module of this package, so each skill registers itself."""
+    import importlib
+    import pkgutil
+
+    import sim2d3d.skills as pkg
+
+    for info in pkgutil.iter_modules(pkg.__path__):
+        importlib.import_module(f"sim2d3d.skills.{info.name}")
+
+
 def get_skill(name: str) -> Skill:
     """The registered skill `name`; the error names the valid choices."""
-    import sim2d3d.skills.wipe  # noqa: F401  (registers)
-
+    _import_all()
     if name not in SKILLS:
         raise ValueError(f"skill {name!r} not one of {tuple(sorted(SKILLS))}")
     return SKILLS[name]

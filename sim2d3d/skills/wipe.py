@@ -36,6 +36,7 @@ class WipeParams:
     close_time: float = 0.6
     release_time: float = 0.3
     default_height: float = 0.035
+    retreat_position: tuple[float, float, float] = (0.35, 0.0, 0.45)  # out of the camera's way
 
 
 def wipe_plan(geom: WipeGeometry, path_xy: np.ndarray, p: WipeParams = WipeParams()) -> tuple[Plan, np.ndarray]:
@@ -59,6 +60,7 @@ def wipe_plan(geom: WipeGeometry, path_xy: np.ndarray, p: WipeParams = WipeParam
     last = plan[-1].position
     plan.append(Waypoint(last.copy(), q, OPEN, p.wipe_speed, p.release_time))
     plan.append(Waypoint(last + np.array([0, 0, p.approach_height]), q, OPEN, p.move_speed, 0.0))
+    plan.append(Waypoint(np.array(p.retreat_position), q, OPEN, p.move_speed, 0.0))
     trace = np.vstack([[gx, gy, z_grasp], np.column_stack([np.asarray(path_xy).reshape(-1, 2), np.full(len(path_xy), z_grasp)])])
     return tuple(plan), trace
 
