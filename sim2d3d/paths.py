@@ -8,7 +8,7 @@ _PKG = Path(__file__).resolve().parent
 
 
 def _data_dir(name: str) -> Path:
-    installed = _PKG / f"_{name}"  # wheel layout: sim2d3d/_assets, sim2d3d/_scenes
+    installed = _PKG / "_data" / name  # wheel layout: sim2d3d/_data/{assets,scenes}
     if installed.is_dir():
         return installed
     source = _PKG.parent / name  # source checkout / editable install
