@@ -77,3 +77,16 @@ def test_run_cli_rejects_bad_names(capsys):
     assert main(["scene=nope"]) == 2
     assert "wipe_table" in capsys.readouterr().err
     assert main(["sed=1"]) == 2
+
+
+def test_oracle_pixel_noise_is_seeded_and_moves_the_answer():
+    a = run_episode(load_config(["seed=2", "policy.noise_px=8"])).result
+    b = run_episode(load_config(["seed=2", "policy.noise_px=8"])).result
+    assert a["answers"] == b["answers"]
+    assert 2.0 < a["metrics"]["dfd_px"] < 40.0  # 8 px of noise per coordinate moves the trace by pixels
+    assert a["metrics"]["iou"] < 0.95
+
+
+def test_real_mesh_robot_option_runs_the_same_episode(menagerie_dir):
+    r = run_episode(load_config(["seed=0", "robot=menagerie", f"robot.path={menagerie_dir}"])).result
+    assert r["failure"] == "none" and r["success"], (r["failure"], r["progress"])

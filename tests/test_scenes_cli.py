@@ -1,0 +1,24 @@
+import cv2
+
+from sim2d3d.scenes import main
+from sim2d3d.tasks.registry import scene_names
+
+
+def test_lists_every_scene_with_skill_and_instruction(capsys):
+    assert main([]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == len(scene_names())
+    assert any(line.startswith("wipe_table") and "skill=wipe" in line and "towel" in line for line in out)
+
+
+def test_contact_sheet_has_a_tile_per_scene_and_seed(tmp_path):
+    path = tmp_path / "sheet.png"
+    assert main([f"sheet={path}", "seeds=2"]) == 0
+    img = cv2.imread(str(path))
+    assert img.shape == (240 * len(scene_names()), 2 * 320, 3)
+    assert img.std() > 10  # not a blank image
+
+
+def test_bad_arguments_are_rejected(capsys):
+    assert main(["shet=x"]) == 2
+    assert "valid: sheet, seeds" in capsys.readouterr().err
