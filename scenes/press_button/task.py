@@ -1,0 +1,161 @@
+"""press_button: "Press the {color} button".
+
+A fixed panel on the table carries a row of 2-4 spring-loaded push buttons of different colours
+(slide joints along z with a preloaded spring and damping, so they return up and stay calm under
+random contact). The Panda presses the named one from above with its closed fingers. Success: the
+named button travelled past `threshold_m` and no decoy did at any time (maxima tracked each
+control step).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from sim2d3d.skills.press import PressParams, press_plan
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.distractors import Keepout, add_distractors
+from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+
+HERE = Path(__file__).resolve().parent
+
+
+@dataclass(frozen=True)
+class PressButtonConfig:
+    """Randomization ranges (uniform, [m] / [rad]), button mechanics and success threshold."""
+
+    instruction: str = "Press the {color} button"
+    colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink", "cyan")
+    n_buttons: tuple[int, int] = (2, 4)  # inclusive
+    panel_x: tuple[float, float] = (0.45, 0.58)
+    panel_y: tuple[float, float] = (-0.12, 0.12)
+    panel_yaw: tuple[float, float] = (-0.35, 0.35)  # the row runs along the panel's local y
+    panel_height: tuple[float, float] = (0.03, 0.045)
+    panel_depth: float = 0.08  # along the panel's local x
+    panel_shade: tuple[float, float] = (0.25, 0.8)  # grey level of the panel
+    spacing: tuple[float, float] = (0.05, 0.056)  # button centre to centre
+    button_radius: tuple[float, float] = (0.012, 0.015)
+    protrusion_m: float = 0.016  # cap top above the panel top when released
+    travel_m: float = 0.018  # joint range (cap top flush with the panel at 0.016)
+    stiffness: float = 300.0  # [N/m]
+    preload_m: float = 0.004  # spring reference above the rest position: the cap rests at its stop
+    damping: float = 3.0  # [N s/m]
+    threshold_m: float = 0.006  # travel that counts as pressed
+    expert_press_m: float = 0.012  # fingertip depth below the cap top the expert commands
+    horizon_s: float = 20.0
+    n_distractors: int = 2
+    camera_jitter: bool = False
+
+
+class PressButton(Task):
+    name = "press_button"
+    skill = "press"
+    camera = "front"
+
+    def __init__(self, config: PressButtonConfig | None = None):
+        self.config = config or PressButtonConfig()
+        self.press = PressParams()
+
+    @property
+    def horizon_s(self) -> float:
+        return self.config.horizon_s
+
+    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+        c = self.config
+        rng = rng_for(self.name, seed)
+        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
+        n = int(rng.integers(c.n_buttons[0], c.n_buttons[1] + 1))
+        colors = palette.pick(rng, c.colors, k=n)
+        target = int(rng.integers(n))
+        xy = np.array([u(c.panel_x), u(c.panel_y)])
+        yaw = u(c.panel_yaw)
+        h = u(c.panel_height)
+        spacing, radius = u(c.spacing), u(c.button_radius)
+        half_len = n * spacing / 2 + 0.01
+        shade = u(c.panel_shade)
+
+        spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
+        panel = spec.worldbody.add_body(name="panel", pos=[*xy, TABLE_TOP_Z],
+                                        quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
+        panel.add_geom(name="panel", type=mujoco.mjtGeom.mjGEOM_BOX, size=[c.panel_depth / 2, half_len, h / 2],
+                       pos=[0, 0, h / 2], rgba=[shade, shade, shade * 1.03, 1], group=0)
+        cap_half = 0.01
+        for k, col in enumerate(colors):
+            y_k = (k - (n - 1) / 2) * spacing
+            panel.add_geom(name=f"bezel{k}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[radius + 0.005, 0.001, 0],
+                           pos=[0, y_k, h + 0.001], rgba=[0.12, 0.12, 0.13, 1], group=1, contype=0, conaffinity=0)
+            b = panel.add_body(name=f"button{k}", pos=[0, y_k, h])
+            b.add_joint(name=f"button{k}_slide", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1],
+                        range=[-c.travel_m, 0.0], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                        stiffness=c.stiffness, springref=c.preload_m, damping=c.damping, armature=0.001)
+            b.add_geom(name=f"button{k}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[radius, cap_half, 0],
+                       pos=[0, 0, c.protrusion_m - cap_half], rgba=palette.rgba(col), mass=0.015, group=0)
+            spec.add_exclude(bodyname1="panel", bodyname2=f"button{k}")  # the cap slides into its hole
+        keep = [Keepout(*xy, half_len + 0.07)]
+        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=colors)
+        jitter_lights(spec, rng)
+        if c.camera_jitter:
+            jitter_camera(spec, self.camera, rng)
+        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+
+        joints = [model.joint(f"button{k}_slide") for k in range(n)]
+        return Episode(
+            task_name=self.name,
+            seed=seed,
+            instruction=c.instruction.format(color=colors[target]),
+            model=model,
+            data=data,
+            robot=robot,
+            camera=self.camera,
+            affordance_geom_ids=(model.geom(f"button{target}").id,),
+            attributes={"color": colors[target]},
+            state={
+                "colors": colors,
+                "target": target,
+                "panel_xy": xy,
+                "panel_yaw": yaw,
+                "panel_height": h,
+                "button_body_ids": [model.body(f"button{k}").id for k in range(n)],
+                "button_qadr": np.array([j.qposadr[0] for j in joints]),
+                "max_travel": np.zeros(n),
+                "distractors": distractors,
+            },
+        )
+
+    def expert(self, episode: Episode) -> Expert:
+        s, c, p = episode.state, self.config, self.press
+        body = s["button_body_ids"][s["target"]]
+        mujoco.mj_kinematics(episode.model, episode.data)
+        base = episode.data.xpos[body]  # the cap's rest frame: panel top, on the button axis
+        top_z = float(base[2]) + c.protrusion_m
+        plan, trace = press_plan(base[:2].copy(), top_z, top_z - c.expert_press_m + p.fingertip_below_tcp_m, p)
+        return Expert(plan=plan, trace_world=trace)
+
+    def skill_params(self, episode: Episode) -> dict:
+        return {}
+
+    def on_control_step(self, episode: Episode) -> None:
+        s = episode.state
+        travel = -episode.data.qpos[s["button_qadr"]]
+        np.maximum(s["max_travel"], travel, out=s["max_travel"])
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        s, thr = episode.state, self.config.threshold_m
+        travel = s["max_travel"]
+        t = s["target"]
+        decoy_pressed = bool(np.any(np.delete(travel, t) >= thr))
+        hit = bool(travel[t] >= thr)
+        progress = 0.0 if decoy_pressed else float(np.clip(travel[t] / thr, 0.0, 1.0))
+        return Outcome(
+            success=hit and not decoy_pressed,
+            progress=progress,
+            details={"max_travel_m": travel.round(4).tolist(), "target": t, "colors": list(s["colors"]),
+                     "decoy_pressed": decoy_pressed},
+        )
+
+
+TASK = PressButton
