@@ -1,0 +1,177 @@
+"""open_drawer: "Open the {which} drawer".
+
+A cabinet on the robot's -y side, its front turned towards the camera, holds 2-3 drawers (stacked:
+top/bottom or top/middle/bottom; or side by side: left/right as seen facing the cabinet) on slide
+joints, each with a vertical bar handle. Skill `pull` (enclosure grasp + straight pull).
+Success: the named drawer open >= `success_fraction` of its travel, every other one below
+`others_max_fraction`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from sim2d3d.skills.pull import PullParams, pull_plan
+from sim2d3d.tasks.base import Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.cabinet import CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer
+from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+
+HERE = Path(__file__).resolve().parent
+
+LAYOUTS = {  # name -> drawer names, in slot order (bottom-up for stacks, local -x to +x for rows)
+    "stack2": ("bottom", "top"),
+    "stack3": ("bottom", "middle", "top"),
+    "row2": ("right", "left"),  # facing the cabinet, its local -x side is on the right
+}
+CARCASS_RGBA = ((0.92, 0.9, 0.86, 1), (0.82, 0.84, 0.86, 1), (0.7, 0.6, 0.5, 1))
+FRONT_RGBA = ((0.55, 0.4, 0.28, 1), (0.3, 0.45, 0.6, 1), (0.45, 0.55, 0.4, 1))
+HANDLE_RGBA = ((0.2, 0.2, 0.22, 1), (0.78, 0.78, 0.8, 1), (0.8, 0.65, 0.3, 1))
+
+
+@dataclass(frozen=True)
+class OpenDrawerConfig:
+    """Randomization ranges (uniform, [m] / [rad]) and success thresholds of open_drawer."""
+
+    instruction: str = "Open the {which} drawer"
+    layouts: tuple[str, ...] = ("stack2", "stack3", "row2")
+    front_x: tuple[float, float] = (0.44, 0.54)  # cabinet front-centre position on the table
+    front_y: tuple[float, float] = (-0.25, -0.21)
+    front_yaw: tuple[float, float] = (0.2, 0.45)  # front normal from +y towards +x (the camera)
+    depth: tuple[float, float] = (0.21, 0.24)
+    plinth: tuple[float, float] = (0.035, 0.045)
+    stack_width: tuple[float, float] = (0.26, 0.32)
+    row_width: tuple[float, float] = (0.4, 0.46)
+    stack2_drawer_height: tuple[float, float] = (0.1, 0.12)  # front height per layout
+    stack3_drawer_height: tuple[float, float] = (0.08, 0.09)
+    row2_drawer_height: tuple[float, float] = (0.11, 0.13)
+    handle_length: tuple[float, float] = (0.05, 0.06)
+    handle_radius: tuple[float, float] = (0.006, 0.007)
+    handle_standoff: tuple[float, float] = (0.04, 0.046)
+    travel: float = 0.15
+    pull_fraction: float = 0.8  # the expert pulls this much of the travel
+    success_fraction: float = 0.6
+    others_max_fraction: float = 0.25
+    horizon_s: float = 30.0
+    n_distractors: int = 2
+    camera_jitter: bool = False
+
+    def __post_init__(self):
+        bad = [k for k in self.layouts if k not in LAYOUTS]
+        if bad:
+            raise ValueError(f"unknown layouts {bad}; valid: {tuple(LAYOUTS)}")
+
+
+class OpenDrawer(Task):
+    name = "open_drawer"
+    skill = "pull"
+    camera = "front"
+
+    def __init__(self, config: OpenDrawerConfig | None = None):
+        self.config = config or OpenDrawerConfig()
+
+    @property
+    def horizon_s(self) -> float:
+        return self.config.horizon_s
+
+    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+        c = self.config
+        rng = rng_for(self.name, seed)
+        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
+        layout = c.layouts[int(rng.integers(len(c.layouts)))]
+        names = LAYOUTS[layout]
+        which = names[int(rng.integers(len(names)))]
+        dh = u(getattr(c, f"{layout}_drawer_height"))
+        plinth = u(c.plinth)
+        row = layout.startswith("row")
+        width = u(c.row_width if row else c.stack_width)
+        height = plinth + dh * (1 if row else len(names)) + 0.012
+        cab = CabinetSpec(
+            pos_xy=(u(c.front_x), u(c.front_y)),
+            front_yaw_rad=u(c.front_yaw),
+            width=width,
+            depth=u(c.depth),
+            height=height,
+            plinth=plinth,
+            carcass_rgba=CARCASS_RGBA[int(rng.integers(len(CARCASS_RGBA)))],
+            front_rgba=FRONT_RGBA[int(rng.integers(len(FRONT_RGBA)))],
+        )
+        handle = HandleSpec(length=u(c.handle_length), radius=u(c.handle_radius), standoff=u(c.handle_standoff),
+                            rgba=HANDLE_RGBA[int(rng.integers(len(HANDLE_RGBA)))])
+        inner_w = width - 2 * 0.012
+        if row:
+            w = inner_w / len(names)
+            slots = [DrawerSlot(-inner_w / 2 + w * (k + 0.5), plinth, w, dh) for k in range(len(names))]
+        else:
+            slots = [DrawerSlot(0.0, plinth + k * dh, inner_w, dh) for k in range(len(names))]
+
+        spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
+        body = add_carcass(spec, cab)
+        drawers = {n: add_drawer(body, cab, s, handle, f"drawer_{n}", c.travel) for n, s in zip(names, slots)}
+        bar_tops = {k: cab.to_world([sl.x, handle.standoff, sl.z + sl.height / 2 + handle.length / 2])
+                    for k, sl in zip(names, slots)}
+        handle_w = bar_tops[which]
+        n = cab.normal
+        centre = cab.to_world([0, -cab.depth / 2, 0])[:2]
+        keep = [Keepout(*centre, float(np.hypot(width, cab.depth)) / 2 + 0.03)]
+        keep += segment_keepouts(handle_w[:2], handle_w[:2] + 0.32 * n[:2], 0.13)
+        distractors = add_distractors(spec, rng, keep, n=c.n_distractors)
+        jitter_lights(spec, rng)
+        if c.camera_jitter:
+            jitter_camera(spec, self.camera, rng)
+        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        target = drawers[which]
+        return Episode(
+            task_name=self.name,
+            seed=seed,
+            instruction=c.instruction.format(which=which),
+            model=model,
+            data=data,
+            robot=robot,
+            camera=self.camera,
+            affordance_geom_ids=tuple(model.geom(g).id for g in target["handle_geoms"]),
+            attributes={"which": which},
+            state={
+                "layout": layout,
+                "which": which,
+                "cabinet": cab,
+                "handle": handle,
+                "bar_top_world": bar_tops,  # per drawer: top of the handle bar's axis [m]
+                "joints": {k: d["joint"] for k, d in drawers.items()},
+                "distractors": distractors,
+            },
+        )
+
+    def expert(self, episode: Episode) -> Expert:
+        s, c = episode.state, self.config
+        p = PullParams(**self.skill_params(episode))
+        start = s["bar_top_world"][s["which"]] - np.array([0, 0, p.grasp_below_top_m])
+        n = s["cabinet"].normal
+        path = np.vstack([start, start + c.pull_fraction * c.travel * n])
+        plan = pull_plan(path, np.vstack([n, n]), p)
+        return Expert(plan=plan, trace_world=path)
+
+    def skill_params(self, episode: Episode) -> dict:
+        return {}
+
+    def _openings(self, episode: Episode) -> dict:
+        m, d = episode.model, episode.data
+        return {k: float(d.qpos[m.jnt_qposadr[m.joint(j).id]]) for k, j in episode.state["joints"].items()}
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        c = self.config
+        which = episode.state["which"]
+        opened = self._openings(episode)
+        frac = {k: v / c.travel for k, v in opened.items()}
+        others_ok = all(f < c.others_max_fraction for k, f in frac.items() if k != which)
+        success = frac[which] >= c.success_fraction and others_ok
+        progress = float(np.clip(frac[which] / c.success_fraction, 0.0, 1.0))
+        return Outcome(success, progress, {"opened_m": {k: round(v, 4) for k, v in opened.items()},
+                                           "opened_fraction": round(frac[which], 4), "others_closed": others_ok})
+
+
+TASK = OpenDrawer

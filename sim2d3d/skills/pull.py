@@ -1,0 +1,190 @@
+"""Pull: hook a vertical bar handle with the closed fingers and pull it along the trace (line or arc).
+
+Contract (how the 2D answer maps to 3D; the expert's `trace_world` follows it):
+
+- box: the handle. Its top height is the 98th percentile z of the depth points inside the box; the
+  grasp height is `grasp_below_top_m` below it (params), so the fingers hold the bar, not a post.
+- trace: the handle-axis path during the pull, at the grasp height (horizontal pulls): first point
+  = the handle where the grasp starts, last point = where the handle ends. Key points are lifted by
+  ray-plane intersection at the grasp height.
+- shape: if the lifted points deviate from their chord by less than `straight_sagitta_m` or
+  `straight_sagitta_ratio` x chord, the pull is the straight line first -> last (a drawer);
+  otherwise a circle is fitted in the horizontal plane (a door about a vertical hinge; radius in
+  [min_radius_m, max_radius_m], else a line) and the pull follows it from the first to the last angle.
+  The pull direction at each point (the path tangent) is the direction the handle moves.
+
+Grasp (enclosure): the gripper approaches horizontally against the pull direction, fingers open,
+closing axis horizontal (across the vertical bar); the TCP sits `grasp_depth_m` beyond the bar axis
+so the bar lies between the finger bodies and the pads close behind it. The pull is then carried by
+contact (the pads' backs), not by the weak squeeze, and the bar may slide along / turn in the
+fingers. The TCP orientation follows the tangent (a door's yaw), so the hand stays rigid w.r.t.
+the handle. After the pull: open, back off along the last facing direction, lift, retreat top-down.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim2d3d.execute.plan import Plan, Waypoint, mat_to_quat, quat_angle, top_down_quat
+from sim2d3d.lift.depth import LiftResult, rays_to_plane
+from sim2d3d.skills.base import Skill, SkillPlan, register
+
+OPEN, CLOSED = 1.0, 0.0
+
+
+@dataclass(frozen=True)
+class PullParams:
+    """Geometry [m], speeds [m/s] and times [s] of the pull skill (tasks may override via skill_params)."""
+
+    grasp_below_top_m: float = 0.025
+    grasp_depth_m: float = 0.022
+    pre_grasp_m: float = 0.09
+    back_off_m: float = 0.05
+    lift_after_m: float = 0.08
+    straight_sagitta_m: float = 0.012
+    straight_sagitta_ratio: float = 0.1  # sagitta / chord below this is a line (arcs < ~45 deg)
+    min_radius_m: float = 0.12
+    max_radius_m: float = 1.5
+    arc_step_rad: float = 0.09
+    move_speed: float = 0.4
+    approach_speed: float = 0.12
+    pull_speed: float = 0.12
+    close_time: float = 0.5
+    release_time: float = 0.4
+    retreat_position: tuple[float, float, float] = (0.35, 0.05, 0.45)  # out of the camera's way
+    approach_opening: float = 0.6  # gripper opening while approaching/releasing (narrower than open)
+    handle_standoff_m: float = 0.0  # typical bar-to-front distance; turns an arc's tangent into the front normal
+
+    def __post_init__(self):
+        for k in ("grasp_depth_m", "pre_grasp_m", "move_speed", "approach_speed", "pull_speed", "arc_step_rad"):
+            if not getattr(self, k) > 0:
+                raise ValueError(f"PullParams.{k} must be > 0, got {getattr(self, k)}")
+
+
+def horizontal_quat(approach, sign: float = 1.0) -> np.ndarray:
+    """TCP pointing along the horizontal `approach`, closing axis horizontal (across a vertical bar).
+
+    tcp z = approach, tcp y = sign * (z_world x approach), tcp x = tcp y x tcp z (vertical).
+    """
+    z = np.array([approach[0], approach[1], 0.0])
+    z /= np.linalg.norm(z)
+    y = sign * np.array([-z[1], z[0], 0.0])
+    x = np.cross(y, z)
+    return mat_to_quat(np.column_stack([x, y, z]))
+
+
+def fit_circle_xy(xy: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """Least-squares (Kasa) circle through points (N, 2); None when ill-posed."""
+    if len(xy) < 3:
+        return None
+    A = np.column_stack([2 * xy, np.ones(len(xy))])
+    b = (xy**2).sum(axis=1)
+    sol, *_ = np.linalg.lstsq(A, b, rcond=None)
+    c = sol[:2]
+    r2 = sol[2] + c @ c
+    if not np.isfinite(r2) or r2 <= 0:
+        return None
+    return c, float(np.sqrt(r2))
+
+
+def pull_path(points: np.ndarray, p: PullParams) -> tuple[np.ndarray, np.ndarray, str]:
+    """Handle path (M, 3) and unit facing directions (M, 3) from lifted key points (N, 3).
+
+    The facing direction is the front's outward normal at the handle, the gripper approaches
+    against it: the pull direction on a line; on an arc of radius r the tangent turned towards the
+    outward radius by asin(standoff / r) (a bar standing off a door is not on the door's plane).
+    Returns (path, facing, kind) with kind 'line', 'arc' or 'none' (no motion).
+    """
+    pts = np.asarray(points, float)
+    a, b = pts[0], pts[-1]
+    chord = b - a
+    L = float(np.linalg.norm(chord[:2]))
+    z = float(a[2])
+    if L < 1e-6:
+        return pts[:1].copy(), np.zeros((1, 3)), "none"
+    u = np.array([chord[0], chord[1], 0.0]) / L
+    off = (pts[:, :2] - a[:2]) @ np.array([-u[1], u[0]])
+    sag = float(np.max(np.abs(off)))
+    fit = fit_circle_xy(pts[:, :2]) if sag >= max(p.straight_sagitta_m, p.straight_sagitta_ratio * L) else None
+    if fit is None or not (p.min_radius_m <= fit[1] <= p.max_radius_m):
+        end = np.array([b[0], b[1], z])
+        return np.array([[a[0], a[1], z], end]), np.vstack([u, u]), "line"
+    c, r = fit
+    ang = np.unwrap(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))
+    a0, a1 = float(ang[0]), float(ang[-1])
+    n = max(2, int(np.ceil(abs(a1 - a0) / p.arc_step_rad)) + 1)
+    th = np.linspace(a0, a1, n)
+    sgn = np.sign(a1 - a0)
+    path = np.column_stack([c[0] + r * np.cos(th), c[1] + r * np.sin(th), np.full(n, z)])
+    tang = np.column_stack([-np.sin(th) * sgn, np.cos(th) * sgn, np.zeros(n)])
+    radial = np.column_stack([np.cos(th), np.sin(th), np.zeros(n)])
+    beta = float(np.arcsin(np.clip(p.handle_standoff_m / r, 0.0, 0.5)))
+    return path, np.cos(beta) * tang + np.sin(beta) * radial, "arc"
+
+
+def pull_plan(path: np.ndarray, tangents: np.ndarray, p: PullParams) -> Plan:
+    """Approach against the first facing direction, close around the bar, follow the path, release,
+    back off. `tangents` (M, 3): the facing directions of `pull_path` (the gripper points against them)."""
+    t0 = tangents[0]
+    home = top_down_quat(0.0)
+    sign = min((1.0, -1.0), key=lambda s: quat_angle(horizontal_quat(-t0, s), home))
+    quats = [horizontal_quat(-t, sign) for t in tangents]
+    tcp = path - p.grasp_depth_m * tangents  # the TCP sits beyond the bar along the approach
+    pre = tcp[0] + p.pre_grasp_m * t0
+    ajar = float(np.clip(p.approach_opening, 0.0, 1.0))
+    plan = [
+        Waypoint(pre + np.array([0, 0, 0.05]), quats[0], ajar, p.move_speed, 0.0),
+        Waypoint(pre, quats[0], ajar, p.approach_speed, 0.0),
+        Waypoint(tcp[0], quats[0], ajar, p.approach_speed, 0.1),
+        Waypoint(tcp[0], quats[0], CLOSED, p.approach_speed, p.close_time),
+    ]
+    for k in range(1, len(tcp)):
+        plan.append(Waypoint(tcp[k], quats[k], CLOSED, p.pull_speed, 0.0))
+    last, q_last = tcp[-1], quats[-1]
+    plan.append(Waypoint(last, q_last, ajar, p.pull_speed, p.release_time))
+    back = last + p.back_off_m * tangents[-1]
+    plan.append(Waypoint(back, q_last, ajar, p.approach_speed, 0.0))
+    plan.append(Waypoint(back + np.array([0, 0, p.lift_after_m]), q_last, OPEN, p.move_speed, 0.0))
+    plan.append(Waypoint(np.array(p.retreat_position, float), home, OPEN, p.move_speed, 0.0))
+    return tuple(plan)
+
+
+def handle_top_z(lift: LiftResult) -> float:
+    """Height of the handle's top from the depth inside the box (NaN without points)."""
+    pts = lift.box_points_world
+    if len(pts) < 5:
+        return float("nan")
+    return float(np.percentile(pts[:, 2], 98))
+
+
+class PullSkill(Skill):
+    name = "pull"
+
+    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
+        try:
+            p = PullParams(**params)
+        except (TypeError, ValueError) as exc:
+            return SkillPlan((), np.zeros((0, 3)), (f"bad_params:{exc}",), "invalid_output")
+        flags: list[str] = []
+        if lift.trace_px is None or len(lift.trace_px) < 2:
+            return SkillPlan((), np.zeros((0, 3)), ("trace_too_short",), "invalid_output")
+        top = handle_top_z(lift)
+        if not np.isfinite(top):
+            return SkillPlan((), np.zeros((0, 3)), ("no_handle_in_box",), "invalid_output")
+        z = top - p.grasp_below_top_m
+        pts = rays_to_plane(lift, z)
+        if len(pts) < 2 or not np.all(np.isfinite(pts)):
+            return SkillPlan((), np.zeros((0, 3)), ("ray_misses_plane",), "unreachable")
+        path, tang, kind = pull_path(pts, p)
+        flags.append(f"pull_{kind}")
+        if kind == "none":  # no motion asked: grasp and let go (a do-nothing answer)
+            tang = np.array([[*(lift.ray_origin[:2] - path[0, :2]), 0.0]])
+            tang /= max(np.linalg.norm(tang), 1e-9)
+            flags.append("no_pull_direction")
+        plan = pull_plan(path, tang, p)
+        return SkillPlan(plan, path, tuple(flags), "none")
+
+
+register(PullSkill())
