@@ -1,0 +1,265 @@
+"""place_next_to: "Move the {object} next to the {target_color} {target}".
+
+A small graspable item (corn, carrot, can or block; primitive shapes that read at 640x480) is
+picked from the table and put down beside the named target (a toy, a bowl or a plate of a palette
+colour). A decoy target of another colour (and possibly another kind) makes the colour matter.
+
+"Next to" (documented band): the edge gap, i.e. the distance from the target's footprint disc to
+the object's footprint rectangle, lies in `gap_band_m` = [1, 10] cm. Success also needs the object
+upright (its up axis within `upright_deg` of world z; for lying capsules: the long axis within
+`upright_deg` of horizontal) and released (no contact with the robot).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+import sim2d3d.skills.pick_place as _pp
+from sim2d3d.skills.pick_place import GraspGeometry, PickPlaceParams
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+
+HERE = Path(__file__).resolve().parent
+G = mujoco.mjtGeom
+
+OBJECTS = ("corn", "carrot", "can", "block")
+TARGETS = ("toy", "bowl", "plate")
+TARGET_RADIUS_M = {"toy": 0.032, "bowl": 0.062, "plate": 0.07}  # footprint discs
+
+
+@dataclass(frozen=True)
+class PlaceNextToConfig:
+    """Randomization ranges (uniform, [m] / [rad]) and success thresholds of place_next_to."""
+
+    instruction: str = "Move the {object} next to the {target_color} {target}"
+    objects: tuple[str, ...] = OBJECTS
+    targets: tuple[str, ...] = TARGETS
+    target_colors: tuple[str, ...] = ("blue", "green", "red", "purple", "pink", "cyan")
+    object_x: tuple[float, float] = (0.38, 0.5)
+    object_abs_y: tuple[float, float] = (0.2, 0.27)  # side (sign of y) drawn at random
+    grasp_yaw: tuple[float, float] = (-0.7, 0.7)  # closing axis vs world x (wide wrist turns slip)
+    object_mass: float = 0.06
+    target_x: tuple[float, float] = (0.45, 0.6)
+    target_y: tuple[float, float] = (0.0, 0.15)  # on the side opposite the object
+    gap_band_m: tuple[float, float] = (0.01, 0.10)
+    expert_gap_m: float = 0.045
+    min_start_gap_m: float = 0.14  # the object starts clearly not next to the target
+    upright_deg: float = 30.0
+    horizon_s: float = 30.0
+    n_distractors: int = 2
+    camera_jitter: bool = False
+
+
+def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=()) -> dict:
+    """Adds the graspable item; returns its footprint half extents (body x, y), height, upright rule."""
+    u = lambda a, b: float(rng.uniform(a, b))  # noqa: E731
+    if kind in ("corn", "carrot"):
+        r, half = (u(0.022, 0.025), u(0.025, 0.033)) if kind == "corn" else (u(0.02, 0.022), u(0.03, 0.038))
+        z, height, foot = r, 2 * r, (half + r, r)
+    elif kind == "can":
+        r, half = u(0.022, 0.026), u(0.03, 0.036)
+        z, height, foot = half, 2 * half, (r, r)
+    else:
+        hx, hy, hz = u(0.021, 0.025), u(0.022, 0.028), u(0.02, 0.024)
+        z, height, foot = hz, 2 * hz, (hx, hy)
+    body = spec.worldbody.add_body(name="object", pos=[*xy, TABLE_TOP_Z + z],
+                                   quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
+    body.add_freejoint(name="object_free")
+    kw = dict(mass=c.object_mass, friction=[1.0, 0.01, 0.001], condim=4, group=0)
+    color = None
+    if kind == "corn":
+        body.add_geom(name="object", type=G.mjGEOM_CAPSULE, size=[r, half, 0], quat=[0.7071068, 0, 0.7071068, 0],
+                      rgba=[0.96, 0.84, 0.2, 1], **kw)
+        body.add_geom(name="object_husk", type=G.mjGEOM_BOX, size=[0.012, 0.6 * r, 0.6 * r], pos=[-half - r * 0.5, 0, 0],
+                      rgba=[0.45, 0.65, 0.25, 1], mass=0.005, group=0, contype=0, conaffinity=0)
+    elif kind == "carrot":
+        body.add_geom(name="object", type=G.mjGEOM_CAPSULE, size=[r, half, 0], quat=[0.7071068, 0, 0.7071068, 0],
+                      rgba=[0.95, 0.45, 0.08, 1], **kw)
+        body.add_geom(name="object_leaves", type=G.mjGEOM_BOX, size=[0.014, 0.6 * r, 0.35 * r],
+                      pos=[half + r + 0.01, 0, 0], rgba=[0.2, 0.6, 0.2, 1], mass=0.005, group=0,
+                      contype=0, conaffinity=0)
+    elif kind == "can":
+        color = palette.pick(rng, tuple(k for k in ("red", "blue", "green", "orange") if k not in exclude))[0]
+        body.add_geom(name="object", type=G.mjGEOM_CYLINDER, size=[r, half, 0], rgba=palette.rgba(color), **kw)
+        body.add_geom(name="object_lid", type=G.mjGEOM_CYLINDER, size=[r * 0.92, 0.0015, 0], pos=[0, 0, half],
+                      rgba=[0.8, 0.8, 0.82, 1], group=0, contype=0, conaffinity=0, mass=0.001)
+    else:
+        color = palette.pick(rng, tuple(k for k in palette.COLORS if k not in exclude))[0]
+        body.add_geom(name="object", type=G.mjGEOM_BOX, size=[hx, hy, hz], rgba=palette.rgba(color), **kw)
+    capsule = kind in ("corn", "carrot")
+    return {"foot_half": np.array(foot), "height": height, "lying_capsule": capsule, "color": color}
+
+
+def add_bowl(spec, name: str, xy, rgba, radius: float = 0.055, height: float = 0.04, n: int = 14) -> None:
+    """A static bowl: a floor disc and `n` outward-tilted wall boxes (MuJoCo has no hollow solids)."""
+    body = spec.worldbody.add_body(name=name, pos=[*xy, TABLE_TOP_Z])
+    body.add_geom(name=f"{name}_floor", type=G.mjGEOM_CYLINDER, size=[radius * 0.75, 0.004, 0], pos=[0, 0, 0.004],
+                  rgba=rgba, group=0)
+    tilt, t = 0.35, 0.005
+    wall_len = height / np.cos(tilt)
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        rc = radius * 0.75 + 0.5 * wall_len * np.sin(tilt) + t
+        # wall frame: x radial, y tangential; tilted outwards about the tangential axis
+        qa = np.array([np.cos(a / 2), 0, 0, np.sin(a / 2)])
+        qt = np.array([np.cos(tilt / 2), 0, -np.sin(tilt / 2), 0])
+        q = np.zeros(4)
+        mujoco.mju_mulQuat(q, qa, qt)
+        body.add_geom(name=f"{name}_wall{k}", type=G.mjGEOM_BOX, quat=q.tolist(),
+                      size=[t, (rc + 0.01) * np.tan(np.pi / n) + 0.002, wall_len / 2],
+                      pos=[rc * np.cos(a), rc * np.sin(a), height / 2 + 0.004], rgba=rgba, group=0)
+
+
+def _add_target(spec, kind: str, name: str, xy, rgba) -> None:
+    if kind == "bowl":
+        add_bowl(spec, name, xy, rgba)
+        return
+    body = spec.worldbody.add_body(name=name, pos=[*xy, TABLE_TOP_Z])
+    if kind == "plate":
+        body.add_geom(name=f"{name}_plate", type=G.mjGEOM_CYLINDER, size=[0.07, 0.005, 0], pos=[0, 0, 0.005],
+                      rgba=rgba, group=0)
+        body.add_geom(type=G.mjGEOM_CYLINDER, size=[0.05, 0.0012, 0], pos=[0, 0, 0.0105],
+                      rgba=[0.92, 0.92, 0.9, 1], group=1, contype=0, conaffinity=0)
+    else:  # toy: a little figure (body, head, two ears)
+        body.add_geom(name=f"{name}_body", type=G.mjGEOM_CYLINDER, size=[0.03, 0.022, 0], pos=[0, 0, 0.022],
+                      rgba=rgba, group=0)
+        body.add_geom(name=f"{name}_head", type=G.mjGEOM_SPHERE, size=[0.024, 0, 0], pos=[0, 0, 0.064],
+                      rgba=rgba, group=0)
+        for s in (-1, 1):
+            body.add_geom(type=G.mjGEOM_SPHERE, size=[0.009, 0, 0], pos=[0, s * 0.017, 0.085],
+                          rgba=rgba, group=0)
+
+
+def rect_distance(p_xy, center_xy, yaw: float, half) -> float:
+    """Distance [m] from a point to an oriented rectangle (0 inside)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    d = np.asarray(p_xy, float) - np.asarray(center_xy, float)
+    local = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+    return float(np.linalg.norm(np.maximum(np.abs(local) - np.asarray(half), 0.0)))
+
+
+class PlaceNextTo(Task):
+    name = "place_next_to"
+    skill = "pick_place"
+    camera = "front"
+
+    def __init__(self, config: PlaceNextToConfig | None = None):
+        self.config = config or PlaceNextToConfig()
+
+    @property
+    def horizon_s(self) -> float:
+        return self.config.horizon_s
+
+    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+        c = self.config
+        rng = rng_for(self.name, seed)
+        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
+        kind = c.objects[int(rng.integers(len(c.objects)))]
+        target = c.targets[int(rng.integers(len(c.targets)))]
+        decoy = c.targets[int(rng.integers(len(c.targets)))]
+        target_color, decoy_color = palette.pick(rng, c.target_colors, k=2)
+        side = 1.0 if rng.random() < 0.5 else -1.0
+        obj_xy = np.array([u(c.object_x), side * u(c.object_abs_y)])
+        obj_yaw = u(c.grasp_yaw) + (np.pi / 2 if kind in ("corn", "carrot") else 0.0)
+        r_t = TARGET_RADIUS_M[target]
+        spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
+        obj = _add_object(spec, kind, rng, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
+        best = -np.inf
+        for _ in range(200):  # the object starts clearly not next to the target
+            xy = np.array([u(c.target_x), -side * u(c.target_y)])
+            gap = rect_distance(xy, obj_xy, obj_yaw, obj["foot_half"]) - r_t
+            if gap > best:
+                best, tgt_xy = gap, xy
+            if gap >= c.min_start_gap_m:
+                break
+        # decoy: beyond the target, on the far side from the object, clear of the placing area
+        r_d = TARGET_RADIUS_M[decoy]
+        decoy_xy = np.array([u((0.42, 0.62)), tgt_xy[1] - side * (r_t + r_d + u((0.06, 0.1)))])
+        _add_target(spec, target, "target", tgt_xy, palette.rgba(target_color))
+        _add_target(spec, decoy, "decoy", decoy_xy, palette.rgba(decoy_color))
+
+        state = {"kind": kind, "target": target, "target_xy": tgt_xy, "target_radius": r_t,
+                 "decoy": decoy, "decoy_xy": decoy_xy, "object_xy": obj_xy, "object_yaw": obj_yaw, **obj}
+        place_xy = self._place_xy(state)
+        keep = [Keepout(*obj_xy, 0.11), Keepout(*tgt_xy, r_t + 0.05), Keepout(*decoy_xy, r_d + 0.04),
+                Keepout(*place_xy, 0.1)]
+        keep += segment_keepouts(obj_xy, place_xy, 0.08)
+        state["distractors"] = add_distractors(spec, rng, keep, n=c.n_distractors,
+                                               exclude_colors=(target_color, decoy_color))
+        jitter_lights(spec, rng)
+        if c.camera_jitter:
+            jitter_camera(spec, self.camera, rng)
+        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        geoms = tuple(model.geom(n).id for n in ("object", "object_husk", "object_leaves", "object_lid")
+                      if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) >= 0)
+        return Episode(
+            task_name=self.name, seed=seed,
+            instruction=c.instruction.format(object=kind, target_color=target_color, target=target),
+            model=model, data=data, robot=robot, camera=self.camera, affordance_geom_ids=geoms,
+            attributes={"object": kind, "target_color": target_color, "target": target},
+            state=state,
+        )
+
+    def _place_xy(self, s: dict) -> np.ndarray:
+        """Where the object's centre goes: beside the target, on the side facing the object."""
+        d = s["object_xy"] - s["target_xy"]
+        dirn = d / np.linalg.norm(d)
+        c, sn = np.cos(s["object_yaw"]), np.sin(s["object_yaw"])
+        ext = abs(dirn @ [c, sn]) * s["foot_half"][0] + abs(dirn @ [-sn, c]) * s["foot_half"][1]
+        return s["target_xy"] + dirn * (s["target_radius"] + self.config.expert_gap_m + ext)
+
+    def skill_params(self, episode: Episode) -> dict:
+        return {"mode": "place", "place_height_m": 0.012, "grasp_height_frac": 0.4}
+
+    def expert(self, episode: Episode) -> Expert:
+        s = episode.state
+        yaw = s["object_yaw"] + (np.pi / 2 if s["foot_half"][0] > s["foot_half"][1] else 0.0)
+        geom = GraspGeometry(s["object_xy"], yaw, s["height"], TABLE_TOP_Z)
+        p = PickPlaceParams(**self.skill_params(episode))
+        plan, trace = _pp.pick_place_plan(geom, np.zeros((0, 2)), self._place_xy(s), p)
+        return Expert(plan=plan, trace_world=trace)
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        c, s = self.config, episode.state
+        m, d = episode.model, episode.data
+        bid = m.body("object").id
+        pos, R = d.xpos[bid], d.xmat[bid].reshape(3, 3)
+        yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+        gap = rect_distance(s["target_xy"], pos[:2], yaw, s["foot_half"]) - s["target_radius"]
+        if s["lying_capsule"]:
+            tilt = np.degrees(np.arcsin(min(1.0, abs(R[2, 0]))))  # long axis (body x) vs horizontal
+        else:
+            tilt = np.degrees(np.arccos(np.clip(R[2, 2], -1, 1)))
+        released = not touches_robot(m, d, bid, episode.robot.root_body)
+        on_table = pos[2] < TABLE_TOP_Z + s["height"] + 0.02
+        lo, hi = c.gap_band_m
+        in_band = lo <= gap <= hi
+        start_gap = rect_distance(s["target_xy"], s["object_xy"], s["object_yaw"], s["foot_half"]) - s["target_radius"]
+        progress = float(np.clip((start_gap - gap) / max(start_gap - hi, 1e-6), 0, 1)) if gap > hi else float(in_band)
+        return Outcome(
+            success=bool(in_band and tilt <= c.upright_deg and released and on_table),
+            progress=progress,
+            details={"edge_gap_m": round(gap, 4), "tilt_deg": round(float(tilt), 2), "released": released},
+        )
+
+
+def touches_robot(model, data, body_id: int, robot_root_body: str) -> bool:
+    """Whether any geom of `body_id` touches a geom of the robot's kinematic tree."""
+    robot_root = model.body(robot_root_body).rootid[0]
+    for k in range(data.ncon):
+        b1 = model.geom_bodyid[data.contact[k].geom1]
+        b2 = model.geom_bodyid[data.contact[k].geom2]
+        if body_id in (b1, b2):
+            other = b2 if b1 == body_id else b1
+            if model.body_rootid[other] == robot_root:
+                return True
+    return False
+
+
+TASK = PlaceNextTo

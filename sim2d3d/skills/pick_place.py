@@ -1,0 +1,184 @@
+"""Pick and place (or insert): grasp the object in the affordance box, carry it, release it at the
+trace's end.
+
+Contract between the 2D answer and 3D (the expert's `trace_world` follows it, see
+`pick_place_plan`):
+
+- **Box** -> the object. Its depth points above the surrounding support (`LiftResult.support_z`)
+  give the object height `h` (95th percentile), its top-face centre (grasp x, y) and the grasp yaw
+  (fingers close across the short side of the top face's min-area rectangle; a square-ish top is
+  grasped at the equivalent yaw nearest the home wrist: wide wrist turns make the weak grip slip).
+- **Grasp height**: TCP at ``support + grasp_height_frac * h`` (at least `min_grasp_height_m`), or, with
+  `grasp_from_top_m` set, ``support + h - grasp_from_top_m``; ``grasp_offset = z_tcp - support``.
+- **First trace point**: the TCP at the grasp; only the box is used for it (the trace may start
+  anywhere on the object).
+- **Last trace point**: the TCP at release, on the plane
+  ``z = support + place_height_m + grasp_offset`` (`place_height_m` = height of the object's bottom
+  at release above the pick support, a task constant: a few mm for a table, above the rim for a
+  bowl, the seated bottom height for an insertion).
+- **Intermediate trace points**: via points of the carry, on the plane
+  ``z = support + carry_height_m``.
+
+Plan: above grasp -> grasp (open) -> close -> lift to carry height -> via points -> above the
+release -> (mode "insert": hover `insert_hover_m` above, then a slow straight descent at
+`insert_speed`) down to the release -> open -> lift -> retreat out of the camera's view.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
+from sim2d3d.lift.depth import LiftResult, rays_to_plane
+from sim2d3d.skills.base import Skill, SkillPlan, register
+from sim2d3d.tasks.base import TABLE_TOP_Z
+
+OPEN, CLOSED = 1.0, 0.0
+MODES = ("place", "insert")
+SQUARE_ASPECT = 1.25  # top faces closer to square than this are grasped at the yaw nearest home
+
+
+@dataclass(frozen=True)
+class PickPlaceParams:
+    """Motion parameters (heights above the pick support [m], speeds [m/s], times [s])."""
+
+    mode: str = "place"  # one of MODES
+    carry_height_m: float = 0.15  # TCP height of the carry above the support
+    place_height_m: float = 0.012  # object bottom at release, above the support
+    grasp_height_frac: float = 0.5  # TCP at this fraction of the object height ...
+    grasp_from_top_m: float | None = None  # ... or, when set, this far below the object's top
+    min_grasp_height_m: float = 0.013  # fingertips clear the support
+    approach_m: float = 0.08  # above the grasp before descending
+    insert_hover_m: float = 0.04  # mode "insert": start of the slow descent above the release
+    insert_speed: float = 0.025
+    move_speed: float = 0.35
+    carry_speed: float = 0.2
+    lift_speed: float = 0.06  # off the support with the object: slow, the grip is weak
+    descend_speed: float = 0.12
+    close_time: float = 0.6
+    release_time: float = 0.4
+    retreat_position: tuple[float, float, float] = (0.35, 0.0, 0.45)
+
+    def __post_init__(self):
+        if self.mode not in MODES:
+            raise ValueError(f"mode {self.mode!r} not one of {MODES}")
+        if not 0.0 < self.grasp_height_frac < 1.0:
+            raise ValueError("grasp_height_frac must be in (0, 1)")
+        if self.carry_height_m <= self.min_grasp_height_m:
+            raise ValueError("carry_height_m must exceed min_grasp_height_m")
+        for f in ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed"):
+            if not getattr(self, f) > 0:
+                raise ValueError(f"{f} must be > 0")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "PickPlaceParams":
+        """From a task's skill_params; unknown keys are an error naming the valid ones."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        bad = set(d) - names
+        if bad:
+            raise ValueError(f"unknown pick_place params {sorted(bad)}; valid: {sorted(names)}")
+        return cls(**d)
+
+
+@dataclass(frozen=True)
+class GraspGeometry:
+    """Object seen from above: top centre (x, y) [m], grasp yaw [rad], height [m], support z [m]."""
+
+    center_xy: np.ndarray
+    yaw: float
+    height: float
+    support_z: float
+
+
+def grasp_offset(height: float, p: PickPlaceParams) -> float:
+    """TCP height above the support at the grasp [m]."""
+    z = height * p.grasp_height_frac if p.grasp_from_top_m is None else height - p.grasp_from_top_m
+    return float(max(z, p.min_grasp_height_m))
+
+
+def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams) -> tuple[Plan, np.ndarray]:
+    """Plan and the TCP polyline the trace shows: [grasp, via points at carry height, release]."""
+    q = top_down_quat(wrap_yaw(geom.yaw))
+    s = geom.support_z
+    off = grasp_offset(geom.height, p)
+    gx, gy = (float(v) for v in geom.center_xy)
+    rx, ry = (float(v) for v in release_xy)
+    z_grasp, z_carry = s + off, s + p.carry_height_m
+    z_release = s + p.place_height_m + off
+    z_above = max(s + geom.height + p.approach_m, z_grasp + p.approach_m)
+    grasp = np.array([gx, gy, z_grasp])
+    release = np.array([rx, ry, z_release])
+    vias = [np.array([x, y, z_carry]) for x, y in np.asarray(via_xy, float).reshape(-1, 2)]
+    plan = [
+        Waypoint(np.array([gx, gy, z_above]), q, OPEN, p.move_speed, 0.0),
+        Waypoint(grasp, q, OPEN, p.descend_speed, 0.3),
+        Waypoint(grasp, q, CLOSED, p.descend_speed, p.close_time),
+        Waypoint(np.array([gx, gy, z_carry]), q, CLOSED, p.lift_speed, 0.0),
+    ]
+    plan += [Waypoint(v, q, CLOSED, p.carry_speed, 0.0) for v in vias]
+    plan.append(Waypoint(np.array([rx, ry, z_carry]), q, CLOSED, p.carry_speed, 0.2))
+    if p.mode == "insert":
+        hover = np.array([rx, ry, min(z_release + p.insert_hover_m, z_carry)])
+        plan.append(Waypoint(hover, q, CLOSED, p.descend_speed, 0.3))
+        plan.append(Waypoint(release, q, CLOSED, p.insert_speed, 0.2))
+    else:
+        plan.append(Waypoint(release, q, CLOSED, p.descend_speed, 0.2))
+    plan.append(Waypoint(release, q, OPEN, p.descend_speed, p.release_time))
+    plan.append(Waypoint(np.array([rx, ry, z_carry]), q, OPEN, p.descend_speed, 0.0))
+    plan.append(Waypoint(np.array(p.retreat_position, float), q, OPEN, p.move_speed, 0.0))
+    trace = np.vstack([grasp, np.array([gx, gy, z_carry]), *vias, np.array([rx, ry, z_carry]), release])
+    return tuple(plan), trace
+
+
+def estimate_grasp(lift: LiftResult) -> tuple[GraspGeometry | None, list[str]]:
+    """Top centre, yaw and height of the object in the box, from the lifted depth only."""
+    flags: list[str] = []
+    support = lift.support_z if np.isfinite(lift.support_z) else TABLE_TOP_Z
+    if not np.isfinite(lift.support_z):
+        flags.append("support_unknown")
+    pts = lift.box_points_world
+    above = pts[pts[:, 2] > support + 0.006] if len(pts) else pts
+    if len(above) < 5:
+        return None, [*flags, "no_object_in_box"]
+    height = float(np.percentile(above[:, 2], 95) - support)
+    top = above[above[:, 2] > support + 0.75 * height]
+    xy = (top if len(top) >= 5 else above)[:, :2]
+    (cx, cy), (w, h), ang = cv2.minAreaRect((xy * 1000.0).astype(np.float32))
+    # minAreaRect's side `w` lies along `ang` (deg); fingers close across the shorter side
+    yaw = np.radians(ang) if w <= h else np.radians(ang) + np.pi / 2
+    if max(w, h) < SQUARE_ASPECT * min(w, h):  # square-ish top: any side will do, turn the wrist least
+        yaw = float(np.radians(ang)) % (np.pi / 2)
+        yaw = yaw - np.pi / 2 if yaw > np.pi / 4 else yaw
+    center = np.array([cx, cy]) / 1000.0
+    if len(top) >= 5:  # the mean of the top face is steadier than the rectangle's centre
+        center = 0.5 * center + 0.5 * top[:, :2].mean(axis=0)
+    return GraspGeometry(center, wrap_yaw(float(yaw)), height, float(support)), flags
+
+
+class PickPlaceSkill(Skill):
+    name = "pick_place"
+
+    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
+        try:
+            p = PickPlaceParams.from_dict(params)
+        except (TypeError, ValueError) as exc:
+            return SkillPlan((), np.zeros((0, 3)), (f"bad_params:{exc}",), "invalid_output")
+        if lift.trace_px is None or len(lift.trace_px) < 2:
+            return SkillPlan((), np.zeros((0, 3)), ("trace_too_short",), "invalid_output")
+        geom, flags = estimate_grasp(lift)
+        if geom is None:
+            return SkillPlan((), np.zeros((0, 3)), tuple(flags), "invalid_output")
+        off = grasp_offset(geom.height, p)
+        release = rays_to_plane(lift, geom.support_z + p.place_height_m + off)[-1]
+        vias = rays_to_plane(lift, geom.support_z + p.carry_height_m)[1:-1]
+        if not (np.all(np.isfinite(release)) and np.all(np.isfinite(vias))):
+            return SkillPlan((), np.zeros((0, 3)), (*flags, "ray_misses_plane"), "unreachable")
+        plan, world = pick_place_plan(geom, vias[:, :2], release[:2], p)
+        return SkillPlan(plan, world, tuple(flags), "none")
+
+
+register(PickPlaceSkill())
