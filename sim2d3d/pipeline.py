@@ -16,7 +16,7 @@ from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.lift import CameraView, lift_answer
 from sim2d3d.metrics import iou, trace_metrics
 from sim2d3d.parsing.coords import canonical_to_pixels
-from sim2d3d.policies import PolicyRequest, make_policy
+from sim2d3d.policies import ModelError, PolicyRequest, make_policy
 from sim2d3d.prompts import get_preset
 from sim2d3d.render import SceneRenderer
 from sim2d3d.report.video import VideoRecorder
@@ -25,7 +25,7 @@ from sim2d3d.tasks.groundtruth import ground_truth
 from sim2d3d.tasks.registry import make_task
 from sim2d3d.timing import StageTimer
 
-FAILURES = ("none", "invalid_output", "unreachable", "ik_failure", "unstable", "timeout")
+FAILURES = ("none", "invalid_output", "unreachable", "ik_failure", "unstable", "timeout", "model_error")
 """Episode failure categories (why an episode did not run to the end of its plan)."""
 
 
@@ -75,14 +75,18 @@ def run_episode(cfg, policy=None, config_dict: dict | None = None) -> EpisodeOut
     with timer("policy"):
         key = f"{cfg.scene}/{int(cfg.seed)}"
         answers = policy.respond([PolicyRequest(p, gt, key, int(cfg.seed)) for p in prompts])
+        errors = [a for a in answers if isinstance(a, ModelError)]
+        answers = [None if isinstance(a, ModelError) else a for a in answers]
     with timer("parse"):
-        answer = preset.parse(answers, (W, H))
+        answer = preset.parse(answers, (W, H), **getattr(policy, "parse_options", {}))
     metrics = {"iou": float(iou(answer.box, gt.box)) if answer.box is not None else 0.0}
     metrics.update(trace_metrics(answer.trace, gt.trace, (W, H)) if answer.trace is not None else {})
 
     failure, detail = "none", ""
     lift = splan = exec_res = None
-    if answer.failure != "none" or answer.box is None or answer.trace is None:
+    if errors:  # no answer could be had: not the model's fault as an answer, not executed
+        failure, detail = "model_error", "; ".join(str(e) for e in errors)
+    elif answer.failure != "none" or answer.box is None or answer.trace is None:
         failure, detail = "invalid_output", answer.failure if answer.failure != "none" else "missing box or trace"
     else:
         with timer("lift"):

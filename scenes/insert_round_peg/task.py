@@ -20,7 +20,6 @@ import sim2d3d.skills.pick_place as pick_place
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 G = mujoco.mjtGeom
@@ -86,12 +85,7 @@ class InsertRoundPeg(Task):
     skill = "pick_place"
     camera = "front"
 
-    def __init__(self, config: InsertRoundPegConfig | None = None):
-        self.config = config or InsertRoundPegConfig()
-
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    config_class = InsertRoundPegConfig
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -131,10 +125,7 @@ class InsertRoundPeg(Task):
         keep.append(Keepout(*dxy, 0.04))
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors,
                                       exclude_colors=(peg_color, decoy_color))
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
         return Episode(
             task_name=self.name, seed=seed, instruction=c.instruction.format(shape="round"),
             model=model, data=data, robot=robot, camera=self.camera,

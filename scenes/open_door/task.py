@@ -18,7 +18,6 @@ from sim2d3d.skills.pull import PullParams, pull_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.cabinet import CabinetSpec, HandleSpec, add_carcass, add_door
 from sim2d3d.tasks.distractors import Keepout, add_distractors
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 
@@ -62,12 +61,7 @@ class OpenDoor(Task):
     skill = "pull"
     camera = "front"
 
-    def __init__(self, config: OpenDoorConfig | None = None):
-        self.config = config or OpenDoorConfig()
-
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    config_class = OpenDoorConfig
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -94,10 +88,7 @@ class OpenDoor(Task):
         keep = [Keepout(*centre, float(np.hypot(cab.width, cab.depth)) / 2 + 0.03),
                 Keepout(*hinge_w[:2], reach + 0.12)]
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors)
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
         return Episode(
             task_name=self.name,
             seed=seed,

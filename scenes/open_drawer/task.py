@@ -19,7 +19,6 @@ from sim2d3d.skills.pull import PullParams, pull_plan
 from sim2d3d.tasks.base import Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.cabinet import CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 
@@ -71,12 +70,7 @@ class OpenDrawer(Task):
     skill = "pull"
     camera = "front"
 
-    def __init__(self, config: OpenDrawerConfig | None = None):
-        self.config = config or OpenDrawerConfig()
-
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    config_class = OpenDrawerConfig
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -120,10 +114,7 @@ class OpenDrawer(Task):
         keep = [Keepout(*centre, float(np.hypot(width, cab.depth)) / 2 + 0.03)]
         keep += segment_keepouts(handle_w[:2], handle_w[:2] + 0.32 * n[:2], 0.13)
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors)
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
         target = drawers[which]
         return Episode(
             task_name=self.name,

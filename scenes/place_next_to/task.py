@@ -23,7 +23,7 @@ from sim2d3d.skills.pick_place import GraspGeometry, PickPlaceParams
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+from sim2d3d.tasks.objects import add_bowl, touches_robot
 
 HERE = Path(__file__).resolve().parent
 G = mujoco.mjtGeom
@@ -96,26 +96,6 @@ def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=())
     return {"foot_half": np.array(foot), "height": height, "lying_capsule": capsule, "color": color}
 
 
-def add_bowl(spec, name: str, xy, rgba, radius: float = 0.055, height: float = 0.04, n: int = 14) -> None:
-    """A static bowl: a floor disc and `n` outward-tilted wall boxes (MuJoCo has no hollow solids)."""
-    body = spec.worldbody.add_body(name=name, pos=[*xy, TABLE_TOP_Z])
-    body.add_geom(name=f"{name}_floor", type=G.mjGEOM_CYLINDER, size=[radius * 0.75, 0.004, 0], pos=[0, 0, 0.004],
-                  rgba=rgba, group=0)
-    tilt, t = 0.35, 0.005
-    wall_len = height / np.cos(tilt)
-    for k in range(n):
-        a = 2 * np.pi * k / n
-        rc = radius * 0.75 + 0.5 * wall_len * np.sin(tilt) + t
-        # wall frame: x radial, y tangential; tilted outwards about the tangential axis
-        qa = np.array([np.cos(a / 2), 0, 0, np.sin(a / 2)])
-        qt = np.array([np.cos(tilt / 2), 0, -np.sin(tilt / 2), 0])
-        q = np.zeros(4)
-        mujoco.mju_mulQuat(q, qa, qt)
-        body.add_geom(name=f"{name}_wall{k}", type=G.mjGEOM_BOX, quat=q.tolist(),
-                      size=[t, (rc + 0.01) * np.tan(np.pi / n) + 0.002, wall_len / 2],
-                      pos=[rc * np.cos(a), rc * np.sin(a), height / 2 + 0.004], rgba=rgba, group=0)
-
-
 def _add_target(spec, kind: str, name: str, xy, rgba) -> None:
     if kind == "bowl":
         add_bowl(spec, name, xy, rgba)
@@ -149,12 +129,7 @@ class PlaceNextTo(Task):
     skill = "pick_place"
     camera = "front"
 
-    def __init__(self, config: PlaceNextToConfig | None = None):
-        self.config = config or PlaceNextToConfig()
-
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    config_class = PlaceNextToConfig
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -192,10 +167,7 @@ class PlaceNextTo(Task):
         keep += segment_keepouts(obj_xy, place_xy, 0.08)
         state["distractors"] = add_distractors(spec, rng, keep, n=c.n_distractors,
                                                exclude_colors=(target_color, decoy_color))
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
         geoms = tuple(model.geom(n).id for n in ("object", "object_husk", "object_leaves", "object_lid")
                       if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) >= 0)
         return Episode(
@@ -247,19 +219,6 @@ class PlaceNextTo(Task):
             progress=progress,
             details={"edge_gap_m": round(gap, 4), "tilt_deg": round(float(tilt), 2), "released": released},
         )
-
-
-def touches_robot(model, data, body_id: int, robot_root_body: str) -> bool:
-    """Whether any geom of `body_id` touches a geom of the robot's kinematic tree."""
-    robot_root = model.body(robot_root_body).rootid[0]
-    for k in range(data.ncon):
-        b1 = model.geom_bodyid[data.contact[k].geom1]
-        b2 = model.geom_bodyid[data.contact[k].geom2]
-        if body_id in (b1, b2):
-            other = b2 if b1 == body_id else b1
-            if model.body_rootid[other] == robot_root:
-                return True
-    return False
 
 
 TASK = PlaceNextTo

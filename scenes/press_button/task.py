@@ -56,13 +56,11 @@ class PressButton(Task):
     skill = "press"
     camera = "front"
 
-    def __init__(self, config: PressButtonConfig | None = None):
-        self.config = config or PressButtonConfig()
-        self.press = PressParams()
+    config_class = PressButtonConfig
 
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    def __init__(self, config: PressButtonConfig | None = None):
+        super().__init__(config)
+        self.press = PressParams()
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config

@@ -55,13 +55,11 @@ class PushToTarget(Task):
     skill = "push"
     camera = "front"
 
-    def __init__(self, config: PushToTargetConfig | None = None):
-        self.config = config or PushToTargetConfig()
-        self.push = PushParams()
+    config_class = PushToTargetConfig
 
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    def __init__(self, config: PushToTargetConfig | None = None):
+        super().__init__(config)
+        self.push = PushParams()
 
     def _layout(self, rng: np.random.Generator, half_x: float):
         """Block centre, push direction and target mark centre inside the reachable workspace."""

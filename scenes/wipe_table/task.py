@@ -16,7 +16,6 @@ from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
 
 HERE = Path(__file__).resolve().parent
@@ -51,12 +50,7 @@ class WipeTable(Task):
     skill = "wipe"
     camera = "front"
 
-    def __init__(self, config: WipeTableConfig | None = None):
-        self.config = config or WipeTableConfig()
-
-    @property
-    def horizon_s(self) -> float:
-        return self.config.horizon_s
+    config_class = WipeTableConfig
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -94,10 +88,7 @@ class WipeTable(Task):
         keep = [Keepout(*towel_xy, 0.1), Keepout(*stain.center_xy, float(np.hypot(*stain.semi_axes)) + 0.08)]
         keep += segment_keepouts(towel_xy, stain.center_xy, 0.09)
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=(color,))
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
 
         towel_geom = model.geom("towel").id
         tracker = StainTracker(model, towel_geom, model.geom("table_top").id)

@@ -1,5 +1,5 @@
 """Policies: where answers come from. Same interface for every source (prompt in, text out)."""
 
-from sim2d3d.policies.base import POLICIES, Policy, PolicyRequest, make_policy
+from sim2d3d.policies.base import POLICIES, Answer, ModelError, Policy, PolicyRequest, make_policy
 
-__all__ = ["POLICIES", "Policy", "PolicyRequest", "make_policy"]
+__all__ = ["POLICIES", "Answer", "ModelError", "Policy", "PolicyRequest", "make_policy"]

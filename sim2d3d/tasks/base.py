@@ -51,11 +51,33 @@ class Episode:
 
 
 class Task(abc.ABC):
-    """A registered scene. Subclasses live in `scenes/<name>/task.py` next to their MJCF."""
+    """A registered scene. Subclasses live in `scenes/<name>/task.py` next to their MJCF.
+
+    `config_class` is the task's frozen dataclass config (instruction template, palette,
+    randomization ranges, thresholds, `horizon_s`, `camera_jitter`), defined next to it.
+    """
 
     name: str = ""
     skill: str = ""
     camera: str = "front"
+    config_class: type | None = None
+
+    def __init__(self, config=None):
+        if self.config_class is None:
+            raise TypeError(f"{type(self).__name__} must set config_class")
+        self.config = config if config is not None else self.config_class()
+
+    def compose(self, spec: mujoco.MjSpec, rng: np.random.Generator, robot_kind: str, robot_path: str | None):
+        """Light jitter (and camera jitter when the config asks for it), then the robot.
+
+        Returns (model, data, RobotInfo) at the home pose.
+        """
+        from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+
+        jitter_lights(spec, rng)
+        if getattr(self.config, "camera_jitter", False):
+            jitter_camera(spec, self.camera, rng)
+        return compose_with_robot(spec, robot_kind, robot_path)
 
     @abc.abstractmethod
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
@@ -78,8 +100,8 @@ class Task(abc.ABC):
 
     @property
     def horizon_s(self) -> float:
-        """Simulated-time budget for one episode [s]."""
-        return 30.0
+        """Simulated-time budget for one episode [s] (the config's `horizon_s`, else 30)."""
+        return float(getattr(self.config, "horizon_s", 30.0))
 
 
 def rng_for(task_name: str, seed: int) -> np.random.Generator:

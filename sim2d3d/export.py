@@ -1,0 +1,176 @@
+"""Export prompts for running a model elsewhere, and answer an export with any policy.
+
+``python -m sim2d3d.export scenes=[wipe_table] seeds=[0,1,2] policy.preset=default out=DIR``
+writes ``DIR/prompts.jsonl`` (one line per prompt: scene, seed, asks, preset, convention, messages
+with ``{"type": "image"}`` placeholders, generation_suffix, image path and size, prompt_hash,
+text_hash, ``"answer": null``) and ``DIR/images/<scene>_<seed>.png`` (exactly the image of the
+prompt; PNG is lossless, so the hash holds). The prompts are built by the episode pipeline itself
+(the episode stops before execution), so they are exactly what a direct run asks.
+
+Answer it on another machine, with any policy (or your own code filling in ``answer``):
+``python -m sim2d3d.export answer=DIR/prompts.jsonl policy=hf policy.model=Qwen/Qwen2.5-VL-3B-Instruct``
+writes ``DIR/answers.jsonl``; then score here: ``python -m sim2d3d.run policy=replay
+policy.replay_path=DIR/answers.jsonl scene=... seed=...``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import cv2
+import numpy as np
+from omegaconf import OmegaConf
+
+from sim2d3d.config import ConfigError, RunConfig, load_config
+from sim2d3d.policies.base import ModelError, Policy, PolicyRequest
+from sim2d3d.prompts import ContentPart, Message, Prompt
+
+
+@dataclass
+class ExportConfig(RunConfig):
+    """`scene`/`seed` are unused: `scenes` x `seeds` are exported."""
+
+    scenes: list[str] = field(default_factory=lambda: ["wipe_table"])
+    seeds: list[int] = field(default_factory=lambda: [0])
+    out: str = "outputs/export"
+    answer: str = ""  # a prompts.jsonl to answer with `policy` (instead of exporting)
+    answers_out: str = ""  # default: answers.jsonl beside it
+
+
+class _Capture(Policy):
+    """Records the prompts of an episode and answers with a ModelError, so the episode stops there."""
+
+    name = "export"
+
+    def __init__(self):
+        self.requests: list[PolicyRequest] = []
+
+    def respond(self, requests):
+        self.requests = list(requests)
+        return [ModelError("export", "prompt captured, not answered")] * len(requests)
+
+
+def episode_config(cfg, scene: str, seed: int):
+    """The RunConfig of one episode of an export config (same policy / robot / render settings)."""
+    base = OmegaConf.structured(RunConfig)
+    fields = {k: cfg[k] for k in ("policy", "robot", "render", "execution")}
+    return OmegaConf.merge(base, fields, {"scene": scene, "seed": int(seed), "out": "unused"})
+
+
+def episode_prompts(cfg) -> list[PolicyRequest]:
+    """The requests (prompts) a direct run of RunConfig `cfg` makes, via the pipeline itself."""
+    from sim2d3d.pipeline import run_episode
+
+    cap = _Capture()
+    run_episode(cfg, policy=cap)
+    return cap.requests
+
+
+def _record(req: PolicyRequest, image_rel: str) -> dict:
+    p = req.prompt
+    scene, _, seed = req.episode_key.rpartition("/")
+    return {
+        "scene": scene, "seed": int(seed), "asks": p.asks, "preset": p.preset, "convention": p.convention,
+        "image": image_rel, "image_size": list(p.image_size), "messages": p.to_dicts(),
+        "generation_suffix": p.generation_suffix, "prompt_hash": p.prompt_hash(), "text_hash": p.text_hash(),
+        "answer": None,
+    }
+
+
+def export_prompts(cfg) -> Path:
+    """Writes prompts.jsonl + images/ for cfg.scenes x cfg.seeds into cfg.out; returns the jsonl path."""
+    out = Path(cfg.out)
+    (out / "images").mkdir(parents=True, exist_ok=True)
+    path = out / "prompts.jsonl"
+    tmp = path.with_suffix(".jsonl.tmp")
+    with open(tmp, "w", encoding="utf-8") as f:
+        for scene in cfg.scenes:
+            for seed in cfg.seeds:
+                reqs = episode_prompts(episode_config(cfg, scene, seed))
+                rel = f"images/{scene}_{int(seed)}.png"
+                cv2.imwrite(str(out / rel), cv2.cvtColor(np.ascontiguousarray(reqs[0].prompt.image), cv2.COLOR_RGB2BGR))
+                for r in reqs:
+                    f.write(json.dumps(_record(r, rel), ensure_ascii=False) + "\n")
+    tmp.replace(path)
+    return path
+
+
+def prompt_from_record(rec: dict, root: Path) -> Prompt:
+    """The Prompt of one exported line (image read from its PNG); ValueError if its hash differs."""
+    bgr = cv2.imread(str(Path(root) / rec["image"]), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise ValueError(f"cannot read image {rec['image']} under {root}")
+    msgs = tuple(Message(m["role"], tuple(ContentPart("image") if c["type"] == "image" else ContentPart("text", c["text"])
+                                          for c in m["content"])) for m in rec["messages"])
+    p = Prompt(image=cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), messages=msgs, asks=rec["asks"], convention=rec["convention"],
+               preset=rec["preset"], generation_suffix=rec.get("generation_suffix", ""))
+    if rec.get("prompt_hash") and p.prompt_hash() != rec["prompt_hash"]:
+        raise ValueError(f"exported prompt {rec['scene']}/{rec['seed']} ({rec['asks']}) does not match its prompt_hash")
+    return p
+
+
+def load_prompts(path: str | Path) -> list[tuple[dict, Prompt]]:
+    """(record, Prompt) for every line of an exported prompts.jsonl."""
+    path = Path(path)
+    out = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.strip():
+            rec = json.loads(line)
+            out.append((rec, prompt_from_record(rec, path.parent)))
+    return out
+
+
+def answer_prompts(prompts_path: str | Path, policy: Policy, out_path: str | Path | None = None) -> Path:
+    """Answers every prompt of an export with `policy` (one batched respond call); writes answers.jsonl."""
+    prompts_path = Path(prompts_path)
+    items = load_prompts(prompts_path)
+    reqs = [PolicyRequest(p, None, f"{r['scene']}/{r['seed']}", int(r["seed"])) for r, p in items]
+    answers = policy.respond(reqs) if reqs else []
+    out_path = Path(out_path) if out_path else prompts_path.with_name("answers.jsonl")
+    with open(out_path, "w", encoding="utf-8") as f:
+        for (rec, _), ans in zip(items, answers):
+            rec = dict(rec)
+            if isinstance(ans, ModelError):
+                rec["answer"], rec["error"] = None, ans.to_dict()
+            else:
+                rec["answer"] = ans
+            f.write(json.dumps(rec, ensure_ascii=False) + "\n")
+    return out_path
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if any(a in ("-h", "--help") for a in argv):
+        print(__doc__)
+        print(OmegaConf.to_yaml(OmegaConf.structured(ExportConfig)))
+        return 0
+    try:
+        cfg = load_config(argv, schema=ExportConfig)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    try:
+        if cfg.answer:
+            from sim2d3d.policies import make_policy
+
+            policy = make_policy(cfg.policy)
+            try:
+                path = answer_prompts(cfg.answer, policy, cfg.answers_out or None)
+            finally:
+                policy.close()
+        else:
+            path = export_prompts(cfg)
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    n = sum(1 for line in open(path, encoding="utf-8") if line.strip())
+    print(f"wrote {n} prompt(s) to {path}" if not cfg.answer else f"wrote {n} answer(s) to {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,195 @@
+"""`policy=openai`: any OpenAI-compatible chat-completions server (vLLM, SGLang, `transformers serve`,
+hosted APIs), with the standard library only (urllib + a thread pool).
+
+Images go as base64 PNG data URLs. ``policy.concurrency`` requests are in flight; each has a socket
+timeout of ``policy.timeout_s``; 408 / 429 / 5xx / connection errors and timeouts are retried
+``policy.max_retries`` times with exponential backoff (jitter, Retry-After honoured), then the
+request's answer is a :class:`ModelError` and the run goes on. The key is read from
+``os.environ[policy.api_key_env]`` at request time only; it is never logged and is scrubbed from
+every error message.
+
+A preset's generation suffix (RoboBrain 2.0's "<think>") is sent as a trailing assistant message
+with ``continue_final_message`` / ``add_generation_prompt=false`` (vLLM / SGLang extensions).
+"""
+
+from __future__ import annotations
+
+import base64
+import http.client
+import json
+import logging
+import os
+import random
+import socket
+import time
+import urllib.error
+import urllib.request
+from concurrent.futures import ThreadPoolExecutor
+from typing import Sequence
+
+import cv2
+import numpy as np
+
+from sim2d3d.policies.base import Answer, ModelError, register
+from sim2d3d.policies.model import ModelPolicy
+from sim2d3d.prompts import Prompt
+
+log = logging.getLogger(__name__)
+
+RETRY_STATUS = frozenset({408, 409, 425, 429, 500, 502, 503, 504})
+
+
+def image_data_url(image: np.ndarray) -> str:
+    ok, buf = cv2.imencode(".png", cv2.cvtColor(np.ascontiguousarray(image), cv2.COLOR_RGB2BGR))
+    if not ok:
+        raise ValueError("could not encode the image as PNG")
+    return "data:image/png;base64," + base64.b64encode(buf.tobytes()).decode("ascii")
+
+
+def chat_messages(prompt: Prompt) -> list[dict]:
+    """The prompt's messages in the OpenAI format (image parts as data URLs)."""
+    url = None
+    out = []
+    for m in prompt.messages:
+        parts = []
+        for p in m.content:
+            if p.type == "image":
+                url = url or image_data_url(prompt.image)
+                parts.append({"type": "image_url", "image_url": {"url": url}})
+            else:
+                parts.append({"type": "text", "text": p.text})
+        out.append({"role": m.role, "content": parts})
+    return out
+
+
+class _Retryable(Exception):
+    def __init__(self, kind: str, message: str, retry_after: float | None = None):
+        super().__init__(message)
+        self.kind, self.message, self.retry_after = kind, message, retry_after
+
+
+@register("openai")
+class OpenAIPolicy(ModelPolicy):
+    """Chat completions over HTTP, N in flight."""
+
+    model_hint = "the model name the server serves"
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.url = str(cfg.base_url).rstrip("/") + "/chat/completions"
+        if not self.url.startswith(("http://", "https://")):
+            raise ValueError(f"policy.base_url must be an http(s) URL, got {cfg.base_url!r}")
+        self.concurrency = int(cfg.concurrency)
+        self.timeout_s = float(cfg.timeout_s)
+        self.max_retries = int(cfg.max_retries)
+        self.backoff_s, self.backoff_max_s = float(cfg.backoff_s), float(cfg.backoff_max_s)
+        if self.concurrency < 1 or self.timeout_s <= 0 or self.max_retries < 0:
+            raise ValueError("policy.concurrency >= 1, policy.timeout_s > 0 and policy.max_retries >= 0 are required")
+        self.api_key_env = str(cfg.api_key_env or "")
+        self._pool = ThreadPoolExecutor(max_workers=self.concurrency, thread_name_prefix="sim2d3d-openai")
+
+    def cache_model_id(self) -> str:
+        return f"{self.model_id}@{self.url}"
+
+    # --- secrets ---------------------------------------------------------------------------
+    def _key(self) -> str:
+        return os.environ.get(self.api_key_env, "") if self.api_key_env else ""
+
+    def _scrub(self, text: str) -> str:
+        key = self._key()
+        text = str(text)
+        return text.replace(key, "***") if key else text
+
+    # --- requests --------------------------------------------------------------------------
+    def body(self, prompt: Prompt, seed: int) -> dict:
+        msgs = chat_messages(prompt)
+        g = self.generation
+        body = {"model": self.model_id, "messages": msgs, "max_tokens": g["max_new_tokens"],
+                "temperature": g["temperature"], "stream": False}
+        if g["temperature"] > 0:
+            body.update(top_p=g["top_p"], seed=g["sample_seed"] + int(seed))
+            if g["top_k"]:
+                body["top_k"] = g["top_k"]
+        if prompt.generation_suffix:
+            msgs.append({"role": "assistant", "content": prompt.generation_suffix})
+            body.update(continue_final_message=True, add_generation_prompt=False)
+        return body
+
+    def _post(self, payload: bytes) -> dict:
+        headers = {"Content-Type": "application/json", "Accept": "application/json"}
+        key = self._key()
+        if key:
+            headers["Authorization"] = f"Bearer {key}"
+        req = urllib.request.Request(self.url, data=payload, headers=headers, method="POST")
+        try:
+            with urllib.request.urlopen(req, timeout=self.timeout_s) as r:
+                raw = r.read()
+        except urllib.error.HTTPError as e:
+            detail = self._scrub(e.read(500).decode("utf-8", "replace")) if e.fp else ""
+            ra = e.headers.get("Retry-After") if e.headers else None
+            try:
+                ra = float(ra) if ra is not None else None
+            except ValueError:
+                ra = None
+            if e.code in RETRY_STATUS:
+                raise _Retryable(f"http_{e.code}", detail[:300], ra) from None
+            raise _Fatal(f"http_{e.code}", detail[:300]) from None
+        except (socket.timeout, TimeoutError):
+            raise _Retryable("timeout", f"no answer within {self.timeout_s:g} s") from None
+        except urllib.error.URLError as e:
+            reason = e.reason
+            kind = "timeout" if isinstance(reason, (socket.timeout, TimeoutError)) else "connection"
+            raise _Retryable(kind, self._scrub(f"{type(reason).__name__}: {reason}")) from None
+        except (ConnectionError, http.client.HTTPException, OSError) as e:
+            raise _Retryable("connection", self._scrub(f"{type(e).__name__}: {e}")) from None
+        try:
+            return json.loads(raw)
+        except ValueError:
+            raise _Fatal("bad_response", "the server's answer is not JSON") from None
+
+    def _one(self, prompt: Prompt, seed: int) -> Answer:
+        try:
+            payload = json.dumps(self.body(prompt, seed)).encode("utf-8")
+        except Exception as e:
+            return ModelError("request", f"{type(e).__name__}: {e}")
+        attempt = 0
+        while True:
+            attempt += 1
+            try:
+                rec = self._post(payload)
+                return self._content(rec)
+            except _Fatal as e:
+                log.warning("openai: %s: %s", e.kind, e.message)
+                return ModelError(e.kind, e.message, attempt)
+            except _Retryable as e:
+                if attempt > self.max_retries:
+                    log.warning("openai: giving up after %d attempts: %s: %s", attempt, e.kind, e.message)
+                    return ModelError(e.kind, e.message, attempt)
+                delay = min(self.backoff_s * 2 ** (attempt - 1), self.backoff_max_s) * (0.5 + random.random() / 2)
+                if e.retry_after is not None:
+                    delay = min(max(delay, e.retry_after), self.backoff_max_s)
+                log.info("openai: %s (attempt %d), retrying in %.2f s", e.kind, attempt, delay)
+                time.sleep(delay)
+
+    @staticmethod
+    def _content(rec) -> str:
+        try:
+            msg = rec["choices"][0]["message"]
+        except (KeyError, IndexError, TypeError):
+            raise _Fatal("bad_response", "no choices[0].message in the server's answer") from None
+        content = msg.get("content") if isinstance(msg, dict) else None
+        if isinstance(content, list):  # some servers return content parts
+            content = "".join(p.get("text", "") for p in content if isinstance(p, dict))
+        return content if isinstance(content, str) else ""  # empty / null content: an (empty) answer
+
+    def generate(self, prompts: Sequence[Prompt], seeds: Sequence[int]) -> list[Answer]:
+        return list(self._pool.map(self._one, prompts, seeds))
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+
+class _Fatal(Exception):
+    def __init__(self, kind: str, message: str):
+        super().__init__(message)
+        self.kind, self.message = kind, message

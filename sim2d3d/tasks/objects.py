@@ -1,0 +1,50 @@
+"""Object builders and contact checks shared by tasks (MuJoCo has no hollow solids: bowls are walls)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from sim2d3d.tasks.base import TABLE_TOP_Z
+
+G = mujoco.mjtGeom
+
+
+def add_bowl(spec, name: str, xy, rgba, radius: float = 0.055, height: float = 0.04, n: int = 14) -> float:
+    """A static bowl: floor disc and `n` outward-tilted wall boxes; returns the floor radius [m]."""
+    body = spec.worldbody.add_body(name=name, pos=[*xy, TABLE_TOP_Z])
+    r_floor = radius * 0.75
+    body.add_geom(name=f"{name}_floor", type=G.mjGEOM_CYLINDER, size=[r_floor, 0.004, 0], pos=[0, 0, 0.004],
+                  rgba=list(rgba), group=0)
+    tilt, t = 0.35, 0.005
+    wall_len = height / np.cos(tilt)
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        rc = r_floor + 0.5 * wall_len * np.sin(tilt) + t
+        qa = np.array([np.cos(a / 2), 0, 0, np.sin(a / 2)])
+        qt = np.array([np.cos(tilt / 2), 0, -np.sin(tilt / 2), 0])  # tilt outwards
+        q = np.zeros(4)
+        mujoco.mju_mulQuat(q, qa, qt)
+        body.add_geom(name=f"{name}_wall{k}", type=G.mjGEOM_BOX, quat=q.tolist(),
+                      size=[t, (rc + 0.01) * np.tan(np.pi / n) + 0.002, wall_len / 2],
+                      pos=[rc * np.cos(a), rc * np.sin(a), height / 2 + 0.004], rgba=list(rgba), group=0)
+    return r_floor
+
+
+def add_block(spec, name: str, xy, yaw: float, half, rgba, mass: float) -> None:
+    """A free box of half sizes `half` [m] resting on the table at (x, y) with yaw [rad]."""
+    body = spec.worldbody.add_body(name=name, pos=[*xy, TABLE_TOP_Z + half[2]],
+                                   quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
+    body.add_freejoint(name=f"{name}_free")
+    body.add_geom(name=name, type=G.mjGEOM_BOX, size=list(half), rgba=list(rgba), mass=mass,
+                  friction=[1.0, 0.01, 0.001], condim=4, group=0)
+
+
+def touches_robot(model, data, body_id: int, robot_root_body: str) -> bool:
+    """Whether any geom of `body_id` touches a geom of the robot's kinematic tree."""
+    root = model.body(robot_root_body).rootid[0]
+    for k in range(data.ncon):
+        b1, b2 = model.geom_bodyid[data.contact[k].geom1], model.geom_bodyid[data.contact[k].geom2]
+        if body_id in (b1, b2) and model.body_rootid[b2 if b1 == body_id else b1] == root:
+            return True
+    return False
