@@ -1,0 +1,67 @@
+"""`python -m sim2d3d.sweep scenes=[a,b]|all seeds=0:50 policy=oracle workers=2 out=DIR [key=[v1,v2] ...]`
+
+Runs every scene x seed x swept value; rerunning the same command resumes (finished episodes are
+skipped). Sweep keys:
+
+  scenes=all|NAME|[A,B]     seeds=a:b|a:b:step|N|[s1,s2]     workers=N (0: CPUs)     out=DIR
+  backend=local|ray         ray.address=auto (join a cluster; default: start a local instance)
+  ray.num_cpus=N            sample_images=N (per scene)      video=true (for the samples)
+  episode_timeout_s=S       inference=auto|worker|main       batch_size=N  concurrency=N
+  imports=[module,...]      progress=false                   plots=false    start_method=spawn|forkserver
+
+Every other key=value is a RunConfig override (see `python -m sim2d3d.run --help`); a list value
+sweeps over its items, e.g. policy.noise_px=[0,5,10,20,40].
+
+  python -m sim2d3d.sweep summarize DIR     remake summary.csv / summary.md / plots from DIR/episodes.jsonl
+
+Writes DIR/episodes.jsonl, summary.csv, summary.md, correlations.csv, *.png, episodes/<key>/ (samples).
+Exit status: 0 done, 2 bad arguments, 130 interrupted (rerun to resume).
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv or any(a in ("-h", "--help") for a in argv):
+        print(__doc__)
+        return 0 if argv else 2
+    from sim2d3d.config import ConfigError
+
+    if argv[0] == "summarize":
+        if len(argv) != 2:
+            print("usage: python -m sim2d3d.sweep summarize DIR", file=sys.stderr)
+            return 2
+        from sim2d3d.sweep.store import EPISODES, load_records
+        from sim2d3d.sweep.summary import load_swept_keys, write_summaries
+
+        records = load_records(f"{argv[1]}/{EPISODES}")
+        paths = write_summaries(argv[1], list(records.values()), load_swept_keys(argv[1]))
+        print(paths["summary_md"].read_text())
+        return 0
+
+    from sim2d3d.sweep.config import make_plan
+    from sim2d3d.sweep.runner import run_sweep
+    from sim2d3d.sweep.store import ManifestMismatch
+
+    try:
+        plan = make_plan(argv)
+        result = run_sweep(plan)
+    except (ConfigError, ManifestMismatch, ValueError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except RuntimeError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    if result.interrupted:
+        return 130
+    md = f"{result.out}/summary.md"
+    print(f"{result.ran} episodes run, {result.skipped} already done, {result.total} in the sweep "
+          f"({result.wall_s:.1f} s, {result.workers} workers, inference in {result.mode}); see {md}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

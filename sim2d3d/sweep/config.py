@@ -1,0 +1,244 @@
+"""Sweep-level configuration and the episode plan (scenes x seeds x swept settings).
+
+Keys of :class:`SweepConfig` (``workers=2``, ``ray.address=auto``, ...) configure the sweep; every
+other ``key=value`` is a RunConfig override passed to each episode. A RunConfig override whose value
+is a list (``policy.noise_px=[0,5,10]``) is swept: every value is run (cartesian product over
+several swept keys). ``scenes=all`` resolves to ``tasks.registry.scene_names()`` at start.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from sim2d3d.config import GROUPS, ConfigError, load_config, to_dict
+
+
+@dataclass
+class RayConfig:
+    address: str | None = None  # None: start a local Ray instance; "auto": join the running cluster
+    num_cpus: int | None = None  # CPUs of a local instance (None: all)
+
+
+@dataclass
+class SweepConfig:
+    """`python -m sim2d3d.sweep scenes=[a,b] seeds=0:50 workers=2 out=DIR policy.noise_px=[0,10]`."""
+
+    scenes: Any = "all"  # "all", a name, or a list of names
+    seeds: Any = "0:10"  # "a:b" (range, b excluded), "a:b:step", an int, or a list of ints
+    workers: int = 0  # local: worker processes (0: CPUs available); ray: tasks in flight (0: cluster CPUs)
+    backend: str = "local"  # local | ray
+    ray: RayConfig = field(default_factory=RayConfig)
+    out: str = "outputs/sweep"
+    sample_images: int = 2  # per scene: prompt/overlay images for this many episodes (hash-chosen)
+    video: bool = False  # also an episode.mp4 for the sampled episodes
+    episode_timeout_s: float = 300.0  # wall clock per episode stage; beyond: a `timeout` record
+    inference: str = "auto"  # auto | worker | main (where the policy answers; see sweep.runner)
+    batch_size: int = 0  # main-process inference: prompts per policy call (0: policy.batch_size or 1)
+    concurrency: int = 0  # main-process inference: policy calls in flight (0: policy.max_concurrency or 1)
+    imports: list = field(default_factory=list)  # modules imported in every worker (custom policies / scenes)
+    progress: bool = True
+    start_method: str = "spawn"  # spawn | forkserver (never fork: GL contexts)
+    plots: bool = True
+
+
+SWEEP_KEYS = {f for f in SweepConfig.__dataclass_fields__}
+RUN_RESERVED = {"scene": "scenes", "seed": "seeds", "out": "out", "quiet": None}
+VOLATILE_RUN_KEYS = ("out", "quiet")  # dropped from the config stored in records
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """One episode of a sweep: a pure function of (scene, seed, swept values, base overrides)."""
+
+    key: str
+    scene: str
+    seed: int
+    overrides: tuple  # RunConfig overrides, scene and seed included
+    swept: tuple  # ((key, value), ...) sorted by key
+    sample: bool = False  # write images (and video) for a person to look at
+    video: bool = False
+
+
+@dataclass
+class SweepPlan:
+    cfg: Any  # SweepConfig (OmegaConf)
+    specs: list
+    swept_keys: tuple
+    base_overrides: tuple
+    base_config: dict
+    base_hash: str
+    argv: tuple = ()
+
+
+def _split_argv(argv: Sequence[str]) -> tuple[list[str], list[tuple[str, str]]]:
+    sweep_items, run_items = [], []
+    for item in argv:
+        if "=" not in item:
+            raise ConfigError(f"argument {item!r} is not key=value")
+        key, value = item.split("=", 1)
+        key = key.lstrip("+")
+        head = key.split(".", 1)[0]
+        if head in SWEEP_KEYS:
+            sweep_items.append(f"{key}={value}")
+            continue
+        if key in RUN_RESERVED:
+            hint = RUN_RESERVED[key]
+            raise ConfigError(f"{key}= is set by the sweep" + (f"; use {hint}=" if hint else ""))
+        if key in GROUPS:
+            key = f"{key}.{GROUPS[key]}"
+        run_items.append((key, value))
+    return sweep_items, run_items
+
+
+def load_sweep_config(items: Sequence[str]) -> Any:
+    base = OmegaConf.structured(SweepConfig)
+    try:
+        cfg = OmegaConf.merge(base, OmegaConf.from_dotlist(list(items)))
+    except OmegaConfBaseException as e:
+        raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}\nsweep keys: {sorted(SWEEP_KEYS)}") from None
+    if cfg.backend not in ("local", "ray"):
+        raise ConfigError(f"backend must be local or ray, got {cfg.backend!r}")
+    if cfg.inference not in ("auto", "worker", "main"):
+        raise ConfigError(f"inference must be auto, worker or main, got {cfg.inference!r}")
+    if cfg.start_method not in ("spawn", "forkserver"):
+        raise ConfigError(f"start_method must be spawn or forkserver, got {cfg.start_method!r}")
+    if cfg.episode_timeout_s <= 0:
+        raise ConfigError("episode_timeout_s must be > 0")
+    return cfg
+
+
+def parse_seeds(spec: Any) -> list[int]:
+    """`"0:50"` -> 0..49, `"0:50:5"`, an int, or a list of ints; sorted and unique."""
+    if OmegaConf.is_config(spec):
+        spec = OmegaConf.to_container(spec)
+    if isinstance(spec, (list, tuple)):
+        seeds = [int(s) for s in spec]
+    elif isinstance(spec, int):
+        seeds = [spec]
+    else:
+        text = str(spec).strip()
+        m = re.fullmatch(r"(-?\d+):(-?\d+)(?::(\d+))?", text)
+        if m:
+            seeds = list(range(int(m[1]), int(m[2]), int(m[3] or 1)))
+        elif re.fullmatch(r"-?\d+", text):
+            seeds = [int(text)]
+        else:
+            raise ConfigError(f"seeds must be 'a:b', 'a:b:step', an int or a list, got {spec!r}")
+    if not seeds:
+        raise ConfigError(f"seeds {spec!r} is empty")
+    return sorted(set(seeds))
+
+
+def parse_scenes(spec: Any) -> list[str]:
+    from sim2d3d.tasks.registry import scene_names
+
+    known = scene_names()
+    if OmegaConf.is_config(spec):
+        spec = OmegaConf.to_container(spec)
+    names = list(known) if spec in ("all", None) else ([spec] if isinstance(spec, str) else [str(s) for s in spec])
+    bad = [n for n in names if n not in known]
+    if bad:
+        raise ConfigError(f"unknown scene(s) {bad}; registered: {known}")
+    return list(dict.fromkeys(names))
+
+
+def _value_text(v: Any) -> str:
+    return v if isinstance(v, str) else json.dumps(v)
+
+
+def episode_key(scene: str, seed: int, swept: Sequence[tuple[str, Any]]) -> str:
+    """Stable identity of an episode: `scene/seed=3/policy.noise_px=5.0` (swept keys sorted)."""
+    return "/".join([scene, f"seed={int(seed)}"] + [f"{k}={_value_text(v)}" for k, v in swept])
+
+
+def key_dir(key: str) -> str:
+    """A folder name for a key (sample images)."""
+    return re.sub(r"[^A-Za-z0-9_.=+-]", "_", key.replace("/", "__"))
+
+
+def _sample_rank(key: str) -> str:
+    return hashlib.sha1(key.encode()).hexdigest()
+
+
+def stable_hash(obj: Any) -> str:
+    return hashlib.sha256(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def make_plan(argv: Sequence[str]) -> SweepPlan:
+    """Parses the command line and lists every episode of the sweep (in a fixed order)."""
+    sweep_items, run_items = _split_argv(argv)
+    cfg = load_sweep_config(sweep_items)
+    scenes = parse_scenes(cfg.scenes)
+    seeds = parse_seeds(cfg.seeds)
+
+    fixed, swept_raw = [], []
+    for key, value in run_items:
+        try:
+            parsed = OmegaConf.to_container(OmegaConf.from_dotlist([f"v={value}"]))["v"]
+        except OmegaConfBaseException as e:
+            raise ConfigError(f"{key}={value}: {e}") from None
+        if isinstance(parsed, list):
+            if not parsed:
+                raise ConfigError(f"{key}=[] sweeps over nothing")
+            swept_raw.append((key, [f"{key}={_value_text(v)}" for v in parsed]))
+        else:
+            fixed.append(f"{key}={value}")
+    swept_raw.sort()
+    swept_keys = tuple(k for k, _ in swept_raw)
+
+    base_cfg = load_config(fixed)  # validates the fixed overrides (ConfigError lists valid keys)
+    base_config = to_dict(base_cfg)
+    for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
+        base_config.pop(k, None)
+    for k in swept_keys:  # swept keys are part of the episode key, not of the base
+        node = base_config
+        parts = k.split(".")
+        for p in parts[:-1]:
+            node = node.get(p, {})
+        node.pop(parts[-1], None)
+    base_hash = stable_hash(base_config)
+
+    combos = []
+    for values in itertools.product(*[vals for _, vals in swept_raw]):
+        cfg_combo = load_config(fixed + list(values))  # typed values (5 -> 5.0 for a float field)
+        swept = tuple((k, OmegaConf.select(cfg_combo, k)) for k in swept_keys)
+        combos.append((list(values), swept))
+    # de-duplicate combos that type to the same value ([5, 5.0])
+    seen, unique = set(), []
+    for values, swept in combos:
+        if swept not in seen:
+            seen.add(swept)
+            unique.append((values, swept))
+
+    specs = []
+    for scene in scenes:
+        scene_specs = []
+        for values, swept in unique:
+            for seed in seeds:
+                key = episode_key(scene, seed, swept)
+                overrides = tuple(fixed + values + [f"scene={scene}", f"seed={seed}"])
+                scene_specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
+        chosen = set(sorted((s.key for s in scene_specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
+        for s in scene_specs:
+            if s.key in chosen:
+                s = EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
+                                s.swept, sample=True, video=bool(cfg.video))
+            specs.append(s)
+    return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, base_hash, tuple(argv))
+
+
+def default_workers(n_specs: int) -> int:
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover
+        cpus = os.cpu_count() or 1
+    return max(1, min(cpus, n_specs))

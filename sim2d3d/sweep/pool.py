@@ -1,0 +1,213 @@
+"""Local backend: a pool of worker processes (spawn / forkserver), one GL context each.
+
+Each worker has its own pipe, so the parent knows which job runs where: a job past its wall-clock
+limit gets its worker SIGKILLed and replaced (the job becomes a `timeout` event), a worker that
+dies becomes an `error` event. Each worker is single-threaded (:data:`WORKER_ENV`). Workers ignore SIGINT (the parent handles Ctrl-C) and exit when the
+parent goes away (EOF on the pipe).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import os
+import signal
+import time
+from multiprocessing.connection import wait
+from typing import Any, NamedTuple, Sequence
+
+
+class Event(NamedTuple):
+    """What became of a submitted job: kind is ok | timeout | error; value the stage's result or a message."""
+
+    job: Any
+    kind: str
+    value: Any
+    worker: str
+
+
+def _worker_main(conn, imports: Sequence[str]) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    import traceback
+
+    try:
+        from sim2d3d.sweep import stages
+
+        stages.import_plugins(imports)
+        stages.warm_up()
+        conn.send(("ready", os.getpid()))
+    except Exception:  # noqa: BLE001
+        conn.send(("dead", traceback.format_exc()))
+        return
+    while True:
+        try:
+            msg = conn.recv()
+        except (EOFError, OSError):
+            return
+        if msg is None:
+            return
+        stage, args = msg
+        try:
+            out = ("ok", stages.run_stage(stage, args))
+        except Exception as e:  # noqa: BLE001
+            out = ("error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}")
+        try:
+            conn.send(out)
+        except (EOFError, OSError, BrokenPipeError):
+            return
+
+
+WORKER_ENV = {
+    "LP_NUM_THREADS": "0",  # llvmpipe rasterises in the calling thread: no render threads competing
+    "OMP_NUM_THREADS": "1",  # one core per worker; parallelism comes from the workers
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+}
+"""Set in worker processes unless already set in the environment."""
+
+
+def worker_env() -> dict:
+    return {k: v for k, v in WORKER_ENV.items() if k not in os.environ}
+
+
+@contextlib.contextmanager
+def _environ(extra: dict):
+    """`extra` in os.environ while a spawned child copies it (restored right after)."""
+    os.environ.update(extra)
+    try:
+        yield
+    finally:
+        for k in extra:
+            os.environ.pop(k, None)
+
+
+class _Worker:
+    def __init__(self, ctx, imports, index: int):
+        self.index = index
+        self.conn, child = ctx.Pipe(duplex=True)
+        self.proc = ctx.Process(target=_worker_main, args=(child, list(imports)), daemon=True,
+                                name=f"sim2d3d-sweep-{index}")
+        with _environ(worker_env()):
+            self.proc.start()
+        child.close()
+        self.ready = False
+        self.job = None
+        self.deadline = None
+        self.started = None
+
+    @property
+    def name(self) -> str:
+        return f"local-{self.index}:{self.proc.pid}"
+
+    def kill(self) -> None:
+        try:
+            self.proc.kill()
+        except Exception:  # noqa: BLE001
+            pass
+        self.proc.join(5)
+        self.conn.close()
+
+
+class LocalPool:
+    """`submit(job, stage, args, timeout_s)` / `poll(timeout) -> [Event]`."""
+
+    def __init__(self, n_workers: int, imports: Sequence[str] = (), start_method: str = "spawn"):
+        self.ctx = mp.get_context(start_method)
+        self.imports = list(imports)
+        self._next = 0
+        self.workers = [self._spawn() for _ in range(max(1, int(n_workers)))]
+        self.respawns = 0
+        self.start_failures = 0
+
+    def _spawn(self) -> _Worker:
+        self._next += 1
+        return _Worker(self.ctx, self.imports, self._next - 1)
+
+    @property
+    def capacity(self) -> int:
+        return len(self.workers)
+
+    def idle(self) -> int:
+        return sum(1 for w in self.workers if w.ready and w.job is None)
+
+    def busy(self) -> int:
+        return sum(1 for w in self.workers if w.job is not None)
+
+    def submit(self, job, stage: str, args: tuple, timeout_s: float) -> None:
+        for w in self.workers:
+            if w.ready and w.job is None:
+                w.conn.send((stage, args))
+                w.job, w.started = job, time.monotonic()
+                w.deadline = w.started + float(timeout_s)
+                return
+        raise RuntimeError("no idle worker")
+
+    def _replace(self, w: _Worker) -> None:
+        w.kill()
+        self.workers[self.workers.index(w)] = self._spawn()
+        self.respawns += 1
+
+    def poll(self, timeout: float) -> list[Event]:
+        events: list[Event] = []
+        now = time.monotonic()
+        deadlines = [w.deadline for w in self.workers if w.job is not None]
+        if deadlines:
+            timeout = max(0.0, min(timeout, min(deadlines) - now))
+        waitables = {}
+        for w in self.workers:
+            waitables[w.conn] = w
+            waitables[w.proc.sentinel] = w
+        ready = wait(list(waitables), timeout)
+        handled = set()
+        for obj in ready:
+            w = waitables[obj]
+            if id(w) in handled:
+                continue
+            handled.add(id(w))
+            msg = None
+            try:
+                if w.conn.poll():
+                    msg = w.conn.recv()
+            except (EOFError, OSError):
+                msg = None
+            if msg is not None and msg[0] == "ready":
+                w.ready = True
+                continue
+            if msg is not None and msg[0] in ("ok", "error"):
+                events.append(Event(w.job, msg[0], msg[1], w.name))
+                w.job = w.deadline = None
+                continue
+            # the worker died (or failed to start)
+            if not w.ready:
+                self.start_failures += 1
+                if (msg is not None and msg[0] == "dead") or self.start_failures > 3:
+                    why = msg[1] if msg is not None else f"exit code {w.proc.exitcode}"
+                    self.close()
+                    raise RuntimeError(f"sweep worker failed to start:\n{why}")
+            w.proc.join(1)
+            if w.job is not None:
+                events.append(Event(w.job, "error", f"worker died (exit code {w.proc.exitcode})", w.name))
+            self._replace(w)
+        now = time.monotonic()
+        for w in list(self.workers):
+            if w.job is not None and w.deadline is not None and now >= w.deadline:
+                events.append(Event(w.job, "timeout", f"exceeded {w.deadline - w.started:.0f} s wall clock", w.name))
+                self._replace(w)
+        return events
+
+    def close(self) -> None:
+        for w in self.workers:
+            try:
+                if w.job is None and w.ready:
+                    w.conn.send(None)
+            except Exception:  # noqa: BLE001
+                pass
+        t_end = time.monotonic() + 2.0
+        for w in self.workers:
+            if w.job is not None:
+                w.kill()
+            else:
+                w.proc.join(max(0.0, t_end - time.monotonic()))
+                if w.proc.is_alive():
+                    w.kill()
+        self.workers = []

@@ -1,0 +1,206 @@
+"""Sweeps end to end: determinism across worker counts / inference modes / Ray, resume after SIGINT
+and SIGKILL, timeouts and failures as records, pipelined main-process inference."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from sim2d3d.sweep import run_sweep
+from sim2d3d.sweep.store import iter_records
+
+BASE = ["scenes=[wipe_table]", "progress=false", "plots=false", "sample_images=0"]
+VOLATILE = ("timings_s", "run")
+
+
+def _stable(out: Path) -> dict:
+    recs = {}
+    for r in iter_records(out / "episodes.jsonl"):
+        assert r["key"] not in recs, f"duplicate record {r['key']}"
+        recs[r["key"]] = {k: v for k, v in r.items() if k not in VOLATILE}
+    return dict(sorted(recs.items()))
+
+
+@pytest.fixture(scope="module")
+def one_worker(tmp_path_factory):
+    out = tmp_path_factory.mktemp("w1")
+    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=1", f"out={out}", "sample_images=1"])
+    assert res.ran == 4 and not res.interrupted
+    return out
+
+
+def test_deterministic_across_workers_and_modes(one_worker, tmp_path):
+    ref = _stable(one_worker)
+    assert len(ref) == 4 and sum(r["success"] for r in ref.values()) >= 2
+    assert ref["wipe_table/seed=0/policy.noise_px=20.0"]["sweep"] == {"policy.noise_px": 20.0}
+    two = tmp_path / "w2"
+    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[20,0]", "workers=2", f"out={two}"])
+    assert res.workers == 2 and res.mode == "worker"
+    assert _stable(two) == ref
+    # two phases (prompts in a worker, oracle answers in the main process, episode in a worker)
+    main = tmp_path / "main"
+    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=2", "inference=main", f"out={main}"])
+    assert res.mode == "main"
+    assert _stable(main) == ref
+    # rerun: nothing to do; summaries and the sample written
+    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=2", f"out={two}"])
+    assert res.ran == 0 and res.skipped == 4
+    assert (two / "summary.csv").exists() and (two / "summary.md").exists()
+    assert len(list(one_worker.glob("episodes/*/overlay.png"))) == 1
+
+
+def test_ray_backend_same_records(one_worker, tmp_path):
+    pytest.importorskip("ray")
+    out = tmp_path / "ray"
+    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "backend=ray", "ray.num_cpus=2", f"out={out}"])
+    assert res.ran == 4 and res.workers == 2
+    assert _stable(out) == _stable(one_worker)
+    assert all(r["run"]["worker"].startswith("ray-") for r in iter_records(out / "episodes.jsonl"))
+
+
+PLUGIN = '''
+import time
+from sim2d3d.policies.base import Policy, register
+from sim2d3d.policies.oracle import OraclePolicy
+try:
+    from sim2d3d.policies import ModelError  # adapters return it in place of a text
+except ImportError:
+    ModelError = None
+
+@register("sweeptest_flaky_oracle")
+class FlakyOracle(OraclePolicy):
+    run_in_worker = True
+    def respond(self, requests):
+        if requests[0].seed == 1:
+            time.sleep(3600)
+        if requests[0].seed == 2:
+            raise RuntimeError("model exploded")
+        if requests[0].seed == 3:
+            import os
+            os._exit(3)
+        return super().respond(requests)
+
+@register("sweeptest_remote")
+class Remote(Policy):
+    max_concurrency = 4
+    def __init__(self, cfg):
+        pass
+    def respond(self, requests):
+        time.sleep(1.0)
+        if requests[0].seed % 2:
+            raise ConnectionError("server down")
+        if requests[0].seed == 4 and ModelError is not None:
+            return [ModelError("http_503", "overloaded")] * len(requests)
+        return ["I cannot see a box here."] * len(requests)
+'''
+
+
+@pytest.fixture()
+def plugin(tmp_path, monkeypatch):
+    d = tmp_path / "plugin"
+    d.mkdir()
+    (d / "sweeptest_plugin.py").write_text(PLUGIN)
+    monkeypatch.syspath_prepend(str(d))  # spawn passes sys.path to the workers
+    return "sweeptest_plugin"
+
+
+def test_failures_are_records_and_hung_workers_replaced(plugin, tmp_path):
+    out = tmp_path / "fail"
+    t0 = time.monotonic()
+    res = run_sweep(BASE + ["seeds=0:5", "policy=sweeptest_flaky_oracle", "workers=2", "episode_timeout_s=4",
+                            f"imports=[{plugin}]", f"out={out}"])
+    recs = {r["seed"]: r for r in iter_records(out / "episodes.jsonl")}
+    assert sorted(recs) == [0, 1, 2, 3, 4]
+    assert recs[0]["success"] and recs[4]["success"]
+    assert recs[1]["failure"] == "timeout" and "wall clock" in recs[1]["failure_detail"]
+    assert recs[2]["failure"] == "model_error" and "exploded" in recs[2]["failure_detail"]
+    assert recs[3]["failure"] == "error" and "worker died" in recs[3]["failure_detail"]
+    assert res.respawns == 2 and time.monotonic() - t0 < 60
+    assert "fail_timeout" in (out / "summary.csv").read_text().splitlines()[0]
+
+
+def test_main_process_inference_pipelined(plugin, tmp_path):
+    out = tmp_path / "remote"
+    import sim2d3d.policies as policies
+
+    has_model_error = hasattr(policies, "ModelError")
+    res = run_sweep(BASE + ["seeds=0:6", "policy=sweeptest_remote", "workers=2", f"imports=[{plugin}]", f"out={out}"])
+    assert res.mode == "main" and res.inference["max_in_flight"] >= 2
+    recs = {r["seed"]: r for r in iter_records(out / "episodes.jsonl")}
+    assert sorted(recs) == list(range(6))
+    for s, r in recs.items():
+        if s % 2:
+            assert r["failure"] == "model_error" and "server down" in r["failure_detail"]
+            assert r["ground_truth"]["box"] is not None
+        elif s == 4 and has_model_error:
+            assert r["failure"] == "model_error" and "overloaded" in r["failure_detail"]
+        else:
+            assert r["failure"] == "invalid_output" and r["answers"][0] == "I cannot see a box here."
+
+
+def _wait_lines(path: Path, n: int, proc, limit=60.0):
+    t_end = time.monotonic() + limit
+    while time.monotonic() < t_end:
+        if path.exists() and path.read_bytes().count(b"\n") >= n:
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    raise AssertionError(f"no {n} records in {limit} s")
+
+
+def test_interrupt_and_sigkill_then_resume(tmp_path):
+    out = tmp_path / "kill"
+    cmd = [sys.executable, "-m", "sim2d3d.sweep", *BASE, "seeds=0:6", "workers=2", f"out={out}"]
+    jsonl = out / "episodes.jsonl"
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    # Ctrl-C: clean stop, summaries and a resume hint
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+    try:
+        _wait_lines(jsonl, 1, p)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    assert p.returncode == 130, err
+    assert "resume with: python -m sim2d3d.sweep" in err and (out / "summary.csv").exists()
+    n_first = len(list(iter_records(jsonl)))
+    # SIGKILL of the sweep process (its workers are left to notice and exit)
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, start_new_session=True)
+    try:
+        _wait_lines(jsonl, n_first + 2, p)
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait(10)
+        with open(jsonl, "ab") as f:  # as if it died mid-write
+            f.write(b'{"key": "wipe_table/seed=5", "sce')
+    finally:
+        time.sleep(0.5)
+        try:
+            os.killpg(p.pid, signal.SIGKILL)  # workers still finishing an episode
+        except ProcessLookupError:
+            pass
+    done_before = {r["key"] for r in iter_records(jsonl)}
+    assert 0 < len(done_before) < 6
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stderr
+    keys = [json.loads(line)["key"] for line in jsonl.read_text().splitlines()]
+    assert sorted(keys) == sorted(f"wipe_table/seed={s}" for s in range(6))  # every episode exactly once
+    assert f"{6 - len(done_before)} episodes run, {len(done_before)} already done" in p.stdout
+
+
+def test_cli_errors(tmp_path):
+    from sim2d3d.sweep.__main__ import main
+
+    assert main(["seeds=0:2", "policy.noise_px=-1x", f"out={tmp_path}"]) == 2
+    assert main(["scenes=[nope]", f"out={tmp_path}"]) == 2
+    assert main(["--help"]) == 0
+    # another base config into the same folder is refused
+    out = tmp_path / "m"
+    run_sweep(BASE + ["seeds=0:1", "workers=1", "policy.noise_px=0", f"out={out}"])
+    assert main(BASE + ["seeds=0:1", "workers=1", "policy.noise_px=5", f"out={out}"]) == 2
