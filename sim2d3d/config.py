@@ -89,6 +89,7 @@ class RunConfig:
     robot: RobotConfig = field(default_factory=RobotConfig)
     render: RenderConfig = field(default_factory=RenderConfig)
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
+    camera_jitter: bool = False  # a small seeded move of the scene camera (every scene)
     video: bool = False
     video_fps: int = 25
     out: str = "outputs/${scene}/seed${seed}"

@@ -53,24 +53,54 @@ def _tolist(x) -> Any:
     return None if x is None else np.asarray(x, float).round(4).tolist()
 
 
+class Prepared(NamedTuple):
+    """An episode up to its prompts: scene, renders, camera, expert ground truth, prompts."""
+
+    task: Any
+    episode: Any
+    renderer: SceneRenderer
+    frames: Any  # RenderOutput(rgb, depth (robot hidden), seg)
+    K: np.ndarray
+    T_world_cam: np.ndarray
+    ground_truth: Any
+    preset: Any
+    prompts: tuple
+
+
+def make_task_for(cfg):
+    """The task of `cfg.scene`, with the run-level switches (camera jitter) applied."""
+    return make_task(cfg.scene, camera_jitter=True) if cfg.camera_jitter else make_task(cfg.scene)
+
+
+def prepare(cfg, timer: StageTimer | None = None) -> Prepared:
+    """Builds the seeded scene, renders it and makes the prompts; the caller closes `renderer`."""
+    timer = timer or StageTimer()
+    W, H = int(cfg.render.width), int(cfg.render.height)
+    task = make_task_for(cfg)
+    with timer("build"):
+        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
+        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows))
+    with timer("render"):
+        frames = renderer.render_all(ep.data, ep.camera)
+        K = camera_intrinsics(ep.model, ep.camera, W, H)
+        T_world_cam = camera_pose(ep.model, ep.data, ep.camera)
+    with timer("other"):
+        expert = task.expert(ep)
+        gt = ground_truth(frames.seg, ep.affordance_geom_ids, expert.trace_world, K, T_world_cam, (W, H))
+        if gt is None:
+            raise RuntimeError(f"{cfg.scene} seed {cfg.seed}: the affordance object is not visible")
+        preset = get_preset(cfg.policy.preset)
+        prompts = preset.build(ep.instruction, frames.rgb)
+    return Prepared(task, ep, renderer, frames, K, T_world_cam, gt, preset, prompts)
+
+
 def run_episode(cfg, policy=None, config_dict: dict | None = None) -> EpisodeOutput:
     """Runs one episode of `cfg` (a RunConfig); `policy` may be shared across episodes."""
     timer = StageTimer()
     W, H = int(cfg.render.width), int(cfg.render.height)
-    task = make_task(cfg.scene)
-    with timer("build"):
-        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
-        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows))
+    task, ep, renderer, frames, K, T_world_cam, gt, preset, prompts = prepare(cfg, timer)
     model, data = ep.model, ep.data
-    with timer("render"):
-        frames = renderer.render_all(data, ep.camera)
-        K = camera_intrinsics(model, ep.camera, W, H)
-        T_world_cam = camera_pose(model, data, ep.camera)
     with timer("other"):
-        expert = task.expert(ep)
-        gt = ground_truth(frames.seg, ep.affordance_geom_ids, expert.trace_world, K, T_world_cam, (W, H))
-        preset = get_preset(cfg.policy.preset)
-        prompts = preset.build(ep.instruction, frames.rgb)
         policy = policy or make_policy(cfg.policy)
     with timer("policy"):
         key = f"{cfg.scene}/{int(cfg.seed)}"

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from answers import FixedAnswer, default_answer
-from sim2d3d.config import load_config
+from sim2d3d.config import load_config, to_dict
 from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.pipeline import run_episode
 from sim2d3d.tasks.registry import make_task, scene_names
@@ -83,3 +83,23 @@ def test_a_trace_that_stays_at_the_start_fails_on_every_seed(scene):
     for seed in SEEDS:
         r = run_episode(load_config([f"scene={scene}", f"seed={seed}"]), policy=FixedAnswer(stay)).result
         assert not r["success"], (seed, r["progress"])
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_camera_jitter_is_one_switch_seeded_and_small(scene):
+    plain = make_task(scene).build(0)
+    cam = plain.model.cam(plain.camera)
+    shaken = [make_task(scene, camera_jitter=True).build(s) for s in (0, 0, 1)]
+    pos = [ep.model.cam(ep.camera).pos.copy() for ep in shaken]
+    assert np.array_equal(pos[0], pos[1]) and not np.array_equal(pos[0], pos[2])  # seeded
+    for p in pos:
+        assert 0 < np.abs(p - cam.pos).max() <= 0.02 + 1e-12
+
+
+def test_camera_jitter_from_the_command_line_keeps_the_oracle_working():
+    cfg = load_config(["seed=0", "camera_jitter=true"])
+    r = run_episode(cfg, config_dict=to_dict(cfg)).result
+    plain = run_episode(load_config(["seed=0"])).result
+    assert r["config"]["camera_jitter"] is True
+    assert r["ground_truth"]["box"] != plain["ground_truth"]["box"]  # the view moved
+    assert r["success"], (r["failure"], r["progress"])

@@ -18,7 +18,6 @@ import hashlib
 import tempfile
 import time
 import traceback
-from pathlib import Path
 from typing import Any, Sequence
 
 from sim2d3d.sweep.config import VOLATILE_RUN_KEYS, EpisodeSpec
@@ -211,25 +210,12 @@ def run_prompts(spec: EpisodeSpec, config_hash: str) -> dict:
     t0 = time.perf_counter()
     cfg, cfg_dict = _load(spec)
     try:
-        from sim2d3d.camera import camera_intrinsics, camera_pose
-        from sim2d3d.prompts import get_preset
-        from sim2d3d.render import SceneRenderer
-        from sim2d3d.tasks.groundtruth import ground_truth
-        from sim2d3d.tasks.registry import make_task
+        from sim2d3d.pipeline import prepare
 
         W, H = int(cfg.render.width), int(cfg.render.height)
-        task = make_task(cfg.scene)
-        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
-        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows))
-        try:
-            frames = renderer.render_all(ep.data, ep.camera)
-            K = camera_intrinsics(ep.model, ep.camera, W, H)
-            T = camera_pose(ep.model, ep.data, ep.camera)
-        finally:
-            renderer.close()
-        expert = task.expert(ep)
-        gt = ground_truth(frames.seg, ep.affordance_geom_ids, expert.trace_world, K, T, (W, H))
-        prompts = get_preset(cfg.policy.preset).build(ep.instruction, frames.rgb)
+        prep = prepare(cfg)
+        prep.renderer.close()
+        prompts, gt, ep = prep.prompts, prep.ground_truth, prep.episode
     except Exception as e:  # noqa: BLE001
         record = failure_record(spec, "error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}", cfg_dict)
         record = finish_record(spec, record, config_hash)
