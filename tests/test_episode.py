@@ -2,12 +2,10 @@
 
 import json
 
-import numpy as np
 import pytest
 
 from sim2d3d.config import load_config, to_dict
 from sim2d3d.pipeline import run_episode
-from sim2d3d.report.result import write_episode
 from sim2d3d.run import main
 
 from answers import FixedAnswer, default_answer as _answer

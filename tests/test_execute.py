@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,9 +20,7 @@ from sim2d3d.robot import attach_robot, load_robot, set_home
 
 import mujoco  # noqa: E402
 
-MENAGERIE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "menagerie" / "franka_emika_panda"
-if not MENAGERIE_DIR.is_dir():
-    MENAGERIE_DIR = Path("/work/shared/menagerie/franka_emika_panda")
+from shared_paths import MENAGERIE_DIR  # noqa: E402
 KINDS = [
     "ours",
     pytest.param("menagerie", marks=pytest.mark.skipif(

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,9 +11,7 @@ from sim2d3d.robot import ROBOT_KINDS, RobotInfo, arm_qpos, attach_robot, load_r
 
 import mujoco  # noqa: E402
 
-MENAGERIE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "menagerie" / "franka_emika_panda"
-if not MENAGERIE_DIR.is_dir():
-    MENAGERIE_DIR = Path("/work/shared/menagerie/franka_emika_panda")
+from shared_paths import MENAGERIE_DIR  # noqa: E402
 HAVE_MENAGERIE = (MENAGERIE_DIR / "panda.xml").is_file()
 KINDS = [
     "ours",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,9 +11,7 @@ from sim2d3d.paths import assets_dir
 import mujoco  # noqa: E402  (after sim2d3d: it picks the GL backend first)
 
 PANDA_XML = assets_dir() / "panda" / "panda.xml"
-MENAGERIE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "menagerie" / "franka_emika_panda"
-if not MENAGERIE_DIR.is_dir():
-    MENAGERIE_DIR = Path("/work/shared/menagerie/franka_emika_panda")
+from shared_paths import MENAGERIE_DIR  # noqa: E402
 needs_menagerie = pytest.mark.skipif(
     not (MENAGERIE_DIR / "panda.xml").is_file(), reason="menagerie franka_emika_panda not present"
 )
