@@ -196,7 +196,7 @@ def test_ik_converges_and_matches_forward_kinematics(scene):
             res = ik.solve(target, quat, 0.02, pos_tol=0.0, ori_tol=0.0)
         # independent forward kinematics of the IK solution
         check.qpos[:] = d.qpos
-        check.qpos[ik.arm_qadr] = res.q_arm
+        check.qpos[ik.scene_arm_qadr] = res.q_arm
         mujoco.mj_kinematics(m, check)
         assert np.linalg.norm(check.site(info.tcp_site).xpos - target) < 1e-3
         q = np.zeros(4)
@@ -208,7 +208,7 @@ def test_ik_converges_and_matches_forward_kinematics(scene):
         delta = rng.normal(size=3)
         delta *= 1e-3 / np.linalg.norm(delta)
         res2 = ik.solve(p0 + delta, quat, 0.02, max_iters=1)
-        check.qpos[ik.arm_qadr] = res2.q_arm
+        check.qpos[ik.scene_arm_qadr] = res2.q_arm
         mujoco.mj_kinematics(m, check)
         moved = check.site(info.tcp_site).xpos - p0
         assert np.linalg.norm(moved - delta) < 2e-4
@@ -219,7 +219,7 @@ def test_ik_leaves_free_body_untouched(scene):
     adr = m.joint("box_free").qposadr[0]
     box_q = d.qpos[adr:adr + 7].copy()
     d_before = d.qpos.copy()
-    ik = TcpIK(m, info)
+    ik = TcpIK(m, info, robot_only=False)  # the freezing mechanism on the scene model itself
     ik.reset(d)
     fq = [m.joint(n).qposadr[0] for n in info.finger_joints]
     for k in range(30):
@@ -227,7 +227,7 @@ def test_ik_leaves_free_body_untouched(scene):
     assert np.array_equal(ik.q[adr:adr + 7], box_q)  # frozen exactly in the IK configuration
     assert np.array_equal(ik.q[fq], d.qpos[fq])  # fingers frozen too
     assert np.array_equal(d.qpos, d_before)  # and the simulation state was not touched
-    assert np.abs(ik.q_arm - d.qpos[ik.arm_qadr]).max() > 0.05  # while the arm did move
+    assert np.abs(ik.q_arm - d.qpos[ik.scene_arm_qadr]).max() > 0.05  # while the arm did move
     # with physics: a resting box far from the arm stays put during a plan
     r = execute(m, d, (Waypoint(np.array([0.5, -0.1, T + 0.15]), DOWN, 1.0, 0.2, 0.2),), info, ik=ik)
     assert r.status == "ok"
@@ -255,3 +255,21 @@ def test_grasp_and_lift_box(kind):
     assert np.all(d.qpos[fq] > 0.015)  # fingers stopped by the box
     assert np.linalg.norm(d.body("box").xpos[:2] - bx[:2]) < 0.01
     assert sum(w.number for w in d.warning) == 0
+
+
+def test_robot_only_ik_model_matches_ik_on_the_scene_model(scene):
+    """The default IK runs on a kinematic copy of the robot alone; it must solve the same problem."""
+    m, d, info = fresh(scene)
+    small, full = TcpIK(m, info), TcpIK(m, info, robot_only=False)
+    assert not small.on_scene_model and full.on_scene_model
+    assert small.model.nv < full.model.nv  # the free box is not in the copy
+    small.reset(d)
+    full.reset(d)
+    p0 = d.site(info.tcp_site).xpos.copy()
+    for k in range(20):  # a short path: the same IK steps on both models
+        target = p0 + np.array([0.004 * k, -0.003 * k, -0.002 * k])
+        a = small.solve(target, DOWN, 0.02)
+        b = full.solve(target, DOWN, 0.02)
+        assert a.error is None and b.error is None
+        assert np.allclose(a.q_arm, b.q_arm, atol=1e-6), (k, a.q_arm - b.q_arm)
+    assert np.allclose(small.tcp_pose()[0], full.tcp_pose()[0], atol=1e-7)

@@ -1,9 +1,10 @@
 """Differential IK for the Panda TCP: a thin wrapper over mink (daqp QP backend).
 
-The IK runs on the *scene* model (`mink.Configuration(model)` owns its own `MjData`), so its
-kinematics are exactly the simulated ones (base pose, attach prefix). Only the 7 arm joints move:
-every other DOF (fingers, free objects, other scene joints) is held exactly by a
-`mink.DofFreezingTask` passed as an equality *constraint* (the QP then solves the arm-only problem).
+By default the IK runs on a *kinematic copy of the robot alone* (same MJCF, prefix and base pose
+as in the scene, checked against the scene's TCP at build time), so its cost does not grow with the
+objects in the scene; `robot_only=False` runs it on the scene model itself. Only the 7 arm joints
+move: every other DOF (fingers, and on the scene model free objects and other joints) is held
+exactly by a `mink.DofFreezingTask` passed as an equality *constraint*.
 The IK never writes to the simulation's `MjData`; its arm state is its own (reset from the physical
 state with `reset`).
 
@@ -15,6 +16,7 @@ Tasks: `FrameTask` on the TCP site (position cost 1, orientation cost 0.5 per ra
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import NamedTuple
 
 import mink
@@ -36,9 +38,52 @@ class IKResult(NamedTuple):
     error: str | None  # None, or why the IK failed (exception text / invalid target)
 
 
+def _same_tcp(scene: mujoco.MjModel, small: mujoco.MjModel, info: RobotInfo, tol: float = 1e-9) -> bool:
+    """True when the robot-only copy puts the TCP where the scene does, at a few arm poses."""
+    ds, dm = mujoco.MjData(scene), mujoco.MjData(small)
+    qs = [scene.jnt_qposadr[scene.joint(n).id] for n in info.arm_joints]
+    qm = [small.jnt_qposadr[small.joint(n).id] for n in info.arm_joints]
+    rng = np.random.default_rng(0)
+    for q in [np.asarray(info.home_arm_qpos, float)] + [rng.uniform(-1, 1, 7) for _ in range(2)]:
+        ds.qpos[qs] = q
+        dm.qpos[qm] = q
+        mujoco.mj_kinematics(scene, ds)
+        mujoco.mj_kinematics(small, dm)
+        a, b = scene.site(info.tcp_site).id, small.site(info.tcp_site).id
+        if np.abs(ds.site_xpos[a] - dm.site_xpos[b]).max() > tol or np.abs(ds.site_xmat[a] - dm.site_xmat[b]).max() > tol:
+            return False
+    return True
+
+
 def _rot_angle(R1: np.ndarray, R2: np.ndarray) -> float:
     c = (np.trace(R1.T @ R2) - 1.0) * 0.5
     return float(np.arccos(min(1.0, max(-1.0, c))))
+
+
+@lru_cache(maxsize=16)
+def _robot_model(kind: str, source: str, prefix: str, pos: tuple, quat: tuple) -> mujoco.MjModel:
+    from sim2d3d.robot.loader import attach_robot, load_robot
+
+    robot_spec, base = load_robot(kind, source if kind != "ours" else None)
+    spec = mujoco.MjSpec()
+    attach_robot(spec, robot_spec, base, pos=pos, quat=quat, prefix=prefix)
+    return spec.compile()
+
+
+def robot_only_model(model: mujoco.MjModel, info: RobotInfo) -> mujoco.MjModel | None:
+    """The robot alone, at its base pose in `model` (a world child); None when that does not apply."""
+    root = model.body(info.root_body)
+    if int(root.parentid[0]) != 0 or not info.prefix:
+        return None
+    path = str(info.source)
+    if info.kind == "menagerie":
+        from pathlib import Path
+
+        path = str(Path(path).parent)
+    try:
+        return _robot_model(info.kind, path, info.prefix, tuple(map(float, root.pos)), tuple(map(float, root.quat)))
+    except Exception:  # noqa: BLE001 - fall back to the scene model
+        return None
 
 
 class TcpIK:
@@ -56,13 +101,26 @@ class TcpIK:
         solver: str = "daqp",
         limit_gain: float = 0.95,
         velocity_limits: tuple[float, ...] | None = PANDA_JOINT_VEL_LIMITS,
+        robot_only: bool = True,
     ):
+        scene = model
+        if robot_only:
+            small = robot_only_model(scene, info)
+            if small is not None and _same_tcp(scene, small, info):
+                model = small
         self.model = model
+        self.on_scene_model = model is scene
         self.info = info
+        robot_joints = (*info.arm_joints, *info.finger_joints)
+        self._from_scene = (
+            np.array([model.jnt_qposadr[model.joint(n).id] for n in robot_joints]),
+            np.array([scene.jnt_qposadr[scene.joint(n).id] for n in robot_joints]),
+        )
+        self.scene_arm_qadr = self._from_scene[1][: len(info.arm_joints)]  # arm qpos in the scene
         self.solver = solver
         self.site_id = model.site(info.tcp_site).id
         jids = [model.joint(n).id for n in info.arm_joints]
-        self.arm_qadr = np.array([model.jnt_qposadr[j] for j in jids])
+        self.arm_qadr = np.array([model.jnt_qposadr[j] for j in jids])  # in the IK model
         self.arm_vadr = np.array([model.jnt_dofadr[j] for j in jids])
         self.arm_lo = model.jnt_range[jids, 0] + 1e-6
         self.arm_hi = model.jnt_range[jids, 1] - 1e-6
@@ -111,7 +169,11 @@ class TcpIK:
 
     def reset(self, data: mujoco.MjData, posture_arm_q: np.ndarray | None = None) -> None:
         """Take the arm (and frozen DOFs) from the physical state; posture target = home by default."""
-        q = data.qpos.copy()
+        if self.on_scene_model:
+            q = data.qpos.copy()
+        else:
+            q = self.model.qpos0.copy()
+            q[self._from_scene[0]] = data.qpos[self._from_scene[1]]
         if len(self._other_qadr):
             q[self._other_qadr] = np.clip(q[self._other_qadr], self._other_lo, self._other_hi)
         q[self.arm_qadr] = np.clip(q[self.arm_qadr], self.arm_lo, self.arm_hi)
