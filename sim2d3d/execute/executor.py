@@ -129,7 +129,6 @@ def execute(
     dt = nsub * model.opt.timestep
 
     site = model.site(info.tcp_site).id
-    jids = [model.joint(n).id for n in info.arm_joints]
     arm_u = np.array([model.actuator(n).id for n in info.arm_actuators])
     grip_u = model.actuator(info.gripper_actuator).id
     shoulder_j = model.joint(info.arm_joints[1]).id
