@@ -23,10 +23,8 @@ import mink
 import mujoco
 import numpy as np
 
+from sim2d3d.robot.loader import JOINT_VEL_LIMITS as PANDA_JOINT_VEL_LIMITS  # noqa: F401 (re-exported)
 from sim2d3d.robot.loader import RobotInfo
-
-# Franka Emika Panda joint velocity limits [rad/s] (datasheet).
-PANDA_JOINT_VEL_LIMITS = (2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61)
 
 
 class IKResult(NamedTuple):

@@ -36,6 +36,9 @@ HOME_FINGER_QPOS = (0.04, 0.04)
 GRIPPER_CLOSED_CTRL = 0.0
 GRIPPER_OPEN_CTRL = 255.0
 DEFAULT_PREFIX = "panda/"
+JOINT_VEL_LIMITS = (2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61)  # [rad/s] Franka datasheet, joints 1-7
+REACH_RADIUS_M = 0.855  # [m] conservative reach sphere around the shoulder (joint 2)
+RETREAT_POSITION = (0.35, 0.0, 0.45)  # [m] TCP pose out of the camera's way after a skill
 
 
 class RobotInfo(NamedTuple):
@@ -55,6 +58,9 @@ class RobotInfo(NamedTuple):
     hand_body: str  # hand (prefixed)
     prefix: str  # "" before attach_robot, the attach prefix afterwards
     source: str  # path of the robot MJCF file
+    joint_vel_limits: tuple[float, ...] = JOINT_VEL_LIMITS  # [rad/s] arm joints 1-7
+    reach_radius_m: float = REACH_RADIUS_M  # [m] around the shoulder joint's anchor
+    retreat_position: tuple[float, float, float] = RETREAT_POSITION  # [m] world TCP position
 
     def with_prefix(self, prefix: str) -> "RobotInfo":
         """Same robot with `prefix` prepended to every name (applied to unprefixed names)."""
