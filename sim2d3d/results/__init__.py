@@ -1,0 +1,9 @@
+"""The episode result record and its vocabulary: failure categories and episode ids."""
+
+from sim2d3d.results.episode_id import EpisodeId
+from sim2d3d.results.failure import FAILURES, Failure
+from sim2d3d.results.jsonsafe import json_safe, round_finite
+from sim2d3d.results.record import SCHEMA, EpisodeResult, ExecutionInfo, Geometry2D, ParseInfo
+
+__all__ = ["FAILURES", "SCHEMA", "EpisodeId", "EpisodeResult", "ExecutionInfo", "Failure", "Geometry2D",
+           "ParseInfo", "json_safe", "round_finite"]

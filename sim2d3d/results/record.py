@@ -1,0 +1,157 @@
+"""`EpisodeResult`: the one record an episode produces and every later tool reads.
+
+The pipeline makes it, `result.json` and a sweep's `episodes.jsonl` hold it (`to_dict` / `to_json`),
+summaries, plots, the console report and the scoring tools read it back (`from_dict` /
+`from_json`). `SCHEMA` is bumped whenever a field changes meaning; older files still load (missing
+fields take their defaults, unknown ones are kept in `extra`, never dropped).
+
+Serialising never fails: NaN / inf anywhere become ``null`` and the field's path is added to
+`flags` as ``non_finite:<path>``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+from sim2d3d.results.episode_id import EpisodeId
+from sim2d3d.results.failure import Failure
+from sim2d3d.results.jsonsafe import json_safe
+
+SCHEMA = 1
+
+
+class ParseInfo(NamedTuple):
+    """What the parser made of the answer: its category, every problem it saw, the convention read."""
+
+    failure: str
+    failures: tuple[str, ...]
+    convention: str
+
+
+class Geometry2D(NamedTuple):
+    """A box (xyxy) and a trace ((N, 2) as lists) in `convention` (always `norm1000` in records)."""
+
+    box: list | None
+    trace: list | None
+    convention: str = "norm1000"
+
+
+class ExecutionInfo(NamedTuple):
+    """How the executed plan went: the controller's status and its step counts."""
+
+    status: str
+    sim_time_s: float
+    n_ik_solves: int
+    n_physics_steps: int
+
+
+def _nested(cls, value):
+    if value is None or isinstance(value, cls):
+        return value
+    if isinstance(value, dict):
+        known = {k: v for k, v in value.items() if k in cls._fields}
+        if "failures" in known:
+            known["failures"] = tuple(known["failures"] or ())
+        return cls(**known)
+    return cls(*value)
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """One episode's outcome, open-loop scores, execution figures and provenance.
+
+    Distances in `metrics` are in [0,1000) canonical units (the `_px` variants in pixels), lengths
+    in [m], times in [s]. A sweep fills `key` (episode key with its swept values), `sweep` (the
+    swept values), `config_hash` and `run` (volatile scheduling facts); a single run leaves them empty.
+    """
+
+    scene: str
+    seed: int
+    failure: Failure = Failure.NONE
+    failure_detail: str = ""
+    success: bool = False
+    progress: float = 0.0
+    instruction: str | None = None
+    attributes: dict = field(default_factory=dict)
+    metrics: dict = field(default_factory=dict)  # name -> value (None: not computable); see metrics.registry
+    tracking_error_mean_m: float | None = None
+    tracking_error_max_m: float | None = None
+    ik_converged_fraction: float | None = None
+    parse: ParseInfo | None = None
+    lift_flags: tuple[str, ...] = ()
+    skill_flags: tuple[str, ...] = ()
+    flags: tuple[str, ...] = ()  # record-level facts: fallbacks taken, non_finite:<path>, ...
+    answers: tuple = ()  # raw model answer texts, one per prompt (None where no answer came)
+    ground_truth: Geometry2D | None = None
+    prediction: Geometry2D | None = None
+    outcome: dict = field(default_factory=dict)  # the task's own success details
+    execution: ExecutionInfo | None = None
+    image_size: tuple[int, int] | None = None
+    versions: dict = field(default_factory=dict)
+    config: dict = field(default_factory=dict)
+    timings_s: dict = field(default_factory=dict)
+    key: str | None = None
+    sweep: dict = field(default_factory=dict)
+    config_hash: str | None = None
+    run: dict = field(default_factory=dict)
+    extra: dict = field(default_factory=dict)  # unknown fields of a newer / older file, kept as read
+    schema: int = SCHEMA
+
+    def __post_init__(self):
+        object.__setattr__(self, "failure", Failure.parse(self.failure))
+        for name in ("lift_flags", "skill_flags", "flags", "answers"):
+            object.__setattr__(self, name, tuple(getattr(self, name) or ()))
+        if self.image_size is not None:
+            object.__setattr__(self, "image_size", tuple(int(v) for v in self.image_size))
+        object.__setattr__(self, "parse", _nested(ParseInfo, self.parse))
+        object.__setattr__(self, "ground_truth", _nested(Geometry2D, self.ground_truth))
+        object.__setattr__(self, "prediction", _nested(Geometry2D, self.prediction))
+        object.__setattr__(self, "execution", _nested(ExecutionInfo, self.execution))
+
+    @property
+    def episode_id(self) -> EpisodeId:
+        return EpisodeId(self.scene, int(self.seed))
+
+    @property
+    def executed(self) -> bool:
+        """The plan was handed to the controller (it may still have failed on the way)."""
+        return self.execution is not None
+
+    def replace(self, **changes) -> "EpisodeResult":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """Strict-JSON dict (non-finite numbers are null, and listed in `flags`)."""
+        raw = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "extra"}
+        for name in ("parse", "ground_truth", "prediction", "execution"):
+            if raw[name] is not None:
+                raw[name] = raw[name]._asdict()
+        bad: list[str] = []
+        out = json_safe(raw, "", bad)
+        out.update(json_safe(self.extra, "extra", bad))
+        if bad:
+            flags = list(out["flags"]) + [f"non_finite:{p}" for p in bad if f"non_finite:{p}" not in out["flags"]]
+            out["flags"] = flags
+        return out
+
+    def to_json(self, indent: int | None = None) -> str:
+        return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "EpisodeResult":
+        """Reads a record written by any schema version; unknown keys go to `extra`."""
+        names = {f.name for f in dataclasses.fields(cls)} - {"extra"}
+        known = {k: v for k, v in data.items() if k in names}
+        extra = {k: v for k, v in data.items() if k not in names}
+        known.setdefault("schema", 0)
+        for k in ("attributes", "metrics", "outcome", "versions", "config", "timings_s", "sweep", "run"):
+            if k in known and known[k] is None:
+                known[k] = {}
+        return cls(**known, extra=extra)
+
+    @classmethod
+    def from_json(cls, text: str) -> "EpisodeResult":
+        return cls.from_dict(json.loads(text))
