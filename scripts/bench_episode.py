@@ -19,30 +19,14 @@ import mujoco
 import numpy as np
 
 from sim2d3d.config import load_config
-from sim2d3d.pipeline import run_episode
+from sim2d3d.pipeline import EpisodeHooks, run_episode
 from sim2d3d.tasks.registry import make_task
 
 
 def record_controls(cfg) -> list[np.ndarray]:
-    """Runs the episode once, recording the actuator commands of every control step."""
-    import sim2d3d.pipeline as pipeline
-
+    """Runs the episode once, recording the actuator commands of every control step (EpisodeHooks)."""
     ctrls: list[np.ndarray] = []
-    real_execute = pipeline.execute
-
-    def recording_execute(model, data, plan, info, exec_cfg, on_control_step=None, **kw):
-        def cb(m, d, t):
-            ctrls.append(d.ctrl.copy())
-            if on_control_step is not None:
-                on_control_step(m, d, t)
-
-        return real_execute(model, data, plan, info, exec_cfg, on_control_step=cb, **kw)
-
-    pipeline.execute = recording_execute
-    try:
-        run_episode(cfg)
-    finally:
-        pipeline.execute = real_execute
+    run_episode(cfg, hooks=EpisodeHooks([lambda m, d, t: ctrls.append(d.ctrl.copy())]))
     return ctrls
 
 
@@ -100,9 +84,9 @@ def main(argv: list[str]) -> None:
     cfg = load_config([f"{k}={v}" for k, v in args.items()] + ["quiet=true"])
     run_episode(cfg)  # warm-up: imports, GL context, first compile
     runs = [run_episode(cfg).result for _ in range(repeats)]
-    best = min(runs, key=lambda r: r["timings_s"]["total"])
-    t = best["timings_s"]
-    ex = best["execution"] or {"n_physics_steps": 0, "n_ik_solves": 0}
+    best = min(runs, key=lambda r: r.timings_s["total"])
+    t = best.timings_s
+    ex = best.execution._asdict() if best.execution else {"n_physics_steps": 0, "n_ik_solves": 0, "sim_time_s": None}
     fl = floor_seconds(cfg, record_controls(cfg), ex["n_ik_solves"], cfg.render.width, cfg.render.height)
     floor = sum(fl.values())
     stages = {
@@ -112,7 +96,7 @@ def main(argv: list[str]) -> None:
         "physics": t.get("physics", 0.0),
         "other": t["total"] - sum(t.get(k, 0.0) for k in ("render", "lift", "ik", "physics")),
     }
-    print(f"scene {cfg.scene} seed {cfg.seed}: success={best['success']} sim_time={best['execution'] and best['execution']['sim_time_s']} s, "
+    print(f"scene {cfg.scene} seed {cfg.seed}: success={best.success} sim_time={ex['sim_time_s']} s, "
           f"{ex['n_physics_steps']} physics steps, {ex['n_ik_solves']} IK solves (best of {repeats})")
     print(f"{'stage':10s} {'episode [ms]':>13s} {'floor [ms]':>11s} {'ratio':>6s}")
     for k, v in stages.items():

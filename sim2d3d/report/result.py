@@ -7,13 +7,16 @@ import os
 from pathlib import Path
 
 from sim2d3d.report.overlay import before_after, write_png
+from sim2d3d.results import EpisodeResult, json_safe
 
 
-def write_json_atomic(path: Path, record: dict) -> None:
-    """Writes JSON via a temporary file and rename, so a reader never sees half a file."""
+def write_json_atomic(path: Path, record) -> None:
+    """Writes a record (EpisodeResult or dict) as strict JSON via a temporary file and rename, so a
+    reader never sees half a file; non-finite numbers become null (see sim2d3d.results)."""
+    data = record.to_dict() if isinstance(record, EpisodeResult) else json_safe(record)
     tmp = path.with_suffix(path.suffix + ".tmp")
     with open(tmp, "w") as f:
-        json.dump(record, f, indent=2, sort_keys=False, allow_nan=False, default=str)
+        json.dump(data, f, indent=2, sort_keys=False, allow_nan=False)
         f.write("\n")
         f.flush()
         os.fsync(f.fileno())
@@ -27,8 +30,11 @@ def write_episode(out_dir: str | Path, output) -> dict[str, Path]:
     paths = {"prompt": out / "prompt.png", "overlay": out / "overlay.png", "result": out / "result.json"}
     write_png(paths["prompt"], output.prompt_rgb)
     r = output.result
-    title = f"{r['instruction']} | success={r['success']} progress={r['progress']:.2f} failure={r['failure']}"
-    write_png(paths["overlay"], before_after(output.prompt_rgb, output.final_rgb, title=title, **output.overlay))
+    if output.final_rgb is None:
+        raise ValueError("this episode ran with pictures=False: it has no final frame to draw")
+    title = f"{r.instruction} | success={r.success} progress={r.progress:.2f} failure={r.failure.value}"
+    overlay = output.overlay._asdict()
+    write_png(paths["overlay"], before_after(output.prompt_rgb, output.final_rgb, title=title, **overlay))
     if output.video is not None and output.video.frames:
         paths["video"] = output.video.write(out / "episode.mp4")
     write_json_atomic(paths["result"], r)

@@ -7,8 +7,9 @@ def _fmt(v, unit: str = "", digits: int = 1) -> str:
     return "n/a" if v is None else f"{v:.{digits}f}{unit}"
 
 
-def summarize(result: dict, out_dir: str) -> str:
-    """Human-readable summary of a result record."""
+def summarize(result, out_dir: str) -> str:
+    """Human-readable summary of a result record (EpisodeResult or its dict)."""
+    result = result.to_dict() if hasattr(result, "to_dict") else result
     m = result["metrics"]
     t = result["timings_s"]
     lines = [

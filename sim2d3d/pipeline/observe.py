@@ -1,0 +1,66 @@
+"""Stage 1, observe: build the seeded scene, render it, find the ground truth, make the prompts."""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from sim2d3d.camera import camera_intrinsics, camera_pose
+from sim2d3d.prompts import get_preset
+from sim2d3d.render import SceneRenderer
+from sim2d3d.tasks.groundtruth import ground_truth
+from sim2d3d.tasks.registry import make_task
+from sim2d3d.timing import StageTimer
+
+
+class Prepared(NamedTuple):
+    """An episode up to its prompts: scene, renders, camera, expert ground truth, prompts.
+
+    The caller owns `renderer` and closes it.
+    """
+
+    task: Any  # sim2d3d.tasks.Task
+    episode: Any  # sim2d3d.tasks.Episode (model, data, robot, ...)
+    renderer: SceneRenderer
+    frames: Any  # RenderOutput(rgb, depth with the robot hidden, seg)
+    K: np.ndarray  # (3, 3) intrinsics [px]
+    T_world_cam: np.ndarray  # (4, 4) camera pose, OpenCV camera axes
+    ground_truth: Any  # sim2d3d.tasks.groundtruth.GroundTruth (canonical box + trace)
+    preset: Any  # sim2d3d.prompts Preset
+    prompts: tuple
+
+    @property
+    def image_size(self) -> tuple[int, int]:
+        return int(self.renderer.width), int(self.renderer.height)
+
+
+def make_task_for(cfg):
+    """The task of `cfg.scene`, with the run-level switches (camera jitter) applied."""
+    return make_task(cfg.scene, camera_jitter=True) if cfg.camera_jitter else make_task(cfg.scene)
+
+
+def prepare(cfg, timer: StageTimer | None = None) -> Prepared:
+    """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export)."""
+    timer = timer or StageTimer()
+    W, H = int(cfg.render.width), int(cfg.render.height)
+    task = make_task_for(cfg)
+    with timer("build"):
+        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
+        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows))
+    try:
+        with timer("render"):
+            frames = renderer.render_all(ep.data, ep.camera)
+            K = camera_intrinsics(ep.model, ep.camera, W, H)
+            T_world_cam = camera_pose(ep.model, ep.data, ep.camera)
+        with timer("other"):
+            expert = task.expert(ep)
+            gt = ground_truth(frames.seg, ep.affordance_geom_ids, expert.trace_world, K, T_world_cam, (W, H))
+            if gt is None:
+                raise RuntimeError(f"{cfg.scene} seed {cfg.seed}: the affordance object is not visible")
+            preset = get_preset(cfg.policy.preset)
+            prompts = preset.build(ep.instruction, frames.rgb)
+    except BaseException:
+        renderer.close()
+        raise
+    return Prepared(task, ep, renderer, frames, K, T_world_cam, gt, preset, tuple(prompts))

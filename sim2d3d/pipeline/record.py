@@ -1,0 +1,107 @@
+"""Stage 7, score: the episode's `EpisodeResult` and the pixel geometry its overlay draws."""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+import sim2d3d
+from sim2d3d.camera import project
+from sim2d3d.metrics import iou, trace_metrics
+from sim2d3d.parsing.coords import canonical_to_pixels
+from sim2d3d.pipeline.observe import Prepared
+from sim2d3d.pipeline.stages import Steps
+from sim2d3d.results import EpisodeResult, ExecutionInfo, Failure, Geometry2D, ParseInfo, round_finite
+from sim2d3d.timing import StageTimer
+
+
+class OverlayGeometry(NamedTuple):
+    """What `report.overlay` draws, in pixels: ground truth, prediction, the executed TCP path."""
+
+    gt_box_px: np.ndarray
+    gt_trace_px: np.ndarray
+    pred_box_px: np.ndarray | None
+    pred_trace_px: np.ndarray | None
+    exec_path_px: np.ndarray | None
+
+
+def versions() -> dict:
+    """Versions of the packages whose behaviour a result depends on."""
+    try:
+        mink_version = version("mink")
+    except PackageNotFoundError:  # pragma: no cover
+        mink_version = "unknown"
+    return {"sim2d3d": sim2d3d.__version__, "mujoco": mujoco.__version__, "mink": mink_version}
+
+
+def rounded_list(x, digits: int = 4):
+    """An array as nested lists rounded to `digits` (huge values are kept, never overflowed to inf)."""
+    if x is None:
+        return None
+    a = np.asarray(x, float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.where(np.abs(a) >= 1e15, a, a.round(digits)).tolist()
+
+
+def _round(v, digits: int):
+    return None if v is None else round_finite(float(v), digits)
+
+
+def open_loop_metrics(prep: Prepared, steps: Steps) -> dict:
+    """IoU and the trace distances of the parsed answer against the ground truth."""
+    box, trace = steps.parsed.box, steps.parsed.trace
+    m = {"iou": float(iou(box, prep.ground_truth.box)) if box is not None else 0.0}
+    if trace is not None:
+        m.update(trace_metrics(trace, prep.ground_truth.trace, prep.image_size))
+    return {k: _round(v, 4) for k, v in m.items()}
+
+
+def _execution_fields(res) -> dict:
+    if res is None:
+        return {}
+    return {
+        "tracking_error_mean_m": _round(res.tracking_error_mean, 6),
+        "tracking_error_max_m": _round(res.tracking_error_max, 6),
+        "ik_converged_fraction": _round(res.ik_converged_fraction, 6),
+        "execution": ExecutionInfo(res.status, round_finite(float(res.sim_time), 4), int(res.n_ik_solves),
+                                   int(res.n_physics_steps)),
+    }
+
+
+def score(prep: Prepared, steps: Steps, timer: StageTimer, config: dict | None = None) -> EpisodeResult:
+    """The record of one episode: outcome, open-loop metrics, execution figures and provenance."""
+    ep, parsed, verdict = prep.episode, steps.parsed, steps.verdict
+    gt = prep.ground_truth
+    return EpisodeResult(
+        scene=prep.task.name, seed=int(ep.seed), instruction=ep.instruction, attributes=ep.attributes,
+        success=bool(steps.outcome.success) and verdict.failure is Failure.NONE,
+        progress=round_finite(float(steps.outcome.progress), 6),
+        failure=verdict.failure, failure_detail=verdict.detail,
+        metrics=open_loop_metrics(prep, steps),
+        parse=ParseInfo(parsed.failure, tuple(parsed.failures), parsed.convention),
+        lift_flags=tuple(steps.lift.flags) if steps.lift is not None else (),
+        skill_flags=tuple(steps.plan.flags) if steps.plan is not None else (),
+        flags=tuple(getattr(steps.execution, "flags", ()) or ()),
+        answers=steps.answers.texts,
+        ground_truth=Geometry2D(rounded_list(gt.box), rounded_list(gt.trace)),
+        prediction=Geometry2D(rounded_list(parsed.box), rounded_list(parsed.trace)),
+        outcome=steps.outcome.details, image_size=prep.image_size, versions=versions(), config=config or {},
+        timings_s={k: round(v, 4) for k, v in timer.seconds.items()} | {"total": round(timer.total, 4)},
+        **_execution_fields(steps.execution),
+    )
+
+
+def overlay_geometry(prep: Prepared, steps: Steps) -> OverlayGeometry:
+    """Ground truth, prediction and executed path in pixels, for the overlay picture."""
+    size, gt, parsed, res = prep.image_size, prep.ground_truth, steps.parsed, steps.execution
+    exec_px = project(res.tcp_path, prep.K, prep.T_world_cam)[0] if res is not None and len(res.tcp_path) else None
+    return OverlayGeometry(
+        gt_box_px=canonical_to_pixels(gt.box.reshape(2, 2), size).ravel(),
+        gt_trace_px=canonical_to_pixels(gt.trace, size),
+        pred_box_px=None if parsed.box is None else canonical_to_pixels(np.asarray(parsed.box).reshape(2, 2), size).ravel(),
+        pred_trace_px=None if parsed.trace is None else canonical_to_pixels(parsed.trace, size),
+        exec_path_px=exec_px,
+    )

@@ -1,0 +1,114 @@
+"""Stages 2-6 of an episode, each a small function with a typed output.
+
+observe (observe.py) -> answer -> parse -> lift -> plan -> act -> score (record.py).
+A stage that finds the episode cannot go on returns a `Verdict` with its failure category; the
+episode still reaches `score`, so every failure is a classified record.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+from sim2d3d.execute import ExecConfig, ExecResult, execute
+from sim2d3d.lift import CameraView, LiftResult, lift_answer
+from sim2d3d.parsing import ParsedAnswer
+from sim2d3d.pipeline.hooks import EpisodeHooks
+from sim2d3d.pipeline.observe import Prepared
+from sim2d3d.policies import ModelError, PolicyRequest
+from sim2d3d.results import EpisodeId, Failure
+from sim2d3d.skills import SkillPlan, get_skill
+from sim2d3d.timing import StageTimer
+
+
+class Answers(NamedTuple):
+    """The policy's answer text per prompt (None where it gave none) and the errors it reported."""
+
+    texts: tuple
+    errors: tuple[ModelError, ...]
+
+
+class Verdict(NamedTuple):
+    """Whether the episode goes on: `Failure.NONE`, or why not (and a human-readable detail)."""
+
+    failure: Failure = Failure.NONE
+    detail: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is Failure.NONE
+
+
+def answer(prep: Prepared, policy, eid: EpisodeId) -> Answers:
+    """Asks `policy` every prompt of the episode (the oracle also gets the ground truth)."""
+    requests = [PolicyRequest(p, prep.ground_truth, str(eid), int(eid.seed)) for p in prep.prompts]
+    raw = policy.respond(requests)
+    errors = tuple(a for a in raw if isinstance(a, ModelError))
+    return Answers(tuple(None if isinstance(a, ModelError) else a for a in raw), errors)
+
+
+def parse(prep: Prepared, answers: Answers, policy) -> ParsedAnswer:
+    """The answer texts as one canonical box + trace, by the preset's rules and the policy's options."""
+    return prep.preset.parse(list(answers.texts), prep.image_size, **getattr(policy, "parse_options", {}))
+
+
+def check_answer(answers: Answers, parsed: ParsedAnswer) -> Verdict:
+    """`model_error` when no answer came, `invalid_output` when it is not a usable box and trace."""
+    if answers.errors:
+        return Verdict(Failure.MODEL_ERROR, "; ".join(str(e) for e in answers.errors))
+    if parsed.failure != "none":
+        return Verdict(Failure.INVALID_OUTPUT, parsed.failure)
+    if parsed.box is None or parsed.trace is None:
+        return Verdict(Failure.INVALID_OUTPUT, "missing box or trace")
+    return Verdict()
+
+
+def lift(prep: Prepared, parsed: ParsedAnswer) -> LiftResult:
+    """Box and trace pixels to 3D with the depth buffer (robot hidden) and the camera."""
+    view = CameraView(prep.frames.depth, prep.K, prep.T_world_cam)
+    return lift_answer(view, parsed.box, parsed.trace)
+
+
+def plan(prep: Prepared, lifted: LiftResult) -> tuple[SkillPlan, Verdict]:
+    """The task's skill turns the lifted answer into TCP waypoints (or a planning failure)."""
+    splan = get_skill(prep.task.skill).plan(lifted, prep.task.skill_params(prep.episode))
+    if splan.failure != "none":
+        return splan, Verdict(Failure.parse(splan.failure), ",".join(splan.flags))
+    return splan, Verdict()
+
+
+def exec_config(cfg, task) -> ExecConfig:
+    """The controller settings of a run: `execution.*` and the task's time budget."""
+    return ExecConfig(control_dt=float(cfg.execution.control_dt), reach_tol=float(cfg.execution.reach_tol_m),
+                      max_time=float(task.horizon_s))
+
+
+def act(prep: Prepared, splan: SkillPlan, exec_cfg: ExecConfig, hooks: EpisodeHooks,
+        timer: StageTimer) -> tuple[ExecResult, Verdict]:
+    """mink IK and physics drive the robot along the plan; the task updates itself every step."""
+    task, ep = prep.task, prep.episode
+
+    def on_step(model, data, t):
+        task.on_control_step(ep)
+        hooks.control_step(model, data, t)
+
+    t_exec = StageTimer()
+    with t_exec("exec"):
+        res = execute(ep.model, ep.data, splan.plan, ep.robot, exec_cfg, on_control_step=on_step)
+    timer.add("ik", res.time_ik_s)
+    timer.add("physics", res.time_physics_s)
+    timer.add("other", max(t_exec.total - res.time_ik_s - res.time_physics_s, 0.0))
+    if res.status != "ok":
+        return res, Verdict(Failure.parse(res.status), f"waypoint {res.failed_waypoint}")
+    return res, Verdict()
+
+
+class Steps(NamedTuple):
+    """What the stages after observe produced (None where a stage did not run)."""
+
+    answers: Answers
+    parsed: ParsedAnswer
+    verdict: Verdict
+    lift: LiftResult | None = None
+    plan: SkillPlan | None = None
+    execution: ExecResult | None = None
+    outcome: Any = None  # sim2d3d.tasks.Outcome
