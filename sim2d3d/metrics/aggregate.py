@@ -6,10 +6,10 @@ images are handled exactly, not by scaling a number).
 
 Parse failures are aggregated two ways, always beside the failure rate:
 
-- ``counted`` (default): a failed box scores IoU 0; a failed trace scores the penalty distance
-  for DFD, HD, RMSE and endpoint: the image diagonal, ``1000 * sqrt(2)`` ~ 1414.2 units (or
-  ``sqrt(W^2 + H^2)`` pixels): the largest distance any in-image prediction can reach, so a
-  failure never scores better than the worst valid answer.
+- ``counted`` (default): a failed answer scores each metric's penalty (`registry.Metric.penalty`):
+  IoU 0 for a box; for DFD, HD, RMSE and endpoint the image diagonal, ``1000 * sqrt(2)`` ~ 1414.2
+  units (or ``sqrt(W^2 + H^2)`` pixels): the largest distance any in-image prediction can reach,
+  so a failure never scores better than the worst valid answer.
 - ``excluded``: means over parsed answers only (what the seed's trajectory evaluation did).
 
 An answer fails for a metric when its box / trace failure is not "none" (any category, value
@@ -18,78 +18,61 @@ failures such as ``out_of_range`` or ``too_many_points`` included).
 
 from __future__ import annotations
 
-import math
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
+from typing import Iterable
 
 import numpy as np
 
 from ..parsing import failures as F
-from ..parsing.coords import canonical_to_pixels
-from .box import iou
-from .trajectory import DEFAULT_RESAMPLE_N, dfd, endpoint_error, hausdorff, rmse
+from .compute import box_metrics, trace_metrics
+from .registry import DIAGONAL_CANONICAL, NEEDS, PX_SUFFIX, registered
+from .trajectory import DEFAULT_RESAMPLE_N
 
-PENALTY_CANONICAL = 1000.0 * math.sqrt(2.0)
-TRACE_KEYS = ("dfd", "hd", "rmse", "endpoint")
-IOU_THRESHOLDS = (0.5, 0.75, 0.9)
-
-
-def trace_metrics(
-    pred,
-    gt,
-    image_size: Sequence[float] | None = None,
-    *,
-    rmse_mode: str = "arclength",
-    n: int = DEFAULT_RESAMPLE_N,
-) -> dict:
-    """DFD, HD, RMSE, endpoint of canonical traces; ``*_px`` too when ``image_size`` (W, H) is given."""
-
-    def compute(p, q, suffix):
-        return {
-            f"dfd{suffix}": dfd(p, q),
-            f"hd{suffix}": hausdorff(p, q),
-            f"rmse{suffix}": rmse(p, q, rmse_mode, n),
-            f"endpoint{suffix}": endpoint_error(p, q),
-        }
-
-    pred = np.asarray(pred, dtype=float).reshape(-1, 2)
-    gt = np.asarray(gt, dtype=float).reshape(-1, 2)
-    out = compute(pred, gt, "")
-    if image_size is not None:
-        out.update(compute(canonical_to_pixels(pred, image_size), canonical_to_pixels(gt, image_size), "_px"))
-    return out
+PENALTY_CANONICAL = DIAGONAL_CANONICAL
+"""The trace-distance failure penalty in [0,1000) units (the image diagonal)."""
 
 
 @dataclass(frozen=True)
 class AnswerScore:
-    """One answer's open-loop scores against its ground truth (``None``: not applicable)."""
+    """One answer's open-loop scores against its ground truth (``None``: not applicable).
 
-    iou: float | None = None  # None: no GT box, or the box failed
-    box_failure: str | None = None  # None: no GT box
-    trace: dict | None = None  # trace_metrics(...) or None
-    trace_failure: str | None = None  # None: no GT trace
+    `box` / `trace`: metric values by name (`box_metrics` / `trace_metrics`), None when there is
+    no ground truth for it or the answer failed; `*_failure`: None when there is no ground truth.
+    """
+
+    box: dict | None = None
+    box_failure: str | None = None
+    trace: dict | None = None
+    trace_failure: str | None = None
     image_size: tuple | None = None
     failures: tuple = field(default=())
+
+    @property
+    def iou(self) -> float | None:
+        return None if self.box is None else self.box.get("iou")
+
+    def part(self, needs: str) -> tuple[dict | None, str | None]:
+        """(values, failure) of the "box" or the "trace" part."""
+        return (self.box, self.box_failure) if needs == "box" else (self.trace, self.trace_failure)
+
+
+def _failure(category: str, value) -> str:
+    return F.NO_NUMBERS if category == F.NONE and value is None else category
 
 
 def score_answer(parsed, gt_box=None, gt_trace=None, image_size=None, *, rmse_mode="arclength", n=DEFAULT_RESAMPLE_N):
     """Score a ``ParsedAnswer`` against canonical ``gt_box`` (4,) and/or ``gt_trace`` (M, 2)."""
     size = None if image_size is None else (float(image_size[0]), float(image_size[1]))
-    box_iou = box_failure = trace = trace_failure = None
+    box = box_failure = trace = trace_failure = None
     if gt_box is not None:
-        box_failure = parsed.box_failure
-        if box_failure == F.NONE and parsed.box is None:
-            box_failure = F.NO_NUMBERS
-        if box_failure == F.NONE:
-            box_iou = iou(parsed.box, gt_box)
+        box_failure = _failure(parsed.box_failure, parsed.box)
+        box = box_metrics(parsed.box, gt_box) if box_failure == F.NONE else None
     if gt_trace is not None:
-        trace_failure = parsed.trace_failure
-        if trace_failure == F.NONE and parsed.trace is None:
-            trace_failure = F.NO_NUMBERS
+        trace_failure = _failure(parsed.trace_failure, parsed.trace)
         if trace_failure == F.NONE:
             trace = trace_metrics(parsed.trace, gt_trace, size, rmse_mode=rmse_mode, n=n)
-    return AnswerScore(box_iou, box_failure, trace, trace_failure, size, tuple(parsed.failures))
+    return AnswerScore(box, box_failure, trace, trace_failure, size, tuple(parsed.failures))
 
 
 def _mean(values) -> float | None:
@@ -97,47 +80,54 @@ def _mean(values) -> float | None:
     return float(np.mean(values)) if values else None
 
 
-def _box_table(scores: list) -> dict:
-    rows = [s for s in scores if s.box_failure is not None]
-    ok = [s.iou for s in rows if s.box_failure == F.NONE]
-    counted = ok + [0.0] * (len(rows) - len(ok))
-    out = {"n": len(rows), "failures": len(rows) - len(ok)}
-    out["failure_rate"] = (out["failures"] / len(rows)) if rows else None
-    for name, vals in (("counted", counted), ("excluded", ok)):
-        t = {"iou": _mean(vals)}
-        for th in IOU_THRESHOLDS:  # accuracy as in ManipLVM-R1: IoU strictly above the threshold
-            t[f"iou@{th:g}"] = _mean(v > th for v in vals)
-        out[name] = t
-    return out
+def _column(subset: list, metric, suffix: str) -> list:
+    """The metric's values over `subset`, a failure scoring the penalty (None: not computable)."""
+    vals = []
+    for s in subset:
+        values, _ = s.part(metric.needs)
+        if values is not None:
+            vals.append(values.get(metric.name + suffix))
+        elif suffix == "":
+            vals.append(metric.penalty)
+        elif s.image_size is not None:  # the same penalty in pixels (scaled by the diagonals)
+            vals.append(metric.penalty_px(s.image_size))
+        else:
+            vals.append(None)
+    return vals
 
 
-def _trace_table(scores: list, penalty: float) -> dict:
-    rows = [s for s in scores if s.trace_failure is not None]
-    ok = [s for s in rows if s.trace_failure == F.NONE]
-    out = {"n": len(rows), "failures": len(rows) - len(ok), "penalty": penalty}
+def _means(subset: list, needs: str) -> dict:
+    """Means of every metric needing `needs` over `subset` (+ accuracy at thresholds, + "avg")."""
+    metrics = registered(needs)
+    t = {}
+    for suffix in ("", PX_SUFFIX):
+        if suffix and not any(m.pixels for m in metrics):
+            continue
+        for m in metrics:
+            if suffix and not m.pixels:
+                continue
+            vals = _column(subset, m, suffix)
+            t[m.name + suffix] = None if (not vals or any(v is None for v in vals)) else _mean(vals)
+            for th in m.thresholds if not suffix else ():
+                t[f"{m.name}@{th:g}"] = None if t[m.name] is None else _mean(m.better_than(v, th) for v in vals)
+        parts = [t[m.name + suffix] for m in metrics if m.averaged]
+        if parts:
+            t["avg" + suffix] = None if any(v is None for v in parts) else float(np.mean(parts))
+    return t
+
+
+def _section(scores: list, needs: str) -> dict:
+    rows = [s for s in scores if s.part(needs)[1] is not None]
+    ok = [s for s in rows if s.part(needs)[1] == F.NONE]
+    out = {"n": len(rows), "failures": len(rows) - len(ok),
+           "penalties": {m.name: m.penalty for m in registered(needs)}}
     out["failure_rate"] = (out["failures"] / len(rows)) if rows else None
     for name, subset in (("counted", rows), ("excluded", ok)):
-        t = {}
-        for suffix in ("", "_px"):
-            for k in TRACE_KEYS:
-                vals = []
-                for s in subset:
-                    if s.trace is not None:
-                        vals.append(s.trace.get(k + suffix))
-                    elif suffix == "":
-                        vals.append(penalty)
-                    elif s.image_size is not None:  # the same penalty in pixels (scaled by the diagonals)
-                        vals.append(penalty / math.sqrt(2.0) / 1000.0 * math.hypot(*s.image_size))
-                    else:
-                        vals.append(None)
-                t[k + suffix] = None if (not vals or any(v is None for v in vals)) else _mean(vals)
-            parts = [t[k + suffix] for k in ("dfd", "hd", "rmse")]
-            t["avg" + suffix] = None if any(v is None for v in parts) else float(np.mean(parts))
-        out[name] = t
+        out[name] = _means(subset, needs)
     return out
 
 
-def aggregate(scores: Iterable[AnswerScore], *, penalty: float = PENALTY_CANONICAL) -> dict:
+def aggregate(scores: Iterable[AnswerScore]) -> dict:
     """Table dict: ``box`` and ``trace`` sections, each with ``counted`` / ``excluded`` means."""
     scores = list(scores)
     cats = Counter()
@@ -145,9 +135,27 @@ def aggregate(scores: Iterable[AnswerScore], *, penalty: float = PENALTY_CANONIC
         for f in (s.box_failure, s.trace_failure):
             if f not in (None, F.NONE):
                 cats[f] += 1
-    return {
-        "n": len(scores),
-        "box": _box_table(scores),
-        "trace": _trace_table(scores, penalty),
-        "failure_categories": dict(sorted(cats.items())),
-    }
+    return {"n": len(scores), **{needs: _section(scores, needs) for needs in NEEDS},
+            "failure_categories": dict(sorted(cats.items()))}
+
+
+def _recorded(metrics: dict, needs: str, predicted) -> dict | None:
+    """The record's values of the metrics needing `needs` (None: not predicted, or not computable)."""
+    names = [m.name for m in registered(needs) if m.name in metrics]
+    ok = predicted is not None and names and all(metrics[k] is not None for k in names)
+    px = [k + PX_SUFFIX for k in names if k + PX_SUFFIX in metrics]
+    return {k: metrics[k] for k in names + px} if ok else None
+
+
+def result_score(result) -> AnswerScore:
+    """An `EpisodeResult`'s open-loop scores as an AnswerScore (a missing box / trace is a failure).
+
+    A failure is categorised by the parser's category, else the episode's, else "missing".
+    """
+    why = (result.parse.failure if result.parse is not None else "") or str(result.failure) or "missing"
+    why = why if why != F.NONE else "missing"
+    pred = result.prediction
+    box = _recorded(result.metrics, "box", None if pred is None else pred.box)
+    trace = _recorded(result.metrics, "trace", None if pred is None else pred.trace)
+    return AnswerScore(box, F.NONE if box is not None else why, trace, F.NONE if trace is not None else why,
+                       result.image_size)
