@@ -54,8 +54,10 @@ def _rec(key, scene="a", success=True, failure="none", dfd=10.0, iou=0.8, noise=
         metrics["iou"] = iou
     return {"key": key, "scene": scene, "seed": 0, "sweep": {"policy.noise_px": noise}, "success": success,
             "progress": 1.0 if success else 0.0, "failure": failure, "metrics": metrics,
-            "prediction": {"box": [0, 0, 1, 1] if iou is not None else None, "trace": None},
-            "parse": {"failure": "none" if dfd is not None else "no_numbers"}, "image_size": [640, 480],
+            "prediction": {"box": [0, 0, 1, 1] if iou is not None else None,
+                           "trace": [[0, 0], [1, 1]] if dfd is not None else None},
+            "parse": {"failure": "none" if dfd is not None else "no_numbers", "failures": [], "convention": "norm1000"},
+            "image_size": [640, 480],
             "ik_converged_fraction": 1.0 if failure == "none" else None, "timings_s": {"total": 0.5}}
 
 

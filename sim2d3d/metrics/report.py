@@ -44,7 +44,7 @@ def _f(v, pct: bool = False) -> str:
     return f"{100.0 * v:.2f}" if pct else f"{v:.2f}"
 
 
-def _penalties() -> str:
+def penalty_summary() -> str:
     """ "IoU 0, DFD/HD/RMSE/endpoint 1414.2 (the image diagonal)" from the registry."""
     parts = []
     for (penalty, unit), group in groupby(registered(), key=lambda m: (m.penalty, m.unit)):
@@ -68,7 +68,7 @@ def format_table(agg: dict, *, rmse_desc: str = "arc-length resampled to 20 poin
     cols = columns()
     lines = [
         f"answers: {agg['n']}  (box scored: {box['n']}, trace scored: {trace['n']})",
-        f"RMSE: {rmse_desc}. Counted: a failure scores {_penalties()}; excluded: failures left out of the means.",
+        f"RMSE: {rmse_desc}. Counted: a failure scores {penalty_summary()}; excluded: failures left out of the means.",
         f"{'':<20}" + "".join(f"{c.header:>10}" for c in cols),
     ]
     for variant in ("counted", "excluded"):

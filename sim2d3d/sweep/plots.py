@@ -17,9 +17,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from sim2d3d.sweep.stats import point_biserial, spearman, wilson_interval
-from sim2d3d.sweep.summary import ALL, METRICS
-
-LABELS = {"iou": "IoU", "dfd": "DFD [0,1000)", "hd": "HD [0,1000)", "rmse": "RMSE [0,1000)", "endpoint": "endpoint [0,1000)"}
+from sim2d3d.metrics.registry import METRICS
+from sim2d3d.sweep.summary import ALL, as_results, metric_names, metric_pairs
 
 
 def _save(fig: Figure, path: Path) -> Path:
@@ -32,7 +31,7 @@ def _save(fig: Figure, path: Path) -> Path:
 
 def _rate_ci(records) -> tuple[float, float, float]:
     n = len(records)
-    k = sum(1 for r in records if r.get("success"))
+    k = sum(1 for r in records if r.success)
     lo, hi = wilson_interval(k, n)
     return (k / n if n else np.nan), lo, hi
 
@@ -81,17 +80,17 @@ def plot_success_by_scene(path: Path, rows: list[dict], swept_keys: Sequence[str
     return _save(fig, path)
 
 
-def plot_success_vs_value(path: Path, records: list[dict], key: str) -> Path:
+def plot_success_vs_value(path: Path, records: list, key: str) -> Path:
     fig = Figure(figsize=(6.0, 4.0))
     ax = fig.add_subplot()
-    scenes = sorted({r["scene"] for r in records})
-    series = [(s, [r for r in records if r["scene"] == s]) for s in scenes]
+    scenes = sorted({r.scene for r in records})
+    series = [(s, [r for r in records if r.scene == s]) for s in scenes]
     if len(scenes) > 1:
         series.append(("all scenes", records))
     for name, rs in series:
-        xs = sorted({(r.get("sweep") or {}).get(key) for r in rs})
+        xs = sorted({r.sweep.get(key) for r in rs})
         xs = [x for x in xs if _is_number(x)]
-        stats = [_rate_ci([r for r in rs if (r.get("sweep") or {}).get(key) == x]) for x in xs]
+        stats = [_rate_ci([r for r in rs if r.sweep.get(key) == x]) for x in xs]
         y = np.array([s[0] for s in stats])
         lw = 2.5 if name == "all scenes" else 1.5
         ax.plot(xs, y, "o-", lw=lw, label=name)
@@ -111,14 +110,15 @@ def _bins(values: np.ndarray, n_bins: int) -> np.ndarray:
     return edges
 
 
-def plot_success_vs_metrics(path: Path, records: list[dict]) -> Path:
-    fig = Figure(figsize=(3.2 * len(METRICS), 3.4))
-    for i, m in enumerate(METRICS):
-        ax = fig.add_subplot(1, len(METRICS), i + 1)
-        pairs = [(float(r["metrics"][m]), bool(r.get("success"))) for r in records
-                 if (r.get("metrics") or {}).get(m) is not None and np.isfinite(float(r["metrics"][m]))]
+def plot_success_vs_metrics(path: Path, records: list) -> Path:
+    names = metric_names()
+    fig = Figure(figsize=(3.2 * len(names), 3.4))
+    for i, m in enumerate(names):
+        ax = fig.add_subplot(1, len(names), i + 1)
+        label = METRICS[m].axis_label
+        pairs = [(v, s) for s, v in metric_pairs(records, m)]
         if not pairs:
-            ax.set_title(f"{LABELS[m]}: no data", fontsize=8)
+            ax.set_title(f"{label}: no data", fontsize=8)
             continue
         v = np.array([p[0] for p in pairs])
         s = np.array([p[1] for p in pairs])
@@ -141,20 +141,22 @@ def plot_success_vs_metrics(path: Path, records: list[dict]) -> Path:
         ax.scatter(v, s.astype(float) + np.random.default_rng(0).uniform(-0.03, 0.03, len(v)), s=4, alpha=0.25, c="gray")
         pb, sp = point_biserial(s, v), spearman(v, s)
         fmt = lambda c: "n/a" if c.r is None else f"{c.r:+.2f}"  # noqa: E731
-        ax.set_title(f"{LABELS[m]}\nr_pb {fmt(pb)}  rho {fmt(sp)}  (n={len(v)})", fontsize=8)
+        ax.set_title(f"{label}\nr_pb {fmt(pb)}  rho {fmt(sp)}  (n={len(v)})", fontsize=8)
         ax.set_ylim(-0.08, 1.08)
-        ax.set_xlabel(LABELS[m], fontsize=8)
+        ax.set_xlabel(label, fontsize=8)
         if i == 0:
             ax.set_ylabel("success rate (binned, 95% CI)")
     fig.suptitle("Does the open-loop metric predict success? (parsed answers)", fontsize=9, y=1.06)
     return _save(fig, path)
 
 
-def write_plots(out: Path, records: list[dict], rows: list[dict], swept_keys: Sequence[str]) -> list[Path]:
+def write_plots(out: Path, records: list, rows: list[dict], swept_keys: Sequence[str]) -> list[Path]:
+    """Every plot of the module docstring for `EpisodeResult`s (dicts read with `from_dict`) and summary rows."""
     out = Path(out)
+    records = as_results(records)
     paths = [plot_success_by_scene(out / "success_by_scene.png", rows, swept_keys)]
     for k in swept_keys:
-        vals = {(r.get("sweep") or {}).get(k) for r in records}
+        vals = {r.sweep.get(k) for r in records}
         if len(vals) > 1 and all(_is_number(v) for v in vals):
             paths.append(plot_success_vs_value(out / f"success_vs_{k}.png", records, k))
     paths.append(plot_success_vs_metrics(out / "success_vs_metrics.png", records))

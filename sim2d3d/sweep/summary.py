@@ -1,15 +1,17 @@
-"""Tables of a sweep (summary.csv, summary.md, correlations.csv) from its records.
+"""Tables of a sweep (summary.csv, summary.md, correlations.csv) from its `EpisodeResult`s.
 
 Per scene and swept value: episodes, success rate with its Wilson 95% interval, mean progress,
-IoU and DFD / HD / RMSE / endpoint ([0,1000) units) aggregated by :mod:`sim2d3d.metrics.aggregate`
-with failures *counted* (a failed box scores IoU 0, a failed or missing trace the penalty
-distance, the image diagonal 1414.2), failure categories (counts), IK convergence (mean fraction
-of converged IK solves over the episodes that executed), plus "all scenes" rows per swept value and
-an overall row.
+every registered open-loop metric (:mod:`sim2d3d.metrics.registry`: IoU, DFD / HD / RMSE /
+endpoint in [0,1000) units) aggregated by :mod:`sim2d3d.metrics.aggregate` with failures
+*counted* (a failed answer scores the metric's penalty: IoU 0, the image diagonal 1414.2 for
+distances), failure categories (counts), IK convergence (mean fraction of converged IK solves over
+the episodes that executed), plus "all scenes" rows per swept value and an overall row.
 
 Correlation of each open-loop metric with success (point-biserial r and Spearman rho, with
 p-values) is computed over the episodes whose answer has that metric (parsed answers): does a
 better DFD mean a higher chance of success?
+
+Dict records (older callers, `episodes.jsonl` lines) are read once with `EpisodeResult.from_dict`.
 """
 
 from __future__ import annotations
@@ -24,81 +26,65 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from sim2d3d.metrics.aggregate import AnswerScore, aggregate
+from sim2d3d.metrics.aggregate import aggregate, result_score
+from sim2d3d.metrics.registry import BETTER, CANONICAL, RATIO, registered
+from sim2d3d.metrics.report import penalty_summary
+from sim2d3d.results import FAILURES, EpisodeResult
 from sim2d3d.sweep.stats import point_biserial, spearman, wilson_interval
 
 ALL = "ALL"
-METRICS = ("iou", "dfd", "hd", "rmse", "endpoint")
-TRACE_KEYS = ("dfd", "hd", "rmse", "endpoint")
-KNOWN_FAILURES = ("none", "invalid_output", "unreachable", "ik_failure", "unstable", "timeout", "model_error", "error")
 
 
-def answer_score(r: dict) -> AnswerScore:
-    """The record's open-loop scores as an AnswerScore (missing box / trace: a failure)."""
-    m = r.get("metrics") or {}
-    pred = r.get("prediction") or {}
-    size = tuple(r["image_size"]) if r.get("image_size") else None
-    why = (r.get("parse") or {}).get("failure") or r.get("failure") or "missing"
-    why = why if why != "none" else "missing"
-    box_ok = m.get("iou") is not None and pred.get("box") is not None
-    trace_ok = all(m.get(k) is not None for k in TRACE_KEYS)
-    trace = None
-    if trace_ok:
-        trace = {k: m.get(k) for k in m if k.split("_")[0] in TRACE_KEYS}
-    return AnswerScore(
-        iou=m.get("iou") if box_ok else None,
-        box_failure="none" if box_ok else why,
-        trace=trace,
-        trace_failure="none" if trace_ok else why,
-        image_size=size,
-    )
+def as_results(records: Iterable) -> list[EpisodeResult]:
+    """`EpisodeResult`s as they are; dict records (older callers, files) read once with `from_dict`."""
+    return [r if isinstance(r, EpisodeResult) else EpisodeResult.from_dict(r) for r in records]
 
 
-def _sweep_values(r: dict, swept_keys: Sequence[str]) -> tuple:
-    sw = r.get("sweep") or {}
-    return tuple(sw.get(k) for k in swept_keys)
+def _sweep_values(r: EpisodeResult, swept_keys: Sequence[str]) -> tuple:
+    return tuple(r.sweep.get(k) for k in swept_keys)
 
 
 def _sort_key(v):
     return (0, v, "") if isinstance(v, (int, float)) and not isinstance(v, bool) else (1, 0, str(v))
 
 
-def group_row(records: list[dict]) -> dict:
+def metric_names() -> list[str]:
+    """The registered open-loop metrics, box ones first (the summary's metric columns)."""
+    return [m.name for needs in ("box", "trace") for m in registered(needs)]
+
+
+def group_row(records: list[EpisodeResult]) -> dict:
+    """Success (Wilson 95% CI), progress, metric means with failures counted, IK, timing, failures."""
     n = len(records)
-    k = sum(1 for r in records if r.get("success"))
+    k = sum(1 for r in records if r.success)
     lo, hi = wilson_interval(k, n)
-    agg = aggregate(answer_score(r) for r in records)
-    counted_box, counted_trace = agg["box"]["counted"], agg["trace"]["counted"]
-    ik = [r["ik_converged_fraction"] for r in records if r.get("ik_converged_fraction") is not None]
-    times = [r["timings_s"]["total"] for r in records if (r.get("timings_s") or {}).get("total") is not None]
+    agg = aggregate(result_score(r) for r in records)
+    ik = [r.ik_converged_fraction for r in records if r.ik_converged_fraction is not None]
+    times = [r.timings_s["total"] for r in records if r.timings_s.get("total") is not None]
     row = {
         "episodes": n,
         "successes": k,
         "success_rate": k / n if n else None,
         "success_ci_low": lo,
         "success_ci_high": hi,
-        "progress_mean": float(np.mean([r.get("progress") or 0.0 for r in records])) if n else None,
-        "iou": counted_box["iou"],
-        "dfd": counted_trace["dfd"],
-        "hd": counted_trace["hd"],
-        "rmse": counted_trace["rmse"],
-        "endpoint": counted_trace["endpoint"],
+        "progress_mean": float(np.mean([r.progress or 0.0 for r in records])) if n else None,
+        **{m.name: agg[needs]["counted"][m.name] for needs in ("box", "trace") for m in registered(needs)},
         "answer_failure_rate": agg["trace"]["failure_rate"],
         "ik_converged_rate": float(np.mean(ik)) if ik else None,
         "executed": len(ik),
         "episode_s_mean": float(np.mean(times)) if times else None,
     }
-    row["failures"] = dict(Counter(r.get("failure", "error") for r in records))
+    row["failures"] = dict(Counter(r.failure.value for r in records))
     return row
 
 
-def summary_rows(records: Iterable[dict], swept_keys: Sequence[str] = ()) -> list[dict]:
+def summary_rows(records: Iterable, swept_keys: Sequence[str] = ()) -> list[dict]:
     """Rows per (scene, swept values), per swept values over all scenes (when >1 scene), overall."""
-    records = list(records)
+    records = as_results(records)
     swept_keys = tuple(swept_keys)
     groups: dict[tuple, list] = {}
     for r in records:
-        groups.setdefault((r["scene"],) + _sweep_values(r, swept_keys), []).append(r)
+        groups.setdefault((r.scene,) + _sweep_values(r, swept_keys), []).append(r)
     scenes = sorted({g[0] for g in groups})
     combos = sorted({g[1:] for g in groups}, key=lambda c: [_sort_key(v) for v in c])
     rows = []
@@ -117,22 +103,31 @@ def summary_rows(records: Iterable[dict], swept_keys: Sequence[str] = ()) -> lis
 
 def failure_columns(rows: list[dict]) -> list[str]:
     seen = {c for r in rows for c in r["failures"]}
-    return [c for c in KNOWN_FAILURES if c in seen] + sorted(seen - set(KNOWN_FAILURES))
+    return [c for c in FAILURES if c in seen] + sorted(seen - set(FAILURES))
 
 
-def correlations(records: Iterable[dict], by_scene: bool = True) -> list[dict]:
+def metric_pairs(records: Sequence[EpisodeResult], name: str) -> list[tuple[bool, float]]:
+    """(success, value) of the episodes whose record has a finite value of metric `name`."""
+    pairs = []
+    for r in records:
+        v = r.metrics.get(name)
+        if v is not None and math.isfinite(float(v)):
+            pairs.append((bool(r.success), float(v)))
+    return pairs
+
+
+def correlations(records: Iterable, by_scene: bool = True) -> list[dict]:
     """Point-biserial and Spearman correlation of each metric with success (parsed answers only)."""
-    records = list(records)
+    records = as_results(records)
     scopes = [(ALL, records)]
     if by_scene:
-        scenes = sorted({r["scene"] for r in records})
+        scenes = sorted({r.scene for r in records})
         if len(scenes) > 1:
-            scopes += [(s, [r for r in records if r["scene"] == s]) for s in scenes]
+            scopes += [(s, [r for r in records if r.scene == s]) for s in scenes]
     out = []
     for scope, rs in scopes:
-        for m in METRICS:
-            pairs = [(bool(r.get("success")), float(r["metrics"][m])) for r in rs
-                     if (r.get("metrics") or {}).get(m) is not None and math.isfinite(float(r["metrics"][m]))]
+        for m in metric_names():
+            pairs = metric_pairs(rs, m)
             succ = [p[0] for p in pairs]
             vals = [p[1] for p in pairs]
             pb = point_biserial(succ, vals)
@@ -155,8 +150,7 @@ def _fmt(v, digits=4) -> str:
 def _flat(rows: list[dict], swept_keys: Sequence[str]) -> tuple[list[str], list[list]]:
     fcols = failure_columns(rows)
     base = ["scene", *swept_keys, "episodes", "successes", "success_rate", "success_ci_low", "success_ci_high",
-            "progress_mean", "iou", "dfd", "hd", "rmse", "endpoint", "answer_failure_rate", "ik_converged_rate",
-            "executed", "episode_s_mean"]
+            "progress_mean", *metric_names(), "answer_failure_rate", "ik_converged_rate", "executed", "episode_s_mean"]
     header = base + [f"fail_{c}" for c in fcols]
     table = [[r.get(c) for c in base] + [r["failures"].get(c, 0) for c in fcols] for r in rows]
     return header, table
@@ -173,14 +167,18 @@ def write_csv(path: Path, header: list[str], table: list[list]) -> None:
     tmp.replace(path)
 
 
-def markdown(rows: list[dict], corr: list[dict], swept_keys: Sequence[str], plots: Sequence[str],
-             samples: Sequence[str]) -> str:
+def _md_metrics() -> list[tuple[str, str, int]]:
+    """(row key, column header, decimals) of the metric columns of summary.md."""
+    return [(m.name, m.label, 3 if m.unit == RATIO else 1) for needs in ("box", "trace") for m in registered(needs)]
+
+
+def _md_rows(rows: list[dict], swept_keys: Sequence[str]) -> list[str]:
     fcols = failure_columns(rows)
-    head = ["scene", *swept_keys, "n", "success [95% CI]", "progress", "IoU", "DFD", "HD", "RMSE", "IK conv.",
-            "failures"]
+    mcols = _md_metrics()
+    head = ["scene", *swept_keys, "n", "success [95% CI]", "progress", *(h for _, h, _ in mcols), "IK conv.", "failures"]
     lines = ["# Sweep summary", "",
-             "Success rate with its Wilson 95% interval; IoU and DFD/HD/RMSE ([0,1000) units) are means with "
-             "failures counted (IoU 0, penalty distance 1414.2); IK conv. is the mean fraction of converged IK "
+             f"Success rate with its Wilson 95% interval; the open-loop metrics ({CANONICAL} units for distances) "
+             f"are means with failures counted: a failure scores {penalty_summary()}; IK conv. is the mean fraction of converged IK "
              "solves over executed episodes.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
@@ -188,23 +186,36 @@ def markdown(rows: list[dict], corr: list[dict], swept_keys: Sequence[str], plot
               if r["episodes"] else "")
         fails = ", ".join(f"{c} {r['failures'][c]}" for c in fcols if c != "none" and r["failures"].get(c))
         cells = [f"**{r['scene']}**" if r["scene"] == ALL else r["scene"], *[_fmt(r.get(k)) for k in swept_keys],
-                 str(r["episodes"]), ci, _fmt(r["progress_mean"], 3), _fmt(r["iou"], 3), _fmt(r["dfd"], 1),
-                 _fmt(r["hd"], 1), _fmt(r["rmse"], 1),
+                 str(r["episodes"]), ci, _fmt(r["progress_mean"], 3), *(_fmt(r[k], d) for k, _, d in mcols),
                  "" if r["ik_converged_rate"] is None else f"{100 * r['ik_converged_rate']:.1f}%", fails or "-"]
         lines.append("| " + " | ".join(cells) + " |")
-    if corr:
-        lines += ["", "## Does the open-loop metric predict success?", "",
-                  "Over episodes whose answer has the metric (parsed answers). Point-biserial r (Pearson of "
-                  "success 0/1 with the metric) and Spearman rho; lower distances should mean success, i.e. "
-                  "negative correlations for DFD/HD/RMSE/endpoint, positive for IoU.", "",
-                  "| scope | metric | n | success | point-biserial r (p) | Spearman rho (p) |", "|---|---|---|---|---|---|"]
-        for c in corr:
-            def rp(r, p):
-                return "n/a" if r is None else f"{r:+.3f} ({p:.2g})"
+    return lines
 
-            sr = "" if c["success_rate"] is None else f"{100 * c['success_rate']:.1f}%"
-            lines.append(f"| {c['scope']} | {c['metric']} | {c['n']} | {sr} | "
-                         f"{rp(c['point_biserial_r'], c['point_biserial_p'])} | {rp(c['spearman_rho'], c['spearman_p'])} |")
+
+def _md_correlations(corr: list[dict]) -> list[str]:
+    def rp(r, p):
+        return "n/a" if r is None else f"{r:+.3f} ({p:.2g})"
+
+    signs = "; ".join(f"{'negative' if b == 'lower' else 'positive'} for "
+                      + "/".join(m.label for m in registered() if m.better == b)
+                      for b in BETTER if any(m.better == b for m in registered()))
+    lines = ["", "## Does the open-loop metric predict success?", "",
+             "Over episodes whose answer has the metric (parsed answers). Point-biserial r (Pearson of "
+             "success 0/1 with the metric) and Spearman rho; a better metric should mean success, i.e. "
+             f"{signs}.", "",
+             "| scope | metric | n | success | point-biserial r (p) | Spearman rho (p) |", "|---|---|---|---|---|---|"]
+    for c in corr:
+        sr = "" if c["success_rate"] is None else f"{100 * c['success_rate']:.1f}%"
+        lines.append(f"| {c['scope']} | {c['metric']} | {c['n']} | {sr} | "
+                     f"{rp(c['point_biserial_r'], c['point_biserial_p'])} | {rp(c['spearman_rho'], c['spearman_p'])} |")
+    return lines
+
+
+def markdown(rows: list[dict], corr: list[dict], swept_keys: Sequence[str], plots: Sequence[str],
+             samples: Sequence[str]) -> str:
+    lines = _md_rows(rows, swept_keys)
+    if corr:
+        lines += _md_correlations(corr)
     if plots:
         lines += ["", "## Plots", ""] + [f"![{p}]({p})" for p in plots]
     if samples:
@@ -212,10 +223,22 @@ def markdown(rows: list[dict], corr: list[dict], swept_keys: Sequence[str], plot
     return "\n".join(lines) + "\n"
 
 
-def write_summaries(out_dir, records: Iterable[dict], swept_keys: Sequence[str] = (), plots: bool = True) -> dict:
-    """Writes summary.csv, summary.md, correlations.csv (and the plots); returns their paths."""
+def _write_plots(out: Path, records: list[EpisodeResult], rows: list[dict], swept_keys: Sequence[str]) -> list[Path]:
+    from sim2d3d.sweep.plots import write_plots
+
+    try:
+        return write_plots(out, records, rows, swept_keys)
+    except Exception as e:  # noqa: BLE001 - a plot never costs the tables
+        import warnings
+
+        warnings.warn(f"sweep plots failed: {type(e).__name__}: {e}", RuntimeWarning, stacklevel=3)
+        return []
+
+
+def write_summaries(out_dir, records: Iterable, swept_keys: Sequence[str] = (), plots: bool = True) -> dict:
+    """Writes summary.csv, summary.md, correlations.csv (and the plots) of `EpisodeResult`s; returns their paths."""
     out = Path(out_dir)
-    records = sorted(records, key=lambda r: r["key"])
+    records = sorted(as_results(records), key=lambda r: r.key if r.key is not None else str(r.episode_id))
     rows = summary_rows(records, swept_keys)
     corr = correlations(records)
     header, table = _flat(rows, swept_keys)
@@ -223,17 +246,8 @@ def write_summaries(out_dir, records: Iterable[dict], swept_keys: Sequence[str] 
     write_csv(paths["summary_csv"], header, table)
     ch = ["scope", "metric", "n", "success_rate", "point_biserial_r", "point_biserial_p", "spearman_rho", "spearman_p"]
     write_csv(paths["correlations"], ch, [[c[k] for k in ch] for c in corr])
-    plot_files = []
-    if plots and records:
-        from sim2d3d.sweep.plots import write_plots
-
-        try:
-            plot_files = write_plots(out, records, rows, swept_keys)
-        except Exception as e:  # noqa: BLE001 - a plot never costs the tables
-            import warnings
-
-            warnings.warn(f"sweep plots failed: {type(e).__name__}: {e}", RuntimeWarning, stacklevel=2)
-        paths.update({p.stem: p for p in plot_files})
+    plot_files = _write_plots(out, records, rows, swept_keys) if plots and records else []
+    paths.update({p.stem: p for p in plot_files})
     samples = sorted(p.parent.name for p in (out / "episodes").glob("*/overlay.png"))
     md = markdown(rows, corr, swept_keys, [p.name for p in plot_files], samples)
     tmp = paths["summary_md"].with_name("summary.md.tmp")
