@@ -1,29 +1,41 @@
-"""One-screen console summary of an episode."""
+"""One-screen console summary of an episode (its metrics listed from the metric registry)."""
 
 from __future__ import annotations
+
+from sim2d3d.metrics.registry import CANONICAL, PX_SUFFIX, RATIO, registered
+from sim2d3d.results import EpisodeResult
 
 
 def _fmt(v, unit: str = "", digits: int = 1) -> str:
     return "n/a" if v is None else f"{v:.{digits}f}{unit}"
 
 
-def summarize(result, out_dir: str) -> str:
-    """Human-readable summary of a result record (EpisodeResult or its dict)."""
-    result = result.to_dict() if hasattr(result, "to_dict") else result
-    m = result["metrics"]
-    t = result["timings_s"]
+def _mm(v_m) -> str:
+    return _fmt(None if v_m is None else 1000 * v_m, " mm")
+
+
+def metric_lines(metrics: dict) -> list[str]:
+    """One line per ratio metric (IoU), one line for every distance in [0,1000) units and in pixels."""
+    lines = [f"{m.label:<10} {_fmt(metrics.get(m.name), '', 3)}" for m in registered() if m.unit == RATIO]
+    dist = [m for m in registered() if m.unit == CANONICAL]
+    if dist:
+        lines.append(" / ".join(m.label for m in dist) + f"  {CANONICAL}: "
+                     + " / ".join(_fmt(metrics.get(m.name)) for m in dist)
+                     + "   px: " + " / ".join(_fmt(metrics.get(m.name + PX_SUFFIX)) for m in dist))
+    return lines
+
+
+def summarize(result: EpisodeResult | dict, out_dir: str) -> str:
+    """Human-readable summary of a result record (a dict is read with `EpisodeResult.from_dict`)."""
+    r = result if isinstance(result, EpisodeResult) else EpisodeResult.from_dict(result)
+    detail = f" ({r.failure_detail})" if r.failure_detail else ""
     lines = [
-        f"scene      {result['scene']}  seed {result['seed']}",
-        f"instruction {result['instruction']!r}",
-        f"success    {'YES' if result['success'] else 'no'}   progress {result['progress']:.2f}   "
-        f"failure {result['failure']}{(' (' + result['failure_detail'] + ')') if result['failure_detail'] else ''}",
-        f"IoU        {_fmt(m.get('iou'), '', 3)}",
-        f"DFD / HD / RMSE  [0,1000): {_fmt(m.get('dfd'))} / {_fmt(m.get('hd'))} / {_fmt(m.get('rmse'))}"
-        f"   px: {_fmt(m.get('dfd_px'))} / {_fmt(m.get('hd_px'))} / {_fmt(m.get('rmse_px'))}",
-        f"endpoint   {_fmt(m.get('endpoint'))} [0,1000)  {_fmt(m.get('endpoint_px'))} px",
-        f"tracking   mean {_fmt(None if result['tracking_error_mean_m'] is None else 1000 * result['tracking_error_mean_m'], ' mm')}"
-        f"   max {_fmt(None if result['tracking_error_max_m'] is None else 1000 * result['tracking_error_max_m'], ' mm')}",
-        "timings    " + "  ".join(f"{k} {v * 1000:.0f} ms" for k, v in t.items()),
+        f"scene      {r.scene}  seed {r.seed}",
+        f"instruction {r.instruction!r}",
+        f"success    {'YES' if r.success else 'no'}   progress {r.progress:.2f}   failure {r.failure}{detail}",
+        *metric_lines(r.metrics),
+        f"tracking   mean {_mm(r.tracking_error_mean_m)}   max {_mm(r.tracking_error_max_m)}",
+        "timings    " + "  ".join(f"{k} {v * 1000:.0f} ms" for k, v in r.timings_s.items()),
         f"output     {out_dir}",
     ]
     return "\n".join(lines)
