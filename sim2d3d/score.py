@@ -1,7 +1,8 @@
 """Score a predictions file offline: ``python -m sim2d3d.score FILE.jsonl [options]``.
 
-Prints the paper-style table (IoU, IoU@0.5, DFD, HD, RMSE, Avg, endpoint) with parse failures
-counted and excluded, in [0,1000) units and pixels, and the failure rates.
+Prints the paper-style table (IoU, IoU@0.5, DFD, HD, RMSE, Avg, endpoint: the metrics registered in
+``sim2d3d.metrics.registry``) with parse failures counted and excluded, in [0,1000) units and
+pixels, and the failure rates.
 
 One JSON object per line; fields (first name found wins):
 

@@ -1,5 +1,6 @@
 """Metrics against independent computations: brute force, scipy, rasterization, hand cases."""
 
+import json
 import math
 
 import numpy as np
@@ -9,21 +10,30 @@ from hypothesis import strategies as st
 from scipy.spatial.distance import directed_hausdorff as scipy_directed
 
 from sim2d3d.metrics import (
+    METRICS,
     PENALTY_CANONICAL,
+    Metric,
     aggregate,
     box_from_xywh,
     dfd,
     directed_hausdorff,
     endpoint_error,
+    episode_metrics,
     format_table,
     hausdorff,
     iou,
+    register,
+    registered,
     resample_arclength,
+    result_score,
     rmse,
     score_answer,
     trace_metrics,
+    unregister,
 )
+from sim2d3d.metrics.registry import BETTER, CANONICAL, DIAGONAL_CANONICAL
 from sim2d3d.parsing import parse_answer
+from sim2d3d.results import EpisodeResult, Geometry2D, ParseInfo
 
 PROP = settings(max_examples=200, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -266,3 +276,126 @@ def test_value_failures_count_as_failures():
     s = score_answer(parse_answer("[[1, 2], [3, 4]]", want="trace"), gt_trace=[[1, 2], [3, 4], [5, 6]])
     assert s.trace_failure == "too_few_points" and s.trace is None
     assert aggregate([s])["trace"]["counted"]["dfd"] == pytest.approx(PENALTY_CANONICAL)
+
+
+# --- registry ---------------------------------------------------------------------------------
+DIRECT = {"iou": iou, "dfd": dfd, "hd": hausdorff, "rmse": rmse, "endpoint": endpoint_error}
+
+
+def test_registry_invariants():
+    assert [m.name for m in registered()] == list(DIRECT)  # a new metric needs its direct check here
+    rng = np.random.default_rng(3)
+    for m in registered():
+        assert math.isfinite(m.penalty) and m.better in BETTER and m.needs in ("box", "trace")
+        for _ in range(30):
+            shape = (4,) if m.needs == "box" else (int(rng.integers(1, 6)), 2)
+            p, q = rng.uniform(0, 1000, shape), rng.uniform(0, 1000, (4,) if m.needs == "box" else (3, 2))
+            v = m(p, q)
+            assert v == DIRECT[m.name](p, q)
+            # a failure never scores better than a valid in-image answer
+            assert v >= m.penalty if m.better == "higher" else v <= m.penalty
+    assert METRICS["dfd"].penalty_px((640, 480)) == pytest.approx(800.0)  # the pixel diagonal
+    assert METRICS["iou"].penalty_px((640, 480)) == 0.0 and not METRICS["iou"].pixels
+    p, q = rng.uniform(0, 1000, (5, 2)), rng.uniform(0, 1000, (7, 2))
+    assert METRICS["rmse"](p, q, rmse_mode="truncate", n=7) == rmse(p, q, "truncate")
+    with pytest.raises(ValueError, match="already registered"):
+        register(METRICS["dfd"])
+
+
+@pytest.mark.parametrize("bad, match", [({"unit": "mm"}, "unit"), ({"better": "up"}, "better"),
+                                        ({"penalty": math.inf}, "finite"), ({"needs": "mask"}, "needs"),
+                                        ({"name": "dfd_px"}, "name"), ({"options": ("tol",)}, "options")])
+def test_metric_validates(bad, match):
+    kw = {"name": "x", "fn": dfd, "needs": "trace", "unit": CANONICAL, "better": "lower", "penalty": 1.0,
+          "label": "x", **bad}
+    with pytest.raises(ValueError, match=match):
+        Metric(**kw)
+
+
+def test_episode_metrics_as_the_record_holds_them():
+    size = (640, 480)
+    gt_box, gt_trace = [100, 100, 300, 300], [[100, 100], [200, 200], [300, 300]]
+    pred_box, pred_trace = [200, 100, 400, 300], [[100, 130.123456], [200, 230], [300, 330]]
+    m = episode_metrics(pred_box, pred_trace, gt_box, gt_trace, size)
+    assert list(m) == ["iou", "dfd", "hd", "rmse", "endpoint", "dfd_px", "hd_px", "rmse_px", "endpoint_px"]
+    p, g = np.array(pred_trace), np.array(gt_trace)
+    assert m["iou"] == round(100 * 200 / (300 * 200), 4)
+    assert m["hd"] == round(max(scipy_directed(p, g)[0], scipy_directed(g, p)[0]), 4) == 30.1235
+    assert m["dfd"] == round(brute_force_dfd(p, g), 4) and m["endpoint"] == 30.0
+    assert m["endpoint_px"] == round(30 * 0.48, 4)
+    # a missing box scores the IoU penalty 0; a missing trace leaves the trace metrics out
+    assert episode_metrics(None, pred_trace, gt_box, gt_trace, size) == {**m, "iou": 0.0}
+    assert episode_metrics(pred_box, None, gt_box, gt_trace, size) == {"iou": m["iou"]}
+
+
+def _start_error(p, q) -> float:
+    return float(np.linalg.norm(np.asarray(p)[0] - np.asarray(q)[0]))
+
+
+@pytest.fixture
+def start_metric():
+    """A throwaway metric (start point error), registered for one test and removed after it."""
+    m = register(Metric("start", _start_error, needs="trace", unit=CANONICAL, better="lower",
+                        penalty=DIAGONAL_CANONICAL, label="start"))
+    try:
+        yield m
+    finally:
+        unregister("start")
+        assert "start" not in METRICS
+
+
+def test_a_registered_metric_shows_up_everywhere(start_metric, tmp_path):
+    from scipy.stats import pointbiserialr
+
+    from sim2d3d.sweep.plots import success_vs_metrics_figure
+    from sim2d3d.sweep.summary import correlations, summary_rows, write_summaries
+
+    size = (640, 480)
+    gt_box, gt_trace = [100, 100, 300, 300], [[100, 100], [200, 200], [300, 300]]
+    pred = [[130, 140], [200, 200], [300, 300]]
+    m = trace_metrics(pred, gt_trace, size)
+    assert m["start"] == pytest.approx(50.0) and m["start_px"] == pytest.approx(math.hypot(30 * 0.64, 40 * 0.48))
+    # score table: a failed trace scores the metric's penalty when counted
+    scores = [score_answer(parse_answer(a, want="both"), gt_box, gt_trace, size)
+              for a in (json.dumps({"box": gt_box, "trace": pred}), "no idea")]
+    agg = aggregate(scores)
+    assert agg["trace"]["counted"]["start"] == pytest.approx((50.0 + DIAGONAL_CANONICAL) / 2)
+    assert agg["trace"]["excluded"]["start_px"] == pytest.approx(m["start_px"])
+    assert format_table(agg).splitlines()[2].split()[-2:] == ["start", "trFail%"]
+    # sweep summaries, correlations and plots of records made as the pipeline makes them
+    traces = [[[100 + 10 * i, 100], [200, 200], [300, 300]] for i in range(6)]
+    recs = [EpisodeResult(scene="a", seed=i, success=i < 3, key=f"a/{i}", image_size=size,
+                          metrics=episode_metrics(gt_box, t, gt_box, gt_trace, size),
+                          prediction=Geometry2D(gt_box, t), parse=ParseInfo("none", (), "norm1000"))
+            for i, t in enumerate(traces)]
+    rows = summary_rows(recs)
+    assert rows[-1]["start"] == pytest.approx(np.mean([10.0 * i for i in range(6)]))
+    assert summary_rows([r.to_dict() for r in recs]) == rows
+    corr = next(c for c in correlations(recs) if c["metric"] == "start")
+    assert corr["n"] == 6 and corr["point_biserial_r"] == pytest.approx(
+        pointbiserialr([i < 3 for i in range(6)], [10.0 * i for i in range(6)]).statistic)
+    paths = write_summaries(tmp_path, recs, plots=False)
+    header = paths["summary_csv"].read_text().splitlines()[0].split(",")
+    assert header[header.index("endpoint") + 1] == "start"
+    assert "| start |" in paths["summary_md"].read_text() and ",start," in paths["correlations"].read_text()
+    titles = [ax.get_title() for ax in success_vs_metrics_figure(recs).axes]
+    assert len(titles) == 6 and titles[-1].startswith("start [0,1000)")
+
+
+def test_result_score_reads_the_record():
+    size = (640, 480)
+    gt_box, gt_trace = [100, 100, 300, 300], [[100, 100], [200, 200], [300, 300]]
+    ok = EpisodeResult(scene="a", seed=0, image_size=size, prediction=Geometry2D(gt_box, gt_trace),
+                       metrics=episode_metrics(gt_box, gt_trace, gt_box, gt_trace, size),
+                       parse=ParseInfo("none", (), "norm1000"))
+    s = result_score(ok)
+    assert s.iou == 1.0 and s.trace["dfd_px"] == 0.0 and s.box_failure == s.trace_failure == "none"
+    bad = ok.replace(prediction=Geometry2D(None, None), metrics=episode_metrics(None, None, gt_box, gt_trace, size),
+                     parse=ParseInfo("no_numbers", ("no_numbers",), "norm1000"), failure="invalid_output")
+    s = result_score(bad)
+    assert s.box is None and s.trace is None and s.box_failure == s.trace_failure == "no_numbers"
+    crashed = EpisodeResult(scene="a", seed=1, failure="error")  # a sweep worker crashed: no parse, no metrics
+    assert result_score(crashed).trace_failure == "error"
+    agg = aggregate(result_score(r) for r in (ok, bad, crashed))
+    assert agg["trace"]["counted"]["dfd"] == pytest.approx(2 * PENALTY_CANONICAL / 3)
+    assert agg["trace"]["counted"]["dfd_px"] is None  # the crashed record has no image size

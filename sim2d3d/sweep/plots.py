@@ -3,8 +3,8 @@
 - ``success_by_scene.png``: success rate per scene (bars per swept value) with Wilson 95% intervals.
 - ``success_vs_<key>.png``: for every numeric swept key, e.g. ``policy.noise_px`` (the robustness
   curve): success rate against the value, one line per scene and the pooled one, with intervals.
-- ``success_vs_metrics.png``: success rate in quantile bins of each open-loop metric (parsed
-  answers), with intervals, titled with the point-biserial r and Spearman rho.
+- ``success_vs_metrics.png``: success rate in quantile bins of each registered open-loop
+  metric (parsed answers), with intervals, titled with the point-biserial r and Spearman rho.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from sim2d3d.sweep.stats import point_biserial, spearman, wilson_interval
 from sim2d3d.metrics.registry import METRICS
+from sim2d3d.sweep.stats import point_biserial, spearman, wilson_interval
 from sim2d3d.sweep.summary import ALL, as_results, metric_names, metric_pairs
 
 
@@ -110,44 +110,57 @@ def _bins(values: np.ndarray, n_bins: int) -> np.ndarray:
     return edges
 
 
-def plot_success_vs_metrics(path: Path, records: list) -> Path:
+def _binned_rates(v: np.ndarray, s: np.ndarray) -> tuple[list, list, list, list]:
+    """(bin mean value, success rate, lower and upper error bar) per non-empty quantile bin of `v`."""
+    edges = _bins(v, int(np.clip(len(v) // 10, 1, 8)))
+    idx = np.clip(np.searchsorted(edges, v, side="right") - 1, 0, len(edges) - 2)
+    xs, ys, lo, hi = [], [], [], []
+    for b in range(len(edges) - 1):
+        sel = idx == b
+        if not sel.any():
+            continue
+        k, n = int(s[sel].sum()), int(sel.sum())
+        l, h = wilson_interval(k, n)
+        xs.append(float(v[sel].mean()))
+        ys.append(k / n)
+        lo.append(max(0.0, k / n - l))
+        hi.append(max(0.0, h - k / n))
+    return xs, ys, lo, hi
+
+
+def _metric_panel(ax, records: list, name: str) -> None:
+    label = METRICS[name].axis_label
+    pairs = metric_pairs(records, name)
+    if not pairs:
+        ax.set_title(f"{label}: no data", fontsize=8)
+        return
+    s = np.array([p[0] for p in pairs])
+    v = np.array([p[1] for p in pairs])
+    xs, ys, lo, hi = _binned_rates(v, s)
+    ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o-", capsize=3)
+    ax.scatter(v, s.astype(float) + np.random.default_rng(0).uniform(-0.03, 0.03, len(v)), s=4, alpha=0.25, c="gray")
+    pb, sp = point_biserial(s, v), spearman(v, s)
+    fmt = lambda c: "n/a" if c.r is None else f"{c.r:+.2f}"  # noqa: E731
+    ax.set_title(f"{label}\nr_pb {fmt(pb)}  rho {fmt(sp)}  (n={len(v)})", fontsize=8)
+    ax.set_ylim(-0.08, 1.08)
+    ax.set_xlabel(label, fontsize=8)
+
+
+def success_vs_metrics_figure(records: list) -> Figure:
+    """One panel per registered metric: binned success rate against the metric (parsed answers)."""
     names = metric_names()
     fig = Figure(figsize=(3.2 * len(names), 3.4))
-    for i, m in enumerate(names):
+    for i, name in enumerate(names):
         ax = fig.add_subplot(1, len(names), i + 1)
-        label = METRICS[m].axis_label
-        pairs = [(v, s) for s, v in metric_pairs(records, m)]
-        if not pairs:
-            ax.set_title(f"{label}: no data", fontsize=8)
-            continue
-        v = np.array([p[0] for p in pairs])
-        s = np.array([p[1] for p in pairs])
-        n_bins = int(np.clip(len(v) // 10, 1, 8))
-        edges = _bins(v, n_bins)
-        idx = np.clip(np.searchsorted(edges, v, side="right") - 1, 0, len(edges) - 2)
-        xs, ys, lo, hi, ns = [], [], [], [], []
-        for b in range(len(edges) - 1):
-            sel = idx == b
-            if not sel.any():
-                continue
-            k, n = int(s[sel].sum()), int(sel.sum())
-            l, h = wilson_interval(k, n)
-            xs.append(float(v[sel].mean()))
-            ys.append(k / n)
-            lo.append(max(0.0, k / n - l))
-            hi.append(max(0.0, h - k / n))
-            ns.append(n)
-        ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o-", capsize=3)
-        ax.scatter(v, s.astype(float) + np.random.default_rng(0).uniform(-0.03, 0.03, len(v)), s=4, alpha=0.25, c="gray")
-        pb, sp = point_biserial(s, v), spearman(v, s)
-        fmt = lambda c: "n/a" if c.r is None else f"{c.r:+.2f}"  # noqa: E731
-        ax.set_title(f"{label}\nr_pb {fmt(pb)}  rho {fmt(sp)}  (n={len(v)})", fontsize=8)
-        ax.set_ylim(-0.08, 1.08)
-        ax.set_xlabel(label, fontsize=8)
+        _metric_panel(ax, records, name)
         if i == 0:
             ax.set_ylabel("success rate (binned, 95% CI)")
     fig.suptitle("Does the open-loop metric predict success? (parsed answers)", fontsize=9, y=1.06)
-    return _save(fig, path)
+    return fig
+
+
+def plot_success_vs_metrics(path: Path, records: list) -> Path:
+    return _save(success_vs_metrics_figure(as_results(records)), path)
 
 
 def write_plots(out: Path, records: list, rows: list[dict], swept_keys: Sequence[str]) -> list[Path]:
