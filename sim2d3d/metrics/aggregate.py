@@ -101,16 +101,13 @@ def _means(subset: list, needs: str) -> dict:
     metrics = registered(needs)
     t = {}
     for suffix in ("", PX_SUFFIX):
-        if suffix and not any(m.pixels for m in metrics):
-            continue
-        for m in metrics:
-            if suffix and not m.pixels:
-                continue
+        scored = [m for m in metrics if m.pixels or not suffix]
+        for m in scored:
             vals = _column(subset, m, suffix)
             t[m.name + suffix] = None if (not vals or any(v is None for v in vals)) else _mean(vals)
             for th in m.thresholds if not suffix else ():
                 t[f"{m.name}@{th:g}"] = None if t[m.name] is None else _mean(m.better_than(v, th) for v in vals)
-        parts = [t[m.name + suffix] for m in metrics if m.averaged]
+        parts = [t[m.name + suffix] for m in scored if m.averaged]
         if parts:
             t["avg" + suffix] = None if any(v is None for v in parts) else float(np.mean(parts))
     return t
