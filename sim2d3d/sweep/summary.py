@@ -175,11 +175,12 @@ def _md_metrics() -> list[tuple[str, str, int]]:
 def _md_rows(rows: list[dict], swept_keys: Sequence[str]) -> list[str]:
     fcols = failure_columns(rows)
     mcols = _md_metrics()
-    head = ["scene", *swept_keys, "n", "success [95% CI]", "progress", *(h for _, h, _ in mcols), "IK conv.", "failures"]
+    head = ["scene", *swept_keys, "n", "success [95% CI]", "progress", *(h for _, h, _ in mcols), "IK conv.",
+            "failures"]
     lines = ["# Sweep summary", "",
              f"Success rate with its Wilson 95% interval; the open-loop metrics ({CANONICAL} units for distances) "
-             f"are means with failures counted: a failure scores {penalty_summary()}; IK conv. is the mean fraction of converged IK "
-             "solves over executed episodes.", "",
+             f"are means with failures counted: a failure scores {penalty_summary()}; IK conv. is the mean "
+             "fraction of converged IK solves over executed episodes.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         ci = (f"{100 * r['success_rate']:.1f}% [{100 * r['success_ci_low']:.1f}, {100 * r['success_ci_high']:.1f}]"
