@@ -315,10 +315,20 @@ def test_depth_matches_mujoco_renderer(scene):
 def test_shadows_and_reflections_switch(scene):
     model, data, r = scene
     plain = r.rgb(data, "cam")
-    shadow = r.rgb(data, "cam", shadows=True)
-    assert plain.shape == shadow.shape
     assert r.shadows is False and r.reflections is False
-    assert np.array_equal(plain, r.rgb(data, "cam"))  # per-call flags do not stick
+    with pytest.raises(ValueError, match="shadows=True"):  # no shadow map was allocated
+        r.rgb(data, "cam", shadows=True)
+    from sim2d3d.render import SceneRenderer
+
+    lit = SceneRenderer(model, width=r.width, height=r.height, shadows=True)
+    try:
+        shadow = lit.rgb(data, "cam")
+        assert shadow.shape == plain.shape
+        assert (shadow != plain).any(axis=2).sum() > 100  # the boxes cast visible shadows
+        assert np.array_equal(plain, lit.rgb(data, "cam", shadows=False))  # per-call off = a shadowless render
+        assert np.array_equal(shadow, lit.rgb(data, "cam"))  # per-call flags do not stick
+    finally:
+        lit.close()
 
 
 def test_free_camera(scene):

@@ -164,19 +164,7 @@ class SceneRenderer:
         self.shadows, self.reflections = bool(shadows), bool(reflections)
         self._ctx = get_gl_context()
         self._ctx.make_current()
-        g = model.vis.global_
-        g.offwidth = max(int(g.offwidth), self._width)
-        g.offheight = max(int(g.offheight), self._height)
-        q = model.vis.quality
-        samples0 = int(q.offsamples)
-        if msaa is not None:
-            if msaa < 0:
-                raise ValueError(f"msaa must be >= 0, got {msaa}")
-            q.offsamples = int(msaa)  # read by MjrContext only; restored right after
-        try:
-            self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
-        finally:
-            q.offsamples = samples0
+        self._mjr = self._make_context(model, msaa)
         self.msaa = int(self._mjr.offSamples)
         if self._mjr.offWidth < self._width or self._mjr.offHeight < self._height:
             raise ValueError(
@@ -193,6 +181,27 @@ class SceneRenderer:
         self._rgb_buf = np.empty((self._height, self._width, 3), np.uint8)
         self._depth_buf = np.empty((self._height, self._width), np.float32)
         _LIVE.add(self)
+
+    def _make_context(self, model: mujoco.MjModel, msaa: int | None) -> mujoco.MjrContext:
+        """An MjrContext whose buffers are just what this renderer needs: the offscreen buffer of
+        the image size (not the model's larger `offwidth`), a shadow map only when shadows are
+        on; under llvmpipe this cuts context creation several-fold. The model keeps its settings,
+        except that its `offwidth` / `offheight` grow to at least the image size (as before, so other
+        renderers of the model, e.g. mujoco.Renderer, can render that size too)."""
+        if msaa is not None and msaa < 0:
+            raise ValueError(f"msaa must be >= 0, got {msaa}")
+        g, q = model.vis.global_, model.vis.quality
+        saved = (int(g.offwidth), int(g.offheight), int(q.offsamples), int(q.shadowsize))
+        g.offwidth, g.offheight = self._width, self._height
+        if msaa is not None:
+            q.offsamples = int(msaa)
+        if not self.shadows:
+            q.shadowsize = 0
+        try:
+            return mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
+        finally:
+            g.offwidth, g.offheight, q.offsamples, q.shadowsize = saved
+            g.offwidth, g.offheight = max(saved[0], self._width), max(saved[1], self._height)
 
     # ---------------------------------------------------------------------------------- properties
     @property
@@ -266,6 +275,8 @@ class SceneRenderer:
 
     def _render(self, ids: bool, shadows: bool = False, reflections: bool = False) -> None:
         mjr = self._check_open()
+        if shadows and not self.shadows:
+            raise ValueError("this renderer was made with shadows=False (no shadow map): make it with shadows=True")
         self._ctx.make_current()
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, mjr)
         f = self._scene.flags
