@@ -133,3 +133,22 @@ def test_two_robots_and_scene_euler_upgrade():
     assert sum(w.number for w in d.warning) == 0
     assert abs(d.site(a.tcp_site).xpos[1] + 0.5) < 1e-3 and abs(d.site(b.tcp_site).xpos[1] - 0.5) < 1e-3
     assert d.site(b.tcp_site).xpos[0] < 0  # rotated 180 deg about z
+
+
+def test_home_pose_is_the_keyframe(tmp_path):
+    """One home pose: RobotInfo's comes from the MJCF's `home` keyframe; a robot without one is an error."""
+    from sim2d3d.paths import assets_dir
+
+    spec, info = load_robot("ours")
+    key = next(k for k in spec.keys if k.name == "home")
+    np.testing.assert_array_equal(np.r_[info.home_arm_qpos, info.home_finger_qpos], key.qpos)
+    src = (assets_dir() / "panda" / "panda.xml").read_text()
+    start = src.index("<keyframe>")
+    end = src.index("</keyframe>") + len("</keyframe>")
+    moved = src[:start] + src[start:end].replace("-0.7853", "-0.5") + src[end:]
+    (tmp_path / "panda.xml").write_text(moved.replace('file="', f'file="{assets_dir() / "panda"}/'))
+    _, info2 = load_robot("ours", tmp_path / "panda.xml")
+    assert info2.home_arm_qpos[6] == -0.5
+    (tmp_path / "nokey.xml").write_text(src[:start] + src[end:])
+    with pytest.raises(ValueError, match="keyframe named 'home'"):
+        load_robot("ours", tmp_path / "nokey.xml")

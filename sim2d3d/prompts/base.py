@@ -55,6 +55,20 @@ class Message:
         return {"role": self.role, "content": [p.to_dict() for p in self.content]}
 
 
+def update_image_hash(h, image: np.ndarray) -> None:
+    """Feeds an image (its shape, then its bytes) into the hashlib object `h`."""
+    a = np.ascontiguousarray(image)
+    h.update(repr(a.shape).encode("ascii"))
+    h.update(a.tobytes())
+
+
+def image_hash(image: np.ndarray) -> str:
+    """sha256 of an image's shape and bytes: the one identity of an image (caches, sweeps, replays)."""
+    h = hashlib.sha256()
+    update_image_hash(h, image)
+    return h.hexdigest()
+
+
 def user_message(text: str, *, with_image: bool = True) -> Message:
     """The usual VLM user turn: the image first, then the text."""
     parts = (ContentPart("image"),) if with_image else ()
@@ -109,6 +123,5 @@ class Prompt:
     def prompt_hash(self) -> str:
         """sha256 over :meth:`text_hash` + image shape + image bytes (a cache key for answers)."""
         h = hashlib.sha256(self.text_hash().encode("ascii"))
-        h.update(repr(self.image.shape).encode("ascii"))
-        h.update(self.image.tobytes())
+        update_image_hash(h, self.image)
         return h.hexdigest()

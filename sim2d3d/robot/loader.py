@@ -31,8 +31,7 @@ from sim2d3d.paths import assets_dir
 ROBOT_KINDS = ("ours", "menagerie")
 
 TCP_OFFSET = 0.1034  # hand frame -> point between the fingertip pads, along hand z [m]
-HOME_ARM_QPOS = (0.0, 0.0, 0.0, -1.57079, 0.0, 1.57079, -0.7853)
-HOME_FINGER_QPOS = (0.04, 0.04)
+HOME_KEY = "home"  # the robot MJCF's keyframe that defines the home pose (arm 1-7, fingers 1-2)
 GRIPPER_CLOSED_CTRL = 0.0
 GRIPPER_OPEN_CTRL = 255.0
 DEFAULT_PREFIX = "panda/"
@@ -79,8 +78,20 @@ class RobotInfo(NamedTuple):
         )
 
 
-def _base_info(kind: str, source: Path) -> RobotInfo:
-    home = np.array(HOME_ARM_QPOS, dtype=float)
+def home_qpos(spec: mujoco.MjSpec, source: Path | str = "") -> np.ndarray:
+    """The robot's home pose, (9,) = 7 arm joints + 2 fingers, from its `home` keyframe: the one
+    place the pose is written (the MJCF), so both robot kinds and every tool agree."""
+    for key in spec.keys:
+        if key.name == HOME_KEY:
+            q = np.asarray(key.qpos, dtype=float)
+            if q.shape != (9,):
+                raise ValueError(f"{source}: keyframe {HOME_KEY!r} has {q.size} qpos values, expected 9 (arm + fingers)")
+            return q
+    raise ValueError(f"{source}: no keyframe named {HOME_KEY!r} (the home pose of the robot)")
+
+
+def _base_info(kind: str, source: Path, home_q: np.ndarray) -> RobotInfo:
+    home = np.array(home_q[:7], dtype=float)
     home.setflags(write=False)
     return RobotInfo(
         kind=kind,
@@ -91,7 +102,7 @@ def _base_info(kind: str, source: Path) -> RobotInfo:
         gripper_ctrl_range=(GRIPPER_CLOSED_CTRL, GRIPPER_OPEN_CTRL),
         tcp_site="tcp",
         home_arm_qpos=home,
-        home_finger_qpos=HOME_FINGER_QPOS,
+        home_finger_qpos=(float(home_q[7]), float(home_q[8])),
         geom_groups=(2, 3),
         root_body="link0",
         hand_body="hand",
@@ -132,7 +143,7 @@ def load_robot(
     """
     xml = robot_xml_path(kind, path)
     spec = mujoco.MjSpec.from_file(str(xml))
-    info = _base_info(kind, xml)
+    info = _base_info(kind, xml, home_qpos(spec, xml))
     try:
         root = spec.body(info.root_body)
         hand = spec.body(info.hand_body)
