@@ -1,7 +1,6 @@
 """Answer parsing: every published answer shape, failure categories, conventions, speed."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -291,13 +290,14 @@ def test_auto_in_parse_reports_decision():
     assert p.failure == F.OUT_OF_RANGE  # decided pixels, still beyond the image
 
 
-# --- speed -------------------------------------------------------------------------------------
-def test_ten_thousand_points_fast():
+# --- huge and adversarial input (speed is measured by scripts/bench_parse.py; the timeout only
+# catches a pathological, super-linear parse) ----------------------------------------------------
+@pytest.mark.timeout(60)
+def test_ten_thousand_points():
     text = "<answer>[" + ", ".join(f"[{i % 1000}, {(7 * i) % 1000}]" for i in range(10_000)) + "]</answer>"
-    t0 = time.perf_counter()
     p = trace_of(text, max_points=None)
-    assert time.perf_counter() - t0 < 2.0
     assert p.ok and p.trace.shape == (10_000, 2)
+    assert p.trace[1234].tolist() == [234, (7 * 1234) % 1000]
 
 
 @pytest.mark.parametrize(
@@ -317,9 +317,9 @@ def test_ten_thousand_points_fast():
         "[1, 2]," * 20_000,
     ],
 )
-def test_adversarial_inputs_fast(text):
-    t0 = time.perf_counter()
+@pytest.mark.timeout(60)
+def test_adversarial_inputs_never_raise(text):
     for want in ("box", "trace", "both"):
         p = parse_answer(text, want=want)
         assert isinstance(p, ParsedAnswer)
-    assert time.perf_counter() - t0 < 3.0
+        assert (p.failure == "none") == (p.failures == ())

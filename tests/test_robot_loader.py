@@ -12,11 +12,7 @@ from sim2d3d.robot import ROBOT_KINDS, RobotInfo, arm_qpos, attach_robot, load_r
 import mujoco  # noqa: E402
 
 from shared_paths import MENAGERIE_DIR  # noqa: E402
-HAVE_MENAGERIE = (MENAGERIE_DIR / "panda.xml").is_file()
-KINDS = [
-    "ours",
-    pytest.param("menagerie", marks=pytest.mark.skipif(not HAVE_MENAGERIE, reason="no menagerie")),
-]
+from shared_paths import ROBOT_KINDS as KINDS  # noqa: E402
 TABLE_Z = 0.4
 
 

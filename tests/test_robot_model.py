@@ -11,10 +11,7 @@ from sim2d3d.paths import assets_dir
 import mujoco  # noqa: E402  (after sim2d3d: it picks the GL backend first)
 
 PANDA_XML = assets_dir() / "panda" / "panda.xml"
-from shared_paths import MENAGERIE_DIR  # noqa: E402
-needs_menagerie = pytest.mark.skipif(
-    not (MENAGERIE_DIR / "panda.xml").is_file(), reason="menagerie franka_emika_panda not present"
-)
+from shared_paths import MENAGERIE_DIR, needs_menagerie  # noqa: E402
 
 BODIES = ["link0", "link1", "link2", "link3", "link4", "link5", "link6", "link7", "hand",
           "left_finger", "right_finger"]

@@ -1,0 +1,50 @@
+"""Benchmark: answer parsing time against input size, for well-formed and adversarial answers.
+
+Prints milliseconds per parse (best of `repeats`) and the rate in MB/s, so a super-linear parse
+shows as a falling rate. Asserts nothing.
+
+    python3 scripts/bench_parse.py [repeats=3] [sizes=1000,10000,100000]
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from sim2d3d.parsing import parse_answer
+
+
+def inputs(n_bytes: int) -> dict[str, str]:
+    """Answers of about `n_bytes` characters, by kind."""
+    pts = ", ".join(f"[{i % 1000}, {(7 * i) % 1000}]" for i in range(n_bytes // 12 + 1))
+    return {
+        "trace": f'<answer>{{"box": [1, 2, 3, 4], "trace": [{pts}]}}</answer>'[:n_bytes],
+        "brackets": "[" * n_bytes,
+        "digits": "1" * n_bytes,
+        "minus": "-" * n_bytes,
+        "tags": ("<answer>" * (n_bytes // 8 + 1))[:n_bytes],
+    }
+
+
+def best_ms(text: str, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        parse_answer(text, want="both")
+        times.append(time.perf_counter() - t0)
+    return 1000 * min(times)
+
+
+def main(argv: list[str]) -> None:
+    args = dict(a.split("=", 1) for a in argv)
+    repeats = int(args.get("repeats", 3))
+    sizes = [int(s) for s in args.get("sizes", "1000,10000,100000").split(",")]
+    print(f"{'input':10s} " + " ".join(f"{s:>10d} B" for s in sizes) + "   [ms per parse; MB/s at the largest]")
+    for kind in inputs(10):
+        ms = [best_ms(inputs(s)[kind], repeats) for s in sizes]
+        rate = sizes[-1] / 1e6 / (ms[-1] / 1000) if ms[-1] > 0 else float("inf")
+        print(f"{kind:10s} " + " ".join(f"{m:12.2f}" for m in ms) + f"   {rate:6.1f} MB/s")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
