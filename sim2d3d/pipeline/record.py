@@ -10,7 +10,7 @@ import numpy as np
 
 import sim2d3d
 from sim2d3d.camera import project
-from sim2d3d.metrics import iou, trace_metrics
+from sim2d3d.metrics import episode_metrics
 from sim2d3d.parsing.coords import canonical_to_pixels
 from sim2d3d.pipeline.observe import Prepared
 from sim2d3d.pipeline.stages import Steps
@@ -51,12 +51,9 @@ def _round(v, digits: int):
 
 
 def open_loop_metrics(prep: Prepared, steps: Steps) -> dict:
-    """IoU and the trace distances of the parsed answer against the ground truth."""
-    box, trace = steps.parsed.box, steps.parsed.trace
-    m = {"iou": float(iou(box, prep.ground_truth.box)) if box is not None else 0.0}
-    if trace is not None:
-        m.update(trace_metrics(trace, prep.ground_truth.trace, prep.image_size))
-    return {k: _round(v, 4) for k, v in m.items()}
+    """The registered open-loop metrics of the parsed answer against the ground truth."""
+    gt = prep.ground_truth
+    return episode_metrics(steps.parsed.box, steps.parsed.trace, gt.box, gt.trace, prep.image_size)
 
 
 def _execution_fields(res) -> dict:
