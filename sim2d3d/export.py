@@ -4,8 +4,9 @@
 writes ``DIR/prompts.jsonl`` (one line per prompt: scene, seed, asks, preset, convention, messages
 with ``{"type": "image"}`` placeholders, generation_suffix, image path and size, prompt_hash,
 text_hash, ``"answer": null``) and ``DIR/images/<scene>_<seed>.png`` (exactly the image of the
-prompt; PNG is lossless, so the hash holds). The prompts are built by the episode pipeline itself
-(the episode stops before execution), so they are exactly what a direct run asks.
+prompt; PNG is lossless, so the hash holds). The prompts are built by the pipeline's own
+``prepare`` step (the one a direct run and a sweep's prompt phase use), so they are exactly what a
+direct run asks; nothing is executed.
 
 Answer it on another machine, with any policy (or your own code filling in ``answer``):
 ``python -m sim2d3d.export answer=DIR/prompts.jsonl policy=hf policy.model=Qwen/Qwen2.5-VL-3B-Instruct``
@@ -15,6 +16,7 @@ policy.replay_path=DIR/answers.jsonl scene=... seed=...``.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from dataclasses import dataclass, field
@@ -25,9 +27,10 @@ import cv2
 import numpy as np
 from omegaconf import OmegaConf
 
-from sim2d3d.config import ConfigError, RunConfig, load_config
+from sim2d3d.config import ConfigError, RunConfig, config_help, load_config, schema_for
 from sim2d3d.policies.base import ModelError, Policy, PolicyRequest
 from sim2d3d.prompts import ContentPart, Message, Prompt
+from sim2d3d.results import EpisodeId
 
 
 @dataclass
@@ -41,38 +44,30 @@ class ExportConfig(RunConfig):
     answers_out: str = ""  # default: answers.jsonl beside it
 
 
-class _Capture(Policy):
-    """Records the prompts of an episode and answers with a ModelError, so the episode stops there."""
-
-    name = "export"
-
-    def __init__(self):
-        self.requests: list[PolicyRequest] = []
-
-    def respond(self, requests):
-        self.requests = list(requests)
-        return [ModelError("export", "prompt captured, not answered")] * len(requests)
+_PER_EPISODE = ("scene", "seed", "out")
+"""RunConfig fields an export sets per episode; every other one (policy, robot, render, ...) is shared."""
 
 
 def episode_config(cfg, scene: str, seed: int):
-    """The RunConfig of one episode of an export config (same policy / robot / render settings)."""
-    base = OmegaConf.structured(RunConfig)
-    fields = {k: cfg[k] for k in ("policy", "robot", "render", "execution")}
-    return OmegaConf.merge(base, fields, {"scene": scene, "seed": int(seed), "out": "unused"})
+    """The RunConfig of one episode of an export config (same policy / robot / render / ... settings)."""
+    shared = {f.name: cfg[f.name] for f in dataclasses.fields(RunConfig) if f.name not in _PER_EPISODE}
+    return OmegaConf.merge(schema_for(cfg.policy.name), shared, {"scene": scene, "seed": int(seed), "out": "unused"})
 
 
 def episode_prompts(cfg) -> list[PolicyRequest]:
-    """The requests (prompts) a direct run of RunConfig `cfg` makes, via the pipeline itself."""
-    from sim2d3d.pipeline import run_episode
+    """The requests (prompts, with the ground truth) a direct run of RunConfig `cfg` makes, from the
+    pipeline's `prepare` step."""
+    from sim2d3d.pipeline import prepare
 
-    cap = _Capture()
-    run_episode(cfg, policy=cap)
-    return cap.requests
+    prep = prepare(cfg)
+    prep.renderer.close()
+    episode = EpisodeId(cfg.scene, int(cfg.seed))
+    return [PolicyRequest(p, prep.ground_truth, episode) for p in prep.prompts]
 
 
 def _record(req: PolicyRequest, image_rel: str) -> dict:
     p = req.prompt
-    scene, _, seed = req.episode_key.rpartition("/")
+    scene, seed = req.episode
     return {
         "scene": scene, "seed": int(seed), "asks": p.asks, "preset": p.preset, "convention": p.convention,
         "image": image_rel, "image_size": list(p.image_size), "messages": p.to_dicts(),
@@ -128,7 +123,7 @@ def answer_prompts(prompts_path: str | Path, policy: Policy, out_path: str | Pat
     """Answers every prompt of an export with `policy` (one batched respond call); writes answers.jsonl."""
     prompts_path = Path(prompts_path)
     items = load_prompts(prompts_path)
-    reqs = [PolicyRequest(p, None, f"{r['scene']}/{r['seed']}", int(r["seed"])) for r, p in items]
+    reqs = [PolicyRequest(p, None, EpisodeId(r["scene"], int(r["seed"]))) for r, p in items]
     answers = policy.respond(reqs) if reqs else []
     out_path = Path(out_path) if out_path else prompts_path.with_name("answers.jsonl")
     with open(out_path, "w", encoding="utf-8") as f:
@@ -146,7 +141,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
-        print(OmegaConf.to_yaml(OmegaConf.structured(ExportConfig)))
+        print(config_help(argv, ExportConfig))
         return 0
     try:
         cfg = load_config(argv, schema=ExportConfig)
@@ -155,8 +150,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         if cfg.answer:
-            from sim2d3d.policies import make_policy
+            from sim2d3d.policies import make_policy, policy_traits
 
+            if policy_traits(cfg.policy).needs_ground_truth:
+                raise ValueError(f"policy={cfg.policy.name} answers from the simulator's ground truth, which an export "
+                                 "does not hold: answer it with a model policy (hf, openai)")
             policy = make_policy(cfg.policy)
             try:
                 path = answer_prompts(cfg.answer, policy, cfg.answers_out or None)

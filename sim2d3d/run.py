@@ -1,21 +1,20 @@
-"""`python -m sim2d3d.run scene=wipe_table seed=0 policy=oracle video=true out=DIR`: one episode."""
+"""`python -m sim2d3d.run scene=wipe_table seed=0 policy=oracle video=true out=DIR`: one episode.
+
+`--help policy=NAME` lists the fields of that policy (oracle, hf, openai, replay) with the defaults.
+"""
 
 from __future__ import annotations
 
 import sys
 
-from sim2d3d.config import ConfigError, load_config, to_dict
+from sim2d3d.config import ConfigError, config_help, load_config, to_dict
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
-        from omegaconf import OmegaConf
-
-        from sim2d3d.config import RunConfig
-
-        print(OmegaConf.to_yaml(OmegaConf.structured(RunConfig)))
+        print(config_help(argv))
         return 0
     try:
         cfg = load_config(argv)

@@ -4,18 +4,18 @@ import json
 
 import pytest
 
-from sim2d3d.config import load_config, to_dict
+from sim2d3d.config import ModelPolicyConfig, load_config, to_dict
 from sim2d3d.pipeline import run_episode
 from sim2d3d.policies import ModelError
+from sim2d3d.policies.base import register
 from sim2d3d.policies.model import ModelPolicy
 
 ANSWER = '<think>x</think><answer>{"box": [400, 500, 600, 700], "trace": [[450, 600], [500, 620], [550, 600]]}</answer>'
 
 
+@register("test_counting", config=ModelPolicyConfig)  # a plugin adapter with the shared model section
 class Counting(ModelPolicy):
     """A model adapter whose 'model' counts its calls."""
-
-    name = "counting"
 
     def __init__(self, cfg, answer=ANSWER):
         super().__init__(cfg)
@@ -27,7 +27,7 @@ class Counting(ModelPolicy):
 
 
 def _cfg(tmp_path, *extra):
-    return load_config(["seed=1", "policy.model=fake-model", f"policy.cache_dir={tmp_path / 'cache'}", *extra])
+    return load_config(["seed=1", "policy=test_counting", "policy.model=fake-model", f"policy.cache_dir={tmp_path / 'cache'}", *extra])
 
 
 def _run(cfg, **kw):

@@ -12,6 +12,7 @@ from sim2d3d.pipeline import FAILURES, run_episode
 from sim2d3d.policies import ModelError, PolicyRequest, make_policy
 from sim2d3d.policies.replay import ReplayMismatchError
 from sim2d3d.report.result import write_episode
+from sim2d3d.results import EpisodeId
 from sim2d3d.run import main as run_main
 
 from answers import FixedAnswer
@@ -34,7 +35,7 @@ def _answer_elsewhere(prompts_path, direct_results, noise=6.0):
     for (scene, seed), items in by_ep.items():
         gt = direct_results[(scene, seed)]["ground_truth"]
         gt = SimpleNamespace(box=np.array(gt["box"]), trace=np.array(gt["trace"]), image_size=(640, 480))
-        answers = oracle.respond([PolicyRequest(p, gt, f"{scene}/{seed}", seed) for _, p in items])
+        answers = oracle.respond([PolicyRequest(p, gt, EpisodeId(scene, seed)) for _, p in items])
         lines += [dict(rec, answer=a) for (rec, _), a in zip(items, answers)]
     out = prompts_path.with_name("answers.jsonl")
     out.write_text("".join(json.dumps(x) + "\n" for x in lines))

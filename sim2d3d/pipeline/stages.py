@@ -40,7 +40,7 @@ class Verdict(NamedTuple):
 
 def answer(prep: Prepared, policy, eid: EpisodeId) -> Answers:
     """Asks `policy` every prompt of the episode (the oracle also gets the ground truth)."""
-    requests = [PolicyRequest(p, prep.ground_truth, str(eid), int(eid.seed)) for p in prep.prompts]
+    requests = [PolicyRequest(p, prep.ground_truth, eid) for p in prep.prompts]
     raw = policy.respond(requests)
     errors = tuple(a for a in raw if isinstance(a, ModelError))
     return Answers(tuple(None if isinstance(a, ModelError) else a for a in raw), errors)

@@ -1,22 +1,32 @@
-"""Policy interface and registry: a batch of prompts in, one answer text per prompt out."""
+"""Policy interface and registry: a batch of prompts in, one answer text per prompt out.
+
+Each policy class declares, at class level, what a scheduler (the sweep) needs to know before
+building it: :func:`policy_traits` reads those from the class and the policy's config section.
+"""
 
 from __future__ import annotations
 
 import abc
 import importlib
 from dataclasses import dataclass
-from typing import Any, Callable, NamedTuple, Sequence, Union
+from typing import Any, ClassVar, NamedTuple, Sequence, Union
 
+from sim2d3d.config import POLICY_SECTIONS, PolicyConfig
 from sim2d3d.prompts import Prompt
+from sim2d3d.results.episode_id import EpisodeId
 
 
 class PolicyRequest(NamedTuple):
     """One prompt of one episode. `ground_truth` is only for the oracle; models never see it."""
 
     prompt: Prompt
-    ground_truth: Any  # sim2d3d.tasks.groundtruth.GroundTruth
-    episode_key: str  # "scene/seed": stable identity of the episode
-    seed: int
+    ground_truth: Any  # sim2d3d.tasks.groundtruth.GroundTruth, or None where there is none (answering an export)
+    episode: EpisodeId  # stable identity of the episode
+
+    @property
+    def seed(self) -> int:
+        """The episode's seed (the oracle's noise and sampled generation are seeded by it)."""
+        return int(self.episode.seed)
 
 
 @dataclass(frozen=True)
@@ -42,12 +52,44 @@ class ModelError:
 Answer = Union[str, ModelError]
 
 
-class Policy(abc.ABC):
-    """Answers prompts. Batched so adapters can pipeline or batch model calls."""
+class PolicyTraits(NamedTuple):
+    """How a policy is scheduled, known without building it (no model loaded, no server asked)."""
 
-    name: str = ""
+    name: str
+    needs_ground_truth: bool  # answers from the simulator's ground truth: must run where the episode runs
+    runs_in_worker: bool  # answer inside the episode's worker (else: in the sweep's main process, two phases)
+    batch_size: int  # prompts per respond() call worth batching
+    concurrency: int  # respond() calls worth having in flight at once
+
+
+class Policy(abc.ABC):
+    """Answers prompts. Batched so adapters can pipeline or batch model calls.
+
+    Class-level scheduling attributes (override in a subclass; :meth:`traits` reads them):
+    """
+
+    name: ClassVar[str] = ""
+    config_section: ClassVar[type] = PolicyConfig
+    """The config dataclass of `policy=<name>` (set by :func:`register`)."""
+    needs_ground_truth: ClassVar[bool] = False
+    """True when answers come from the episode's ground truth (the oracle)."""
+    runs_in_worker: ClassVar[bool | None] = None
+    """Answer in the episode's worker process; None = as `needs_ground_truth` (model adapters answer in
+    the main process, batched or many in flight, while workers simulate)."""
+    batch_size: int = 1
+    """Prompts per respond() call (an adapter with a `batch_size` config field takes it from there)."""
+    concurrency: int = 1
+    """respond() calls in flight (an adapter with a `concurrency` config field takes it from there)."""
     parse_options: dict = {}
-    """Extra keyword arguments for ``Preset.parse`` (e.g. the Qwen processor's min/max pixels)."""
+    """Extra keyword arguments for ``Preset.parse`` (e.g. the Qwen processor's min/max pixels); known
+    once the policy is built."""
+
+    @classmethod
+    def traits(cls, cfg) -> PolicyTraits:
+        """The scheduling traits of this class with config section `cfg`, without building it."""
+        in_worker = cls.needs_ground_truth if cls.runs_in_worker is None else cls.runs_in_worker
+        return PolicyTraits(cls.name, bool(cls.needs_ground_truth), bool(in_worker), int(cls.batch_size),
+                            int(cls.concurrency))
 
     @abc.abstractmethod
     def respond(self, requests: Sequence[PolicyRequest]) -> list[Answer]:
@@ -60,7 +102,7 @@ class Policy(abc.ABC):
         """Releases resources (servers, models)."""
 
 
-POLICIES: dict[str, Callable[[Any], Policy]] = {}
+POLICIES: dict[str, type[Policy]] = {}
 
 BUILTIN = {
     "oracle": "sim2d3d.policies.oracle",
@@ -71,21 +113,39 @@ BUILTIN = {
 """Built-in policies and the module that registers each (imported on demand: `hf` needs torch)."""
 
 
-def register(name: str):
-    """Class decorator: registers a policy factory taking the policy config."""
+def register(name: str, config: type | None = None):
+    """Class decorator: registers a policy class (constructed with its config section) as `policy=name`.
+
+    `config` is its config dataclass (a :class:`PolicyConfig` subclass); default: the built-in section
+    of that name, else the one the class inherits (a subclass of the oracle takes the oracle's fields).
+    """
 
     def deco(cls):
+        section = config or POLICY_SECTIONS.get(name) or cls.config_section
+        if not (isinstance(section, type) and issubclass(section, PolicyConfig)):
+            raise TypeError(f"policy {name!r}: config must be a PolicyConfig dataclass, got {section!r}")
         POLICIES[name] = cls
-        cls.name = name
+        POLICY_SECTIONS[name] = section
+        cls.name, cls.config_section = name, section
         return cls
 
     return deco
 
 
+def policy_class(name: str) -> type[Policy]:
+    """The class registered as `name` (a built-in is imported on demand); the error names the valid ones."""
+    if name not in POLICIES and name in BUILTIN:
+        importlib.import_module(BUILTIN[name])
+    if name not in POLICIES:
+        raise ValueError(f"policy {name!r} not one of {tuple(sorted(set(POLICIES) | set(BUILTIN)))}")
+    return POLICIES[name]
+
+
+def policy_traits(cfg) -> PolicyTraits:
+    """How policy config section `cfg` (`cfg.name` and its fields) is scheduled; builds nothing."""
+    return policy_class(str(cfg.name)).traits(cfg)
+
+
 def make_policy(cfg) -> Policy:
-    """The policy named `cfg.name`; the error names the valid choices."""
-    if cfg.name not in POLICIES and cfg.name in BUILTIN:
-        importlib.import_module(BUILTIN[cfg.name])
-    if cfg.name not in POLICIES:
-        raise ValueError(f"policy {cfg.name!r} not one of {tuple(sorted(set(POLICIES) | set(BUILTIN)))}")
-    return POLICIES[cfg.name](cfg)
+    """The policy named `cfg.name`, built from its config section `cfg`."""
+    return policy_class(str(cfg.name))(cfg)

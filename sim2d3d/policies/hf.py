@@ -77,7 +77,11 @@ class HFPolicy(ModelPolicy):
 
     model_hint = "checkpoint folder or hub id"
 
-    def __init__(self, cfg):
+    @classmethod
+    def traits(cls, cfg):
+        return super().traits(cfg)._replace(batch_size=int(cfg.batch_size))  # one generate() call at a time
+
+    def __init__(self, cfg):  # cfg: config.HFConfig
         super().__init__(cfg)
         torch, transformers = import_torch()
         from transformers import AutoModelForImageTextToText, AutoProcessor

@@ -36,7 +36,7 @@ class ModelPolicy(Policy):
     ``stats`` counts ``model_calls`` (prompts sent to the model), ``cache_hits`` and ``errors``.
     """
 
-    def __init__(self, cfg):
+    def __init__(self, cfg):  # cfg: a config.ModelPolicyConfig (HFConfig, OpenAIConfig)
         self.cfg = cfg
         self.model_id = str(cfg.model)
         if not self.model_id:
@@ -93,5 +93,5 @@ class ModelPolicy(Policy):
                     self.stats["errors"] += 1
                 elif self.cache is not None:
                     self.cache.put(keys[i], ans, {"adapter": self.name, "model": self.cache_model_id(),
-                                                  "episode": requests[i].episode_key})
+                                                  "episode": str(requests[i].episode)})
         return out

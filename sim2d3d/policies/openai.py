@@ -74,7 +74,11 @@ class OpenAIPolicy(ModelPolicy):
 
     model_hint = "the model name the server serves"
 
-    def __init__(self, cfg):
+    @classmethod
+    def traits(cls, cfg):
+        return super().traits(cfg)._replace(concurrency=int(cfg.concurrency))
+
+    def __init__(self, cfg):  # cfg: config.OpenAIConfig
         super().__init__(cfg)
         self.url = str(cfg.base_url).rstrip("/") + "/chat/completions"
         if not self.url.startswith(("http://", "https://")):

@@ -26,8 +26,10 @@ def _noisy(points_c: np.ndarray, size, sigma_px: float, rng: np.random.Generator
 class OraclePolicy(Policy):
     """Returns the ground truth box and trace (optionally with pixel noise) as answer text."""
 
-    def __init__(self, cfg):
-        self.noise_px = float(getattr(cfg, "noise_px", 0.0))
+    needs_ground_truth = True
+
+    def __init__(self, cfg):  # cfg: config.OracleConfig
+        self.noise_px = float(cfg.noise_px)
         if self.noise_px < 0:
             raise ValueError(f"policy.noise_px must be >= 0, got {self.noise_px}")
 

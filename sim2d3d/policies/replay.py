@@ -23,16 +23,13 @@ class ReplayMismatchError(ValueError):
     """The answers file was made for a different prompt than the one this run builds."""
 
 
-def _split_key(key: str) -> tuple[str, int]:
-    scene, _, seed = str(key).rpartition("/")
-    return scene, int(seed)
-
-
 @register("replay")
 class ReplayPolicy(Policy):
     """Looks answers up by (scene, seed, asks)."""
 
-    def __init__(self, cfg):
+    runs_in_worker = True  # a file lookup: no reason for a second (main-process) phase
+
+    def __init__(self, cfg):  # cfg: config.ReplayConfig
         path = str(cfg.replay_path or "")
         if not path:
             raise ValueError("policy=replay needs policy.replay_path=<answers .jsonl>")
@@ -57,7 +54,7 @@ class ReplayPolicy(Policy):
     def respond(self, requests: Sequence[PolicyRequest]) -> list[Answer]:
         out: list[Answer] = []
         for req in requests:
-            scene, seed = _split_key(req.episode_key)
+            scene, seed = req.episode
             p = req.prompt
             if None not in self.presets and p.preset not in self.presets:
                 raise ReplayMismatchError(f"{self.path}: answers were made with preset(s) {sorted(self.presets)}, this run "
@@ -72,7 +69,7 @@ class ReplayPolicy(Policy):
             if self.check_hash and want and want != p.prompt_hash():
                 what = "text" if rec.get("text_hash") not in (None, p.text_hash()) else "image"
                 raise ReplayMismatchError(
-                    f"{where}: the prompt of {scene}/{seed} (asks={p.asks}) is not the one the answer was made for: "
+                    f"{where}: the prompt of {req.episode} (asks={p.asks}) is not the one the answer was made for: "
                     f"prompt_hash {want[:12]}… in the file, {p.prompt_hash()[:12]}… now (the {what} differs). The scene, "
                     "preset, render size or sim2d3d version changed since the export: re-export and re-run the model, "
                     "or set policy.replay_check_hash=false to score these answers anyway")

@@ -83,6 +83,7 @@ def resume_hint(plan: SweepPlan) -> str:
 def run_sweep(argv: Sequence[str] | SweepPlan, *, log=None) -> SweepResult:
     """Runs (or resumes) the sweep described by `argv` (sweep keys and RunConfig overrides)."""
     from sim2d3d.policies import PolicyRequest, make_policy
+    from sim2d3d.results import EpisodeId
     from sim2d3d.sweep import stages
     from sim2d3d.sweep.inference import InferenceQueue
     from sim2d3d.sweep.summary import write_summaries
@@ -199,7 +200,7 @@ def run_sweep(argv: Sequence[str] | SweepPlan, *, log=None) -> SweepResult:
                                 rec.setdefault("timings_s", {})["policy"] = round(dt, 4)
                             finish(spec, rec, ev.worker, stage, dt)
                         else:  # phase A: prompts to answer here
-                            reqs = [PolicyRequest(p, value["ground_truth"], f"{spec.scene}/{spec.seed}", spec.seed)
+                            reqs = [PolicyRequest(p, value["ground_truth"], EpisodeId(spec.scene, spec.seed))
                                     for p in value["prompts"]]
                             value.pop("prompts")
                             infer.put((spec, value), run_cfgs[spec.key].policy, reqs)
