@@ -12,6 +12,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
+import yaml
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
@@ -212,7 +213,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
     """
     try:
         cli = OmegaConf.from_dotlist(_expand_groups(overrides))
-    except OmegaConfBaseException as e:
+    except (OmegaConfBaseException, yaml.YAMLError) as e:  # e.g. a value YAML cannot read: `key=...`
         raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}") from None
     name = _chosen_policy(cli, schema)
     _check_policy_keys(cli, name)

@@ -123,3 +123,22 @@ def test_bad_replay_configs_name_the_fix(tmp_path):
         make_policy(load_config(["policy=replay", f"policy.replay_path={tmp_path / 'x.jsonl'}"]).policy)
     with pytest.raises(ValueError, match="replay"):
         make_policy(load_config(["policy=nope"]).policy)
+
+
+@pytest.mark.parametrize("extra", [["policy.preset=maniplvm_r1"], ["camera_jitter=true", "render.width=320",
+                                                                    "render.height=240"]])
+def test_export_prompts_are_the_ones_a_direct_run_asks(extra):
+    from sim2d3d.export import ExportConfig, episode_config, episode_prompts
+
+    seen = []
+    direct = run_episode(load_config(["seed=3", *extra]), policy=FixedAnswer(lambda req: seen.append(req) or "no"))
+    got = episode_prompts(episode_config(load_config(extra, schema=ExportConfig), "wipe_table", 3))
+    assert [r.prompt.prompt_hash() for r in got] == [r.prompt.prompt_hash() for r in seen] and len(got) >= 1
+    assert all(r.episode == EpisodeId("wipe_table", 3) and r.seed == 3 for r in got)
+    assert np.asarray(got[0].ground_truth.box).round(4).tolist() == direct.result["ground_truth"]["box"]
+
+
+def test_answering_an_export_with_the_oracle_is_refused(tmp_path, capsys):
+    prompts = _export(tmp_path)
+    assert export_main([f"answer={prompts}", "policy=oracle"]) == 2
+    assert "ground truth" in capsys.readouterr().err and not (tmp_path / "answers.jsonl").exists()
