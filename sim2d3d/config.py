@@ -201,6 +201,20 @@ def _check_policy_keys(cli: Any, name: str) -> None:
                               f"{fields} (policy=NAME picks another: {others})")
 
 
+def for_chosen_policy(overrides: Sequence[str]) -> list[str]:
+    """`overrides` without the `policy.<field>=` ones that only other adapters have: a sweep over
+    `policy=[a,b]` sets each adapter's fields once, and each combination keeps its own."""
+    expanded = _expand_groups(overrides)
+    own = _fields(policy_section(_chosen_policy(OmegaConf.from_dotlist(expanded), RunConfig)))
+    anyone = {f for section in POLICY_SECTIONS.values() for f in _fields(section)}
+
+    def of_another_adapter(item: str) -> bool:
+        key = item.split("=", 1)[0].split(".")
+        return key[0] == "policy" and len(key) > 1 and key[1] not in own and key[1] in anyone
+
+    return [o for o, e in zip(overrides, expanded) if not of_another_adapter(e)]
+
+
 def schema_for(policy_name: str, schema: type = RunConfig) -> Any:
     """The structured config of `schema` whose `policy` is the section of `policy_name` (defaults only)."""
     return OmegaConf.structured(schema(policy=policy_section(policy_name)(name=policy_name)))

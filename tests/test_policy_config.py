@@ -218,3 +218,16 @@ def test_a_sweep_over_policy_names_and_adapter_fields(tmp_path):
     assert sorted(load_config(list(s.overrides)).policy.noise_px for s in plan.specs) == [0.0, 5.0]
     with pytest.raises(ConfigError, match="not a field of policy=oracle"):
         make_plan(["scenes=[wipe_table]", "seeds=0:1", "policy.base_url=[a,b]", f"out={tmp_path}"])
+
+
+def test_a_sweep_over_policies_keeps_each_adapters_own_fields(tmp_path):
+    answers = tmp_path / "answers.jsonl"
+    plan = make_plan(["scenes=[wipe_table]", "seeds=0:1", "policy=[oracle,replay]", f"policy.replay_path={answers}",
+                      "policy.noise_px=[0,5]", "policy.preset=maniplvm_r1", f"out={tmp_path}"])
+    got = sorted((c.policy.name, c.policy.get("noise_px"), c.policy.get("replay_path"), c.policy.preset)
+                 for c in (load_config(list(s.overrides)) for s in plan.specs))
+    assert got == [("oracle", 0.0, None, "maniplvm_r1"), ("oracle", 5.0, None, "maniplvm_r1"),
+                   ("replay", None, str(answers), "maniplvm_r1")]
+    for bad in (["policy=[oracle,replay]", "policy.base_url=x"], ["policy=[oracle,replay]", "policy.concurrency=[1,2]"]):
+        with pytest.raises(ConfigError, match="a field of none of the swept policies"):
+            make_plan(["scenes=[wipe_table]", "seeds=0:1", *bad, f"out={tmp_path}"])

@@ -19,7 +19,7 @@ from typing import Any, Sequence
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from sim2d3d.config import GROUPS, ConfigError, load_config, to_dict
+from sim2d3d.config import GROUPS, ConfigError, for_chosen_policy, load_config, to_dict
 
 
 @dataclass
@@ -195,7 +195,9 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
     swept_raw.sort()
     swept_keys = tuple(k for k, _ in swept_raw)
 
-    base_cfg = load_config(fixed)  # validates the fixed overrides (ConfigError lists valid keys)
+    # a sweep over policy names: each combination keeps its own adapter's `policy.<field>=` overrides
+    applicable = for_chosen_policy if "policy.name" in swept_keys else list
+    base_cfg = load_config(applicable(fixed))  # validates the fixed overrides (ConfigError lists valid keys)
     base_config = to_dict(base_cfg)
     for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
         base_config.pop(k, None)
@@ -209,9 +211,13 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
 
     combos = []
     for values in itertools.product(*[vals for _, vals in swept_raw]):
-        cfg_combo = load_config(fixed + list(values))  # typed values (5 -> 5.0 for a float field)
-        swept = tuple((k, OmegaConf.select(cfg_combo, k)) for k in swept_keys)
-        combos.append((list(values), swept))
+        combo = applicable(fixed + list(values))
+        cfg_combo = load_config(combo)  # typed values (5 -> 5.0 for a float field)
+        swept = tuple((k, OmegaConf.select(cfg_combo, k, default=None)) for k in swept_keys)
+        combos.append((combo, swept))
+    unused = sorted(set(fixed).union(*[v for _, v in swept_raw]) - {o for combo, _ in combos for o in combo})
+    if unused:
+        raise ConfigError(f"{', '.join(unused)}: a field of none of the swept policies")
     # de-duplicate combos that type to the same value ([5, 5.0])
     seen, unique = set(), []
     for values, swept in combos:
@@ -225,7 +231,7 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
         for values, swept in unique:
             for seed in seeds:
                 key = episode_key(scene, seed, swept)
-                overrides = tuple(fixed + values + [f"scene={scene}", f"seed={seed}"])
+                overrides = tuple(values + [f"scene={scene}", f"seed={seed}"])
                 scene_specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
         chosen = set(sorted((s.key for s in scene_specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
         for s in scene_specs:
