@@ -65,7 +65,8 @@ class PolicyTraits(NamedTuple):
 class Policy(abc.ABC):
     """Answers prompts. Batched so adapters can pipeline or batch model calls.
 
-    Class-level scheduling attributes (override in a subclass; :meth:`traits` reads them):
+    The class-level attributes below say how to schedule it (a subclass overrides them, or
+    :meth:`traits` where they come from its config); :func:`policy_traits` reads them unbuilt.
     """
 
     name: ClassVar[str] = ""
