@@ -32,7 +32,7 @@ def _cfg(tmp_path, *extra):
 
 def _run(cfg, **kw):
     pol = Counting(cfg.policy, **kw)
-    return run_episode(cfg, policy=pol, config_dict=to_dict(cfg)).result, pol
+    return run_episode(cfg, policy=pol, config_dict=to_dict(cfg)).result.to_dict(), pol
 
 
 def test_second_identical_run_makes_no_model_call(tmp_path):

@@ -30,7 +30,7 @@ def test_hf_checkpoint_runs_a_full_episode(tiny_qwen_dir, tmp_path):
     t0 = time.perf_counter()
     out = run_episode(cfg, config_dict=to_dict(cfg))  # make_policy -> AutoProcessor + AutoModelForImageTextToText
     first = time.perf_counter() - t0
-    r = out.result
+    r = out.result.to_dict()
     assert isinstance(r["answers"][0], str)
     assert r["failure"] in ("invalid_output", "none", "unreachable", "ik_failure"), r["failure_detail"]
     assert r["failure"] != "model_error"
@@ -56,7 +56,7 @@ def test_hf_batches_several_episodes_and_caches(tiny_qwen_dir, tmp_path):
     # the same episodes through the pipeline now hit the cache: zero model calls
     pol2 = make_policy(cfg.policy)
     for s in (0, 1, 2):
-        r = run_episode(episode_config(cfg, "wipe_table", s), policy=pol2).result
+        r = run_episode(episode_config(cfg, "wipe_table", s), policy=pol2).result.to_dict()
         assert r["failure"] != "model_error"
     assert pol2.stats["model_calls"] == 0 and pol2.stats["cache_hits"] == 6
     # a changed generation setting misses
@@ -68,11 +68,11 @@ def test_hf_batches_several_episodes_and_caches(tiny_qwen_dir, tmp_path):
 def test_hf_answers_an_export_like_a_direct_run(tiny_qwen_dir, tmp_path):
     cfg = _cfg(tiny_qwen_dir, tmp_path, "policy.cache=off", "policy.preset=robobrain2", "seed=4")
     pol = make_policy(cfg.policy)
-    direct = run_episode(cfg, policy=pol).result
+    direct = run_episode(cfg, policy=pol).result.to_dict()
     assert export_main(["scenes=[wipe_table]", "seeds=[4]", "policy.preset=robobrain2", f"out={tmp_path / 'x'}"]) == 0
     answers = answer_prompts(tmp_path / "x" / "prompts.jsonl", pol)  # "the other machine"
     replay = run_episode(load_config(["seed=4", "policy.preset=robobrain2", "policy=replay",
-                                      f"policy.replay_path={answers}"])).result
+                                      f"policy.replay_path={answers}"])).result.to_dict()
     assert replay["answers"] == direct["answers"]
     assert (replay["failure"], replay["metrics"]) == (direct["failure"], direct["metrics"])
 

@@ -63,7 +63,7 @@ def test_retries_on_429_and_5xx_then_answers(stub, tmp_path, monkeypatch):
     monkeypatch.setenv(KEY_ENV, SECRET)
     Stub.script = [(429, {"error": "slow down"}, {"Retry-After": "0"}), (503, {"error": "busy"}, {})]
     pol = make_policy(_cfg(stub, tmp_path, "policy.cache=off").policy)
-    r = run_episode(load_config(["seed=0"]), policy=pol).result
+    r = run_episode(load_config(["seed=0"]), policy=pol).result.to_dict()
     assert r["answers"] == [ANSWER] and r["failure"] != "model_error"
     assert len(Stub.seen) == 3 and all(s["auth"] == f"Bearer {SECRET}" for s in Stub.seen)
     body = Stub.seen[-1]["body"]
@@ -95,7 +95,7 @@ def _req(seed):
 
 def test_unreachable_server_is_a_model_error_episode(tmp_path):
     cfg = _cfg(f"http://127.0.0.1:{free_port()}/v1", tmp_path, "policy.max_retries=1", "seed=0")
-    r = run_episode(cfg).result
+    r = run_episode(cfg).result.to_dict()
     assert r["failure"] == "model_error" and r["failure_detail"].startswith("connection:") and r["execution"] is None
 
 
@@ -130,7 +130,7 @@ def test_episodes_against_transformers_serve_and_a_server_killed_mid_run(qwen_se
             out = run_episode(cfg, policy=pol, config_dict=to_dict(cfg))
             times.append(time.perf_counter() - t0)
             write_episode(cfg.out, out)
-            results.append(out.result)
+            results.append(out.result.to_dict())
         pol.close()
         return results, pol, times
 

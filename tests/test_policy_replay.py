@@ -21,7 +21,7 @@ SCORE_KEYS = ("success", "progress", "failure", "failure_detail", "metrics", "pr
 
 
 def _direct(preset, seed, noise=6.0):
-    return run_episode(load_config([f"seed={seed}", f"policy.preset={preset}", f"policy.noise_px={noise}"])).result
+    return run_episode(load_config([f"seed={seed}", f"policy.preset={preset}", f"policy.noise_px={noise}"])).result.to_dict()
 
 
 def _answer_elsewhere(prompts_path, direct_results, noise=6.0):
@@ -56,7 +56,7 @@ def test_export_answer_replay_round_trip_scores_like_a_direct_run(tmp_path, pres
     answers = _answer_elsewhere(prompts, direct)
     for s in seeds:
         cfg = load_config([f"seed={s}", f"policy.preset={preset}", "policy=replay", f"policy.replay_path={answers}"])
-        r = run_episode(cfg, config_dict=to_dict(cfg)).result
+        r = run_episode(cfg, config_dict=to_dict(cfg)).result.to_dict()
         d = direct[("wipe_table", s)]
         assert {k: r[k] for k in SCORE_KEYS} == {k: d[k] for k in SCORE_KEYS}
     assert any(d["execution"] is not None for d in direct.values())  # the round trip covers executed episodes
@@ -86,7 +86,7 @@ def test_replay_hash_mismatch_is_a_clear_error(tmp_path, capsys):
                                  f"policy.replay_path={bad}"]))
     # ... unless the check is off, and a preset change is named
     r = run_episode(load_config(["seed=0", "render.width=320", "render.height=240", "policy=replay",
-                                 f"policy.replay_path={bad}", "policy.replay_check_hash=false"])).result
+                                 f"policy.replay_path={bad}", "policy.replay_check_hash=false"])).result.to_dict()
     assert r["failure"] == "invalid_output"
     with pytest.raises(ReplayMismatchError, match="policy.preset=default"):
         run_episode(load_config(["seed=0", "policy=replay", f"policy.replay_path={bad}", "policy.preset=robobrain1"]))
@@ -96,12 +96,12 @@ def test_replay_missing_answer_is_a_model_error_and_the_run_goes_on(tmp_path):
     prompts = _export(tmp_path)  # answers are null
     cfg = load_config(["seed=0", "policy=replay", f"policy.replay_path={prompts}", f"out={tmp_path / 'o'}"])
     out = run_episode(cfg, config_dict=to_dict(cfg))
-    r = out.result
+    r = out.result.to_dict()
     assert r["failure"] == "model_error" and "missing_answer" in r["failure_detail"] and not r["success"]
     assert r["execution"] is None and r["answers"] == [None]
     write_episode(tmp_path / "o", out)  # the record stays JSON
     assert json.loads((tmp_path / "o" / "result.json").read_text())["failure"] == "model_error"
-    r = run_episode(load_config(["seed=5", "policy=replay", f"policy.replay_path={prompts}"])).result
+    r = run_episode(load_config(["seed=5", "policy=replay", f"policy.replay_path={prompts}"])).result.to_dict()
     assert r["failure"] == "model_error" and "seed=5" in r["failure_detail"]
 
 
@@ -109,7 +109,7 @@ def test_model_error_answers_are_classified_not_executed():
     assert "model_error" in FAILURES
     err = ModelError("connection", "ConnectionRefusedError: [Errno 111]", attempts=4)
     r = run_episode(load_config(["seed=0", "policy.preset=maniplvm_r1"]),
-                    policy=FixedAnswer(lambda req: err if req.prompt.asks == "trace" else "<answer>[1,2,3,4]</answer>")).result
+                    policy=FixedAnswer(lambda req: err if req.prompt.asks == "trace" else "<answer>[1,2,3,4]</answer>")).result.to_dict()
     assert r["failure"] == "model_error" and r["execution"] is None and not r["success"]
     assert r["failure_detail"] == "connection: ConnectionRefusedError: [Errno 111] (after 4 attempts)"
     assert r["answers"] == ["<answer>[1,2,3,4]</answer>", None]
@@ -135,7 +135,7 @@ def test_export_prompts_are_the_ones_a_direct_run_asks(extra):
     got = episode_prompts(episode_config(load_config(extra, schema=ExportConfig), "wipe_table", 3))
     assert [r.prompt.prompt_hash() for r in got] == [r.prompt.prompt_hash() for r in seen] and len(got) >= 1
     assert all(r.episode == EpisodeId("wipe_table", 3) and r.seed == 3 for r in got)
-    assert np.asarray(got[0].ground_truth.box).round(4).tolist() == direct.result["ground_truth"]["box"]
+    assert np.asarray(got[0].ground_truth.box).round(4).tolist() == direct.result.ground_truth.box
 
 
 def test_answering_an_export_with_the_oracle_is_refused(tmp_path, capsys):
