@@ -12,6 +12,7 @@ import numpy as np
 
 import sim2d3d
 from sim2d3d.camera import camera_intrinsics, camera_pose, project
+from sim2d3d.config import task_config
 from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.lift import CameraView, lift_answer
 from sim2d3d.metrics import iou, trace_metrics
@@ -68,8 +69,8 @@ class Prepared(NamedTuple):
 
 
 def make_task_for(cfg):
-    """The task of `cfg.scene`, with the run-level switches (camera jitter) applied."""
-    return make_task(cfg.scene, camera_jitter=True) if cfg.camera_jitter else make_task(cfg.scene)
+    """The task of `cfg.scene` with its `scene.<field>` config (the `task` section)."""
+    return make_task(cfg.scene, task_config(cfg))
 
 
 def prepare(cfg, timer: StageTimer | None = None) -> Prepared:

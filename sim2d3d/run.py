@@ -1,4 +1,7 @@
-"""`python -m sim2d3d.run scene=wipe_table seed=0 policy=oracle video=true out=DIR`: one episode."""
+"""`python -m sim2d3d.run scene=wipe_table seed=0 policy=oracle video=true out=DIR`: one episode.
+
+`scene.<field>=value` sets a field of the chosen scene's config (`scene=NAME --help` lists them).
+"""
 
 from __future__ import annotations
 
@@ -7,17 +10,27 @@ import sys
 from sim2d3d.config import ConfigError, load_config, to_dict
 
 
+def help_text(argv: list[str]) -> str:
+    """The docstring, every key with its default, and the fields of the scene `argv` picks."""
+    from omegaconf import OmegaConf
+
+    from sim2d3d.config import TASK_SECTION, RunConfig, scene_fields
+
+    scene = next((a.split("=", 1)[1] for a in reversed(argv) if a.startswith("scene=")), RunConfig.scene)
+    fields = scene_fields(scene)
+    run = OmegaConf.to_container(OmegaConf.structured(RunConfig))
+    run.pop(TASK_SECTION)
+    width = max(len(f.key) + len(f.default) for f in fields) + 1
+    lines = [f"{f.key}={f.default}".ljust(width) + f"  # {f.type}" for f in fields]
+    return "\n".join([__doc__, OmegaConf.to_yaml(run), f"# fields of the {scene} scene (scene.<field>=value):", *lines])
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if any(a in ("-h", "--help") for a in argv):
-        print(__doc__)
-        from omegaconf import OmegaConf
-
-        from sim2d3d.config import RunConfig
-
-        print(OmegaConf.to_yaml(OmegaConf.structured(RunConfig)))
-        return 0
     try:
+        if any(a in ("-h", "--help") for a in argv):
+            print(help_text(argv))
+            return 0
         cfg = load_config(argv)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)

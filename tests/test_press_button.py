@@ -45,7 +45,7 @@ def test_a_trace_above_the_top_presses_nothing_and_a_deep_one_is_clamped():
 
 def _press(task, ep, k, depth):
     """Plan pressing button k `depth` below its cap top (privileged pose, like the expert)."""
-    mj = ep.data.xpos[ep.state["button_body_ids"][k]]
+    mj = ep.data.xpos[ep.state.button_body_ids[k]]
     top = float(mj[2]) + task.config.protrusion_m
     return press_plan(mj[:2].copy(), top, top - depth + P.fingertip_below_tcp_m)[0]
 
@@ -53,22 +53,22 @@ def _press(task, ep, k, depth):
 def test_a_decoy_press_fails_even_with_the_right_one_and_buttons_spring_back():
     task = make_task("press_button")
     ep = task.build(3)
-    s, t = ep.state, ep.state["target"]
-    decoy = (t + 1) % len(s["colors"])
+    s, t = ep.state, ep.state.target
+    decoy = (t + 1) % len(s.colors)
     plan = _press(task, ep, decoy, 0.012)[:3] + _press(task, ep, t, 0.012)
     res = execute(ep.model, ep.data, plan, ep.robot, ExecConfig(max_time=task.horizon_s),
                   on_control_step=lambda m, d, _: task.on_control_step(ep))
     out = task.evaluate(ep)
     assert res.status == "ok"
-    assert s["max_travel"][t] >= task.config.threshold_m and s["max_travel"][decoy] >= task.config.threshold_m
+    assert s.max_travel.travel_m[t] >= task.config.threshold_m and s.max_travel.travel_m[decoy] >= task.config.threshold_m
     assert not out.success and out.details["decoy_pressed"]
-    assert np.all(-ep.data.qpos[s["button_qadr"]] < 1e-3)  # released buttons are back up
+    assert np.all(-ep.data.qpos[s.button_qadr] < 1e-3)  # released buttons are back up
 
 
 def test_a_shallow_press_is_not_a_press():
     task = make_task("press_button")
     ep = task.build(4)
-    plan = _press(task, ep, ep.state["target"], 0.5 * task.config.threshold_m)
+    plan = _press(task, ep, ep.state.target, 0.5 * task.config.threshold_m)
     execute(ep.model, ep.data, plan, ep.robot, ExecConfig(max_time=task.horizon_s),
             on_control_step=lambda m, d, _: task.on_control_step(ep))
     out = task.evaluate(ep)

@@ -1,5 +1,7 @@
 """The pull skill (sim2d3d/skills/pull.py) and the articulated scenes' success predicates."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -65,11 +67,11 @@ def _run_expert(task, ep):
 def test_opening_the_wrong_drawer_fails():
     task = make_task("open_drawer")
     ep = task.build(1)
-    named = ep.state["which"]
-    other = next(k for k in ep.state["joints"] if k != named)
-    ep.state["which"] = other  # the expert pulls the other drawer...
+    named = ep.state.which
+    other = next(k for k in ep.state.joints if k != named)
+    ep.state = dataclasses.replace(ep.state, which=other)  # the expert pulls the other drawer...
     plan_other = task.expert(ep)
-    ep.state["which"] = named
+    ep.state = dataclasses.replace(ep.state, which=named)
     res = execute(ep.model, ep.data, plan_other.plan, ep.robot, ExecConfig(max_time=task.horizon_s))
     assert res.status == "ok"
     out = task.evaluate(ep)  # ...which is not the one the instruction names
@@ -78,8 +80,6 @@ def test_opening_the_wrong_drawer_fails():
 
 @pytest.mark.parametrize("angle_rad, opens", [(0.6, False), (1.3, True)])
 def test_door_success_needs_the_threshold_angle(angle_rad, opens):
-    import dataclasses
-
     task = make_task("open_door")
     task.config = dataclasses.replace(task.config, pull_angle_rad=angle_rad)
     out = _run_expert(task, task.build(3))

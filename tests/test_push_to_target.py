@@ -46,21 +46,21 @@ def test_bad_traces_are_classified_not_raised():
 
 def test_pushing_to_a_decoy_mark_fails_and_the_expert_path_goes_through_the_block():
     task = make_task("push_to_target")
-    seed = next(s for s in range(20) if task.build(s).state["decoys"])
+    seed = next(s for s in range(20) if task.build(s).state.decoys)
     ep = task.build(seed)
     s = ep.state
     trace = task.expert(ep).trace_world
     d = (trace[-1, :2] - trace[0, :2]) / np.linalg.norm(trace[-1, :2] - trace[0, :2])
-    assert np.dot(s["block_xy0"] - trace[0, :2], d) > s["block_size"][0] / 2  # starts behind the block
+    assert np.dot(s.block_xy0 - trace[0, :2], d) > s.block_size[0] / 2  # starts behind the block
     assert np.allclose(trace[:, 2], TABLE_TOP_Z + Z)
-    decoy = np.array(s["decoys"][0]["xy"])
-    d = (decoy - s["block_xy0"]) / np.linalg.norm(decoy - s["block_xy0"])
-    half = s["block_size"][0] / 2 + P.finger_half_thickness_m
-    plan, _ = push_plan(s["block_xy0"] - d * (half + P.clearance_m), decoy - d * half, 0.06, TABLE_TOP_Z)
+    decoy = np.array(s.decoys[0].xy)
+    d = (decoy - s.block_xy0) / np.linalg.norm(decoy - s.block_xy0)
+    half = s.block_size[0] / 2 + P.finger_half_thickness_m
+    plan, _ = push_plan(s.block_xy0 - d * (half + P.clearance_m), decoy - d * half, 0.06, TABLE_TOP_Z)
     res = execute(ep.model, ep.data, plan, ep.robot, ExecConfig(max_time=task.horizon_s))
     out = task.evaluate(ep)
     assert res.status == "ok" and not out.success
-    assert np.linalg.norm(ep.data.xpos[s["block_body"], :2] - decoy) < 0.03  # it did reach the decoy
+    assert np.linalg.norm(ep.data.xpos[s.block_body, :2] - decoy) < 0.03  # it did reach the decoy
 
 
 def test_task_skill_params_override_the_pushing_height_and_unknown_keys_are_flagged():

@@ -1,5 +1,10 @@
 """Tests parameterised over every registered scene (a new scene is covered automatically)."""
 
+import collections.abc
+import dataclasses
+import types
+import typing
+
 import mujoco
 import numpy as np
 import pytest
@@ -7,7 +12,8 @@ import pytest
 from answers import FixedAnswer, default_answer
 from sim2d3d.config import load_config, to_dict
 from sim2d3d.execute import ExecConfig, execute
-from sim2d3d.pipeline import run_episode
+from sim2d3d.pipeline import make_task_for, run_episode
+from sim2d3d.tasks.base import TaskConfig, TaskState
 from sim2d3d.tasks.registry import make_task, scene_names
 
 SCENES = scene_names()
@@ -97,9 +103,62 @@ def test_camera_jitter_is_one_switch_seeded_and_small(scene):
 
 
 def test_camera_jitter_from_the_command_line_keeps_the_oracle_working():
-    cfg = load_config(["seed=0", "camera_jitter=true"])
+    cfg = load_config(["seed=0", "scene.camera_jitter=true"])
     r = run_episode(cfg, config_dict=to_dict(cfg)).result
     plain = run_episode(load_config(["seed=0"])).result
-    assert r["config"]["camera_jitter"] is True
+    assert r["config"]["task"]["camera_jitter"] is True
     assert r["ground_truth"]["box"] != plain["ground_truth"]["box"]  # the view moved
     assert r["success"], (r["failure"], r["progress"])
+
+
+def _matches(value, hint) -> bool:
+    """isinstance against a type hint: classes, `X | None`, `tuple[X, ...]`, `tuple[X, Y]`, `Mapping[K, V]`."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        return any(_matches(value, a) for a in args)
+    if origin is tuple:
+        if not isinstance(value, tuple):
+            return False
+        if len(args) == 2 and args[1] is Ellipsis:
+            return all(_matches(v, args[0]) for v in value)
+        return len(value) == len(args) and all(_matches(v, a) for v, a in zip(value, args))
+    if origin is collections.abc.Mapping:
+        return isinstance(value, collections.abc.Mapping) and all(
+            _matches(k, args[0]) and _matches(v, args[1]) for k, v in value.items())
+    if hint is type(None):
+        return value is None
+    return isinstance(value, origin or hint)
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_state_is_the_tasks_frozen_typed_state(scene):
+    task = make_task(scene)
+    assert issubclass(task.state_class, TaskState) and task.state_class is not TaskState
+    assert type(task.config).__mro__[1] is TaskConfig  # the shared base, one level deep
+    hints = typing.get_type_hints(task.state_class)
+    for seed in range(3):
+        state = task.build(seed).state
+        assert type(state) is task.state_class and type(state).__dataclass_params__.frozen
+        for f in dataclasses.fields(state):
+            value = getattr(state, f.name)
+            assert _matches(value, hints[f.name]), (f.name, hints[f.name], type(value))
+            if isinstance(value, np.ndarray):
+                assert not value.flags.writeable, f.name
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(state, dataclasses.fields(state)[0].name, None)
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_scene_fields_from_the_command_line_reach_the_scene(scene):
+    def distractor_bodies(ep):
+        return [ep.model.body(i).name for i in range(ep.model.nbody) if ep.model.body(i).name.startswith("distractor")]
+
+    for n in (0, 1):
+        task = make_task_for(load_config([f"scene={scene}", f"scene.n_distractors={n}", "scene.horizon_s=7"]))
+        assert task.config.n_distractors == n and task.horizon_s == 7.0
+        ep = task.build(0)
+        assert len(distractor_bodies(ep)) == len(ep.state.distractors) <= n
+        assert [d.name for d in ep.state.distractors] == distractor_bodies(ep)
+    assert distractor_bodies(make_task_for(load_config([f"scene={scene}", "scene.n_distractors=0"])).build(1)) == []
+    plain = make_task_for(load_config([f"scene={scene}"]))
+    assert plain.config == type(plain.config)()  # no override: the scene's own defaults

@@ -12,13 +12,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
+from typing import Mapping
 
 import mujoco
 import numpy as np
 
 import sim2d3d.skills.pick_place as pick_place
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 
 HERE = Path(__file__).resolve().parent
@@ -27,7 +29,7 @@ SLOTS = ("round", "square", "cross")
 
 
 @dataclass(frozen=True)
-class InsertRoundPegConfig:
+class InsertRoundPegConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success thresholds of insert_round_peg."""
 
     instruction: str = "Insert the {shape} block into the {shape} slot"
@@ -48,9 +50,22 @@ class InsertRoundPegConfig:
     cross_half: tuple[float, float] = (0.026, 0.009)  # arm half-length, arm half-width
     seat_depth_m: float = 0.02
     grasp_from_top_m: float = 0.014
-    horizon_s: float = 30.0
     n_distractors: int = 0  # generic distractors include cylinders: a second 'round block'
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class InsertRoundPegState(TaskState):
+    """The peg (xy, radius, height [m]), the board pose, its slots (order along the board, centre xy
+    per shape [m]) and the decoy block's xy."""
+
+    peg_xy: np.ndarray
+    peg_radius: float
+    peg_height: float
+    board_xy: np.ndarray
+    board_yaw: float
+    slot_order: tuple[str, ...]
+    slot_xy: Mapping[str, np.ndarray]
+    decoy_xy: np.ndarray
 
 
 def _slot(body, name: str, shape: str, cy: float, c: InsertRoundPegConfig, rgba) -> None:
@@ -86,6 +101,7 @@ class InsertRoundPeg(Task):
     camera = "front"
 
     config_class = InsertRoundPegConfig
+    state_class = InsertRoundPegState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -130,9 +146,9 @@ class InsertRoundPeg(Task):
             task_name=self.name, seed=seed, instruction=c.instruction.format(shape="round"),
             model=model, data=data, robot=robot, camera=self.camera,
             affordance_geom_ids=(model.geom("peg").id,), attributes={"shape": "round"},
-            state={"peg_xy": peg_xy, "peg_radius": r, "peg_height": h, "board_xy": board_xy,
-                   "board_yaw": board_yaw, "slot_order": order, "slot_xy": slot_xy,
-                   "decoy_xy": dxy, "distractors": distractors},
+            state=InsertRoundPegState(peg_xy=peg_xy, peg_radius=r, peg_height=h, board_xy=board_xy,
+                                      board_yaw=board_yaw, slot_order=tuple(order), slot_xy=MappingProxyType(slot_xy),
+                                      decoy_xy=dxy, distractors=distractors),
         )
 
     def skill_params(self, episode: Episode) -> dict:
@@ -142,17 +158,17 @@ class InsertRoundPeg(Task):
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
-        geom = pick_place.GraspGeometry(s["peg_xy"], 0.0, s["peg_height"], TABLE_TOP_Z)
+        geom = pick_place.GraspGeometry(s.peg_xy, 0.0, s.peg_height, TABLE_TOP_Z)
         p = pick_place.PickPlaceParams(**self.skill_params(episode))
-        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s["slot_xy"]["round"], p)
+        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s.slot_xy["round"], p)
         return Expert(plan=plan, trace_world=trace)
 
     def evaluate(self, episode: Episode) -> Outcome:
         c, s, m, d = self.config, episode.state, episode.model, episode.data
         bid = m.body("peg").id
         pos, zax = d.xpos[bid], d.xmat[bid].reshape(3, 3)[:, 2]
-        bottom = pos[2] - abs(zax[2]) * s["peg_height"] / 2
-        off = float(np.hypot(*(pos[:2] - s["slot_xy"]["round"])))
+        bottom = pos[2] - abs(zax[2]) * s.peg_height / 2
+        off = float(np.hypot(*(pos[:2] - s.slot_xy["round"])))
         depth = TABLE_TOP_Z + c.board_height - bottom
         root = m.body(episode.robot.root_body).rootid[0]
         released = not any(
@@ -160,7 +176,7 @@ class InsertRoundPeg(Task):
             and root in (m.body_rootid[m.geom_bodyid[d.contact[k].geom1]], m.body_rootid[m.geom_bodyid[d.contact[k].geom2]])
             for k in range(d.ncon))
         seated = depth >= c.seat_depth_m and off <= c.round_hole_radius
-        start = float(np.hypot(*(s["peg_xy"] - s["slot_xy"]["round"])))
+        start = float(np.hypot(*(s.peg_xy - s.slot_xy["round"])))
         progress = 1.0 if seated else 0.8 * float(np.clip((start - off) / start, 0, 1))
         return Outcome(success=bool(seated and released), progress=progress,
                        details={"seat_depth_m": round(float(depth), 4), "offset_m": round(off, 4), "released": released})

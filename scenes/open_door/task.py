@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.skills.pull import PullParams, pull_plan
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.cabinet import CabinetSpec, HandleSpec, add_carcass, add_door
 from sim2d3d.tasks.distractors import Keepout, add_distractors
 
@@ -28,7 +28,7 @@ HANDLE_RGBA = ((0.2, 0.2, 0.22, 1), (0.78, 0.78, 0.8, 1), (0.8, 0.65, 0.3, 1))
 
 
 @dataclass(frozen=True)
-class OpenDoorConfig:
+class OpenDoorConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success threshold of open_door."""
 
     instruction: str = "Open the cabinet door"
@@ -47,13 +47,23 @@ class OpenDoorConfig:
     pull_angle_rad: float = 1.3  # the expert opens the door this far
     arc_step_rad: float = 0.1  # expert trace sampling along the arc
     success_angle_rad: float = 0.87  # ~50 degrees
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
 
     def __post_init__(self):
+        super().__post_init__()
         if not (0 < self.success_angle_rad < self.max_angle_rad and 0 < self.pull_angle_rad <= self.max_angle_rad):
             raise ValueError("need 0 < success_angle_rad < max_angle_rad and 0 < pull_angle_rad <= max_angle_rad")
+
+
+@dataclass(frozen=True, kw_only=True)
+class OpenDoorState(TaskState):
+    """The cabinet and handle drawn, the hinge axis point [m] (world), the handle-bar axis point in
+    the door frame [m] and the hinge joint's name."""
+
+    cabinet: CabinetSpec
+    handle: HandleSpec
+    hinge_world: np.ndarray
+    handle_in_door: np.ndarray
+    joint: str
 
 
 class OpenDoor(Task):
@@ -62,6 +72,7 @@ class OpenDoor(Task):
     camera = "front"
 
     config_class = OpenDoorConfig
+    state_class = OpenDoorState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -99,25 +110,20 @@ class OpenDoor(Task):
             camera=self.camera,
             affordance_geom_ids=tuple(model.geom(g).id for g in door["handle_geoms"]),
             attributes={},
-            state={
-                "cabinet": cab,
-                "handle": handle,
-                "hinge_world": hinge_w,
-                "handle_in_door": np.asarray(door["handle_in_door"], float),
-                "joint": door["joint"],
-                "distractors": distractors,
-            },
+            state=OpenDoorState(cabinet=cab, handle=handle, hinge_world=hinge_w,
+                                handle_in_door=np.asarray(door["handle_in_door"], float), joint=door["joint"],
+                                distractors=distractors),
         )
 
     def handle_arc(self, episode: Episode, grasp_below_top: float) -> tuple[np.ndarray, np.ndarray]:
         """Bar-axis points at the grasp height along the door's opening arc, and the door normal there."""
         s, c = episode.state, self.config
-        hx, hy, hz = s["handle_in_door"]
-        z = TABLE_TOP_Z + s["cabinet"].plinth + hz + s["handle"].length / 2 - grasp_below_top
+        hx, hy, hz = s.handle_in_door
+        z = TABLE_TOP_Z + s.cabinet.plinth + hz + s.handle.length / 2 - grasp_below_top
         n = max(2, int(np.ceil(c.pull_angle_rad / c.arc_step_rad)) + 1)
-        ang = -s["cabinet"].front_yaw_rad + np.linspace(0.0, c.pull_angle_rad, n)
+        ang = -s.cabinet.front_yaw_rad + np.linspace(0.0, c.pull_angle_rad, n)
         r, phi = float(np.hypot(hx, hy)), float(np.arctan2(hy, hx))
-        path = np.column_stack([s["hinge_world"][0] + r * np.cos(ang + phi), s["hinge_world"][1] + r * np.sin(ang + phi),
+        path = np.column_stack([s.hinge_world[0] + r * np.cos(ang + phi), s.hinge_world[1] + r * np.sin(ang + phi),
                                 np.full(n, z)])
         normal = np.column_stack([-np.sin(ang), np.cos(ang), np.zeros(n)])  # the door's outward normal
         return path, normal
@@ -133,7 +139,7 @@ class OpenDoor(Task):
 
     def angle(self, episode: Episode) -> float:
         m, d = episode.model, episode.data
-        return float(d.qpos[m.jnt_qposadr[m.joint(episode.state["joint"]).id]])
+        return float(d.qpos[m.jnt_qposadr[m.joint(episode.state.joint).id]])
 
     def evaluate(self, episode: Episode) -> Outcome:
         a = self.angle(episode)

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
+from typing import Mapping
 
 import mujoco
 import numpy as np
 
 from sim2d3d.skills.pull import PullParams, pull_plan
-from sim2d3d.tasks.base import Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.cabinet import CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 
@@ -33,7 +35,7 @@ HANDLE_RGBA = ((0.2, 0.2, 0.22, 1), (0.78, 0.78, 0.8, 1), (0.8, 0.65, 0.3, 1))
 
 
 @dataclass(frozen=True)
-class OpenDrawerConfig:
+class OpenDrawerConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success thresholds of open_drawer."""
 
     instruction: str = "Open the {which} drawer"
@@ -55,14 +57,25 @@ class OpenDrawerConfig:
     pull_fraction: float = 0.8  # the expert pulls this much of the travel
     success_fraction: float = 0.6
     others_max_fraction: float = 0.25
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
 
     def __post_init__(self):
+        super().__post_init__()
         bad = [k for k in self.layouts if k not in LAYOUTS]
         if bad:
             raise ValueError(f"unknown layouts {bad}; valid: {tuple(LAYOUTS)}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class OpenDrawerState(TaskState):
+    """The layout drawn and the named drawer (`which`), the cabinet and handle, and per drawer the top
+    of its handle bar's axis [m] (world) and its slide joint's name."""
+
+    layout: str
+    which: str
+    cabinet: CabinetSpec
+    handle: HandleSpec
+    bar_top_world: Mapping[str, np.ndarray]
+    joints: Mapping[str, str]
 
 
 class OpenDrawer(Task):
@@ -71,6 +84,7 @@ class OpenDrawer(Task):
     camera = "front"
 
     config_class = OpenDrawerConfig
+    state_class = OpenDrawerState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -126,22 +140,17 @@ class OpenDrawer(Task):
             camera=self.camera,
             affordance_geom_ids=tuple(model.geom(g).id for g in target["handle_geoms"]),
             attributes={"which": which},
-            state={
-                "layout": layout,
-                "which": which,
-                "cabinet": cab,
-                "handle": handle,
-                "bar_top_world": bar_tops,  # per drawer: top of the handle bar's axis [m]
-                "joints": {k: d["joint"] for k, d in drawers.items()},
-                "distractors": distractors,
-            },
+            state=OpenDrawerState(layout=layout, which=which, cabinet=cab, handle=handle,
+                                  bar_top_world=MappingProxyType(bar_tops),
+                                  joints=MappingProxyType({k: d["joint"] for k, d in drawers.items()}),
+                                  distractors=distractors),
         )
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config
         p = PullParams(**self.skill_params(episode))
-        start = s["bar_top_world"][s["which"]] - np.array([0, 0, p.grasp_below_top_m])
-        n = s["cabinet"].normal
+        start = s.bar_top_world[s.which] - np.array([0, 0, p.grasp_below_top_m])
+        n = s.cabinet.normal
         path = np.vstack([start, start + c.pull_fraction * c.travel * n])
         plan = pull_plan(path, np.vstack([n, n]), p)
         return Expert(plan=plan, trace_world=path)
@@ -151,11 +160,11 @@ class OpenDrawer(Task):
 
     def _openings(self, episode: Episode) -> dict:
         m, d = episode.model, episode.data
-        return {k: float(d.qpos[m.jnt_qposadr[m.joint(j).id]]) for k, j in episode.state["joints"].items()}
+        return {k: float(d.qpos[m.jnt_qposadr[m.joint(j).id]]) for k, j in episode.state.joints.items()}
 
     def evaluate(self, episode: Episode) -> Outcome:
         c = self.config
-        which = episode.state["which"]
+        which = episode.state.which
         opened = self._openings(episode)
         frac = {k: v / c.travel for k, v in opened.items()}
         others_ok = all(f < c.others_max_fraction for k, f in frac.items() if k != which)

@@ -12,6 +12,7 @@ upright (its up axis within `upright_deg` of world z; for lying capsules: the lo
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,7 +22,7 @@ import numpy as np
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.skills.pick_place import GraspGeometry, PickPlaceParams
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_bowl, touches_robot
 
@@ -34,7 +35,7 @@ TARGET_RADIUS_M = {"toy": 0.032, "bowl": 0.062, "plate": 0.07}  # footprint disc
 
 
 @dataclass(frozen=True)
-class PlaceNextToConfig:
+class PlaceNextToConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success thresholds of place_next_to."""
 
     instruction: str = "Move the {object} next to the {target_color} {target}"
@@ -51,9 +52,26 @@ class PlaceNextToConfig:
     expert_gap_m: float = 0.045
     min_start_gap_m: float = 0.14  # the object starts clearly not next to the target
     upright_deg: float = 30.0
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlaceNextToState(TaskState):
+    """The item (kind, start xy [m] and yaw, footprint half extents in its body x/y [m], height [m],
+    the upright rule for lying capsules, its colour if it has one), the named target (kind, xy,
+    footprint radius [m]) and the decoy target (kind, xy)."""
+
+    kind: str
+    object_xy: np.ndarray
+    object_yaw: float
+    foot_half: np.ndarray
+    height: float
+    lying_capsule: bool
+    color: str | None
+    target: str
+    target_xy: np.ndarray
+    target_radius: float
+    decoy: str
+    decoy_xy: np.ndarray
 
 
 def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=()) -> dict:
@@ -130,6 +148,7 @@ class PlaceNextTo(Task):
     camera = "front"
 
     config_class = PlaceNextToConfig
+    state_class = PlaceNextToState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -159,14 +178,14 @@ class PlaceNextTo(Task):
         _add_target(spec, target, "target", tgt_xy, palette.rgba(target_color))
         _add_target(spec, decoy, "decoy", decoy_xy, palette.rgba(decoy_color))
 
-        state = {"kind": kind, "target": target, "target_xy": tgt_xy, "target_radius": r_t,
-                 "decoy": decoy, "decoy_xy": decoy_xy, "object_xy": obj_xy, "object_yaw": obj_yaw, **obj}
+        state = PlaceNextToState(kind=kind, target=target, target_xy=tgt_xy, target_radius=r_t, decoy=decoy,
+                                 decoy_xy=decoy_xy, object_xy=obj_xy, object_yaw=obj_yaw, **obj, distractors=())
         place_xy = self._place_xy(state)
         keep = [Keepout(*obj_xy, 0.11), Keepout(*tgt_xy, r_t + 0.05), Keepout(*decoy_xy, r_d + 0.04),
                 Keepout(*place_xy, 0.1)]
         keep += segment_keepouts(obj_xy, place_xy, 0.08)
-        state["distractors"] = add_distractors(spec, rng, keep, n=c.n_distractors,
-                                               exclude_colors=(target_color, decoy_color))
+        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=(target_color, decoy_color))
+        state = dataclasses.replace(state, distractors=distractors)
         model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
         geoms = tuple(model.geom(n).id for n in ("object", "object_husk", "object_leaves", "object_lid")
                       if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) >= 0)
@@ -178,21 +197,21 @@ class PlaceNextTo(Task):
             state=state,
         )
 
-    def _place_xy(self, s: dict) -> np.ndarray:
+    def _place_xy(self, s: PlaceNextToState) -> np.ndarray:
         """Where the object's centre goes: beside the target, on the side facing the object."""
-        d = s["object_xy"] - s["target_xy"]
+        d = s.object_xy - s.target_xy
         dirn = d / np.linalg.norm(d)
-        c, sn = np.cos(s["object_yaw"]), np.sin(s["object_yaw"])
-        ext = abs(dirn @ [c, sn]) * s["foot_half"][0] + abs(dirn @ [-sn, c]) * s["foot_half"][1]
-        return s["target_xy"] + dirn * (s["target_radius"] + self.config.expert_gap_m + ext)
+        c, sn = np.cos(s.object_yaw), np.sin(s.object_yaw)
+        ext = abs(dirn @ [c, sn]) * s.foot_half[0] + abs(dirn @ [-sn, c]) * s.foot_half[1]
+        return s.target_xy + dirn * (s.target_radius + self.config.expert_gap_m + ext)
 
     def skill_params(self, episode: Episode) -> dict:
         return {"mode": "place", "place_height_m": 0.012, "grasp_height_frac": 0.4}
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
-        yaw = s["object_yaw"] + (np.pi / 2 if s["foot_half"][0] > s["foot_half"][1] else 0.0)
-        geom = GraspGeometry(s["object_xy"], yaw, s["height"], TABLE_TOP_Z)
+        yaw = s.object_yaw + (np.pi / 2 if s.foot_half[0] > s.foot_half[1] else 0.0)
+        geom = GraspGeometry(s.object_xy, yaw, s.height, TABLE_TOP_Z)
         p = PickPlaceParams(**self.skill_params(episode))
         plan, trace = _pp.pick_place_plan(geom, np.zeros((0, 2)), self._place_xy(s), p)
         return Expert(plan=plan, trace_world=trace)
@@ -203,16 +222,16 @@ class PlaceNextTo(Task):
         bid = m.body("object").id
         pos, R = d.xpos[bid], d.xmat[bid].reshape(3, 3)
         yaw = float(np.arctan2(R[1, 0], R[0, 0]))
-        gap = rect_distance(s["target_xy"], pos[:2], yaw, s["foot_half"]) - s["target_radius"]
-        if s["lying_capsule"]:
+        gap = rect_distance(s.target_xy, pos[:2], yaw, s.foot_half) - s.target_radius
+        if s.lying_capsule:
             tilt = np.degrees(np.arcsin(min(1.0, abs(R[2, 0]))))  # long axis (body x) vs horizontal
         else:
             tilt = np.degrees(np.arccos(np.clip(R[2, 2], -1, 1)))
         released = not touches_robot(m, d, bid, episode.robot.root_body)
-        on_table = pos[2] < TABLE_TOP_Z + s["height"] + 0.02
+        on_table = pos[2] < TABLE_TOP_Z + s.height + 0.02
         lo, hi = c.gap_band_m
         in_band = lo <= gap <= hi
-        start_gap = rect_distance(s["target_xy"], s["object_xy"], s["object_yaw"], s["foot_half"]) - s["target_radius"]
+        start_gap = rect_distance(s.target_xy, s.object_xy, s.object_yaw, s.foot_half) - s.target_radius
         progress = float(np.clip((start_gap - gap) / max(start_gap - hi, 1e-6), 0, 1)) if gap > hi else float(in_band)
         return Outcome(
             success=bool(in_band and tilt <= c.upright_deg and released and on_table),

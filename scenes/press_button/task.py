@@ -17,7 +17,7 @@ import numpy as np
 
 from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors
 from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
@@ -25,7 +25,7 @@ HERE = Path(__file__).resolve().parent
 
 
 @dataclass(frozen=True)
-class PressButtonConfig:
+class PressButtonConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]), button mechanics and success threshold."""
 
     instruction: str = "Press the {color} button"
@@ -47,8 +47,32 @@ class PressButtonConfig:
     threshold_m: float = 0.006  # travel that counts as pressed
     expert_press_m: float = 0.012  # fingertip depth below the cap top the expert commands
     horizon_s: float = 20.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
+
+
+class MaxTravel:
+    """Mutable: the deepest travel [m] each button has reached so far, updated every control step."""
+
+    def __init__(self, qpos_adr: np.ndarray):
+        self.qpos_adr = qpos_adr
+        self.travel_m = np.zeros(len(qpos_adr))
+
+    def update(self, data: mujoco.MjData) -> None:
+        np.maximum(self.travel_m, -data.qpos[self.qpos_adr], out=self.travel_m)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PressButtonState(TaskState):
+    """The buttons' colours (in row order) and the named one's index, the panel pose and height [m],
+    per button its body id and slide-joint qpos address, and `max_travel` (mutable, see MaxTravel)."""
+
+    colors: tuple[str, ...]
+    target: int
+    panel_xy: np.ndarray
+    panel_yaw: float
+    panel_height: float
+    button_body_ids: tuple[int, ...]
+    button_qadr: np.ndarray
+    max_travel: MaxTravel
 
 
 class PressButton(Task):
@@ -57,6 +81,7 @@ class PressButton(Task):
     camera = "front"
 
     config_class = PressButtonConfig
+    state_class = PressButtonState
 
     def __init__(self, config: PressButtonConfig | None = None):
         super().__init__(config)
@@ -100,7 +125,7 @@ class PressButton(Task):
             jitter_camera(spec, self.camera, rng)
         model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
 
-        joints = [model.joint(f"button{k}_slide") for k in range(n)]
+        qadr = np.array([model.joint(f"button{k}_slide").qposadr[0] for k in range(n)])
         return Episode(
             task_name=self.name,
             seed=seed,
@@ -111,22 +136,14 @@ class PressButton(Task):
             camera=self.camera,
             affordance_geom_ids=(model.geom(f"button{target}").id,),
             attributes={"color": colors[target]},
-            state={
-                "colors": colors,
-                "target": target,
-                "panel_xy": xy,
-                "panel_yaw": yaw,
-                "panel_height": h,
-                "button_body_ids": [model.body(f"button{k}").id for k in range(n)],
-                "button_qadr": np.array([j.qposadr[0] for j in joints]),
-                "max_travel": np.zeros(n),
-                "distractors": distractors,
-            },
+            state=PressButtonState(colors=tuple(colors), target=target, panel_xy=xy, panel_yaw=yaw, panel_height=h,
+                                   button_body_ids=tuple(model.body(f"button{k}").id for k in range(n)),
+                                   button_qadr=qadr, max_travel=MaxTravel(qadr), distractors=distractors),
         )
 
     def expert(self, episode: Episode) -> Expert:
         s, c, p = episode.state, self.config, self.press
-        body = s["button_body_ids"][s["target"]]
+        body = s.button_body_ids[s.target]
         mujoco.mj_kinematics(episode.model, episode.data)
         base = episode.data.xpos[body]  # the cap's rest frame: panel top, on the button axis
         top_z = float(base[2]) + c.protrusion_m
@@ -137,21 +154,19 @@ class PressButton(Task):
         return {}
 
     def on_control_step(self, episode: Episode) -> None:
-        s = episode.state
-        travel = -episode.data.qpos[s["button_qadr"]]
-        np.maximum(s["max_travel"], travel, out=s["max_travel"])
+        episode.state.max_travel.update(episode.data)
 
     def evaluate(self, episode: Episode) -> Outcome:
         s, thr = episode.state, self.config.threshold_m
-        travel = s["max_travel"]
-        t = s["target"]
+        travel = s.max_travel.travel_m
+        t = s.target
         decoy_pressed = bool(np.any(np.delete(travel, t) >= thr))
         hit = bool(travel[t] >= thr)
         progress = 0.0 if decoy_pressed else float(np.clip(travel[t] / thr, 0.0, 1.0))
         return Outcome(
             success=hit and not decoy_pressed,
             progress=progress,
-            details={"max_travel_m": travel.round(4).tolist(), "target": t, "colors": list(s["colors"]),
+            details={"max_travel_m": travel.round(4).tolist(), "target": t, "colors": list(s.colors),
                      "decoy_pressed": decoy_pressed},
         )
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from sim2d3d.skills.push import PushParams, push_plan
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 
 
 @dataclass(frozen=True)
-class PushToTargetConfig:
+class PushToTargetConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success threshold of push_to_target."""
 
     instruction: str = "Push the {color} block to the {target_color} mark"
@@ -45,9 +45,21 @@ class PushToTargetConfig:
     decoy_x: tuple[float, float] = (0.33, 0.68)
     decoy_abs_y: float = 0.27
     success_radius_m: float = 0.03
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class PushToTargetState(TaskState):
+    """The block (size x, y, height [m], start xy, yaw, body id), the push direction [rad], the named
+    mark's centre and the marks' radius [m], and the decoy marks."""
+
+    block_size: np.ndarray
+    block_xy0: np.ndarray
+    block_yaw: float
+    push_angle: float
+    target_xy: np.ndarray
+    mark_radius: float
+    decoys: tuple[Placed, ...]
+    block_body: int
 
 
 class PushToTarget(Task):
@@ -56,6 +68,7 @@ class PushToTarget(Task):
     camera = "front"
 
     config_class = PushToTargetConfig
+    state_class = PushToTargetState
 
     def __init__(self, config: PushToTargetConfig | None = None):
         super().__init__(config)
@@ -139,39 +152,33 @@ class PushToTarget(Task):
             camera=self.camera,
             affordance_geom_ids=(model.geom("block").id,),
             attributes={"color": color, "target_color": target_color},
-            state={
-                "block_size": size,
-                "block_xy0": block_xy,
-                "block_yaw": yaw,
-                "push_angle": push_ang,
-                "target_xy": target_xy,
-                "mark_radius": radius,
-                "decoys": [{"xy": xy.round(4).tolist(), "color": col} for xy, col in zip(decoys, decoy_colors)],
-                "block_body": model.body("block").id,
-                "distractors": distractors,
-            },
+            state=PushToTargetState(
+                block_size=size, block_xy0=block_xy, block_yaw=yaw, push_angle=push_ang, target_xy=target_xy,
+                mark_radius=radius, block_body=model.body("block").id, distractors=distractors,
+                decoys=tuple(Placed(f"mark_decoy{k}", "disc", col, tuple(xy.round(4).tolist()))
+                             for k, (xy, col) in enumerate(zip(decoys, decoy_colors)))),
         )
 
     def expert(self, episode: Episode) -> Expert:
         s, p = episode.state, self.push
-        d = np.array([np.cos(s["push_angle"]), np.sin(s["push_angle"])])
-        half = float(s["block_size"][0]) / 2  # the face that ends up against the fingers
-        start = s["block_xy0"] - d * (half + p.finger_half_thickness_m + p.clearance_m)
-        end = s["target_xy"] - d * (half + p.finger_half_thickness_m)
-        plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s["block_size"][2]), TABLE_TOP_Z, p)
+        d = np.array([np.cos(s.push_angle), np.sin(s.push_angle)])
+        half = float(s.block_size[0]) / 2  # the face that ends up against the fingers
+        start = s.block_xy0 - d * (half + p.finger_half_thickness_m + p.clearance_m)
+        end = s.target_xy - d * (half + p.finger_half_thickness_m)
+        plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s.block_size[2]), TABLE_TOP_Z, p)
         return Expert(plan=plan, trace_world=trace)
 
     def skill_params(self, episode: Episode) -> dict:
         return {}
 
     def _block_xy(self, episode: Episode) -> np.ndarray:
-        return episode.data.xpos[episode.state["block_body"], :2].copy()
+        return episode.data.xpos[episode.state.block_body, :2].copy()
 
     def evaluate(self, episode: Episode) -> Outcome:
         s = episode.state
         xy = self._block_xy(episode)
-        dist = float(np.linalg.norm(xy - s["target_xy"]))
-        dist0 = float(np.linalg.norm(s["block_xy0"] - s["target_xy"]))
+        dist = float(np.linalg.norm(xy - s.target_xy))
+        dist0 = float(np.linalg.norm(s.block_xy0 - s.target_xy))
         r = self.config.success_radius_m
         progress = float(np.clip(1.0 - (dist - r) / max(dist0 - r, 1e-6), 0.0, 1.0))  # 1 inside the radius
         return Outcome(

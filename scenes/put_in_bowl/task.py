@@ -16,7 +16,7 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as pick_place
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_block, add_bowl, touches_robot
 
@@ -25,7 +25,7 @@ G = mujoco.mjtGeom
 
 
 @dataclass(frozen=True)
-class PutInBowlConfig:
+class PutInBowlConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success thresholds of put_in_bowl."""
 
     instruction: str = "Put the {color} block in the bowl"
@@ -44,9 +44,21 @@ class PutInBowlConfig:
     bowl_height: float = 0.04
     n_decoy_blocks: int = 2
     release_above_rim_m: float = 0.02
-    horizon_s: float = 30.0
     n_distractors: int = 1
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class PutInBowlState(TaskState):
+    """The block (half extents x, y, z [m], start xy, yaw), the bowl (xy, rim and floor radii [m])
+    and the decoy blocks."""
+
+    block_half: np.ndarray
+    block_xy: np.ndarray
+    block_yaw: float
+    bowl_xy: np.ndarray
+    bowl_radius: float
+    bowl_floor_radius: float
+    decoys: tuple[Placed, ...]
 
 
 class PutInBowl(Task):
@@ -55,6 +67,7 @@ class PutInBowl(Task):
     camera = "front"
 
     config_class = PutInBowlConfig
+    state_class = PutInBowlState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -84,16 +97,16 @@ class PutInBowl(Task):
             dh = np.array([u(c.block_half), u(c.block_half), u(c.block_half_height)])
             add_block(spec, f"decoy_block{k}", xy, u((-0.8, 0.8)), dh, palette.rgba(col), c.block_mass)
             keep.append(Keepout(*xy, 0.04))
-            decoys.append({"color": col, "xy": xy.round(4).tolist()})
+            decoys.append(Placed(f"decoy_block{k}", "box", col, tuple(xy.round(4).tolist())))
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=tuple(colors))
         model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
         return Episode(
             task_name=self.name, seed=seed, instruction=c.instruction.format(color=colors[0]),
             model=model, data=data, robot=robot, camera=self.camera,
             affordance_geom_ids=(model.geom("block").id,), attributes={"color": colors[0]},
-            state={"block_half": half, "block_xy": block_xy, "block_yaw": block_yaw, "bowl_xy": bowl_xy,
-                   "bowl_radius": bowl_r, "bowl_floor_radius": r_floor, "decoys": decoys,
-                   "distractors": distractors},
+            state=PutInBowlState(block_half=half, block_xy=block_xy, block_yaw=block_yaw, bowl_xy=bowl_xy,
+                                 bowl_radius=bowl_r, bowl_floor_radius=r_floor, decoys=tuple(decoys),
+                                 distractors=distractors),
         )
 
     def skill_params(self, episode: Episode) -> dict:
@@ -102,20 +115,20 @@ class PutInBowl(Task):
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
-        geom = pick_place.GraspGeometry(s["block_xy"], s["block_yaw"], 2 * float(s["block_half"][2]), TABLE_TOP_Z)
+        geom = pick_place.GraspGeometry(s.block_xy, s.block_yaw, 2 * float(s.block_half[2]), TABLE_TOP_Z)
         p = pick_place.PickPlaceParams(**self.skill_params(episode))
-        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s["bowl_xy"], p)
+        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s.bowl_xy, p)
         return Expert(plan=plan, trace_world=trace)
 
     def evaluate(self, episode: Episode) -> Outcome:
         s, m, d = episode.state, episode.model, episode.data
         bid = m.body("block").id
         pos = d.xpos[bid]
-        dist = float(np.hypot(*(pos[:2] - s["bowl_xy"])))
-        inside = dist <= s["bowl_floor_radius"] and pos[2] < TABLE_TOP_Z + self.config.bowl_height
+        dist = float(np.hypot(*(pos[:2] - s.bowl_xy)))
+        inside = dist <= s.bowl_floor_radius and pos[2] < TABLE_TOP_Z + self.config.bowl_height
         released = not touches_robot(m, d, bid, episode.robot.root_body)
-        start = float(np.hypot(*(s["block_xy"] - s["bowl_xy"])))
-        progress = 1.0 if inside else float(np.clip((start - dist) / max(start - s["bowl_floor_radius"], 1e-6), 0, 1))
+        start = float(np.hypot(*(s.block_xy - s.bowl_xy)))
+        progress = 1.0 if inside else float(np.clip((start - dist) / max(start - s.bowl_floor_radius, 1e-6), 0, 1))
         return Outcome(success=bool(inside and released), progress=progress,
                        details={"dist_to_bowl_centre_m": round(dist, 4), "block_z_m": round(float(pos[2]), 4),
                                 "released": released})

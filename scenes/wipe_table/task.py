@@ -14,7 +14,7 @@ import numpy as np
 
 from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
 
@@ -22,7 +22,7 @@ HERE = Path(__file__).resolve().parent
 
 
 @dataclass(frozen=True)
-class WipeTableConfig:
+class WipeTableConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success threshold of wipe_table."""
 
     instruction: str = "Wipe the table with the {color} towel"
@@ -40,9 +40,18 @@ class WipeTableConfig:
     stain_semi_y: tuple[float, float] = (0.05, 0.085)
     stain_rgba: tuple[float, float, float, float] = (0.33, 0.2, 0.09, 1.0)
     success_fraction: float = 0.8
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class WipeTableState(TaskState):
+    """The towel's size (x, y, height) [m] and pose, the stain, and its tracker (mutable: it marks the
+    cells wiped so far, every control step)."""
+
+    towel_size: np.ndarray
+    towel_xy: np.ndarray
+    towel_yaw: float
+    stain: StainShape
+    tracker: StainTracker
 
 
 class WipeTable(Task):
@@ -51,6 +60,7 @@ class WipeTable(Task):
     camera = "front"
 
     config_class = WipeTableConfig
+    state_class = WipeTableState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -102,25 +112,19 @@ class WipeTable(Task):
             camera=self.camera,
             affordance_geom_ids=(towel_geom,),
             attributes={"color": color},
-            state={
-                "towel_size": size,
-                "towel_xy": towel_xy,
-                "towel_yaw": towel_yaw,
-                "stain": stain,
-                "tracker": tracker,
-                "distractors": distractors,
-            },
+            state=WipeTableState(towel_size=size, towel_xy=towel_xy, towel_yaw=towel_yaw, stain=stain,
+                                 tracker=tracker, distractors=distractors),
         )
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
         geom = WipeGeometry(
-            grasp_xy=s["towel_xy"],
-            yaw=s["towel_yaw"],
-            object_height=float(s["towel_size"][2]),
+            grasp_xy=s.towel_xy,
+            yaw=s.towel_yaw,
+            object_height=float(s.towel_size[2]),
             support_z=TABLE_TOP_Z,
         )
-        path_xy = stroke_path(s["stain"], s["towel_size"], s["towel_yaw"], s["towel_xy"])
+        path_xy = stroke_path(s.stain, s.towel_size, s.towel_yaw, s.towel_xy)
         plan, trace_world = wipe_plan(geom, path_xy)
         return Expert(plan=plan, trace_world=trace_world)
 
@@ -128,10 +132,10 @@ class WipeTable(Task):
         return {}
 
     def on_control_step(self, episode: Episode) -> None:
-        episode.state["tracker"].update(episode.data)
+        episode.state.tracker.update(episode.data)
 
     def evaluate(self, episode: Episode) -> Outcome:
-        tracker: StainTracker = episode.state["tracker"]
+        tracker = episode.state.tracker
         frac = tracker.fraction
         return Outcome(
             success=frac >= self.config.success_fraction,

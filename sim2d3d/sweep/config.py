@@ -19,7 +19,7 @@ from typing import Any, Sequence
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from sim2d3d.config import GROUPS, ConfigError, load_config, to_dict
+from sim2d3d.config import GROUPS, TASK_SECTION, ConfigError, config_key, load_config, to_dict
 
 
 @dataclass
@@ -173,6 +173,23 @@ def stable_hash(obj: Any) -> str:
     return hashlib.sha256(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def _base_config(fixed: list[str], scene: str, swept_keys: Sequence[str]) -> dict:
+    """What every episode shares (a resumed sweep must match it): the run config of the fixed
+    overrides without scene, seed, volatile and swept keys; of the scene config only the fields set."""
+    base = to_dict(load_config(fixed + [f"scene={scene}"]))
+    for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
+        base.pop(k, None)
+    given = {config_key(o.split("=", 1)[0]) for o in fixed}
+    base[TASK_SECTION] = {k: v for k, v in base[TASK_SECTION].items() if f"{TASK_SECTION}.{k}" in given}
+    for k in swept_keys:  # swept keys are part of the episode key, not of the base
+        node = base
+        parts = config_key(k).split(".")
+        for p in parts[:-1]:
+            node = node.get(p, {})
+        node.pop(parts[-1], None)
+    return base
+
+
 def make_plan(argv: Sequence[str]) -> SweepPlan:
     """Parses the command line and lists every episode of the sweep (in a fixed order)."""
     sweep_items, run_items = _split_argv(argv)
@@ -195,22 +212,15 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
     swept_raw.sort()
     swept_keys = tuple(k for k, _ in swept_raw)
 
-    base_cfg = load_config(fixed)  # validates the fixed overrides (ConfigError lists valid keys)
-    base_config = to_dict(base_cfg)
-    for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
-        base_config.pop(k, None)
-    for k in swept_keys:  # swept keys are part of the episode key, not of the base
-        node = base_config
-        parts = k.split(".")
-        for p in parts[:-1]:
-            node = node.get(p, {})
-        node.pop(parts[-1], None)
+    base_config = _base_config(fixed, scenes[0], swept_keys)
     base_hash = stable_hash(base_config)
 
     combos = []
     for values in itertools.product(*[vals for _, vals in swept_raw]):
-        cfg_combo = load_config(fixed + list(values))  # typed values (5 -> 5.0 for a float field)
-        swept = tuple((k, OmegaConf.select(cfg_combo, k)) for k in swept_keys)
+        items = fixed + list(values)  # each scene checks `scene.<field>` overrides; typed values (5 -> 5.0)
+        checked = scenes if any(config_key(o).startswith(TASK_SECTION + ".") for o in items) else scenes[:1]
+        cfg_combo = [load_config(items + [f"scene={s}"]) for s in checked][0]
+        swept = tuple((k, OmegaConf.select(cfg_combo, config_key(k))) for k in swept_keys)
         combos.append((list(values), swept))
     # de-duplicate combos that type to the same value ([5, 5.0])
     seen, unique = set(), []

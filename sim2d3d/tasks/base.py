@@ -7,8 +7,9 @@ policy → parse → lift → skill → execute → score) is the same for every
 from __future__ import annotations
 
 import abc
+import dataclasses
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any, Mapping, NamedTuple
 
 import mujoco
 import numpy as np
@@ -17,6 +18,58 @@ from sim2d3d.execute.plan import Plan
 
 TABLE_TOP_Z = 0.0
 """Height of the table surface in the world frame [m]; every scene shares it."""
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """Fields every task config has; a scene's config derives from it (and may change the defaults).
+
+    Every field of a task config is a command-line key: `scene.<field>=value`.
+    """
+
+    horizon_s: float = 30.0  # simulated-time budget for one episode [s]
+    n_distractors: int = 2  # seeded clutter objects (fewer when there is no room)
+    camera_jitter: bool = False  # a small seeded move of the scene camera
+
+    def __post_init__(self):
+        if not self.horizon_s > 0:
+            raise ValueError(f"horizon_s must be > 0, got {self.horizon_s}")
+        if self.n_distractors < 0:
+            raise ValueError(f"n_distractors must be >= 0, got {self.n_distractors}")
+
+
+class Placed(NamedTuple):
+    """An object put on the table by `build` (a decoy, a distractor): name, shape, colour, xy [m]."""
+
+    name: str
+    shape: str
+    color: str
+    xy: tuple[float, float]
+
+
+@dataclass(frozen=True, kw_only=True)
+class TaskState:
+    """Privileged, per-episode facts a task's `build` draws (poses, sizes, ids); a frozen dataclass.
+
+    Each task declares its own subclass next to it. Arrays are made read-only, so the facts the
+    expert and the success test read cannot drift during an episode. What must change while the
+    episode runs (e.g. the wiped stain cells) is an explicit mutable member object, documented as such.
+    """
+
+    distractors: tuple[Placed, ...]
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            _freeze_arrays(getattr(self, f.name))
+
+
+def _freeze_arrays(value) -> None:
+    """Makes the arrays in `value` (itself, or inside a tuple or a mapping) read-only."""
+    if isinstance(value, np.ndarray):
+        value.flags.writeable = False
+    elif isinstance(value, (tuple, Mapping)):
+        for v in value.values() if isinstance(value, Mapping) else value:
+            _freeze_arrays(v)
 
 
 class Expert(NamedTuple):
@@ -46,26 +99,33 @@ class Episode:
     robot: Any  # sim2d3d.robot.RobotInfo
     camera: str
     affordance_geom_ids: tuple[int, ...]
+    state: TaskState  # privileged, task-specific: the task's `state_class`
     attributes: dict = field(default_factory=dict)  # e.g. {"color": "yellow"}
-    state: dict = field(default_factory=dict)  # privileged, task-specific (poses, sizes, ...)
 
 
 class Task(abc.ABC):
     """A registered scene. Subclasses live in `scenes/<name>/task.py` next to their MJCF.
 
-    `config_class` is the task's frozen dataclass config (instruction template, palette,
-    randomization ranges, thresholds, `horizon_s`, `camera_jitter`), defined next to it.
+    `config_class` is the task's config, a `TaskConfig` subclass (instruction template, palette,
+    randomization ranges, thresholds), and `state_class` the `TaskState` subclass its `build`
+    returns in `Episode.state`; both are defined next to it.
     """
 
     name: str = ""
     skill: str = ""
     camera: str = "front"
-    config_class: type | None = None
+    config_class: type[TaskConfig] | None = None
+    state_class: type[TaskState] | None = None
 
-    def __init__(self, config=None):
-        if self.config_class is None:
-            raise TypeError(f"{type(self).__name__} must set config_class")
-        self.config = config if config is not None else self.config_class()
+    def __init__(self, config: TaskConfig | None = None):
+        for attr, base in (("config_class", TaskConfig), ("state_class", TaskState)):
+            cls = getattr(self, attr)
+            if not (isinstance(cls, type) and issubclass(cls, base)):
+                raise TypeError(f"{type(self).__name__}.{attr} must be a {base.__name__} subclass, got {cls!r}")
+        config = config if config is not None else self.config_class()
+        if not isinstance(config, self.config_class):
+            raise TypeError(f"{type(self).__name__} needs a {self.config_class.__name__}, got {type(config).__name__}")
+        self.config = config
 
     def compose(self, spec: mujoco.MjSpec, rng: np.random.Generator, robot_kind: str, robot_path: str | None):
         """Light jitter (and camera jitter when the config asks for it), then the robot.
@@ -75,7 +135,7 @@ class Task(abc.ABC):
         from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
         jitter_lights(spec, rng)
-        if getattr(self.config, "camera_jitter", False):
+        if self.config.camera_jitter:
             jitter_camera(spec, self.camera, rng)
         return compose_with_robot(spec, robot_kind, robot_path)
 
@@ -100,8 +160,8 @@ class Task(abc.ABC):
 
     @property
     def horizon_s(self) -> float:
-        """Simulated-time budget for one episode [s] (the config's `horizon_s`, else 30)."""
-        return float(getattr(self.config, "horizon_s", 30.0))
+        """Simulated-time budget for one episode [s] (the config's `horizon_s`)."""
+        return float(self.config.horizon_s)
 
 
 def rng_for(task_name: str, seed: int) -> np.random.Generator:

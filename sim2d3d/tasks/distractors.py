@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z
+from sim2d3d.tasks.base import TABLE_TOP_Z, Placed
 
 SHAPES = ("box", "cylinder", "sphere")
 
@@ -43,10 +43,10 @@ def add_distractors(
     y_range: tuple[float, float] = (-0.35, 0.35),
     max_height: float = 0.06,
     tries: int = 200,
-) -> list[dict]:
-    """Adds up to `n` small free objects on the table; returns what was placed (name, shape, colour, xy)."""
+) -> tuple[Placed, ...]:
+    """Adds up to `n` small free objects on the table; returns what was placed."""
     colors = tuple(c for c in palette.COLORS if c not in set(exclude_colors))
-    placed: list[dict] = []
+    placed: list[Placed] = []
     blocked = list(keepouts)
     for k in range(n):
         shape = SHAPES[int(rng.integers(len(SHAPES)))]
@@ -70,5 +70,5 @@ def add_distractors(
         body.add_geom(name=name, type=gtype, size=size, rgba=palette.rgba(color), mass=0.1, group=0,
                       friction=[0.8, 0.01, 0.001], condim=4 if shape == "sphere" else 3)
         blocked.append(Keepout(x, y, r))
-        placed.append({"name": name, "shape": shape, "color": color, "xy": [round(x, 4), round(y, 4)]})
-    return placed
+        placed.append(Placed(name, shape, color, (round(x, 4), round(y, 4))))
+    return tuple(placed)

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import sys
 from functools import lru_cache
 
 from sim2d3d.paths import scenes_dir
-from sim2d3d.tasks.base import Task
+from sim2d3d.tasks.base import Task, TaskConfig
 
 
 @lru_cache(maxsize=None)
@@ -33,15 +34,18 @@ def scene_names() -> tuple[str, ...]:
     return tuple(_task_classes())
 
 
-def make_task(name: str, **config_overrides) -> Task:
-    """An instance of the task `name`; the error names the valid scenes."""
+def task_class(name: str) -> type[Task]:
+    """The Task subclass of scene `name`; the error names the valid scenes."""
     classes = _task_classes()
     if name not in classes:
         raise ValueError(f"scene {name!r} not one of {scene_names()}")
-    cls = classes[name]
-    if config_overrides:
-        import dataclasses
+    return classes[name]
 
-        task = cls()
-        return cls(dataclasses.replace(task.config, **config_overrides))
-    return cls()
+
+def make_task(name: str, config: TaskConfig | None = None, **config_overrides) -> Task:
+    """An instance of the task `name` with `config` (default: the scene's), fields replaced by `config_overrides`."""
+    cls = task_class(name)
+    config = config if config is not None else cls.config_class()
+    if config_overrides:
+        config = dataclasses.replace(config, **config_overrides)
+    return cls(config)
