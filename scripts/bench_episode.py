@@ -19,8 +19,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.config import load_config
-from sim2d3d.pipeline import run_episode
-from sim2d3d.tasks.registry import make_task
+from sim2d3d.pipeline import make_task_for, run_episode
 
 
 def record_controls(cfg) -> list[np.ndarray]:
@@ -48,7 +47,7 @@ def record_controls(cfg) -> list[np.ndarray]:
 
 def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: int) -> dict:
     """Seconds for the bare work an episode of this size needs."""
-    task = make_task(cfg.scene)
+    task = make_task_for(cfg)
     ep = task.build(int(cfg.seed))
     m, d = ep.model, ep.data
     nsub = int(round(float(cfg.execution.control_dt) / m.opt.timestep))

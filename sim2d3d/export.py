@@ -57,7 +57,7 @@ class _Capture(Policy):
 def episode_config(cfg, scene: str, seed: int):
     """The RunConfig of one episode of an export config (same policy / robot / render settings)."""
     base = OmegaConf.structured(RunConfig)
-    fields = {k: cfg[k] for k in ("policy", "robot", "render", "execution")}
+    fields = {k: cfg[k] for k in ("policy", "robot", "render", "execution", "task")}  # task: scene.<field>=
     return OmegaConf.merge(base, fields, {"scene": scene, "seed": int(seed), "out": "unused"})
 
 

@@ -1,7 +1,8 @@
 """`python -m sim2d3d.scenes`: list the registered scenes; `sheet=PATH` writes a contact sheet.
 
-    python -m sim2d3d.scenes                          # name, skill, an example instruction
+    python -m sim2d3d.scenes                          # name, skill, horizon, distractors, an instruction
     python -m sim2d3d.scenes sheet=scenes.png seeds=4 # one prompt image per scene, seeds side by side
+    python -m sim2d3d.scenes sheet=bare.png scene.n_distractors=0   # scene fields, as in `run`
 """
 
 from __future__ import annotations
@@ -11,30 +12,35 @@ import sys
 import numpy as np
 
 
-def describe() -> list[dict]:
-    """One row per scene: name, skill, horizon and the seed-0 instruction."""
+def make_tasks(scenes=None, overrides=()) -> list:
+    """The tasks of `scenes` (default: all), each with the `scene.<field>=value` overrides (checked per scene)."""
+    from sim2d3d.config import load_config, task_config
     from sim2d3d.tasks.registry import make_task, scene_names
 
+    return [make_task(n, task_config(load_config([f"scene={n}", *overrides]))) for n in scenes or scene_names()]
+
+
+def describe(overrides=()) -> list[dict]:
+    """One row per scene: name, skill, horizon, distractor count and the seed-0 instruction."""
     rows = []
-    for name in scene_names():
-        task = make_task(name)
+    for task in make_tasks(overrides=overrides):
         ep = task.build(0)
-        rows.append({"scene": name, "skill": task.skill, "horizon_s": task.horizon_s, "instruction": ep.instruction})
+        rows.append({"scene": task.name, "skill": task.skill, "horizon_s": task.horizon_s,
+                     "n_distractors": task.config.n_distractors, "instruction": ep.instruction})
     return rows
 
 
-def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None) -> np.ndarray:
+def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=()) -> np.ndarray:
     """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it."""
     import cv2
 
     from sim2d3d.render import SceneRenderer
     from sim2d3d.report.overlay import write_png
-    from sim2d3d.tasks.registry import make_task, scene_names
 
     thumb_h = thumb_w * 3 // 4
     rows = []
-    for name in scenes or scene_names():
-        task = make_task(name)
+    for task in make_tasks(scenes, overrides):
+        name = task.name
         tiles = []
         for seed in range(seeds):
             ep = task.build(seed)
@@ -56,21 +62,29 @@ def main(argv: list[str] | None = None) -> int:
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
         return 0
+    from sim2d3d.config import SCENE_PREFIX, ConfigError
+
     try:
-        args = dict(a.split("=", 1) for a in argv)
+        args = dict(a.split("=", 1) for a in argv if not a.startswith(SCENE_PREFIX))
     except ValueError:
         print(f"error: arguments are key=value, got {argv}\n{__doc__}", file=sys.stderr)
         return 2
+    overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
     unknown = set(args) - {"sheet", "seeds"}
     if unknown:
-        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds", file=sys.stderr)
+        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds, {SCENE_PREFIX}<field>", file=sys.stderr)
         return 2
-    rows = describe()
+    try:
+        rows = describe(overrides)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     width = max(len(r["scene"]) for r in rows)
     for r in rows:
-        print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  {r['instruction']!r}")
+        print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
+              f"distractors={r['n_distractors']}  {r['instruction']!r}")
     if "sheet" in args:
-        contact_sheet(args["sheet"], seeds=int(args.get("seeds", 4)))
+        contact_sheet(args["sheet"], seeds=int(args.get("seeds", 4)), overrides=overrides)
         print(f"contact sheet: {args['sheet']}")
     return 0
 

@@ -22,3 +22,17 @@ def test_contact_sheet_has_a_tile_per_scene_and_seed(tmp_path):
 def test_bad_arguments_are_rejected(capsys):
     assert main(["shet=x"]) == 2
     assert "valid: sheet, seeds" in capsys.readouterr().err
+
+
+def test_scene_fields_apply_to_every_listed_scene(capsys):
+    from sim2d3d.tasks.registry import task_class
+
+    assert main([]) == 0
+    plain = capsys.readouterr().out.splitlines()
+    for line, name in zip(plain, scene_names()):
+        assert f"distractors={task_class(name).config_class().n_distractors} " in line
+    assert main(["scene.n_distractors=0", "scene.horizon_s=9"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == len(scene_names()) and all("distractors=0 " in ln and "horizon=9s" in ln for ln in out)
+    assert main(["scene.towel_mass=1"]) == 2  # a field of wipe_table only
+    assert "scene.towel_mass" in capsys.readouterr().err
