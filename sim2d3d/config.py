@@ -4,8 +4,9 @@
 lists are written `[a,b]`. Unknown keys fail with the list of valid ones.
 
 `scene=NAME` picks the scene and `scene.<field>=value` sets a field of that scene's config (a
-`TaskConfig` subclass, e.g. `scene.n_distractors=0`); the resolved fields are the `task` section
-of the config (`scene` itself stays the name, so `out=outputs/${scene}/...` reads the name).
+`TaskConfig` subclass, e.g. `scene.n_distractors=0`). The overrides are the `task` section of the
+config, `task_config(cfg)` is the whole scene config and `to_dict` records all its fields; `scene`
+itself stays the name, so `out=outputs/${scene}/...` reads the name.
 """
 
 from __future__ import annotations
@@ -92,7 +93,7 @@ class RunConfig:
 
     scene: str = "wipe_table"  # scene=NAME; its config fields: scene.<field>=value (see `task`)
     seed: int = 0
-    task: Any = None  # the scene's config fields; load_config fills it in (None: the scene's defaults)
+    task: Any = None  # the scene.<field>=value overrides, typed by load_config (None: the scene's defaults)
     policy: PolicyConfig = field(default_factory=PolicyConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     render: RenderConfig = field(default_factory=RenderConfig)
@@ -239,7 +240,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
     Its `task` section holds the `scene.<field>` overrides, typed and checked by the scene's config
     (`task_config` gives the whole scene config).
     """
-    base = OmegaConf.structured(schema)
+    base, cli = OmegaConf.structured(schema), None
     try:
         cli = OmegaConf.from_dotlist(_expand_groups(overrides))
         if TASK_SECTION in base:
@@ -250,9 +251,10 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
         key = cli_key(_error_key(e))
         valid = [k for k in _valid_keys(base) if k != TASK_SECTION] + [f"{g}=<name>" for g in GROUPS]
         if TASK_SECTION in base:
-            valid += [f.key for f in scene_fields(base.scene if "scene" not in cli else cli.scene)]
+            valid += [f.key for f in scene_fields((cli or {}).get("scene", base.scene))]
         where = f"{key}: " if key else ""
-        raise ConfigError(f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}\nvalid keys: {', '.join(valid)}") from None
+        msg = f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}"
+        raise ConfigError(f"{msg}\nvalid keys: {', '.join(valid)}") from None
     if TASK_SECTION in cfg:
         task_config(cfg)  # the scene config's own checks
     return cfg

@@ -60,7 +60,8 @@ def test_a_decoy_press_fails_even_with_the_right_one_and_buttons_spring_back():
                   on_control_step=lambda m, d, _: task.on_control_step(ep))
     out = task.evaluate(ep)
     assert res.status == "ok"
-    assert s.max_travel.travel_m[t] >= task.config.threshold_m and s.max_travel.travel_m[decoy] >= task.config.threshold_m
+    travel = s.max_travel.travel_m
+    assert travel[t] >= task.config.threshold_m and travel[decoy] >= task.config.threshold_m
     assert not out.success and out.details["decoy_pressed"]
     assert np.all(-ep.data.qpos[s.button_qadr] < 1e-3)  # released buttons are back up
 

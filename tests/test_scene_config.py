@@ -23,7 +23,8 @@ def test_scene_name_and_out_interpolation_are_unchanged():
 
 
 def test_overrides_are_typed_by_the_chosen_scene():
-    cfg = load_config(["scene.horizon_s=12", "scene=press_button", "scene.n_buttons=[3,3]", "scene.colors=[red,blue,green]"])
+    cfg = load_config(["scene.horizon_s=12", "scene=press_button", "scene.n_buttons=[3,3]",
+                       "scene.colors=[red,blue,green]"])
     c = task_config(cfg)
     assert type(c) is task_class("press_button").config_class
     assert c.horizon_s == 12.0 and isinstance(c.horizon_s, float)
@@ -42,7 +43,8 @@ def test_an_unknown_field_is_one_line_naming_the_valid_ones(scene):
     assert f"scene.{other}," not in msg + ","  # only the chosen scene's fields
 
 
-@pytest.mark.parametrize("item", ["scene.n_distractors=two", "scene.camera_jitter=maybe", "scene.towel_x=[0.1,0.2,0.3]"])
+@pytest.mark.parametrize("item", ["scene.n_distractors=two", "scene.camera_jitter=maybe",
+                                  "scene.towel_x=[0.1,0.2,0.3]"])
 def test_a_bad_value_names_its_key(item):
     with pytest.raises(ConfigError) as e:
         load_config([item])
@@ -99,3 +101,11 @@ def test_sweeps_over_a_scene_field_and_check_it_for_every_scene(tmp_path):
     assert fixed.base_hash != make_plan(["scenes=[wipe_table,open_door]", "seeds=0"]).base_hash
     with pytest.raises(ConfigError, match="open_door"):  # a wipe_table field is not one of open_door's
         make_plan(["scenes=[wipe_table,open_door]", "seeds=0", "scene.towel_mass=[0.05,0.1]"])
+
+
+def test_a_task_takes_only_its_own_config_class():
+    from sim2d3d.tasks.registry import make_task
+
+    with pytest.raises(TypeError, match="WipeTableConfig"):
+        make_task("wipe_table", task_class("open_door").config_class())
+    assert make_task("wipe_table", n_distractors=0).config.n_distractors == 0
