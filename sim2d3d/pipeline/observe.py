@@ -7,6 +7,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from sim2d3d.camera import camera_intrinsics, camera_pose
+from sim2d3d.config import task_config
 from sim2d3d.prompts import get_preset
 from sim2d3d.render import SceneRenderer
 from sim2d3d.tasks.groundtruth import ground_truth
@@ -36,8 +37,8 @@ class Prepared(NamedTuple):
 
 
 def make_task_for(cfg):
-    """The task of `cfg.scene`, with the run-level switches (camera jitter) applied."""
-    return make_task(cfg.scene, camera_jitter=True) if cfg.camera_jitter else make_task(cfg.scene)
+    """The task of `cfg.scene` with its scene config (the defaults and the `scene.<field>` overrides)."""
+    return make_task(cfg.scene, task_config(cfg))
 
 
 def prepare(cfg, timer: StageTimer | None = None) -> Prepared:

@@ -1,0 +1,161 @@
+"""Reading a run's configuration from `key=value` overrides (Hydra's convention).
+
+`policy=oracle` picks a group member (sets `policy.name`), `policy.noise_px=5` sets a field,
+lists are written `[a,b]`. Unknown keys fail with the list of valid ones. `policy=NAME` is read
+first and decides which fields `policy.<field>=` may set (each adapter has its own section);
+`scene=NAME` picks the scene and `scene.<field>=value` sets a field of its config.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Sequence
+
+import yaml
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
+from sim2d3d.config.sections import (GROUPS, POLICY_SECTIONS, TASK_SECTION, ConfigError, PolicyConfig,
+                                     RunConfig, policy_section)
+
+
+def _expand_groups(overrides: Sequence[str]) -> list[str]:
+    out = []
+    for item in overrides:
+        if "=" not in item:
+            raise ConfigError(f"override {item!r} is not key=value")
+        key, value = item.split("=", 1)
+        key = config_key(key.lstrip("+"))
+        if key in GROUPS:
+            key = f"{key}.{GROUPS[key]}"
+        out.append(f"{key}={value}")
+    return out
+
+
+def _error_key(e: OmegaConfBaseException) -> str:
+    """The config path an OmegaConf error is about ("" if it names none)."""
+    key = getattr(e, "full_key", None)
+    if not key:
+        key = next((ln.split(":", 1)[1] for ln in str(e).splitlines() if ln.strip().startswith("full_key:")), "")
+    return str(key).strip()
+
+
+def _valid_keys(node: Any, prefix: str = "") -> list[str]:
+    keys = []
+    for k, v in node.items():
+        name = f"{prefix}{k}"
+        if OmegaConf.is_dict(v):
+            keys += _valid_keys(v, name + ".")
+        else:
+            keys.append(name)
+    return keys
+
+
+def _fields(section: type) -> tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(section))
+
+
+def _chosen_policy(cli: Any, schema: type) -> str:
+    """The policy the overrides pick (the last `policy=` / `policy.name=`), else the schema's default."""
+    name = OmegaConf.select(cli, "policy.name", default=None) if isinstance(cli.get("policy"), DictConfig) else None
+    if name is None:
+        return schema().policy.name
+    if not isinstance(name, str) or not name:
+        raise ConfigError(f"policy= takes one policy name (one of {', '.join(sorted(POLICY_SECTIONS))}), got {name!r}")
+    return name
+
+
+def _check_policy_keys(cli: Any, name: str) -> None:
+    """Only the chosen policy's own fields may be set; the one-line error names them."""
+    given = cli.get("policy")
+    valid = _fields(policy_section(name))
+    for key in given.keys() if isinstance(given, DictConfig) else ():
+        if key not in valid:
+            owners = [f"policy={n}" for n, c in sorted(POLICY_SECTIONS.items()) if key in _fields(c)]
+            where = f" (a field of {', '.join(owners)})" if owners else ""
+            fields = ", ".join(f"policy.{f}" for f in valid if f != "name")
+            others = ", ".join(n for n in sorted(POLICY_SECTIONS) if n != name)
+            raise ConfigError(f"policy.{key} is not a field of policy={name}{where}; valid keys of policy={name}: "
+                              f"{fields} (policy=NAME picks another: {others})")
+
+
+def for_chosen_policy(overrides: Sequence[str]) -> list[str]:
+    """`overrides` without the `policy.<field>=` ones that only other adapters have: a sweep over
+    `policy=[a,b]` sets each adapter's fields once, and each combination keeps its own."""
+    expanded = _expand_groups(overrides)
+    own = _fields(policy_section(_chosen_policy(OmegaConf.from_dotlist(expanded), RunConfig)))
+    anyone = {f for section in POLICY_SECTIONS.values() for f in _fields(section)}
+
+    def of_another_adapter(item: str) -> bool:
+        key = item.split("=", 1)[0].split(".")
+        return key[0] == "policy" and len(key) > 1 and key[1] not in own and key[1] in anyone
+
+    return [o for o, e in zip(overrides, expanded) if not of_another_adapter(e)]
+
+
+def schema_for(policy_name: str, schema: type = RunConfig) -> Any:
+    """The structured config of `schema` whose `policy` is the section of `policy_name` (defaults only)."""
+    return OmegaConf.structured(schema(policy=policy_section(policy_name)(name=policy_name)))
+
+
+def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
+    """Structured config of `schema` with `key=value` overrides applied and interpolations resolved.
+
+    `policy=NAME` is read first: it decides the schema of the `policy` section (one per adapter).
+    """
+    try:
+        cli = OmegaConf.from_dotlist(_expand_groups(overrides))
+    except (OmegaConfBaseException, yaml.YAMLError) as e:  # e.g. a value YAML cannot read: `key=...`
+        raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}") from None
+    name = _chosen_policy(cli, schema)
+    _check_policy_keys(cli, name)
+    base = schema_for(name, schema)
+    try:
+        if TASK_SECTION in base:
+            cli[TASK_SECTION] = scene_overrides(cli.get("scene", base.scene), cli)
+        cfg = OmegaConf.merge(base, cli)
+        OmegaConf.resolve(cfg)
+    except OmegaConfBaseException as e:
+        key = cli_key(_error_key(e))
+        valid = [k for k in _valid_keys(base) if k != TASK_SECTION] + [f"{g}=<name>" for g in GROUPS]
+        if TASK_SECTION in base:
+            valid += [f.key for f in scene_fields(cli.get("scene", base.scene))]
+        where = f"{key}: " if key else ""
+        msg = f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}"
+        raise ConfigError(f"{msg}\nvalid keys: {', '.join(valid)}") from None
+    if TASK_SECTION in cfg:
+        task_config(cfg)  # the scene config's own checks
+    return cfg
+
+
+def config_help(overrides: Sequence[str] = (), schema: type = RunConfig) -> str:
+    """`--help` text: the defaults of `schema` with the section of the chosen policy only (`policy=NAME`)."""
+    picks = [o for o in _expand_groups([o for o in overrides if "=" in o]) if o.startswith("policy.name=")]
+    name = _chosen_policy(OmegaConf.from_dotlist(picks), schema)
+    section = policy_section(name)
+    doc = (section.__doc__ or "").strip().splitlines()[0]
+    others = ", ".join(n for n in sorted(POLICY_SECTIONS) if n != name)
+    defaults = OmegaConf.to_container(schema_for(name, schema))
+    text = (f"{doc}\n(policy=NAME picks another policy: {others}; `--help policy=NAME` shows its fields)\n\n"
+            + OmegaConf.to_yaml({k: v for k, v in defaults.items() if k != TASK_SECTION}))
+    if TASK_SECTION in defaults:
+        text += _scene_help(next((o.split("=", 1)[1] for o in reversed(overrides) if o.startswith("scene=")),
+                                 defaults.get("scene", RunConfig.scene)))
+    return text
+
+
+def _scene_help(scene: str) -> str:
+    """The `scene.<field>=default  # type` lines of `scene`'s config."""
+    fields = scene_fields(scene)
+    width = max(len(f.key) + len(f.default) for f in fields) + 1
+    lines = [f"{f.key}={f.default}".ljust(width) + f"  # {f.type}" for f in fields]
+    return "\n".join([f"# fields of the {scene} scene (scene.<field>=value):", *lines]) + "\n"
+
+
+def to_dict(cfg: Any) -> dict:
+    """Plain, JSON-serialisable dict of a config; its `task` section lists every field of the scene config."""
+    out = OmegaConf.to_container(cfg, resolve=True)
+    if TASK_SECTION in out:
+        out[TASK_SECTION] = dataclasses.asdict(task_config(cfg))
+    return out
