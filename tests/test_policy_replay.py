@@ -125,7 +125,7 @@ def test_bad_replay_configs_name_the_fix(tmp_path):
         make_policy(load_config(["policy=nope"]).policy)
 
 
-@pytest.mark.parametrize("extra", [["policy.preset=maniplvm_r1"], ["camera_jitter=true", "render.width=320",
+@pytest.mark.parametrize("extra", [["policy.preset=maniplvm_r1"], ["scene.camera_jitter=true", "render.width=320",
                                                                     "render.height=240"]])
 def test_export_prompts_are_the_ones_a_direct_run_asks(extra):
     from sim2d3d.export import ExportConfig, episode_config, episode_prompts
