@@ -122,7 +122,7 @@ def run_episode(cfg, policy=None, config_dict: dict | None = None) -> EpisodeOut
         with timer("lift"):
             view = CameraView(frames.depth, K, T_world_cam)
             lift = lift_answer(view, answer.box, answer.trace)
-            splan = get_skill(task.skill).plan(lift, task.skill_params(ep))
+            splan = get_skill(task.skill).plan(lift, task.skill_params(ep), ep.robot)
         if splan.failure != "none":
             failure, detail = splan.failure, ",".join(splan.flags)
     video = VideoRecorder(int(cfg.video_fps)) if cfg.video else None

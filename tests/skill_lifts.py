@@ -3,6 +3,9 @@
 import numpy as np
 
 from sim2d3d.lift.depth import LiftResult
+from sim2d3d.robot import load_robot
+
+ROBOT = load_robot("ours")[1]  # the RobotInfo skills plan for
 
 CAMERA = np.array([1.45, 0.45, 1.0])
 

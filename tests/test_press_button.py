@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from skill_lifts import synthetic_lift
+from skill_lifts import ROBOT, synthetic_lift
 from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.skills.press import PressParams, PressSkill, heights_on_vertical, press_plan
 from sim2d3d.tasks.registry import make_task
@@ -23,7 +23,7 @@ def test_rays_are_lifted_onto_the_vertical_through_the_button():
 def test_press_goes_where_the_box_says_and_as_deep_as_the_trace_says():
     tcp_bottom = TOP - 0.01 + P.fingertip_below_tcp_m
     above = [XY[0] + 0.004, XY[1], TOP + 0.07]  # a slightly misplaced trace: the box fixes x, y
-    sp = PressSkill().plan(_lift([above, [*XY, tcp_bottom], above]), {})
+    sp = PressSkill().plan(_lift([above, [*XY, tcp_bottom], above]), {}, ROBOT)
     assert sp.failure == "none" and sp.flags == ()
     low = min(sp.plan, key=lambda w: w.position[2]).position
     assert np.allclose(low[:2], XY, atol=1e-3)
@@ -33,13 +33,13 @@ def test_press_goes_where_the_box_says_and_as_deep_as_the_trace_says():
 
 def test_a_trace_above_the_top_presses_nothing_and_a_deep_one_is_clamped():
     above = [*XY, TOP + 0.07]
-    idle = PressSkill().plan(_lift([above, above, above]), {})
+    idle = PressSkill().plan(_lift([above, above, above]), {}, ROBOT)
     assert "trace_no_press" in idle.flags
     assert min(w.position[2] for w in idle.plan) - P.fingertip_below_tcp_m >= TOP
-    deep = PressSkill().plan(_lift([above, [*XY, TOP - 0.1], above]), {})
+    deep = PressSkill().plan(_lift([above, [*XY, TOP - 0.1], above]), {}, ROBOT)
     assert "press_clamped" in deep.flags
     assert min(w.position[2] for w in deep.plan) - P.fingertip_below_tcp_m >= TOP - P.max_press_m - 1e-9
-    empty = PressSkill().plan(synthetic_lift(XY, 0.0, (0.01, 0.01), [above, above]), {})
+    empty = PressSkill().plan(synthetic_lift(XY, 0.0, (0.01, 0.01), [above, above]), {}, ROBOT)
     assert empty.failure == "invalid_output" and "no_object_in_box" in empty.flags
 
 
@@ -47,7 +47,8 @@ def _press(task, ep, k, depth):
     """Plan pressing button k `depth` below its cap top (privileged pose, like the expert)."""
     mj = ep.data.xpos[ep.state["button_body_ids"][k]]
     top = float(mj[2]) + task.config.protrusion_m
-    return press_plan(mj[:2].copy(), top, top - depth + P.fingertip_below_tcp_m)[0]
+    return press_plan(mj[:2].copy(), top, top - depth + P.fingertip_below_tcp_m,
+                      retreat_world=ep.robot.retreat_position)[0]
 
 
 def test_a_decoy_press_fails_even_with_the_right_one_and_buttons_spring_back():

@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 
+from skill_lifts import ROBOT
 from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.execute.plan import quat_to_mat
 from sim2d3d.lift.depth import LiftResult
 from sim2d3d.skills import get_skill
-from sim2d3d.skills.pull import PullParams, fit_circle_xy, horizontal_quat, pull_path
+from sim2d3d.skills.pull import PullParams, fit_circle_xy, horizontal_quat, pull_path, pull_plan
 from sim2d3d.tasks.registry import make_task
 
 
@@ -49,11 +50,26 @@ def _lift(box_pts, trace_dirs):
 def test_skill_flags_bad_input_instead_of_raising():
     skill = get_skill("pull")
     down = [[-0.6, -0.4, -0.7]] * 3
-    assert skill.plan(_lift(np.zeros((0, 3)), down), {}).failure == "invalid_output"  # no handle seen
-    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, down[:1]), {}).failure == "invalid_output"  # 1 point
-    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, down), {"pull_speed": -1}).failure == "invalid_output"
+    assert skill.plan(_lift(np.zeros((0, 3)), down), {}, ROBOT).failure == "invalid_output"  # no handle seen
+    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, down[:1]), {}, ROBOT).failure == "invalid_output"  # 1 point
     up = [[0.0, 0.0, 1.0]] * 3  # rays that never reach the handle height
-    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, up), {}).failure == "unreachable"
+    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, up), {}, ROBOT).failure == "unreachable"
+
+
+def test_bad_params_raise_naming_the_field():
+    down = [[-0.6, -0.4, -0.7]] * 3
+    with pytest.raises(ValueError, match="pull_speed"):
+        get_skill("pull").plan(_lift(np.ones((20, 3)) * 0.1, down), {"pull_speed": -1}, ROBOT)
+
+
+def test_the_pull_retreats_beside_the_robots_retreat_position():
+    pts = np.array([[0.5, -0.2, 0.1], [0.52, -0.14, 0.1]])
+    path, facing, _ = pull_path(pts, PullParams())
+    robot = ROBOT._replace(retreat_position=(0.3, -0.1, 0.5))
+    plan = pull_plan(path, facing, PullParams(), retreat_world=robot.retreat_position)
+    assert np.allclose(plan[-1].position, np.add(robot.retreat_position, PullParams().retreat_offset_m))
+    default = pull_plan(path, facing, PullParams(), retreat_world=ROBOT.retreat_position)
+    assert np.allclose(default[-1].position, [0.35, 0.05, 0.45])  # the pull's retreat before RobotInfo had one
 
 
 def _run_expert(task, ep):

@@ -20,6 +20,7 @@ import sim2d3d.skills.pick_place as pick_place
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.objects import touches_robot
 
 HERE = Path(__file__).resolve().parent
 G = mujoco.mjtGeom
@@ -143,8 +144,9 @@ class InsertRoundPeg(Task):
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
         geom = pick_place.GraspGeometry(s["peg_xy"], 0.0, s["peg_height"], TABLE_TOP_Z)
-        p = pick_place.PickPlaceParams(**self.skill_params(episode))
-        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s["slot_xy"]["round"], p)
+        p = pick_place.PickPlaceParams.resolve(self.skill_params(episode))
+        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s["slot_xy"]["round"], p,
+                                                 retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def evaluate(self, episode: Episode) -> Outcome:
@@ -154,11 +156,7 @@ class InsertRoundPeg(Task):
         bottom = pos[2] - abs(zax[2]) * s["peg_height"] / 2
         off = float(np.hypot(*(pos[:2] - s["slot_xy"]["round"])))
         depth = TABLE_TOP_Z + c.board_height - bottom
-        root = m.body(episode.robot.root_body).rootid[0]
-        released = not any(
-            bid in (m.geom_bodyid[d.contact[k].geom1], m.geom_bodyid[d.contact[k].geom2])
-            and root in (m.body_rootid[m.geom_bodyid[d.contact[k].geom1]], m.body_rootid[m.geom_bodyid[d.contact[k].geom2]])
-            for k in range(d.ncon))
+        released = not touches_robot(m, d, bid, episode.robot.root_body)
         seated = depth >= c.seat_depth_m and off <= c.round_hole_radius
         start = float(np.hypot(*(s["peg_xy"] - s["slot_xy"]["round"])))
         progress = 1.0 if seated else 0.8 * float(np.clip((start - off) / start, 0, 1))

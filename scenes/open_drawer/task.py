@@ -139,11 +139,11 @@ class OpenDrawer(Task):
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config
-        p = PullParams(**self.skill_params(episode))
+        p = PullParams.resolve(self.skill_params(episode))
         start = s["bar_top_world"][s["which"]] - np.array([0, 0, p.grasp_below_top_m])
         n = s["cabinet"].normal
         path = np.vstack([start, start + c.pull_fraction * c.travel * n])
-        plan = pull_plan(path, np.vstack([n, n]), p)
+        plan = pull_plan(path, np.vstack([n, n]), p, retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=path)
 
     def skill_params(self, episode: Episode) -> dict:

@@ -19,7 +19,6 @@ from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 
@@ -95,10 +94,7 @@ class PressButton(Task):
             spec.add_exclude(bodyname1="panel", bodyname2=f"button{k}")  # the cap slides into its hole
         keep = [Keepout(*xy, half_len + 0.07)]
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=colors)
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
 
         joints = [model.joint(f"button{k}_slide") for k in range(n)]
         return Episode(
@@ -130,7 +126,8 @@ class PressButton(Task):
         mujoco.mj_kinematics(episode.model, episode.data)
         base = episode.data.xpos[body]  # the cap's rest frame: panel top, on the button axis
         top_z = float(base[2]) + c.protrusion_m
-        plan, trace = press_plan(base[:2].copy(), top_z, top_z - c.expert_press_m + p.fingertip_below_tcp_m, p)
+        plan, trace = press_plan(base[:2].copy(), top_z, top_z - c.expert_press_m + p.fingertip_below_tcp_m, p,
+                                 retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def skill_params(self, episode: Episode) -> dict:

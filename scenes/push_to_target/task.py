@@ -13,11 +13,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from sim2d3d.skills.push import PushParams, push_plan
+from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_xy
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 
@@ -64,13 +63,12 @@ class PushToTarget(Task):
     def _layout(self, rng: np.random.Generator, half_x: float):
         """Block centre, push direction and target mark centre inside the reachable workspace."""
         c = self.config
-        back = half_x + self.push.finger_half_thickness_m + self.push.clearance_m
         for _ in range(1000):
             block = np.array([rng.uniform(*c.block_x), rng.uniform(*c.block_y)])
             ang = rng.uniform(-np.pi, np.pi)
             d = np.array([np.cos(ang), np.sin(ang)])
             target = block + d * rng.uniform(*c.push_distance)
-            start = block - d * back
+            start = push_start_xy(block, d, half_x, self.push)
             if (c.target_x[0] <= target[0] <= c.target_x[1] and abs(target[1]) <= c.target_abs_y
                     and c.start_x[0] <= start[0] <= c.start_x[1]):
                 return block, ang, target
@@ -124,10 +122,7 @@ class PushToTarget(Task):
         keep += segment_keepouts(block_xy - 0.06 * d, target_xy + 0.03 * d, 0.08)
         used = (color, target_color, *decoy_colors[: len(decoys)])
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=used)
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
 
         return Episode(
             task_name=self.name,
@@ -156,9 +151,10 @@ class PushToTarget(Task):
         s, p = episode.state, self.push
         d = np.array([np.cos(s["push_angle"]), np.sin(s["push_angle"])])
         half = float(s["block_size"][0]) / 2  # the face that ends up against the fingers
-        start = s["block_xy0"] - d * (half + p.finger_half_thickness_m + p.clearance_m)
-        end = s["target_xy"] - d * (half + p.finger_half_thickness_m)
-        plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s["block_size"][2]), TABLE_TOP_Z, p)
+        start = push_start_xy(s["block_xy0"], d, half, p)
+        end = push_stop_xy(s["target_xy"], d, half, p)
+        plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s["block_size"][2]), TABLE_TOP_Z, p,
+                                retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def skill_params(self, episode: Episode) -> dict:

@@ -121,7 +121,7 @@ class WipeTable(Task):
             support_z=TABLE_TOP_Z,
         )
         path_xy = stroke_path(s["stain"], s["towel_size"], s["towel_yaw"], s["towel_xy"])
-        plan, trace_world = wipe_plan(geom, path_xy)
+        plan, trace_world = wipe_plan(geom, path_xy, retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace_world)
 
     def skill_params(self, episode: Episode) -> dict:

@@ -1,12 +1,28 @@
-"""Skill interface and registry: new tasks reuse a skill by name, not a new pipeline."""
+"""Skill interface and registry: new tasks reuse a skill by name, not a new pipeline.
+
+One rule for skill parameters: each skill declares `params_class`, a frozen dataclass deriving from
+`SkillParams`; a task's `skill_params` overrides its defaults. An unknown key or an invalid value
+**raises ValueError** naming the valid fields. Skill parameters are written by task code, not typed
+by users, so a typo is a bug to fix at once, never a flag on an episode that quietly runs with the
+defaults. Bad *input* (a short trace, an empty box, rays that miss) is the policy's doing and is
+flagged in the `SkillPlan`, never raised.
+
+Robot facts (where to retreat after the motion) come from the `RobotInfo` passed to `Skill.plan`.
+"""
 
 from __future__ import annotations
 
 import abc
-from typing import NamedTuple
+import dataclasses
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, NamedTuple
 
-from sim2d3d.execute.plan import Plan
+import numpy as np
+
+from sim2d3d.execute.plan import Plan, Waypoint
 from sim2d3d.lift.depth import LiftResult
+
+if TYPE_CHECKING:
+    from sim2d3d.robot.loader import RobotInfo
 
 
 class SkillPlan(NamedTuple):
@@ -17,15 +33,63 @@ class SkillPlan(NamedTuple):
     flags: tuple[str, ...]
     failure: str  # "none" or an episode failure category (e.g. "unreachable") found at planning
 
+    @classmethod
+    def failed(cls, failure: str, flags: Iterable[str]) -> "SkillPlan":
+        """No plan: the episode fails at planning with `failure` (e.g. "invalid_output")."""
+        return cls((), np.zeros((0, 3)), tuple(flags), failure)
+
+
+class SkillParams:
+    """Base of the skills' frozen parameter dataclasses: the override rule and positivity checks.
+
+    Subclasses name the fields that must be > 0 in the class attribute `positive`.
+    """
+
+    positive: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        for k in self.positive:
+            if not getattr(self, k) > 0:
+                raise ValueError(f"{type(self).__name__}.{k} must be > 0, got {getattr(self, k)}")
+
+    @classmethod
+    def resolve(cls, overrides: Mapping[str, Any] | None = None):
+        """The defaults with `overrides` applied; an unknown key raises ValueError naming the valid ones."""
+        overrides = dict(overrides or {})
+        names = sorted(f.name for f in dataclasses.fields(cls))
+        bad = sorted(set(overrides) - set(names))
+        if bad:
+            raise ValueError(f"unknown {cls.__name__} fields {bad}; valid: {names}")
+        return cls(**overrides)
+
+
+def has_trace(lift: LiftResult) -> bool:
+    """Whether the answer's trace has the two points (start, end) every skill needs."""
+    return lift.trace_px is not None and len(lift.trace_px) >= 2
+
+
+def retreat(retreat_world, quat: np.ndarray, gripper: float, speed: float) -> Waypoint:
+    """The last waypoint of every skill: the TCP out of the camera's view at `retreat_world` [m]."""
+    return Waypoint(np.array(retreat_world, float), quat, gripper, speed, 0.0)
+
 
 class Skill(abc.ABC):
-    """Maps (lifted box + trace, task parameters) to a plan, using only observable information."""
+    """Maps (lifted box + trace, task parameters, robot) to a plan, using only observable information."""
 
     name: str = ""
+    params_class: type[SkillParams] = SkillParams
+
+    def resolve_params(self, overrides: Mapping[str, Any] | None) -> SkillParams:
+        """This skill's parameters with a task's overrides (see the module docstring for the rule)."""
+        return self.params_class.resolve(overrides)
+
+    def plan(self, lift: LiftResult, params: Mapping[str, Any] | None, robot: "RobotInfo") -> SkillPlan:
+        """Plan from a lifted answer. Raises ValueError on bad params; flags bad input instead."""
+        return self.plan_with(lift, self.resolve_params(params), robot)
 
     @abc.abstractmethod
-    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
-        """Plan from a lifted answer; never raises on bad input, flags it instead."""
+    def plan_with(self, lift: LiftResult, p: SkillParams, robot: "RobotInfo") -> SkillPlan:
+        """Plan with resolved parameters; never raises on bad input, flags it instead."""
 
 
 SKILLS: dict[str, Skill] = {}

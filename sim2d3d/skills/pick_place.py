@@ -26,7 +26,6 @@ release -> (mode "insert": hover `insert_hover_m` above, then a slow straight de
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import cv2
@@ -34,8 +33,8 @@ import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
-from sim2d3d.skills.base import Skill, SkillPlan, register
-from sim2d3d.tasks.base import TABLE_TOP_Z
+from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
 
 OPEN, CLOSED = 1.0, 0.0
 MODES = ("place", "insert")
@@ -43,7 +42,7 @@ SQUARE_ASPECT = 1.25  # top faces closer to square than this are grasped at the 
 
 
 @dataclass(frozen=True)
-class PickPlaceParams:
+class PickPlaceParams(SkillParams):
     """Motion parameters (heights above the pick support [m], speeds [m/s], times [s])."""
 
     mode: str = "place"  # one of MODES
@@ -61,7 +60,10 @@ class PickPlaceParams:
     descend_speed: float = 0.12
     close_time: float = 0.6
     release_time: float = 0.4
-    retreat_position: tuple[float, float, float] = (0.35, 0.0, 0.45)
+    min_object_height_m: float = 0.006  # box depth points this far above the support are the object
+    fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
+
+    positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed")
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -70,18 +72,7 @@ class PickPlaceParams:
             raise ValueError("grasp_height_frac must be in (0, 1)")
         if self.carry_height_m <= self.min_grasp_height_m:
             raise ValueError("carry_height_m must exceed min_grasp_height_m")
-        for f in ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed"):
-            if not getattr(self, f) > 0:
-                raise ValueError(f"{f} must be > 0")
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "PickPlaceParams":
-        """From a task's skill_params; unknown keys are an error naming the valid ones."""
-        names = {f.name for f in dataclasses.fields(cls)}
-        bad = set(d) - names
-        if bad:
-            raise ValueError(f"unknown pick_place params {sorted(bad)}; valid: {sorted(names)}")
-        return cls(**d)
+        super().__post_init__()
 
 
 @dataclass(frozen=True)
@@ -100,8 +91,10 @@ def grasp_offset(height: float, p: PickPlaceParams) -> float:
     return float(max(z, p.min_grasp_height_m))
 
 
-def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams) -> tuple[Plan, np.ndarray]:
-    """Plan and the TCP polyline the trace shows: [grasp, via points at carry height, release]."""
+def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams, *,
+                    retreat_world) -> tuple[Plan, np.ndarray]:
+    """Plan (ending at `retreat_world` [m]) and the TCP polyline the trace shows: [grasp, via points
+    at carry height, release]."""
     q = top_down_quat(wrap_yaw(geom.yaw))
     s = geom.support_z
     off = grasp_offset(geom.height, p)
@@ -129,24 +122,15 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams)
         plan.append(Waypoint(release, q, CLOSED, p.descend_speed, 0.2))
     plan.append(Waypoint(release, q, OPEN, p.descend_speed, p.release_time))
     plan.append(Waypoint(np.array([rx, ry, z_carry]), q, OPEN, p.descend_speed, 0.0))
-    plan.append(Waypoint(np.array(p.retreat_position, float), q, OPEN, p.move_speed, 0.0))
+    plan.append(retreat(retreat_world, q, OPEN, p.move_speed))
     trace = np.vstack([grasp, np.array([gx, gy, z_carry]), *vias, np.array([rx, ry, z_carry]), release])
     return tuple(plan), trace
 
 
-def estimate_grasp(lift: LiftResult) -> tuple[GraspGeometry | None, list[str]]:
-    """Top centre, yaw and height of the object in the box, from the lifted depth only."""
-    flags: list[str] = []
-    support = lift.support_z if np.isfinite(lift.support_z) else TABLE_TOP_Z
-    if not np.isfinite(lift.support_z):
-        flags.append("support_unknown")
-    pts = lift.box_points_world
-    above = pts[pts[:, 2] > support + 0.006] if len(pts) else pts
-    if len(above) < 5:
-        return None, [*flags, "no_object_in_box"]
-    height = float(np.percentile(above[:, 2], 95) - support)
-    top = above[above[:, 2] > support + 0.75 * height]
-    xy = (top if len(top) >= 5 else above)[:, :2]
+def grasp_geometry(obj: ObjectInBox) -> GraspGeometry:
+    """Top centre and grasp yaw of the object found in the box (fingers across the short side of the
+    top face's min-area rectangle; a square-ish top at the yaw nearest the home wrist)."""
+    xy = obj.footprint_xy
     (cx, cy), (w, h), ang = cv2.minAreaRect((xy * 1000.0).astype(np.float32))
     # minAreaRect's side `w` lies along `ang` (deg); fingers close across the shorter side
     yaw = np.radians(ang) if w <= h else np.radians(ang) + np.pi / 2
@@ -154,30 +138,30 @@ def estimate_grasp(lift: LiftResult) -> tuple[GraspGeometry | None, list[str]]:
         yaw = float(np.radians(ang)) % (np.pi / 2)
         yaw = yaw - np.pi / 2 if yaw > np.pi / 4 else yaw
     center = np.array([cx, cy]) / 1000.0
-    if len(top) >= 5:  # the mean of the top face is steadier than the rectangle's centre
-        center = 0.5 * center + 0.5 * top[:, :2].mean(axis=0)
-    return GraspGeometry(center, wrap_yaw(float(yaw)), height, float(support)), flags
+    if obj.from_top_face:  # the mean of the top face is steadier than the rectangle's centre
+        center = 0.5 * center + 0.5 * obj.centre_xy
+    return GraspGeometry(center, wrap_yaw(float(yaw)), obj.height, obj.support_z)
 
 
 class PickPlaceSkill(Skill):
     name = "pick_place"
+    params_class = PickPlaceParams
 
-    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
-        try:
-            p = PickPlaceParams.from_dict(params)
-        except (TypeError, ValueError) as exc:
-            return SkillPlan((), np.zeros((0, 3)), (f"bad_params:{exc}",), "invalid_output")
-        if lift.trace_px is None or len(lift.trace_px) < 2:
-            return SkillPlan((), np.zeros((0, 3)), ("trace_too_short",), "invalid_output")
-        geom, flags = estimate_grasp(lift)
-        if geom is None:
-            return SkillPlan((), np.zeros((0, 3)), tuple(flags), "invalid_output")
+    def plan_with(self, lift: LiftResult, p: PickPlaceParams, robot) -> SkillPlan:
+        if not has_trace(lift):
+            return SkillPlan.failed("invalid_output", ("trace_too_short",))
+        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m,
+                                     min_height_m=p.min_object_height_m)
+        flags = obj.flags
+        if not obj.found:
+            return SkillPlan.failed("invalid_output", flags)
+        geom = grasp_geometry(obj)
         off = grasp_offset(geom.height, p)
         release = rays_to_plane(lift, geom.support_z + p.place_height_m + off)[-1]
         vias = rays_to_plane(lift, geom.support_z + p.carry_height_m)[1:-1]
         if not (np.all(np.isfinite(release)) and np.all(np.isfinite(vias))):
-            return SkillPlan((), np.zeros((0, 3)), (*flags, "ray_misses_plane"), "unreachable")
-        plan, world = pick_place_plan(geom, vias[:, :2], release[:2], p)
+            return SkillPlan.failed("unreachable", (*flags, "ray_misses_plane"))
+        plan, world = pick_place_plan(geom, vias[:, :2], release[:2], p, retreat_world=robot.retreat_position)
         return SkillPlan(plan, world, tuple(flags), "none")
 
 

@@ -15,20 +15,20 @@ A trace that never goes below the button top presses nothing (flag `trace_no_pre
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat
 from sim2d3d.lift.depth import LiftResult
-from sim2d3d.skills.base import Skill, SkillPlan, register
-from sim2d3d.tasks.base import TABLE_TOP_Z
+from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
 
 CLOSED = 0.0
 
 
 @dataclass(frozen=True)
-class PressParams:
+class PressParams(SkillParams):
     """Motion parameters of the press skill (distances [m], speeds [m/s], times [s])."""
 
     fingertip_below_tcp_m: float = 0.009  # closed fingertips' lowest point under the TCP
@@ -39,23 +39,14 @@ class PressParams:
     move_speed: float = 0.4
     hold_s: float = 0.3
     yaw_rad: float = 0.0  # closing axis along world x: the narrow side of the fingers spans y
-    retreat_position: tuple[float, float, float] = (0.35, 0.0, 0.45)
+    fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
 
-    def __post_init__(self):
-        for k in ("approach_height_m", "max_press_m", "press_speed", "move_speed", "top_band_m"):
-            if not getattr(self, k) > 0:
-                raise ValueError(f"PressParams.{k} must be > 0, got {getattr(self, k)}")
+    positive = ("approach_height_m", "max_press_m", "press_speed", "move_speed", "top_band_m")
 
 
-def with_overrides(base: PressParams, overrides: dict) -> tuple[PressParams, list[str]]:
-    """`base` with the task's skill_params that name its fields; other keys are flagged, not used."""
-    names = {f.name for f in fields(base)}
-    known = {k: v for k, v in (overrides or {}).items() if k in names}
-    return replace(base, **known), [f"unknown_param:{k}" for k in sorted(set(overrides or {}) - names)]
-
-
-def press_plan(xy, top_z: float, press_tcp_z: float, p: PressParams = PressParams()) -> tuple[Plan, np.ndarray]:
-    """Plan: over the button, down to `press_tcp_z`, hold, back up, retreat.
+def press_plan(xy, top_z: float, press_tcp_z: float, p: PressParams = PressParams(), *,
+               retreat_world) -> tuple[Plan, np.ndarray]:
+    """Plan: over the button, down to `press_tcp_z`, hold, back up, retreat to `retreat_world` [m].
 
     Returns the plan and the TCP polyline the trace shows (above -> pressed -> above).
     """
@@ -66,23 +57,17 @@ def press_plan(xy, top_z: float, press_tcp_z: float, p: PressParams = PressParam
         Waypoint(above, q, CLOSED, p.move_speed, 0.1),
         Waypoint(down, q, CLOSED, p.press_speed, p.hold_s),
         Waypoint(above.copy(), q, CLOSED, p.press_speed * 2, 0.0),
-        Waypoint(np.array(p.retreat_position), q, CLOSED, p.move_speed, 0.0),
+        retreat(retreat_world, q, CLOSED, p.move_speed),
     )
     return plan, np.array([above, down, above])
 
 
-def estimate_top(lift: LiftResult, band_m: float) -> tuple[tuple | None, list[str]]:
-    """(centre_xy, top_z) of the highest surface seen inside the box."""
-    pts = lift.box_points_world
-    support = lift.support_z if np.isfinite(lift.support_z) else TABLE_TOP_Z
-    flags = [] if np.isfinite(lift.support_z) else ["support_unknown"]
-    if len(pts) < 5:
-        return None, [*flags, "no_object_in_box"]
-    top_z = float(np.percentile(pts[:, 2], 98))
-    if top_z < support + 0.003:
-        return None, [*flags, "no_object_in_box"]
-    top = pts[pts[:, 2] > top_z - band_m]
-    return (top[:, :2].mean(axis=0), top_z), flags
+def estimate_cap(lift: LiftResult, p: PressParams) -> ObjectInBox:
+    """The button cap: the highest surface in the box (98th percentile of all its depth points, at
+    least 3 mm above the support) and the centre of the points within `top_band_m` of it."""
+    return estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m, min_height_m=None,
+                                  top_percentile=98, top_band_m=p.top_band_m, min_top_points=1,
+                                  min_top_height_m=0.003)
 
 
 def heights_on_vertical(lift: LiftResult, xy) -> np.ndarray:
@@ -105,22 +90,19 @@ def heights_on_vertical(lift: LiftResult, xy) -> np.ndarray:
 
 class PressSkill(Skill):
     name = "press"
+    params_class = PressParams
 
-    def __init__(self, params: PressParams = PressParams()):
-        self.params = params
-
-    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
-        p, flags0 = with_overrides(self.params, params)
-        if lift.trace_px is None or len(lift.trace_px) < 2:
-            return SkillPlan((), np.zeros((0, 3)), ("trace_too_short",), "invalid_output")
-        found, flags = estimate_top(lift, p.top_band_m)
-        flags = flags0 + flags
-        if found is None:
-            return SkillPlan((), np.zeros((0, 3)), tuple(flags), "invalid_output")
-        xy, top_z = found
+    def plan_with(self, lift: LiftResult, p: PressParams, robot) -> SkillPlan:
+        if not has_trace(lift):
+            return SkillPlan.failed("invalid_output", ("trace_too_short",))
+        cap = estimate_cap(lift, p)
+        flags = list(cap.flags)
+        if not cap.found:
+            return SkillPlan.failed("invalid_output", flags)
+        xy, top_z = cap.centre_xy, cap.top_z
         zs = heights_on_vertical(lift, xy)
         if not np.any(np.isfinite(zs)):
-            return SkillPlan((), np.zeros((0, 3)), (*flags, "trace_not_liftable"), "unreachable")
+            return SkillPlan.failed("unreachable", (*flags, "trace_not_liftable"))
         tip_z = float(np.nanmin(zs)) - p.fingertip_below_tcp_m  # deepest fingertip height
         if tip_z >= top_z:
             flags.append("trace_no_press")
@@ -128,7 +110,7 @@ class PressSkill(Skill):
             flags.append("press_clamped")
             tip_z = top_z - p.max_press_m
         tip_z = min(tip_z, top_z + p.approach_height_m)
-        plan, world = press_plan(xy, top_z, tip_z + p.fingertip_below_tcp_m, p)
+        plan, world = press_plan(xy, top_z, tip_z + p.fingertip_below_tcp_m, p, retreat_world=robot.retreat_position)
         return SkillPlan(plan, world, tuple(flags), "none")
 
 

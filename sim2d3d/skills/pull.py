@@ -29,13 +29,14 @@ import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, mat_to_quat, quat_angle, top_down_quat
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
-from sim2d3d.skills.base import Skill, SkillPlan, register
+from sim2d3d.lift.object_estimate import estimate_object_in_box
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
 
 OPEN, CLOSED = 1.0, 0.0
 
 
 @dataclass(frozen=True)
-class PullParams:
+class PullParams(SkillParams):
     """Geometry [m], speeds [m/s] and times [s] of the pull skill (tasks may override via skill_params)."""
 
     grasp_below_top_m: float = 0.025
@@ -53,14 +54,12 @@ class PullParams:
     pull_speed: float = 0.12
     close_time: float = 0.5
     release_time: float = 0.4
-    retreat_position: tuple[float, float, float] = (0.35, 0.05, 0.45)  # out of the camera's way
+    # the pull ends beside a cabinet: it retreats this far [m] from the robot's retreat position
+    retreat_offset_m: tuple[float, float, float] = (0.0, 0.05, 0.0)
     approach_opening: float = 0.6  # gripper opening while approaching/releasing (narrower than open)
     handle_standoff_m: float = 0.0  # typical bar-to-front distance; turns an arc's tangent into the front normal
 
-    def __post_init__(self):
-        for k in ("grasp_depth_m", "pre_grasp_m", "move_speed", "approach_speed", "pull_speed", "arc_step_rad"):
-            if not getattr(self, k) > 0:
-                raise ValueError(f"PullParams.{k} must be > 0, got {getattr(self, k)}")
+    positive = ("grasp_depth_m", "pre_grasp_m", "move_speed", "approach_speed", "pull_speed", "arc_step_rad")
 
 
 def horizontal_quat(approach, sign: float = 1.0) -> np.ndarray:
@@ -124,9 +123,10 @@ def pull_path(points: np.ndarray, p: PullParams) -> tuple[np.ndarray, np.ndarray
     return path, np.cos(beta) * tang + np.sin(beta) * radial, "arc"
 
 
-def pull_plan(path: np.ndarray, tangents: np.ndarray, p: PullParams) -> Plan:
+def pull_plan(path: np.ndarray, tangents: np.ndarray, p: PullParams, *, retreat_world) -> Plan:
     """Approach against the first facing direction, close around the bar, follow the path, release,
-    back off. `tangents` (M, 3): the facing directions of `pull_path` (the gripper points against them)."""
+    back off, retreat to `retreat_world` + `retreat_offset_m` [m]. `tangents` (M, 3): the facing
+    directions of `pull_path` (the gripper points against them)."""
     t0 = tangents[0]
     home = top_down_quat(0.0)
     sign = min((1.0, -1.0), key=lambda s: quat_angle(horizontal_quat(-t0, s), home))
@@ -147,43 +147,38 @@ def pull_plan(path: np.ndarray, tangents: np.ndarray, p: PullParams) -> Plan:
     back = last + p.back_off_m * tangents[-1]
     plan.append(Waypoint(back, q_last, ajar, p.approach_speed, 0.0))
     plan.append(Waypoint(back + np.array([0, 0, p.lift_after_m]), q_last, OPEN, p.move_speed, 0.0))
-    plan.append(Waypoint(np.array(p.retreat_position, float), home, OPEN, p.move_speed, 0.0))
+    plan.append(retreat(np.add(retreat_world, p.retreat_offset_m), home, OPEN, p.move_speed))
     return tuple(plan)
 
 
 def handle_top_z(lift: LiftResult) -> float:
-    """Height of the handle's top from the depth inside the box (NaN without points)."""
-    pts = lift.box_points_world
-    if len(pts) < 5:
-        return float("nan")
-    return float(np.percentile(pts[:, 2], 98))
+    """Height of the handle's top: the 98th percentile z of all depth points inside the box (the
+    front around a handle is no support), NaN with fewer than 5 points."""
+    return estimate_object_in_box(lift, min_height_m=None, top_percentile=98).top_z
 
 
 class PullSkill(Skill):
     name = "pull"
+    params_class = PullParams
 
-    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
-        try:
-            p = PullParams(**params)
-        except (TypeError, ValueError) as exc:
-            return SkillPlan((), np.zeros((0, 3)), (f"bad_params:{exc}",), "invalid_output")
+    def plan_with(self, lift: LiftResult, p: PullParams, robot) -> SkillPlan:
         flags: list[str] = []
-        if lift.trace_px is None or len(lift.trace_px) < 2:
-            return SkillPlan((), np.zeros((0, 3)), ("trace_too_short",), "invalid_output")
+        if not has_trace(lift):
+            return SkillPlan.failed("invalid_output", ("trace_too_short",))
         top = handle_top_z(lift)
         if not np.isfinite(top):
-            return SkillPlan((), np.zeros((0, 3)), ("no_handle_in_box",), "invalid_output")
+            return SkillPlan.failed("invalid_output", ("no_handle_in_box",))
         z = top - p.grasp_below_top_m
         pts = rays_to_plane(lift, z)
         if len(pts) < 2 or not np.all(np.isfinite(pts)):
-            return SkillPlan((), np.zeros((0, 3)), ("ray_misses_plane",), "unreachable")
+            return SkillPlan.failed("unreachable", ("ray_misses_plane",))
         path, tang, kind = pull_path(pts, p)
         flags.append(f"pull_{kind}")
         if kind == "none":  # no motion asked: grasp and let go (a do-nothing answer)
             tang = np.array([[*(lift.ray_origin[:2] - path[0, :2]), 0.0]])
             tang /= max(np.linalg.norm(tang), 1e-9)
             flags.append("no_pull_direction")
-        plan = pull_plan(path, tang, p)
+        plan = pull_plan(path, tang, p, retreat_world=robot.retreat_position)
         return SkillPlan(plan, path, tuple(flags), "none")
 
 

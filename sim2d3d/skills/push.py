@@ -19,20 +19,20 @@ flat against them instead of spinning away.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
-from sim2d3d.skills.base import Skill, SkillPlan, register
-from sim2d3d.tasks.base import TABLE_TOP_Z
+from sim2d3d.lift.object_estimate import estimate_object_in_box
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
 
 CLOSED = 0.0
 
 
 @dataclass(frozen=True)
-class PushParams:
+class PushParams(SkillParams):
     """Motion parameters of the push skill (distances [m], speeds [m/s], times [s])."""
 
     push_height_m: float = 0.02  # TCP above the support while pushing (fingertips ~9 mm lower)
@@ -45,19 +45,9 @@ class PushParams:
     move_speed: float = 0.4
     back_off_m: float = 0.03  # retreat along -push before lifting, so the fingers don't drag it
     default_half_extent_m: float = 0.025
-    retreat_position: tuple[float, float, float] = (0.35, 0.0, 0.45)
+    fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
 
-    def __post_init__(self):
-        for k in ("push_height_m", "finger_half_thickness_m", "push_speed", "descend_speed", "move_speed"):
-            if not getattr(self, k) > 0:
-                raise ValueError(f"PushParams.{k} must be > 0, got {getattr(self, k)}")
-
-
-def with_overrides(base: PushParams, overrides: dict) -> tuple[PushParams, list[str]]:
-    """`base` with the task's skill_params that name its fields; other keys are flagged, not used."""
-    names = {f.name for f in fields(base)}
-    known = {k: v for k, v in (overrides or {}).items() if k in names}
-    return replace(base, **known), [f"unknown_param:{k}" for k in sorted(set(overrides or {}) - names)]
+    positive = ("push_height_m", "finger_half_thickness_m", "push_speed", "descend_speed", "move_speed")
 
 
 def push_yaw(direction_xy) -> float:
@@ -66,12 +56,23 @@ def push_yaw(direction_xy) -> float:
     return wrap_yaw(float(np.arctan2(d[1], d[0])) + np.pi / 2)
 
 
-def push_plan(
-    start_xy, end_xy, object_top_z: float, support_z: float, p: PushParams = PushParams()
-) -> tuple[Plan, np.ndarray]:
-    """Plan: over the start, down to the pushing plane, push to the end, back off, lift, retreat.
+def push_start_xy(centre_xy, direction_xy, half_extent_m: float, p: PushParams) -> np.ndarray:
+    """TCP start of a push through the object's centre along the unit `direction_xy`: behind the
+    face of half extent `half_extent_m` [m], by the fingers' half thickness and the clearance."""
+    return centre_xy - direction_xy * (half_extent_m + p.finger_half_thickness_m + p.clearance_m)
 
-    Returns the plan and the TCP polyline the trace shows (start -> end on the pushing plane).
+
+def push_stop_xy(target_xy, direction_xy, half_extent_m: float, p: PushParams) -> np.ndarray:
+    """TCP stop of a push that leaves the object's centre on `target_xy`: fingers on its back face."""
+    return target_xy - direction_xy * (half_extent_m + p.finger_half_thickness_m)
+
+
+def push_plan(
+    start_xy, end_xy, object_top_z: float, support_z: float, p: PushParams = PushParams(), *, retreat_world
+) -> tuple[Plan, np.ndarray]:
+    """Plan: over the start, down to the pushing plane, push to the end, back off, lift, retreat
+    to `retreat_world` [m]. Returns the plan and the TCP polyline the trace shows (start -> end on
+    the pushing plane).
     """
     s, e = np.asarray(start_xy, float), np.asarray(end_xy, float)
     d = (e - s) / max(float(np.linalg.norm(e - s)), 1e-9)
@@ -85,58 +86,39 @@ def push_plan(
         Waypoint(np.array([*e, z]), q, CLOSED, p.push_speed, 0.2),
         Waypoint(np.array([*back, z]), q, CLOSED, p.descend_speed, 0.0),
         Waypoint(np.array([*back, z_over]), q, CLOSED, p.move_speed, 0.0),
-        Waypoint(np.array(p.retreat_position), q, CLOSED, p.move_speed, 0.0),
+        retreat(retreat_world, q, CLOSED, p.move_speed),
     )
     return plan, np.array([[*s, z], [*e, z]])
 
 
-def estimate_footprint(lift: LiftResult) -> tuple[tuple | None, list[str]]:
-    """(centre_xy, top_z, covariance 2x2) of the object seen in the box, from the depth points."""
-    flags: list[str] = []
-    support = lift.support_z if np.isfinite(lift.support_z) else TABLE_TOP_Z
-    if not np.isfinite(lift.support_z):
-        flags.append("support_unknown")
-    pts = lift.box_points_world
-    above = pts[pts[:, 2] > support + 0.005] if len(pts) else pts
-    if len(above) < 5:
-        return None, [*flags, "no_object_in_box"]
-    top_z = float(np.percentile(above[:, 2], 95))
-    top = above[above[:, 2] > support + 0.75 * (top_z - support)]
-    xy = top[:, :2] if len(top) >= 5 else above[:, :2]
-    center = xy.mean(axis=0)
-    cov = np.cov((xy - center).T) if len(xy) > 2 else np.eye(2) * 1e-4
-    return (center, top_z, cov), flags
+def half_extent_along(axes_var: np.ndarray, axes_xy: np.ndarray, d: np.ndarray) -> float:
+    """Half size of the face pushed along d: a uniform box side a has variance a^2/12 along it.
 
-
-def half_extent_along(cov: np.ndarray, d: np.ndarray) -> float:
-    """Half size of the face pushed along d: a uniform box side a has variance a^2/12 along it."""
-    evals, evecs = np.linalg.eigh(cov)
-    k = int(np.argmax(np.abs(evecs.T @ d)))
-    return float(np.sqrt(3.0 * max(evals[k], 0.0)))
+    `axes_var`, `axes_xy`: the footprint's principal variances and axes (`ObjectInBox`).
+    """
+    k = int(np.argmax(np.abs(axes_xy.T @ d)))
+    return float(np.sqrt(3.0 * max(axes_var[k], 0.0)))
 
 
 class PushSkill(Skill):
     name = "push"
+    params_class = PushParams
 
-    def __init__(self, params: PushParams = PushParams()):
-        self.params = params
-
-    def plan(self, lift: LiftResult, params: dict) -> SkillPlan:
-        p, flags0 = with_overrides(self.params, params)
-        if lift.trace_px is None or len(lift.trace_px) < 2:
-            return SkillPlan((), np.zeros((0, 3)), ("trace_too_short",), "invalid_output")
-        support = lift.support_z if np.isfinite(lift.support_z) else TABLE_TOP_Z
+    def plan_with(self, lift: LiftResult, p: PushParams, robot) -> SkillPlan:
+        if not has_trace(lift):
+            return SkillPlan.failed("invalid_output", ("trace_too_short",))
+        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m)
+        support = obj.support_z
         path = rays_to_plane(lift, support + p.push_height_m)
         first, last = path[0, :2], path[-1, :2]
         if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))):
-            return SkillPlan((), np.zeros((0, 3)), ("ray_misses_table",), "unreachable")
-        found, flags = estimate_footprint(lift)
-        flags = flags0 + flags
-        if found is None:  # nothing seen in the box: push along the trace as drawn
+            return SkillPlan.failed("unreachable", ("ray_misses_table",))
+        flags = list(obj.flags)
+        if not obj.found:  # nothing seen in the box: push along the trace as drawn
             center, top_z, half = first + 0.0, support + 0.05, p.default_half_extent_m
             d = last - first
         else:
-            center, top_z, cov = found
+            center, top_z = obj.centre_xy, obj.top_z
             d = last - center
         travel = float(np.linalg.norm(last - first))
         if travel < p.min_travel_m or np.linalg.norm(d) < 1e-6:
@@ -144,17 +126,17 @@ class PushSkill(Skill):
             q = top_down_quat(0.0)
             z_over = top_z + p.approach_clearance_m
             plan = (Waypoint(np.array([*first, z_over]), q, CLOSED, p.move_speed, 0.2),
-                    Waypoint(np.array(p.retreat_position), q, CLOSED, p.move_speed, 0.0))
+                    retreat(robot.retreat_position, q, CLOSED, p.move_speed))
             return SkillPlan(plan, np.array([[*first, z_over]]), tuple(flags), "none")
         d = d / np.linalg.norm(d)
-        if found is not None:
-            half = half_extent_along(cov, d)
+        if obj.found:
+            half = half_extent_along(obj.axes_var, obj.axes_xy, d)
             if np.dot(last - first, d) <= 0:
                 flags.append("trace_against_push")
-        start = center - d * (half + p.finger_half_thickness_m + p.clearance_m)
+        start = push_start_xy(center, d, half, p)
         if np.dot(last - start, d) <= 0:
             flags.append("trace_ends_behind_object")
-        plan, world = push_plan(start, last, top_z, support, p)
+        plan, world = push_plan(start, last, top_z, support, p, retreat_world=robot.retreat_position)
         return SkillPlan(plan, world, tuple(flags), "none")
 
 

@@ -1,0 +1,94 @@
+"""The object inside a lifted box, from its depth points alone: where it stands, how tall, how wide.
+
+Every skill needs the same few facts about the object its box points at (the support it stands on,
+its top height, the centre and footprint of its top face); `estimate_object_in_box` is the one
+place that computes them. Skills differ only in the explicit keyword parameters: how far above the
+support a point must be to count as the object, which percentile is the top, and what counts as
+the top face (a fraction of the height for blocks, a thin band under the top for a button cap).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from sim2d3d.lift.depth import LiftResult
+
+
+class ObjectInBox(NamedTuple):
+    """What the depth inside the box says about the object (world frame, [m]).
+
+    When nothing is found (`found` False, flag ``no_object_in_box``) the geometry fields are NaN /
+    empty; `support_z` is still the support the estimate used.
+    """
+
+    found: bool
+    centre_xy: np.ndarray  # (2,) mean of `footprint_xy`
+    top_z: float  # the object points' `top_percentile` height
+    height: float  # top_z - support_z
+    support_z: float  # the lift's support around the box, else the fallback (NaN without one)
+    footprint_xy: np.ndarray  # (K, 2) top-face points, or all object points when the top face is thin
+    from_top_face: bool  # whether `footprint_xy` is the top face
+    covariance_xy: np.ndarray  # (2, 2) of footprint_xy [m^2] (zeros below 3 points)
+    axes_var: np.ndarray  # (2,) covariance eigenvalues, ascending [m^2]
+    axes_xy: np.ndarray  # (2, 2) unit principal axes as columns (minor, major)
+    n_points: int  # depth points counted as the object
+    flags: tuple[str, ...]  # "support_unknown" (the lift saw no support), "no_object_in_box"
+
+
+def _not_found(support_z: float, n_points: int, flags: list[str]) -> ObjectInBox:
+    nan2, nan22 = np.full(2, np.nan), np.full((2, 2), np.nan)
+    return ObjectInBox(False, nan2, np.nan, np.nan, support_z, np.zeros((0, 2)), False, nan22, nan2, nan22,
+                       n_points, (*flags, "no_object_in_box"))
+
+
+def estimate_object_in_box(
+    lift: LiftResult,
+    *,
+    fallback_support_z: float = np.nan,
+    min_height_m: float | None = 0.005,
+    top_percentile: float = 95,
+    top_fraction: float = 0.75,
+    top_band_m: float | None = None,
+    min_points: int = 5,
+    min_top_points: int = 5,
+    min_top_height_m: float | None = None,
+) -> ObjectInBox:
+    """Support, top height, top-face centre and footprint of the object seen inside the box.
+
+    - support: `lift.support_z`, else `fallback_support_z` (flag ``support_unknown``);
+    - object points: box points higher than ``support + min_height_m`` (all box points when None,
+      for objects whose surroundings are not the support, e.g. a handle on a cabinet front);
+      fewer than `min_points` of them is no object;
+    - top_z: their `top_percentile` height (a high percentile, robust to a few stray points);
+      with `min_top_height_m` set, a top lower than ``support + min_top_height_m`` is no object;
+    - top face: object points above ``support + top_fraction * height``, or, with `top_band_m`
+      set, within `top_band_m` of top_z (a thin cap over a panel, where a fraction of the height
+      above the table would take in the panel);
+    - footprint: the top face when it has at least `min_top_points` points, else all object
+      points; its mean is the centre, its covariance the footprint's spread and orientation.
+    """
+    flags: list[str] = []
+    support = float(lift.support_z)
+    if not np.isfinite(support):
+        flags.append("support_unknown")
+        support = float(fallback_support_z)
+    pts = lift.box_points_world
+    obj = pts if min_height_m is None else pts[pts[:, 2] > support + min_height_m]
+    if len(obj) < min_points:
+        return _not_found(support, len(obj), flags)
+    top_z = float(np.percentile(obj[:, 2], top_percentile))
+    if min_top_height_m is not None and top_z < support + min_top_height_m:
+        return _not_found(support, len(obj), flags)
+    height = top_z - support
+    if top_band_m is None:
+        top = obj[obj[:, 2] > support + top_fraction * height]
+    else:
+        top = obj[obj[:, 2] > top_z - top_band_m]
+    from_top = len(top) >= min_top_points
+    xy = top[:, :2] if from_top else obj[:, :2]
+    centre = xy.mean(axis=0)
+    cov = np.cov((xy - centre).T) if len(xy) > 2 else np.zeros((2, 2))
+    evals, evecs = np.linalg.eigh(cov)
+    return ObjectInBox(True, centre, top_z, height, support, xy, from_top, cov, evals, evecs, len(obj), tuple(flags))
