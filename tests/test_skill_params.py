@@ -36,3 +36,13 @@ def test_unknown_and_invalid_params_raise_naming_the_fields(name):
     for k in skill.params_class.positive:
         with pytest.raises(ValueError, match=k):
             skill.resolve_params({k: 0.0})
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_a_trace_without_start_and_end_fails_for_every_skill(name):
+    from skill_lifts import ROBOT, synthetic_lift
+
+    one_point = synthetic_lift((0.5, 0.0), 0.0, (0.01, 0.01), [[0.5, 0.0, 0.02]])  # a flat box: no object
+    sp = get_skill(name).plan(one_point, {}, ROBOT)
+    assert sp.failure == "invalid_output" and sp.flags[-1] == "trace_too_short" and len(sp.plan) == 0
+    assert sp.flags[:-1] == (("no_object_in_box",) if name == "wipe" else ())  # wipe reports the box too

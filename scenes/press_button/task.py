@@ -57,10 +57,6 @@ class PressButton(Task):
 
     config_class = PressButtonConfig
 
-    def __init__(self, config: PressButtonConfig | None = None):
-        super().__init__(config)
-        self.press = PressParams()
-
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
         rng = rng_for(self.name, seed)
@@ -121,7 +117,8 @@ class PressButton(Task):
         )
 
     def expert(self, episode: Episode) -> Expert:
-        s, c, p = episode.state, self.config, self.press
+        s, c = episode.state, self.config
+        p = PressParams.resolve(self.skill_params(episode))
         body = s["button_body_ids"][s["target"]]
         mujoco.mj_kinematics(episode.model, episode.data)
         base = episode.data.xpos[body]  # the cap's rest frame: panel top, on the button axis

@@ -1,5 +1,5 @@
 """Skills: turn a lifted answer into a TCP plan. One skill per manipulation primitive."""
 
-from sim2d3d.skills.base import SKILLS, Skill, SkillPlan, get_skill
+from sim2d3d.skills.base import SKILLS, Skill, SkillParams, SkillPlan, get_skill
 
-__all__ = ["SKILLS", "Skill", "SkillPlan", "get_skill"]
+__all__ = ["SKILLS", "Skill", "SkillParams", "SkillPlan", "get_skill"]

@@ -84,12 +84,23 @@ class Skill(abc.ABC):
         return self.params_class.resolve(overrides)
 
     def plan(self, lift: LiftResult, params: Mapping[str, Any] | None, robot: "RobotInfo") -> SkillPlan:
-        """Plan from a lifted answer. Raises ValueError on bad params; flags bad input instead."""
-        return self.plan_with(lift, self.resolve_params(params), robot)
+        """Plan from a lifted answer. Raises ValueError on bad params; flags bad input instead.
+
+        A trace without its two points (start, end) fails here for every skill (``trace_too_short``).
+        """
+        p = self.resolve_params(params)
+        if not has_trace(lift):
+            return SkillPlan.failed("invalid_output", (*self.flags_without_trace(lift, p), "trace_too_short"))
+        return self.plan_with(lift, p, robot)
+
+    def flags_without_trace(self, lift: LiftResult, p: SkillParams) -> tuple[str, ...]:
+        """What a skill reports besides ``trace_too_short`` when the trace is too short (default: nothing)."""
+        return ()
 
     @abc.abstractmethod
     def plan_with(self, lift: LiftResult, p: SkillParams, robot: "RobotInfo") -> SkillPlan:
-        """Plan with resolved parameters; never raises on bad input, flags it instead."""
+        """Plan with resolved parameters and a trace of two or more points; never raises on bad
+        input, flags it instead."""
 
 
 SKILLS: dict[str, Skill] = {}

@@ -34,7 +34,7 @@ import numpy as np
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
-from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 
 OPEN, CLOSED = 1.0, 0.0
 MODES = ("place", "insert")
@@ -148,8 +148,6 @@ class PickPlaceSkill(Skill):
     params_class = PickPlaceParams
 
     def plan_with(self, lift: LiftResult, p: PickPlaceParams, robot) -> SkillPlan:
-        if not has_trace(lift):
-            return SkillPlan.failed("invalid_output", ("trace_too_short",))
         obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m,
                                      min_height_m=p.min_object_height_m)
         flags = obj.flags

@@ -22,7 +22,7 @@ import numpy as np
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat
 from sim2d3d.lift.depth import LiftResult
 from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
-from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 
 CLOSED = 0.0
 
@@ -93,8 +93,6 @@ class PressSkill(Skill):
     params_class = PressParams
 
     def plan_with(self, lift: LiftResult, p: PressParams, robot) -> SkillPlan:
-        if not has_trace(lift):
-            return SkillPlan.failed("invalid_output", ("trace_too_short",))
         cap = estimate_cap(lift, p)
         flags = list(cap.flags)
         if not cap.found:

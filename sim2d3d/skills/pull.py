@@ -30,7 +30,7 @@ import numpy as np
 from sim2d3d.execute.plan import Plan, Waypoint, mat_to_quat, quat_angle, top_down_quat
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import estimate_object_in_box
-from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 
 OPEN, CLOSED = 1.0, 0.0
 
@@ -162,9 +162,6 @@ class PullSkill(Skill):
     params_class = PullParams
 
     def plan_with(self, lift: LiftResult, p: PullParams, robot) -> SkillPlan:
-        flags: list[str] = []
-        if not has_trace(lift):
-            return SkillPlan.failed("invalid_output", ("trace_too_short",))
         top = handle_top_z(lift)
         if not np.isfinite(top):
             return SkillPlan.failed("invalid_output", ("no_handle_in_box",))
@@ -173,7 +170,7 @@ class PullSkill(Skill):
         if len(pts) < 2 or not np.all(np.isfinite(pts)):
             return SkillPlan.failed("unreachable", ("ray_misses_plane",))
         path, tang, kind = pull_path(pts, p)
-        flags.append(f"pull_{kind}")
+        flags = [f"pull_{kind}"]
         if kind == "none":  # no motion asked: grasp and let go (a do-nothing answer)
             tang = np.array([[*(lift.ray_origin[:2] - path[0, :2]), 0.0]])
             tang /= max(np.linalg.norm(tang), 1e-9)

@@ -26,7 +26,7 @@ import numpy as np
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import estimate_object_in_box
-from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 
 CLOSED = 0.0
 
@@ -105,8 +105,6 @@ class PushSkill(Skill):
     params_class = PushParams
 
     def plan_with(self, lift: LiftResult, p: PushParams, robot) -> SkillPlan:
-        if not has_trace(lift):
-            return SkillPlan.failed("invalid_output", ("trace_too_short",))
         obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m)
         support = obj.support_z
         path = rays_to_plane(lift, support + p.push_height_m)

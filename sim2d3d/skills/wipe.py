@@ -9,7 +9,7 @@ import numpy as np
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
-from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, has_trace, register, retreat
+from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 
 OPEN, CLOSED = 1.0, 0.0
 
@@ -87,11 +87,13 @@ class WipeSkill(Skill):
     name = "wipe"
     params_class = WipeParams
 
+    def flags_without_trace(self, lift: LiftResult, p: WipeParams) -> tuple[str, ...]:
+        """What the box shows (support, object) is reported with a too-short trace."""
+        return tuple(wipe_geometry(estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m))[1])
+
     def plan_with(self, lift: LiftResult, p: WipeParams, robot) -> SkillPlan:
         obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m)
         geom, flags = wipe_geometry(obj)
-        if not has_trace(lift):
-            return SkillPlan.failed("invalid_output", (*flags, "trace_too_short"))
         if geom is None:  # nothing graspable in the box: aim at the box centre on the table
             geom = WipeGeometry(np.full(2, np.nan), 0.0, p.default_height, obj.support_z)
         z_grasp = geom.support_z + geom.object_height / 2
