@@ -125,7 +125,8 @@ class OpenDoor(Task):
     def expert(self, episode: Episode) -> Expert:
         p = PullParams.resolve(self.skill_params(episode))
         path, normal = self.handle_arc(episode, p.grasp_below_top_m)
-        return Expert(plan=pull_plan(path, normal, p, retreat_world=episode.robot.retreat_position), trace_world=path)
+        plan = pull_plan(path, normal, p, retreat_world=episode.robot.retreat_position)
+        return Expert(plan=plan, trace_world=path)
 
     def skill_params(self, episode: Episode) -> dict:
         """The handle design's typical standoff (the range's middle, not this seed's value)."""

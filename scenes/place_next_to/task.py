@@ -194,7 +194,8 @@ class PlaceNextTo(Task):
         yaw = s["object_yaw"] + (np.pi / 2 if s["foot_half"][0] > s["foot_half"][1] else 0.0)
         geom = GraspGeometry(s["object_xy"], yaw, s["height"], TABLE_TOP_Z)
         p = PickPlaceParams.resolve(self.skill_params(episode))
-        plan, trace = _pp.pick_place_plan(geom, np.zeros((0, 2)), self._place_xy(s), p, retreat_world=episode.robot.retreat_position)
+        plan, trace = _pp.pick_place_plan(geom, np.zeros((0, 2)), self._place_xy(s), p,
+                                          retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def evaluate(self, episode: Episode) -> Outcome:

@@ -104,7 +104,8 @@ class PutInBowl(Task):
         s = episode.state
         geom = pick_place.GraspGeometry(s["block_xy"], s["block_yaw"], 2 * float(s["block_half"][2]), TABLE_TOP_Z)
         p = pick_place.PickPlaceParams.resolve(self.skill_params(episode))
-        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s["bowl_xy"], p, retreat_world=episode.robot.retreat_position)
+        plan, trace = pick_place.pick_place_plan(geom, np.zeros((0, 2)), s["bowl_xy"], p,
+                                                 retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def evaluate(self, episode: Episode) -> Outcome:
