@@ -16,6 +16,7 @@ from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.objects import add_block
 from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
 
 HERE = Path(__file__).resolve().parent
@@ -68,22 +69,7 @@ class WipeTable(Task):
         )
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        body = spec.worldbody.add_body(
-            name="towel",
-            pos=[*towel_xy, TABLE_TOP_Z + size[2] / 2],
-            quat=[np.cos(towel_yaw / 2), 0, 0, np.sin(towel_yaw / 2)],
-        )
-        body.add_freejoint(name="towel_free")
-        body.add_geom(
-            name="towel",
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=(size / 2).tolist(),
-            rgba=palette.rgba(color),
-            mass=c.towel_mass,
-            friction=[1.0, 0.01, 0.001],
-            condim=4,
-            group=0,
-        )
+        add_block(spec, "towel", towel_xy, towel_yaw, size / 2, palette.rgba(color), c.towel_mass)
         add_stain(spec, stain, c.stain_rgba, TABLE_TOP_Z)
         keep = [Keepout(*towel_xy, 0.1), Keepout(*stain.center_xy, float(np.hypot(*stain.semi_axes)) + 0.08)]
         keep += segment_keepouts(towel_xy, stain.center_xy, 0.09)
