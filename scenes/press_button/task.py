@@ -19,7 +19,6 @@ from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 
@@ -83,10 +82,6 @@ class PressButton(Task):
     config_class = PressButtonConfig
     state_class = PressButtonState
 
-    def __init__(self, config: PressButtonConfig | None = None):
-        super().__init__(config)
-        self.press = PressParams()
-
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
         rng = rng_for(self.name, seed)
@@ -120,10 +115,7 @@ class PressButton(Task):
             spec.add_exclude(bodyname1="panel", bodyname2=f"button{k}")  # the cap slides into its hole
         keep = [Keepout(*xy, half_len + 0.07)]
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=colors)
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
 
         qadr = np.array([model.joint(f"button{k}_slide").qposadr[0] for k in range(n)])
         return Episode(
@@ -142,12 +134,14 @@ class PressButton(Task):
         )
 
     def expert(self, episode: Episode) -> Expert:
-        s, c, p = episode.state, self.config, self.press
+        s, c = episode.state, self.config
+        p = PressParams.resolve(self.skill_params(episode))
         body = s.button_body_ids[s.target]
         mujoco.mj_kinematics(episode.model, episode.data)
         base = episode.data.xpos[body]  # the cap's rest frame: panel top, on the button axis
         top_z = float(base[2]) + c.protrusion_m
-        plan, trace = press_plan(base[:2].copy(), top_z, top_z - c.expert_press_m + p.fingertip_below_tcp_m, p)
+        plan, trace = press_plan(base[:2].copy(), top_z, top_z - c.expert_press_m + p.fingertip_below_tcp_m, p,
+                                 retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def skill_params(self, episode: Episode) -> dict:

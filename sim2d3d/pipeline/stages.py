@@ -70,7 +70,7 @@ def lift(prep: Prepared, parsed: ParsedAnswer) -> LiftResult:
 
 def plan(prep: Prepared, lifted: LiftResult) -> tuple[SkillPlan, Verdict]:
     """The task's skill turns the lifted answer into TCP waypoints (or a planning failure)."""
-    splan = get_skill(prep.task.skill).plan(lifted, prep.task.skill_params(prep.episode))
+    splan = get_skill(prep.task.skill).plan(lifted, prep.task.skill_params(prep.episode), prep.episode.robot)
     if splan.failure != "none":
         return splan, Verdict(Failure.parse(splan.failure), ",".join(splan.flags))
     return splan, Verdict()
