@@ -10,6 +10,7 @@ from sim2d3d.robot.loader import (
     arm_qpos,
     attach_robot,
     load_robot,
+    require_names,
     robot_xml_path,
     set_home,
 )
@@ -24,6 +25,7 @@ __all__ = [
     "arm_qpos",
     "attach_robot",
     "load_robot",
+    "require_names",
     "robot_xml_path",
     "set_home",
 ]

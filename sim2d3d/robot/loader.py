@@ -231,6 +231,25 @@ def attach_robot(
     return info.with_prefix(prefix)
 
 
+def require_names(model: mujoco.MjModel, info: RobotInfo) -> None:
+    """Raise ValueError naming every joint, actuator, site or body of `info` that `model` lacks
+    (a wrong `RobotInfo` is a code bug, not an episode outcome)."""
+    kinds = (
+        (mujoco.mjtObj.mjOBJ_JOINT, "joint", info.arm_joints + tuple(info.finger_joints)),
+        (mujoco.mjtObj.mjOBJ_ACTUATOR, "actuator", info.arm_actuators + (info.gripper_actuator,)),
+        (mujoco.mjtObj.mjOBJ_SITE, "site", (info.tcp_site,)),
+        (mujoco.mjtObj.mjOBJ_BODY, "body", (info.root_body, info.hand_body)),
+    )
+    missing = [f"{kind} {n!r}" for obj, kind, names in kinds for n in names if mujoco.mj_name2id(model, obj, n) < 0]
+    if missing:
+        raise ValueError(f"RobotInfo names not in the model: {', '.join(missing)}")
+    if len(info.joint_vel_limits) != len(info.arm_joints):
+        raise ValueError(
+            f"RobotInfo.joint_vel_limits has {len(info.joint_vel_limits)} entries for "
+            f"{len(info.arm_joints)} arm joints"
+        )
+
+
 def _ids(model: mujoco.MjModel, info: RobotInfo):
     jq = [model.jnt_qposadr[model.joint(n).id] for n in info.arm_joints]
     jv = [model.jnt_dofadr[model.joint(n).id] for n in info.arm_joints]

@@ -1,0 +1,128 @@
+"""The TCP IK's quadratic program, assembled for daqp with its constant blocks built once.
+
+`TcpQP.velocity` returns exactly what ``mink.solve_ik(configuration, [frame, posture], dt, "daqp",
+limits=[configuration_limit, velocity_limit], constraints=[dof_freezing])`` returns: the same
+arrays in the same order go to the same `daqp.solve` call, so the velocity is the same to the bit
+(tests/test_execute.py checks this against `mink.solve_ik`). What it does not redo per call:
+
+- the constraint matrix ``[G; A]`` (joint-limit and velocity-limit rows are selections of the
+  identity, the DOF-freezing rows too), the lower bounds and the constraint senses;
+- the velocity-limit bounds ``dt * v_max`` (rebuilt only when dt changes) and the freezing
+  right-hand side (its error is zero by construction);
+- the stacking buffers of the least-squares objective ``W^T W``.
+
+Per call it computes only what depends on the configuration: the two task residuals (mink's own
+`compute_qp_residual`) and the joint-limit bounds. mink's `check_limits` (a debug log when the
+configuration is outside its limits) is not repeated: the arm is clipped into range on `reset`
+and the joint-limit rows keep it there.
+"""
+
+from __future__ import annotations
+
+from ctypes import c_int
+from typing import NamedTuple
+
+import daqp
+import mink
+import mujoco
+import numpy as np
+
+_NO_LOWER = -1e30  # daqp's "no lower bound" (as qpsolvers passes it)
+_EQUALITY = 5  # daqp constraint sense of an equality row
+
+
+class QPBlocks(NamedTuple):
+    """The parts of the IK problem `TcpQP` assembles (mink objects, as `mink.solve_ik` takes)."""
+
+    frame: mink.FrameTask
+    posture: mink.PostureTask
+    position_limit: mink.ConfigurationLimit
+    velocity_limit: mink.VelocityLimit | None
+    freezing: mink.DofFreezingTask | None
+
+
+def has_limited_ball_joint(model: mujoco.MjModel) -> bool:
+    """True when `model` has a limited ball joint (its limit rows depend on q: not cached here)."""
+    ball = model.jnt_type == mujoco.mjtJoint.mjJNT_BALL
+    return bool(np.any(ball & model.jnt_limited.astype(bool)))
+
+
+class TcpQP:
+    """Assembles and solves the IK QP of `blocks` on `configuration.model` with daqp.
+
+    damping: mink's global Levenberg-Marquardt term (`mink.solve_ik`'s default 1e-12)."""
+
+    def __init__(self, configuration: mink.Configuration, blocks: QPBlocks, damping: float = 1e-12):
+        model = configuration.model
+        if has_limited_ball_joint(model):
+            raise ValueError("TcpQP: limited ball joints are not supported (use mink.solve_ik)")
+        if blocks.position_limit.projection_matrix is None:
+            raise ValueError("TcpQP: the model has no limited joint")
+        self.model, self.blocks, self.damping = model, blocks, float(damping)
+        nv = model.nv
+        P = blocks.position_limit.projection_matrix
+        rows = [P, -P]
+        if blocks.velocity_limit is not None and blocks.velocity_limit.projection_matrix is not None:
+            Pv = blocks.velocity_limit.projection_matrix
+            rows += [Pv, -Pv]
+        self._n_pos = 2 * P.shape[0]  # joint-limit rows (upper, then lower)
+        self._n_ineq = sum(r.shape[0] for r in rows)
+        if blocks.freezing is not None:
+            rows.append(blocks.freezing.compute_jacobian(configuration))
+            self._b_eq = -blocks.freezing.gain * blocks.freezing.compute_error(configuration)
+        else:
+            self._b_eq = np.zeros(0)
+        self._A = np.vstack(rows)
+        m = self._A.shape[0]
+        self._lower = np.full(m, _NO_LOWER)
+        self._sense = np.zeros(m, dtype=c_int)
+        self._sense[self._n_ineq :] = _EQUALITY
+        self._upper = np.empty(m)
+        self._upper[self._n_ineq :] = self._b_eq
+        self._dt = None  # dt of the velocity-limit bounds now in _upper
+        self._dq_max, self._dq_min = np.empty(nv), np.empty(nv)
+        self._W = np.empty((6 + nv, nv))  # weighted Jacobians: frame (6 rows), posture (nv rows)
+        self._e = np.empty(6 + nv)  # weighted errors, same rows
+
+    def _set_velocity_bounds(self, dt: float) -> None:
+        vl = self.blocks.velocity_limit
+        if vl is not None and vl.projection_matrix is not None:
+            n = len(vl.limit)
+            self._upper[self._n_pos : self._n_pos + n] = dt * vl.limit
+            self._upper[self._n_pos + n : self._n_ineq] = dt * vl.limit
+        self._dt = dt
+
+    def _set_position_bounds(self, q: np.ndarray) -> None:
+        lim, n = self.blocks.position_limit, self._n_pos // 2
+        mujoco.mj_differentiatePos(self.model, self._dq_max, 1.0, q, lim.upper)
+        mujoco.mj_differentiatePos(self.model, self._dq_min, 1.0, lim.lower, q)
+        self._upper[:n] = lim.gain * self._dq_max[lim.indices]
+        self._upper[n : self._n_pos] = lim.gain * self._dq_min[lim.indices]
+
+    def _objective(self, configuration: mink.Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """(H, c) of the least-squares objective, as mink stacks it."""
+        W, e = self._W, self._e
+        wj, we, mu_frame = self.blocks.frame.compute_qp_residual(configuration)
+        W[:6], e[:6] = wj, we
+        wj, we, mu_posture = self.blocks.posture.compute_qp_residual(configuration)
+        W[6:], e[6:] = wj, we
+        H = W.T @ W
+        c = -(e @ W)
+        mu_total = 0.0
+        mu_total += mu_frame
+        mu_total += mu_posture
+        H.flat[:: self.model.nv + 1] += self.damping + mu_total
+        return H, c
+
+    def velocity(self, configuration: mink.Configuration, dt: float) -> np.ndarray:
+        """Joint velocity (nv,) of one IK step of length dt [s]; raises `mink.NoSolutionFound`."""
+        if dt != self._dt:
+            self._set_velocity_bounds(dt)
+        self._set_position_bounds(configuration.data.qpos)
+        H, c = self._objective(configuration)
+        x, _, exitflag, _ = daqp.solve(
+            H, c, self._A, self._upper, self._lower, self._sense, primal_start=None
+        )
+        if exitflag <= 0:
+            raise mink.NoSolutionFound("daqp")
+        return x / dt
