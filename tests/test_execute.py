@@ -7,10 +7,16 @@ import numpy as np
 import pytest
 
 from sim2d3d.execute import (
+    IK_FALLBACK_FLAG,
+    PANDA_JOINT_VEL_LIMITS,
     ExecConfig,
+    Hold,
+    Pose,
+    ReachMonitor,
     TcpIK,
     Waypoint,
     execute,
+    plan_segment,
     quat_angle,
     quat_to_mat,
     top_down_quat,
@@ -91,12 +97,11 @@ def test_square_tracking(scene):
     assert np.all(r.waypoint_errors < 0.01)
     assert r.ik_converged_fraction > 0.9
     assert 0 < r.time_ik_s and 0 < r.time_physics_s
-    ms = 1e3 * r.time_ik_s / r.n_ik_solves
+    assert r.flags == ()  # the IK ran on the robot-only copy
     print(f"\nsquare: track mean {r.tracking_error_mean * 1e3:.2f} mm max "
-          f"{r.tracking_error_max * 1e3:.2f} mm, {ms:.3f} ms/IK solve, "
+          f"{r.tracking_error_max * 1e3:.2f} mm, {1e3 * r.time_ik_s / r.n_ik_solves:.3f} ms/IK solve, "
           f"{r.n_ik_solves / T_steps:.2f} solves/step, wall {r.wall_time_s:.2f} s for "
-          f"{r.sim_time:.1f} s sim")
-    assert ms < 2.0  # loose bound for slow CI; ~0.2 ms on a workstation core
+          f"{r.sim_time:.1f} s sim")  # timings are benchmarks' business (scripts/bench_episode.py)
     # the path visits the corners, stays at height
     for p in corners:
         assert np.min(np.linalg.norm(r.tcp_path - p, axis=1)) < 0.01
@@ -273,3 +278,186 @@ def test_robot_only_ik_model_matches_ik_on_the_scene_model(scene):
         assert a.error is None and b.error is None
         assert np.allclose(a.q_arm, b.q_arm, atol=1e-6), (k, a.q_arm - b.q_arm)
     assert np.allclose(small.tcp_pose()[0], full.tcp_pose()[0], atol=1e-7)
+
+
+# -- the controller's parts ------------------------------------------------------------------------
+
+def _rot_angle_ref(q1, q2):
+    """Rotation angle between two quaternions from their matrices (independent of quat_angle)."""
+    c = (np.trace(quat_to_mat(q1).T @ quat_to_mat(q2)) - 1.0) / 2.0
+    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+@pytest.mark.parametrize("dist, yaw1, speed", [(0.3, 0.0, 0.1), (0.01, 2.5, 0.2), (0.0, -1.0, 0.1), (0.2, 0.2, 0.05)])
+def test_segment_interpolation(dist, yaw1, speed):
+    dt, w = 0.02, 1.5
+    start = Pose(np.array([0.4, -0.1, 0.6]), top_down_quat(0.0))
+    goal = Pose(start.pos + dist * np.array([0.6, 0.8, 0.0]), top_down_quat(yaw1))
+    seg = plan_segment(start, goal, speed, w, dt)
+    ang = _rot_angle_ref(start.quat, goal.quat)
+    expected_duration = max(dist / speed, ang / w)
+    assert seg.duration == pytest.approx(expected_duration, abs=1e-9)
+    assert seg.n_steps == max(1, int(np.ceil(expected_duration / dt - 1e-9)))
+    poses = list(seg.poses())
+    assert len(poses) == seg.n_steps
+    np.testing.assert_allclose(poses[-1].pos, goal.pos, atol=1e-12)  # ends at the goal
+    assert _rot_angle_ref(poses[-1].quat, goal.quat) < 1e-6
+    prev = start
+    from_start = []
+    for p in poses:  # never faster than allowed (position and rotation per step)
+        assert np.linalg.norm(p.pos - prev.pos) <= speed * dt + 1e-12
+        assert _rot_angle_ref(prev.quat, p.quat) <= w * dt + 1e-6
+        np.testing.assert_allclose(np.linalg.norm(p.quat), 1.0, atol=1e-12)
+        from_start.append(_rot_angle_ref(start.quat, p.quat))
+        prev = p
+    if ang > 1e-6:  # slerp: the angle from the start grows monotonically to the total angle
+        assert np.all(np.diff(from_start) > 0)
+        assert from_start[-1] == pytest.approx(ang, abs=1e-6)
+    # positions on the straight line, evenly spaced
+    s = np.array([np.dot(p.pos - start.pos, goal.pos - start.pos) for p in poses]) / max(dist**2, 1e-300)
+    if dist > 0:
+        np.testing.assert_allclose(s, np.arange(1, seg.n_steps + 1) / seg.n_steps, atol=1e-9)
+
+
+def test_segment_rejects_bad_speeds():
+    p = Pose(np.zeros(3), DOWN)
+    for speed, w, dt in ((0.0, 1.0, 0.02), (0.1, 0.0, 0.02), (0.1, 1.0, 0.0)):
+        with pytest.raises(ValueError, match="must be > 0"):
+            plan_segment(p, p, speed, w, dt)
+
+
+def test_reach_monitor_reached_and_lagging_tcp():
+    m = ReachMonitor(0.01, 0.05, stall_steps=3)
+    # IK on target, physical TCP lagging 3 steps: hold, never counted as a stall
+    seq = [(0.001, 0.0, 0.05, 0.0)] * 5 + [(0.001, 0.0, 0.009, 0.04)]
+    got = [m.update(*e) for e in seq]
+    assert got == [Hold.HOLD] * 5 + [Hold.REACHED]
+    assert m.stall == 0
+    m = ReachMonitor(0.01, 0.05, stall_steps=3)
+    assert m.update(0.001, 0.0, 0.0, 0.06) is Hold.HOLD  # physical orientation out of tolerance
+    assert m.stall == 0
+    # IK orientation out of tolerance (position fine): counts towards a stall
+    got = [m.update(0.001, 0.06, 0.0, 0.0) for _ in range(4)]
+    assert got == [Hold.HOLD, Hold.HOLD, Hold.HOLD, Hold.STALLED]
+
+
+def test_reach_monitor_stall_logic():
+    # IK error improving by more than min_improvement each step: never a stall
+    m = ReachMonitor(0.01, 0.05, stall_steps=3, min_improvement=1e-4)
+    errs = 0.1 - 0.002 * np.arange(30)
+    assert all(m.update(e, 0.0, 1.0, 1.0) is Hold.HOLD for e in errs)
+    # then flat: the first flat step after a new best is the 1st non-improving one -> stall on the 3rd
+    got = [m.update(errs[-1], 0.0, 1.0, 1.0) for _ in range(3)]
+    assert got == [Hold.HOLD, Hold.HOLD, Hold.STALLED]
+    # improvements smaller than min_improvement count as no improvement; a real one resets
+    m = ReachMonitor(0.01, 0.05, stall_steps=3, min_improvement=1e-3)
+    assert m.update(0.05, 0.0, 1.0, 1.0) is Hold.HOLD  # first value: a new best
+    assert m.update(0.0495, 0.0, 1.0, 1.0) is Hold.HOLD  # -0.5 mm < 1 mm: stall 1
+    assert m.update(0.045, 0.0, 1.0, 1.0) is Hold.HOLD  # -4.5 mm from best: reset
+    assert m.stall == 0 and m.best == pytest.approx(0.045)
+    assert [m.update(0.045, 0.0, 1.0, 1.0) for _ in range(3)][-1] is Hold.STALLED
+    # the progress measure weighs the orientation error: pos + ori_weight * ori
+    m = ReachMonitor(0.01, 0.05, stall_steps=2, ori_weight=0.1, min_improvement=1e-4)
+    m.update(0.0, 0.5, 1.0, 1.0)  # IK position fine, orientation 0.5 rad out: measure 0.05
+    assert m.best == pytest.approx(0.05)
+    m.update(0.0, 0.499, 1.0, 1.0)  # 0.0499: improvement of 1e-4, not more -> stall 1
+    assert m.stall == 1
+    with pytest.raises(ValueError):
+        ReachMonitor(0.01, 0.05, stall_steps=0)
+
+
+def test_qp_assembly_matches_mink_solve_ik_bitwise(scene):
+    """TcpQP is the same problem as mink.solve_ik: the velocity agrees to the bit."""
+    import mink
+
+    m, d, info = fresh(scene)
+    rng = np.random.default_rng(1)
+    for robot_only in (True, False):
+        ik = TcpIK(m, info, robot_only=robot_only)
+        ik.reset(d)
+        assert ik._qp is not None
+        cfg = ik.configuration
+        for k in range(12):
+            q = cfg.data.qpos.copy()
+            q[ik.arm_qadr] = np.clip(q[ik.arm_qadr] + rng.normal(scale=0.3, size=7), ik.arm_lo, ik.arm_hi)
+            cfg.update(q)
+            target = np.array([0.45, 0.0, T + 0.2]) + rng.uniform(-0.2, 0.2, 3)
+            ik.frame_task.set_target(mink.SE3(np.concatenate([top_down_quat(rng.uniform(-2, 2)), target])))
+            h = (0.02, 0.0066, 0.02, 0.001)[k % 4]  # dt changes: the cached velocity bounds follow
+            v_ref = mink.solve_ik(cfg, ik.tasks, h, "daqp", limits=ik.limits, constraints=ik.constraints)
+            v = ik._qp.velocity(cfg, h)
+            assert v.tobytes() == v_ref.tobytes(), (robot_only, k, np.abs(v - v_ref).max())
+        assert np.abs(v).max() > 0  # a real solve, not a zero velocity
+
+
+def test_bad_robot_name_raises_not_an_episode_outcome(scene):
+    m, d, info = fresh(scene)
+    bad = info._replace(arm_joints=info.arm_joints[:6] + ("panda/joint_typo",))
+    p = d.site(info.tcp_site).xpos.copy()
+    with pytest.raises(ValueError, match="panda/joint_typo"):
+        execute(m, d, (Waypoint(p, DOWN),), bad)
+    with pytest.raises(ValueError, match="panda/joint_typo"):
+        TcpIK(m, bad)
+    with pytest.raises(ValueError, match="actuator 'panda/nope'"):
+        execute(m, d, (Waypoint(p, DOWN),), info._replace(gripper_actuator="panda/nope"))
+
+
+def test_ik_fallback_is_flagged(scene, monkeypatch):
+    import sim2d3d.execute.ik as ik_module
+
+    m, d, info = fresh(scene)
+    assert TcpIK(m, info).fallback is None and TcpIK(m, info, robot_only=False).fallback is None
+
+    def broken(*args):
+        raise ValueError("mesh file missing")
+
+    monkeypatch.setattr(ik_module, "_robot_model", broken)
+    ik = TcpIK(m, info)
+    assert ik.on_scene_model and "did not build" in ik.fallback and "mesh file missing" in ik.fallback
+    p = d.site(info.tcp_site).xpos.copy()
+    r = execute(m, d, (Waypoint(p + [0.0, 0.05, 0.0], DOWN, 1.0, 0.2, 0.0),), info)
+    assert r.status == "ok" and r.flags == (IK_FALLBACK_FLAG,)
+
+    def bug(*args):
+        raise TypeError("a code bug")
+
+    monkeypatch.setattr(ik_module, "_robot_model", bug)
+    with pytest.raises(TypeError, match="a code bug"):  # only build errors fall back
+        TcpIK(m, info)
+
+
+def test_ik_fallback_robot_not_on_the_world_body():
+    robot_spec, info = load_robot("ours")
+    s = mujoco.MjSpec()
+    s.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2, 2, 0.1])
+    s.worldbody.add_body(name="pedestal", pos=[0, 0, T])
+    info = attach_robot(s, robot_spec, info, parent_body="pedestal")
+    m = s.compile()
+    ik = TcpIK(m, info)
+    assert ik.on_scene_model and ik.fallback == "robot base is not a child of the world body"
+
+
+def test_robot_facts_from_robot_info(scene):
+    m, d, info = fresh(scene)
+    p = d.site(info.tcp_site).xpos.copy()
+    dist = np.linalg.norm(p - d.joint(info.arm_joints[1]).xanchor)  # the TCP from the shoulder
+    # reach radius: the robot's unless ExecConfig overrides it
+    near = info._replace(reach_radius_m=0.9 * dist)
+    r = execute(m, d, (Waypoint(p, DOWN),), near)
+    assert r.status == "unreachable" and f"(> {0.9 * dist} m)" in r.message and r.n_control_steps == 0
+    assert execute(m, d, (Waypoint(p, DOWN),), near, ExecConfig(reach_radius=1.1 * dist)).status == "ok"
+    m, d, info = fresh(scene)
+    # joint velocity limits: the IK's per-solve joint step stays within v_max * h
+    slow = info._replace(joint_vel_limits=(0.1,) * 7)
+    target = p + np.array([0.1, 0.1, -0.1])
+    for inf, vmax in ((slow, 0.1), (info, max(info.joint_vel_limits))):
+        ik = TcpIK(m, inf)
+        ik.reset(d)
+        q0 = ik.q_arm
+        ik.solve(target, DOWN, 0.02, max_iters=1, pos_tol=0.0, ori_tol=0.0)
+        step = np.abs(ik.q_arm - q0).max()
+        assert step <= vmax * 0.02 + 1e-9
+    assert step > 0.1 * 0.02 + 1e-6  # with the Panda's limits the same solve moves further
+    with pytest.raises(ValueError, match="7 arm joints"):
+        TcpIK(m, info._replace(joint_vel_limits=(1.0,) * 6))
+    assert len(PANDA_JOINT_VEL_LIMITS) == 7 and tuple(info.joint_vel_limits) == tuple(PANDA_JOINT_VEL_LIMITS)

@@ -1,25 +1,28 @@
 """Make the simulated Panda follow a TCP `Plan`: interpolation + mink IK at control rate + physics.
 
-Per control step (`ExecConfig.control_dt`, default 0.02 s = `nsub` physics steps):
+The controller is made of small named parts:
 
-1. the TCP target moves along the current segment (linear position at <= waypoint speed, slerp
-   orientation at <= `max_ang_speed`); the IK solves for the target at the END of the step;
-2. arm ctrl = q_ik + ff * (kv/kp) * qdot_ik (position servos with velocity feed-forward: the
-   menagerie-style actuators are PD servos ``kp (ctrl - q) - kv qdot``; without the feed-forward a
-   joint lags ``kv/kp = 0.1 s`` behind a moving target, i.e. 1 cm at 0.1 m/s); gripper ctrl
-   = gripper fraction * 255;
-3. ``mujoco.mj_step(model, data, nstep=nsub)`` (no Python per physics step);
-4. instability check (non-finite state or a new MuJoCo warning) and `on_control_step(model, data, t)`.
+- `interpolate.plan_segment`: the move towards a waypoint (linear position at <= waypoint speed,
+  slerp orientation at <= `max_ang_speed`), one target per control step (`control_dt`, default
+  0.02 s = `nsub` physics steps), the IK solving for the target at the END of the step;
+- `servo.Servo.step`: IK solve, arm ctrl with velocity feed-forward, ``mj_step(nstep=nsub)``,
+  instability check (non-finite state or a new MuJoCo warning), `on_control_step(model, data, t)`;
+- `monitor.ReachMonitor`: when holding a waypoint may stop (reached, or the IK stalled);
+- the dwell: `settle` seconds of holding.
 
-Each waypoint: move (interpolate to it), reach (hold until the physical TCP is within
-`reach_tol`/`ori_tol`, at most `reach_wait` s; the IK must converge to the target within tolerance,
-otherwise -> "unreachable"), then dwell `settle` s. A physical TCP that cannot get there although
-the IK did (e.g. blocked by contact while pressing onto a surface) is not a failure: the plan goes
-on after `reach_wait`, the miss shows in `waypoint_errors`.
+Each waypoint: reach-sphere check (`ExecConfig.reach_radius`, default the robot's
+`RobotInfo.reach_radius_m` around the shoulder joint) -> "unreachable"; move; reach (hold until
+the physical TCP is within `reach_tol`/`ori_tol`, at most `reach_wait` s; the IK must converge to
+the target within tolerance, otherwise -> "unreachable"); dwell `settle` s. A physical TCP that
+cannot get there although the IK did (e.g. blocked by contact while pressing onto a surface) is not
+a failure: the plan goes on after `reach_wait`, the miss shows in `waypoint_errors`.
 
 Tracking error: at every control step, ``|p_tcp_physical(t) - p_target(t)|`` with the target the
 IK was given for that instant; `tracking_error_mean/max` are over all control steps of the run
 (moving and holding). `waypoint_errors[i]` is that error at the end of waypoint i's dwell.
+
+Episode outcomes (IK failure, unreachable, unstable, timeout) come back in `ExecResult.status`;
+code bugs raise (e.g. a `RobotInfo` name that is not in the model: ValueError naming it).
 """
 
 from __future__ import annotations
@@ -27,16 +30,21 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Callable, NamedTuple, Sequence
+from typing import NamedTuple, Sequence
 
 import mujoco
 import numpy as np
 
-from sim2d3d.execute.ik import PANDA_JOINT_VEL_LIMITS, TcpIK
-from sim2d3d.execute.plan import Waypoint, quat_angle, slerp
-from sim2d3d.robot.loader import RobotInfo
+from sim2d3d.execute.ik import TcpIK
+from sim2d3d.execute.interpolate import Pose, plan_segment
+from sim2d3d.execute.monitor import Hold, ReachMonitor
+from sim2d3d.execute.plan import Waypoint
+from sim2d3d.execute.servo import ControlCallback, IKSettings, Servo, ServoLog, Stop
+from sim2d3d.robot.loader import RobotInfo, require_names
 
 STATUSES = ("ok", "unreachable", "ik_failure", "unstable", "timeout")
+IK_FALLBACK_FLAG = "ik_full_model_fallback"
+"""`ExecResult.flags` entry: the IK ran on the whole scene model (see `TcpIK.fallback`)."""
 
 
 @dataclass
@@ -50,7 +58,7 @@ class ExecConfig:
     reach_wait: float = 1.0  # [s] max hold for the physical TCP to reach a waypoint
     max_ang_speed: float = 1.5  # [rad/s] max TCP rotation speed while interpolating
     max_time: float = 60.0  # [s] simulated time budget for the whole plan -> "timeout"
-    reach_radius: float = 0.855  # [m] conservative reach sphere around the shoulder (joint 2)
+    reach_radius: float | None = None  # [m] reach sphere around the shoulder; None: the robot's
     velocity_ff: float = 1.0  # velocity feed-forward gain (0 disables)
     ik_stall_steps: int = 10  # IK error > tol and not improving for this many steps -> unreachable
     # IK weights (see TcpIK)
@@ -77,16 +85,49 @@ class ExecResult(NamedTuple):
     time_ik_s: float  # wall seconds in IK
     time_physics_s: float  # wall seconds in mj_step
     wall_time_s: float  # total wall seconds
+    flags: tuple[str, ...] = ()  # e.g. IK_FALLBACK_FLAG
 
     @property
     def ok(self) -> bool:
         return self.status == "ok"
 
 
-class _Abort(Exception):
-    def __init__(self, status: str, index: int, message: str):
-        super().__init__(message)
-        self.status, self.index, self.message = status, index, message
+class _Run(NamedTuple):
+    """What one `execute` call knows beyond its log, to build the result."""
+
+    t_start: float  # data.time at the start [s]
+    wall0: float  # perf_counter at the start [s]
+    nsub: int  # physics steps per control step
+    waypoint_errors: np.ndarray
+    flags: tuple[str, ...]
+
+
+def _result(data: mujoco.MjData, log: ServoLog, run: _Run, status: str, index: int, message: str) -> ExecResult:
+    tp = np.array(log.tcp).reshape(-1, 3)
+    gp = np.array(log.target).reshape(-1, 3)
+    e = np.linalg.norm(tp - gp, axis=1) if len(tp) else np.zeros(0)
+    finite = e[np.isfinite(e)]
+    n = log.n_steps
+    return ExecResult(
+        status=status,
+        failed_waypoint=index,
+        message=message,
+        tcp_path=tp,
+        target_path=gp,
+        times=np.array(log.times),
+        tracking_error_mean=float(finite.mean()) if len(finite) else float("nan"),
+        tracking_error_max=float(finite.max()) if len(finite) else float("nan"),
+        waypoint_errors=run.waypoint_errors,
+        ik_converged_fraction=log.n_converged / n if n else 0.0,
+        n_ik_solves=int(log.n_solves),
+        n_control_steps=int(n),
+        n_physics_steps=int(n * run.nsub),
+        sim_time=float(data.time) - run.t_start,
+        time_ik_s=log.time_ik,
+        time_physics_s=log.time_physics,
+        wall_time_s=time.perf_counter() - run.wall0,
+        flags=run.flags,
+    )
 
 
 def _valid_waypoint(wp: Waypoint) -> str | None:
@@ -94,7 +135,7 @@ def _valid_waypoint(wp: Waypoint) -> str | None:
         p = np.asarray(wp.position, dtype=float)
         q = np.asarray(wp.quat, dtype=float)
         g, v, s = float(wp.gripper), float(wp.speed), float(wp.settle)
-    except Exception as exc:
+    except (TypeError, ValueError) as exc:
         return f"malformed waypoint: {exc}"
     if p.shape != (3,) or q.shape != (4,):
         return f"waypoint shapes position {p.shape} quat {q.shape}, expected (3,) and (4,)"
@@ -109,190 +150,101 @@ def _valid_waypoint(wp: Waypoint) -> str | None:
     return None
 
 
+def _goal(wp: Waypoint) -> tuple[Pose, np.ndarray]:
+    """The waypoint's pose (unit quaternion) and its rotation matrix (3, 3)."""
+    quat = np.asarray(wp.quat, dtype=float)
+    quat = quat / np.linalg.norm(quat)
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, quat)
+    return Pose(np.asarray(wp.position, dtype=float), quat), R.reshape(3, 3)
+
+
+def _check_reach_sphere(servo: Servo, shoulder_joint: int, i: int, goal: Pose, radius: float) -> None:
+    dist = float(np.linalg.norm(goal.pos - servo.data.xanchor[shoulder_joint]))
+    if dist > radius:
+        raise Stop("unreachable", i, f"waypoint {i} is {dist:.3f} m from the shoulder (> {radius} m)")
+
+
+def _reach(servo: Servo, i: int, goal: Pose, R: np.ndarray, cfg: ExecConfig) -> None:
+    """Hold `goal` until reached, stalled or `reach_wait` is up; the IK must end within tolerance."""
+    monitor = ReachMonitor(cfg.reach_tol, cfg.ori_tol, cfg.ik_stall_steps)
+    for _ in range(max(1, int(math.ceil(cfg.reach_wait / servo.dt)))):
+        res, p = servo.step(i, goal)
+        e_pos, e_ori = servo.tcp_errors(p, goal.pos, R)
+        if monitor.update(res.pos_err, res.ori_err, e_pos, e_ori) is not Hold.HOLD:
+            break
+    ik_pe, ik_oe = servo.ik.errors(goal.pos, R)
+    if ik_pe > cfg.reach_tol or ik_oe > cfg.ori_tol:
+        raise Stop(
+            "unreachable", i,
+            f"waypoint {i}: IK stays {ik_pe * 1000:.1f} mm / {np.degrees(ik_oe):.1f} deg from the target",
+        )
+
+
+def _dwell(servo: Servo, i: int, goal: Pose, settle: float) -> float:
+    """Hold `goal` for `settle` [s]; the physical TCP's distance to it at the end [m]."""
+    p = servo.data.site_xpos[servo.site]
+    for _ in range(int(round(settle / servo.dt))):
+        _, p = servo.step(i, goal)
+    return float(np.linalg.norm(p - goal.pos))
+
+
+def _waypoints(servo: Servo, plan: Sequence[Waypoint], cfg: ExecConfig, info: RobotInfo, wp_err: np.ndarray) -> None:
+    """Move, reach and dwell at every waypoint in turn (raises `Stop`)."""
+    shoulder = servo.model.joint(info.arm_joints[1]).id
+    radius = info.reach_radius_m if cfg.reach_radius is None else cfg.reach_radius
+    here = servo.tcp_pose()
+    for i, wp in enumerate(plan):
+        goal, R = _goal(wp)
+        _check_reach_sphere(servo, shoulder, i, goal, radius)
+        servo.set_gripper(wp.gripper)
+        for target in plan_segment(here, goal, float(wp.speed), cfg.max_ang_speed, servo.dt).poses():
+            servo.step(i, target)
+        here = goal
+        _reach(servo, i, goal, R, cfg)
+        wp_err[i] = _dwell(servo, i, goal, float(wp.settle))
+
+
+def make_ik(model: mujoco.MjModel, info: RobotInfo, cfg: ExecConfig) -> TcpIK:
+    """The executor's IK with the weights of `cfg`."""
+    return TcpIK(
+        model, info, orientation_cost=cfg.orientation_cost, posture_cost=cfg.posture_cost,
+        lm_damping=cfg.lm_damping,
+    )
+
+
 def execute(
     model: mujoco.MjModel,
     data: mujoco.MjData,
     plan: Sequence[Waypoint],
     info: RobotInfo,
     cfg: ExecConfig | None = None,
-    on_control_step: Callable[[mujoco.MjModel, mujoco.MjData, float], None] | None = None,
+    on_control_step: ControlCallback | None = None,
     *,
     ik: TcpIK | None = None,
 ) -> ExecResult:
-    """Run `plan` from the current state of `data`; never raises for IK / reach / stability
-    problems: they come back as `ExecResult.status`. Pass a prebuilt `ik` (TcpIK on `model`) to
-    reuse it across calls."""
+    """Run `plan` from the current state of `data`; IK / reach / stability problems come back as
+    `ExecResult.status`, code bugs (e.g. names of `info` not in `model`) raise. Pass a prebuilt
+    `ik` (TcpIK on `model`) to reuse it across calls."""
     cfg = cfg or ExecConfig()
-    wall0 = time.perf_counter()
-    t_start = float(data.time)
-    nsub = max(1, int(round(cfg.control_dt / model.opt.timestep)))
-    dt = nsub * model.opt.timestep
-
-    site = model.site(info.tcp_site).id
-    arm_u = np.array([model.actuator(n).id for n in info.arm_actuators])
-    grip_u = model.actuator(info.gripper_actuator).id
-    shoulder_j = model.joint(info.arm_joints[1]).id
-    g_lo, g_hi = info.gripper_ctrl_range
-    u_lo, u_hi = model.actuator_ctrlrange[arm_u, 0], model.actuator_ctrlrange[arm_u, 1]
-    kp = model.actuator_gainprm[arm_u, 0]
-    kv = -model.actuator_biasprm[arm_u, 2]
-    ff = cfg.velocity_ff * np.where(kp > 0, kv / np.maximum(kp, 1e-12), 0.0)
-    vmax = np.array(PANDA_JOINT_VEL_LIMITS)
-
-    tcp_path: list[np.ndarray] = []
-    target_path: list[np.ndarray] = []
-    times: list[float] = []
-    wp_err = np.full(len(plan), np.nan)
-    counters = {"ik": 0.0, "phys": 0.0, "steps": 0, "conv": 0, "solves": 0}
-    warn0 = data.warning.number.copy()
-
-    def result(status: str, index: int, message: str) -> ExecResult:
-        tp = np.array(tcp_path).reshape(-1, 3)
-        gp = np.array(target_path).reshape(-1, 3)
-        e = np.linalg.norm(tp - gp, axis=1) if len(tp) else np.zeros(0)
-        finite = e[np.isfinite(e)]
-        n = counters["steps"]
-        return ExecResult(
-            status=status,
-            failed_waypoint=index,
-            message=message,
-            tcp_path=tp,
-            target_path=gp,
-            times=np.array(times),
-            tracking_error_mean=float(finite.mean()) if len(finite) else float("nan"),
-            tracking_error_max=float(finite.max()) if len(finite) else float("nan"),
-            waypoint_errors=wp_err,
-            ik_converged_fraction=counters["conv"] / n if n else 0.0,
-            n_ik_solves=int(counters["solves"]),
-            n_control_steps=int(n),
-            n_physics_steps=int(n * nsub),
-            sim_time=float(data.time) - t_start,
-            time_ik_s=counters["ik"],
-            time_physics_s=counters["phys"],
-            wall_time_s=time.perf_counter() - wall0,
-        )
-
-    # Validate the whole plan first: an invalid waypoint is an IK failure before anything moves.
-    for i, wp in enumerate(plan):
+    run = _Run(float(data.time), time.perf_counter(), max(1, int(round(cfg.control_dt / model.opt.timestep))),
+               np.full(len(plan), np.nan), ())
+    require_names(model, info)
+    for i, wp in enumerate(plan):  # an invalid waypoint is an IK failure before anything moves
         why = _valid_waypoint(wp)
         if why is not None:
-            return result("ik_failure", i, f"waypoint {i}: {why}")
-
-    try:
-        if ik is None:
-            ik = TcpIK(
-                model,
-                info,
-                orientation_cost=cfg.orientation_cost,
-                posture_cost=cfg.posture_cost,
-                lm_damping=cfg.lm_damping,
-            )
-        ik.reset(data)
-    except Exception as exc:
-        return result("ik_failure", 0 if len(plan) else -1, f"IK setup failed: {exc}")
-
+            return _result(data, ServoLog(), run, "ik_failure", i, f"waypoint {i}: {why}")
+    ik = ik or make_ik(model, info, cfg)
+    ik.reset(data)
+    run = run._replace(flags=(IK_FALLBACK_FLAG,) if ik.fallback is not None else ())
     mujoco.mj_kinematics(model, data)
-    cur_pos = data.site_xpos[site].copy()
-    cur_quat = np.zeros(4)
-    mujoco.mju_mat2Quat(cur_quat, data.site_xmat[site])
-    q_prev = ik.q_arm
-
-    def control_step(i: int, pos: np.ndarray, quat: np.ndarray, R: np.ndarray) -> tuple:
-        nonlocal q_prev
-        if data.time - t_start > cfg.max_time - 1e-9:
-            raise _Abort("timeout", i, f"plan exceeded max_time {cfg.max_time:.1f} s")
-        t0 = time.perf_counter()
-        res = ik.solve(
-            pos, quat, dt, max_iters=cfg.ik_iters, pos_tol=cfg.ik_pos_tol, ori_tol=cfg.ik_ori_tol
-        )
-        counters["ik"] += time.perf_counter() - t0
-        counters["solves"] += res.n_solves
-        if res.error is not None:
-            raise _Abort("ik_failure", i, f"waypoint {i}: IK failed: {res.error}")
-        counters["conv"] += bool(res.converged)
-        qd = np.clip((res.q_arm - q_prev) / dt, -vmax, vmax)
-        q_prev = res.q_arm
-        data.ctrl[arm_u] = np.clip(res.q_arm + ff * qd, u_lo, u_hi)
-        t0 = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=nsub)
-        counters["phys"] += time.perf_counter() - t0
-        counters["steps"] += 1
-        warn = data.warning.number.copy()
-        if np.any(warn > warn0) or not (
-            np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
-        ):
-            names = [mujoco.mjtWarning(k).name for k in np.nonzero(warn > warn0)[0]]
-            raise _Abort("unstable", i, f"waypoint {i}: simulation unstable {names or 'NaN state'}")
-        p = data.site_xpos[site].copy()
-        tcp_path.append(p)
-        target_path.append(np.array(pos, dtype=float))
-        times.append(float(data.time))
-        if on_control_step is not None:
-            on_control_step(model, data, float(data.time))
-        e_pos = float(np.linalg.norm(p - pos))
-        Rp = data.site_xmat[site].reshape(3, 3)
-        e_ori = float(np.arccos(np.clip((np.trace(Rp.T @ R) - 1) * 0.5, -1.0, 1.0)))
-        return res, e_pos, e_ori
-
+    servo = Servo(
+        model, data, info, ik, control_dt=cfg.control_dt,
+        ik_settings=IKSettings(cfg.ik_iters, cfg.ik_pos_tol, cfg.ik_ori_tol),
+        velocity_ff=cfg.velocity_ff, max_time=cfg.max_time, on_control_step=on_control_step,
+    )
     try:
-        for i, wp in enumerate(plan):
-            goal_p = np.asarray(wp.position, dtype=float)
-            goal_q = np.asarray(wp.quat, dtype=float)
-            goal_q = goal_q / np.linalg.norm(goal_q)
-            shoulder = data.xanchor[shoulder_j]
-            dist_sh = float(np.linalg.norm(goal_p - shoulder))
-            if dist_sh > cfg.reach_radius:
-                raise _Abort(
-                    "unreachable",
-                    i,
-                    f"waypoint {i} is {dist_sh:.3f} m from the shoulder (> {cfg.reach_radius} m)",
-                )
-            data.ctrl[grip_u] = g_lo + float(np.clip(wp.gripper, 0.0, 1.0)) * (g_hi - g_lo)
-            Rg = np.zeros(9)
-            mujoco.mju_quat2Mat(Rg, goal_q)
-            Rg = Rg.reshape(3, 3)
-            # 1. move
-            dist = float(np.linalg.norm(goal_p - cur_pos))
-            ang = quat_angle(cur_quat, goal_q)
-            duration = max(dist / float(wp.speed), ang / cfg.max_ang_speed)
-            n_move = max(1, int(math.ceil(duration / dt - 1e-9)))
-            for k in range(1, n_move + 1):
-                s = k / n_move
-                qk = slerp(cur_quat, goal_q, s) if ang > 1e-9 else goal_q
-                Rk = np.zeros(9)
-                mujoco.mju_quat2Mat(Rk, qk)
-                control_step(i, cur_pos + s * (goal_p - cur_pos), qk, Rk.reshape(3, 3))
-            cur_pos, cur_quat = goal_p, goal_q
-            # 2. reach: hold until the physical TCP is there (IK must get there)
-            n_wait = max(1, int(math.ceil(cfg.reach_wait / dt)))
-            best, stall = np.inf, 0
-            for _ in range(n_wait):
-                res, e_pos, e_ori = control_step(i, goal_p, goal_q, Rg)
-                ik_ok = res.pos_err <= cfg.reach_tol and res.ori_err <= cfg.ori_tol
-                if ik_ok and e_pos <= cfg.reach_tol and e_ori <= cfg.ori_tol:
-                    break
-                if not ik_ok:
-                    metric = res.pos_err + 0.1 * res.ori_err
-                    if metric < best - 1e-4:
-                        best, stall = metric, 0
-                    else:
-                        stall += 1
-                    if stall >= cfg.ik_stall_steps:
-                        break
-            ik_pe, ik_oe = ik.errors(goal_p, Rg)
-            if ik_pe > cfg.reach_tol or ik_oe > cfg.ori_tol:
-                raise _Abort(
-                    "unreachable",
-                    i,
-                    f"waypoint {i}: IK stays {ik_pe * 1000:.1f} mm / {np.degrees(ik_oe):.1f} deg "
-                    "from the target",
-                )
-            # 3. dwell
-            n_settle = int(round(float(wp.settle) / dt))
-            e_pos = float(np.linalg.norm(data.site_xpos[site] - goal_p))
-            for _ in range(n_settle):
-                _, e_pos, _ = control_step(i, goal_p, goal_q, Rg)
-            wp_err[i] = e_pos
-    except _Abort as ab:
-        return result(ab.status, ab.index, ab.message)
-    return result("ok", -1, "")
+        _waypoints(servo, plan, cfg, info, run.waypoint_errors)
+    except Stop as stop:
+        return _result(data, servo.log, run, stop.status, stop.index, stop.message)
+    return _result(data, servo.log, run, "ok", -1, "")

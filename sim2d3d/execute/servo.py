@@ -1,0 +1,166 @@
+"""One control step of the executor: IK, servo command with velocity feed-forward, physics.
+
+`Servo.step(i, target)`:
+
+1. the IK solves for the target pose (the pose at the END of the step);
+2. arm ctrl = q_ik + ff * (kv/kp) * qdot_ik, qdot_ik the IK's joint velocity clipped to the robot's
+   velocity limits (position servos with velocity feed-forward: the menagerie-style actuators are
+   PD servos ``kp (ctrl - q) - kv qdot``; without the feed-forward a joint lags ``kv/kp = 0.1 s``
+   behind a moving target, i.e. 1 cm at 0.1 m/s);
+3. ``mujoco.mj_step(model, data, nstep=nsub)`` (no Python per physics step);
+4. instability check (non-finite state or a new MuJoCo warning), recording, `on_control_step`.
+
+A step that cannot go on raises `Stop` (timeout, IK failure, instability) with the waypoint index.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, NamedTuple
+
+import mujoco
+import numpy as np
+
+from sim2d3d.execute.ik import IKResult, TcpIK
+from sim2d3d.execute.interpolate import Pose
+from sim2d3d.robot.loader import RobotInfo
+
+ControlCallback = Callable[[mujoco.MjModel, mujoco.MjData, float], None]
+
+
+class Stop(Exception):
+    """The plan stops at waypoint `index` with `status` (one of executor.STATUSES)."""
+
+    def __init__(self, status: str, index: int, message: str):
+        super().__init__(message)
+        self.status, self.index, self.message = status, index, message
+
+
+class IKSettings(NamedTuple):
+    max_iters: int  # QP solves per control step at most
+    pos_tol: float  # [m] early stop below this position error ...
+    ori_tol: float  # [rad] ... and this rotation error
+
+
+class ServoLog:
+    """What the control steps did: paths, times, counters, wall seconds in IK and physics."""
+
+    def __init__(self) -> None:
+        self.tcp: list[np.ndarray] = []  # physical TCP after each step [m]
+        self.target: list[np.ndarray] = []  # IK target of that step [m]
+        self.times: list[float] = []  # data.time after each step [s]
+        self.n_steps = self.n_converged = self.n_solves = 0
+        self.time_ik = self.time_physics = 0.0
+
+
+class _Actuators(NamedTuple):
+    """Arm and gripper actuator ids with their ranges and feed-forward gains."""
+
+    arm: np.ndarray  # (7,) actuator ids
+    lo: np.ndarray  # (7,) ctrl range
+    hi: np.ndarray
+    ff: np.ndarray  # (7,) velocity feed-forward [s]: velocity_ff * kv / kp
+    gripper: int
+    gripper_range: tuple[float, float]  # (closed, open) ctrl
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel, info: RobotInfo, velocity_ff: float) -> "_Actuators":
+        arm = np.array([model.actuator(n).id for n in info.arm_actuators])
+        kp = model.actuator_gainprm[arm, 0]
+        kv = -model.actuator_biasprm[arm, 2]
+        ff = velocity_ff * np.where(kp > 0, kv / np.maximum(kp, 1e-12), 0.0)
+        lo, hi = model.actuator_ctrlrange[arm, 0], model.actuator_ctrlrange[arm, 1]
+        grip = model.actuator(info.gripper_actuator).id
+        return cls(arm, lo, hi, ff, grip, tuple(info.gripper_ctrl_range))
+
+
+class Servo:
+    """Control steps of `dt` = nsub physics steps on (model, data), driven by `ik`."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        info: RobotInfo,
+        ik: TcpIK,
+        *,
+        control_dt: float,
+        ik_settings: IKSettings,
+        velocity_ff: float,
+        max_time: float,
+        on_control_step: ControlCallback | None = None,
+    ):
+        self.model, self.data, self.ik, self.ik_settings = model, data, ik, ik_settings
+        self.nsub = max(1, int(round(control_dt / model.opt.timestep)))
+        self.dt = self.nsub * model.opt.timestep  # [s] actual control period
+        self.site = model.site(info.tcp_site).id
+        self.act = _Actuators.of(model, info, velocity_ff)
+        self.vmax = np.array(info.joint_vel_limits, dtype=float)
+        self.max_time, self.on_control_step = max_time, on_control_step
+        self.t_start = float(data.time)
+        self.warn0 = data.warning.number.copy()
+        self.log = ServoLog()
+        self.q_prev = ik.q_arm  # IK arm configuration of the previous step
+
+    def tcp_pose(self) -> Pose:
+        """The physical TCP pose now."""
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, self.data.site_xmat[self.site])
+        return Pose(self.data.site_xpos[self.site].copy(), quat)
+
+    def set_gripper(self, opening: float) -> None:
+        """Gripper ctrl for an opening in [0, 1] (clipped): 0 closed, 1 open."""
+        lo, hi = self.act.gripper_range
+        self.data.ctrl[self.act.gripper] = lo + float(np.clip(opening, 0.0, 1.0)) * (hi - lo)
+
+    def tcp_errors(self, tcp_pos: np.ndarray, goal_pos: np.ndarray, goal_R: np.ndarray) -> tuple[float, float]:
+        """|tcp_pos - goal_pos| [m] and the angle between the physical TCP and goal_R [rad]."""
+        Rp = self.data.site_xmat[self.site].reshape(3, 3)
+        e_ori = float(np.arccos(np.clip((np.trace(Rp.T @ goal_R) - 1) * 0.5, -1.0, 1.0)))
+        return float(np.linalg.norm(tcp_pos - goal_pos)), e_ori
+
+    def _solve(self, i: int, target: Pose) -> IKResult:
+        s, log = self.ik_settings, self.log
+        t0 = time.perf_counter()
+        res = self.ik.solve(target.pos, target.quat, self.dt, max_iters=s.max_iters, pos_tol=s.pos_tol, ori_tol=s.ori_tol)
+        log.time_ik += time.perf_counter() - t0
+        log.n_solves += res.n_solves
+        if res.error is not None:
+            raise Stop("ik_failure", i, f"waypoint {i}: IK failed: {res.error}")
+        log.n_converged += bool(res.converged)
+        return res
+
+    def _command(self, q_arm: np.ndarray) -> None:
+        """Arm ctrl = IK position + velocity feed-forward, clipped to the ctrl range."""
+        qd = np.clip((q_arm - self.q_prev) / self.dt, -self.vmax, self.vmax)
+        self.q_prev = q_arm
+        a = self.act
+        self.data.ctrl[a.arm] = np.clip(q_arm + a.ff * qd, a.lo, a.hi)
+
+    def _check_stable(self, i: int) -> None:
+        d = self.data
+        new = d.warning.number > self.warn0
+        if new.any() or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+            names = [mujoco.mjtWarning(k).name for k in np.nonzero(new)[0]]
+            raise Stop("unstable", i, f"waypoint {i}: simulation unstable {names or 'NaN state'}")
+
+    def step(self, i: int, target: Pose) -> tuple[IKResult, np.ndarray]:
+        """One control step towards `target` for waypoint i; returns the IK result and the
+        physical TCP position after the physics (before `on_control_step`)."""
+        d, log = self.data, self.log
+        if d.time - self.t_start > self.max_time - 1e-9:
+            raise Stop("timeout", i, f"plan exceeded max_time {self.max_time:.1f} s")
+        res = self._solve(i, target)
+        self._command(res.q_arm)
+        t0 = time.perf_counter()
+        mujoco.mj_step(self.model, d, nstep=self.nsub)
+        log.time_physics += time.perf_counter() - t0
+        log.n_steps += 1
+        self._check_stable(i)
+        p = d.site_xpos[self.site].copy()
+        log.tcp.append(p)
+        log.target.append(np.array(target.pos, dtype=float))
+        log.times.append(float(d.time))
+        if self.on_control_step is not None:
+            self.on_control_step(self.model, d, float(d.time))
+        return res, p
