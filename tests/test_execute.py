@@ -384,6 +384,8 @@ def test_qp_assembly_matches_mink_solve_ik_bitwise(scene):
             target = np.array([0.45, 0.0, T + 0.2]) + rng.uniform(-0.2, 0.2, 3)
             ik.frame_task.set_target(mink.SE3(np.concatenate([top_down_quat(rng.uniform(-2, 2)), target])))
             h = (0.02, 0.0066, 0.02, 0.001)[k % 4]  # dt changes: the cached velocity bounds follow
+            if k == 6:
+                ik.posture_task.set_cost(5e-3)  # and so do the cached posture rows
             v_ref = mink.solve_ik(cfg, ik.tasks, h, "daqp", limits=ik.limits, constraints=ik.constraints)
             v = ik._qp.velocity(cfg, h)
             assert v.tobytes() == v_ref.tobytes(), (robot_only, k, np.abs(v - v_ref).max())

@@ -70,7 +70,7 @@ def _same_tcp(scene: mujoco.MjModel, small: mujoco.MjModel, info: RobotInfo, tol
 
 
 def _rot_angle(R1: np.ndarray, R2: np.ndarray) -> float:
-    c = (np.trace(R1.T @ R2) - 1.0) * 0.5
+    c = ((R1.T @ R2).trace() - 1.0) * 0.5
     return float(np.arccos(min(1.0, max(-1.0, c))))
 
 

@@ -9,10 +9,11 @@ arrays in the same order go to the same `daqp.solve` call, so the velocity is th
   identity, the DOF-freezing rows too), the lower bounds and the constraint senses;
 - the velocity-limit bounds ``dt * v_max`` (rebuilt only when dt changes) and the freezing
   right-hand side (its error is zero by construction);
-- the stacking buffers of the least-squares objective ``W^T W``.
+- the stacking buffers of the least-squares objective ``W^T W`` and the posture task's weighted
+  Jacobian (cost * identity without the free-joint columns; rebuilt when the cost changes).
 
-Per call it computes only what depends on the configuration: the two task residuals (mink's own
-`compute_qp_residual`) and the joint-limit bounds. mink's `check_limits` (a debug log when the
+Per call it computes only what depends on the configuration: the frame task's residual (mink's own
+`compute_qp_residual`), the posture error and the joint-limit bounds. mink's `check_limits` (a debug log when the
 configuration is outside its limits) is not repeated: the arm is clipped into range on `reset`
 and the joint-limit rows keep it there.
 """
@@ -26,6 +27,7 @@ import daqp
 import mink
 import mujoco
 import numpy as np
+from mink.utils import get_freejoint_dims
 
 _NO_LOWER = -1e30  # daqp's "no lower bound" (as qpsolvers passes it)
 _EQUALITY = 5  # daqp constraint sense of an equality row
@@ -83,6 +85,10 @@ class TcpQP:
         self._dq_max, self._dq_min = np.empty(nv), np.empty(nv)
         self._W = np.empty((6 + nv, nv))  # weighted Jacobians: frame (6 rows), posture (nv rows)
         self._e = np.empty(6 + nv)  # weighted errors, same rows
+        self._dq_posture = np.empty(nv)
+        free_v = get_freejoint_dims(model)[1]  # DOFs mink's PostureTask leaves out (free joints)
+        self._posture_free = np.asarray(free_v, dtype=int) if free_v else None
+        self._posture_cost = None  # posture cost of the posture rows now in _W
 
     def _set_velocity_bounds(self, dt: float) -> None:
         vl = self.blocks.velocity_limit
@@ -99,13 +105,30 @@ class TcpQP:
         self._upper[:n] = lim.gain * self._dq_max[lim.indices]
         self._upper[n : self._n_pos] = lim.gain * self._dq_min[lim.indices]
 
+    def _posture_residual(self, q: np.ndarray) -> float:
+        """Posture rows of (W, e) as mink's `PostureTask.compute_qp_residual` makes them (its
+        weighted Jacobian cost * I is rebuilt only when the cost changes); returns its LM term."""
+        pt = self.blocks.posture
+        free = self._posture_free
+        if self._posture_cost is None or not np.array_equal(pt.cost, self._posture_cost):
+            jac = np.eye(self.model.nv)
+            if free is not None:
+                jac[:, free] = 0.0
+            self._W[6:] = pt.cost[:, None] * jac
+            self._posture_cost = pt.cost.copy()
+        mujoco.mj_differentiatePos(self.model, self._dq_posture, 1.0, pt.target_q, q)
+        if free is not None:
+            self._dq_posture[free] = 0.0
+        we = pt.cost * (-pt.gain * self._dq_posture)
+        self._e[6:] = we
+        return pt.lm_damping * float(we @ we)
+
     def _objective(self, configuration: mink.Configuration) -> tuple[np.ndarray, np.ndarray]:
         """(H, c) of the least-squares objective, as mink stacks it."""
         W, e = self._W, self._e
         wj, we, mu_frame = self.blocks.frame.compute_qp_residual(configuration)
         W[:6], e[:6] = wj, we
-        wj, we, mu_posture = self.blocks.posture.compute_qp_residual(configuration)
-        W[6:], e[6:] = wj, we
+        mu_posture = self._posture_residual(configuration.data.qpos)
         H = W.T @ W
         c = -(e @ W)
         mu_total = 0.0

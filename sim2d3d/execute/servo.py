@@ -132,10 +132,10 @@ class Servo:
 
     def _command(self, q_arm: np.ndarray) -> None:
         """Arm ctrl = IK position + velocity feed-forward, clipped to the ctrl range."""
-        qd = np.clip((q_arm - self.q_prev) / self.dt, -self.vmax, self.vmax)
+        qd = ((q_arm - self.q_prev) / self.dt).clip(-self.vmax, self.vmax)
         self.q_prev = q_arm
         a = self.act
-        self.data.ctrl[a.arm] = np.clip(q_arm + a.ff * qd, a.lo, a.hi)
+        self.data.ctrl[a.arm] = (q_arm + a.ff * qd).clip(a.lo, a.hi)
 
     def _check_stable(self, i: int) -> None:
         d = self.data
