@@ -46,9 +46,8 @@ def record_controls(cfg) -> list[np.ndarray]:
     return ctrls
 
 
-def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: int) -> dict:
-    """Seconds for the bare work an episode of this size needs."""
-    task = make_task(cfg.scene)
+def physics_floor(task, cfg, ctrls: list[np.ndarray]) -> float:
+    """Seconds of bare `mj_step` replaying the episode's actuator commands on a fresh build."""
     ep = task.build(int(cfg.seed))
     m, d = ep.model, ep.data
     nsub = int(round(float(cfg.execution.control_dt) / m.opt.timestep))
@@ -56,7 +55,33 @@ def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: i
     for u in ctrls:
         d.ctrl[:] = u
         mujoco.mj_step(m, d, nstep=nsub)
-    physics = time.perf_counter() - t0
+    return time.perf_counter() - t0
+
+
+def ik_floor(task, cfg, n_ik: int) -> float:
+    """Seconds of `n_ik` bare mink solves (frame + posture task, joint limits) on the scene model."""
+    ep = task.build(int(cfg.seed))
+    m, d = ep.model, ep.data
+    conf = mink.Configuration(m)
+    conf.update(d.qpos)
+    task_tcp = mink.FrameTask(ep.robot.tcp_site, "site", position_cost=1.0, orientation_cost=1.0)
+    task_tcp.set_target(conf.get_transform_frame_to_world(ep.robot.tcp_site, "site"))
+    posture = mink.PostureTask(m, cost=1e-2)
+    posture.set_target_from_configuration(conf)
+    limits = [mink.ConfigurationLimit(m)]
+    t0 = time.perf_counter()
+    for _ in range(max(n_ik, 1)):
+        v = mink.solve_ik(conf, [task_tcp, posture], 0.02, "daqp", 1e-3, limits=limits)
+        conf.integrate_inplace(v, 0.02)
+    return time.perf_counter() - t0
+
+
+def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: int, repeats: int = 1) -> dict:
+    """Seconds for the bare work an episode of this size needs (physics and IK: best of `repeats`,
+    as the episode itself is the best of its repeats)."""
+    task = make_task(cfg.scene)
+    physics = min(physics_floor(task, cfg, ctrls) for _ in range(max(1, repeats)))
+    ik = min(ik_floor(task, cfg, n_ik) for _ in range(max(1, repeats)))
 
     ep = task.build(int(cfg.seed))
     m, d = ep.model, ep.data
@@ -78,19 +103,6 @@ def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: i
     r.render()
     render = time.perf_counter() - t0
     r.close()
-
-    cfg = mink.Configuration(m)
-    cfg.update(d.qpos)
-    task_tcp = mink.FrameTask(ep.robot.tcp_site, "site", position_cost=1.0, orientation_cost=1.0)
-    task_tcp.set_target(cfg.get_transform_frame_to_world(ep.robot.tcp_site, "site"))
-    posture = mink.PostureTask(m, cost=1e-2)
-    posture.set_target_from_configuration(cfg)
-    limits = [mink.ConfigurationLimit(m)]
-    t0 = time.perf_counter()
-    for _ in range(max(n_ik, 1)):
-        v = mink.solve_ik(cfg, [task_tcp, posture], 0.02, "daqp", 1e-3, limits=limits)
-        cfg.integrate_inplace(v, 0.02)
-    ik = time.perf_counter() - t0
     return {"physics": physics, "render": render, "ik": ik}
 
 
@@ -103,7 +115,7 @@ def main(argv: list[str]) -> None:
     best = min(runs, key=lambda r: r["timings_s"]["total"])
     t = best["timings_s"]
     ex = best["execution"] or {"n_physics_steps": 0, "n_ik_solves": 0}
-    fl = floor_seconds(cfg, record_controls(cfg), ex["n_ik_solves"], cfg.render.width, cfg.render.height)
+    fl = floor_seconds(cfg, record_controls(cfg), ex["n_ik_solves"], cfg.render.width, cfg.render.height, repeats)
     floor = sum(fl.values())
     stages = {
         "render": t.get("render", 0.0),

@@ -261,7 +261,7 @@ class TcpIK:
             v = self._qp.velocity(cfg, h)
         else:
             v = mink.solve_ik(cfg, self.tasks, h, self.solver, limits=self.limits, constraints=self.constraints)
-        if not np.all(np.isfinite(v)):
+        if not np.isfinite(v).all():
             raise FloatingPointError("IK velocity is not finite")
         cfg.integrate_inplace(v, h)
 
@@ -281,11 +281,10 @@ class TcpIK:
         with the configuration left at its last good value; anything else raises."""
         pos = np.asarray(pos, dtype=float)
         quat = np.asarray(quat, dtype=float)
-        if pos.shape != (3,) or quat.shape != (4,) or not (
-            np.all(np.isfinite(pos)) and np.all(np.isfinite(quat)) and np.linalg.norm(quat) > 1e-9
-        ):
+        norm = math.sqrt(quat.dot(quat)) if quat.shape == (4,) else 0.0  # = np.linalg.norm
+        if pos.shape != (3,) or not (np.isfinite(pos).all() and np.isfinite(quat).all() and norm > 1e-9):
             return IKResult(self.q_arm, np.inf, np.inf, False, 0, f"invalid target pos={pos} quat={quat}")
-        quat = quat / np.linalg.norm(quat)
+        quat = quat / norm
         R = np.zeros(9)
         mujoco.mju_quat2Mat(R, quat)
         R = R.reshape(3, 3)

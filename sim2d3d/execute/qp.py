@@ -88,7 +88,7 @@ class TcpQP:
         self._dq_posture = np.empty(nv)
         free_v = get_freejoint_dims(model)[1]  # DOFs mink's PostureTask leaves out (free joints)
         self._posture_free = np.asarray(free_v, dtype=int) if free_v else None
-        self._posture_cost = None  # posture cost of the posture rows now in _W
+        self._posture_cost = b""  # posture cost (bytes) of the posture rows now in _W
 
     def _set_velocity_bounds(self, dt: float) -> None:
         vl = self.blocks.velocity_limit
@@ -110,12 +110,12 @@ class TcpQP:
         weighted Jacobian cost * I is rebuilt only when the cost changes); returns its LM term."""
         pt = self.blocks.posture
         free = self._posture_free
-        if self._posture_cost is None or not np.array_equal(pt.cost, self._posture_cost):
+        if pt.cost.tobytes() != self._posture_cost:
             jac = np.eye(self.model.nv)
             if free is not None:
                 jac[:, free] = 0.0
             self._W[6:] = pt.cost[:, None] * jac
-            self._posture_cost = pt.cost.copy()
+            self._posture_cost = pt.cost.tobytes()
         mujoco.mj_differentiatePos(self.model, self._dq_posture, 1.0, pt.target_q, q)
         if free is not None:
             self._dq_posture[free] = 0.0
