@@ -106,12 +106,6 @@ def ik_model(model: mujoco.MjModel, info: RobotInfo, robot_only: bool = True) ->
     return IKModel(small, None)
 
 
-def robot_only_model(model: mujoco.MjModel, info: RobotInfo) -> mujoco.MjModel | None:
-    """The robot alone, at its base pose in `model`; None when that does not apply (see `ik_model`)."""
-    res = ik_model(model, info)
-    return None if res.fallback is not None else res.model
-
-
 class _ClipRange(NamedTuple):
     """qpos addresses and [lo, hi] of the limited hinge/slide joints outside the arm."""
 
