@@ -463,3 +463,19 @@ def test_robot_facts_from_robot_info(scene):
     with pytest.raises(ValueError, match="7 arm joints"):
         TcpIK(m, info._replace(joint_vel_limits=(1.0,) * 6))
     assert len(PANDA_JOINT_VEL_LIMITS) == 7 and tuple(info.joint_vel_limits) == tuple(PANDA_JOINT_VEL_LIMITS)
+
+
+def test_ik_generic_path_gives_the_same_solves(scene):
+    """TcpIK without the cached QP (mink.solve_ik, e.g. for another solver) follows the same path."""
+    m, d, info = fresh(scene)
+    fast, generic = TcpIK(m, info), TcpIK(m, info)
+    generic._qp = None
+    fast.reset(d)
+    generic.reset(d)
+    p0 = d.site(info.tcp_site).xpos.copy()
+    for k in range(25):
+        target = p0 + np.array([0.006 * k, -0.004 * k, -0.003 * k])
+        a = fast.solve(target, top_down_quat(0.02 * k), 0.02)
+        b = generic.solve(target, top_down_quat(0.02 * k), 0.02)
+        assert a.q_arm.tobytes() == b.q_arm.tobytes() and a.n_solves == b.n_solves and a.error is None
+    assert fast.n_solves == generic.n_solves > 25

@@ -196,8 +196,10 @@ class TcpIK:
         return limits, ([mink.DofFreezingTask(m, dof_indices=frozen)] if frozen else [])
 
     def _make_qp(self) -> TcpQP | None:
-        """daqp's cached assembly of this problem; None: the generic `mink.solve_ik` is used."""
-        if self.solver != "daqp" or has_limited_ball_joint(self.model):
+        """daqp's cached assembly of this problem; None: the generic `mink.solve_ik` is used (other
+        solvers, limited ball joints, a mink without the stacked-residual objective of mink 1.x)."""
+        stacked = hasattr(self.frame_task, "compute_qp_residual")
+        if self.solver != "daqp" or has_limited_ball_joint(self.model) or not stacked:
             return None
         vel = self.limits[1] if len(self.limits) > 1 else None
         freeze = self.constraints[0] if self.constraints else None

@@ -13,9 +13,11 @@ arrays in the same order go to the same `daqp.solve` call, so the velocity is th
   Jacobian (cost * identity without the free-joint columns; rebuilt when the cost changes).
 
 Per call it computes only what depends on the configuration: the frame task's residual (mink's own
-`compute_qp_residual`), the posture error and the joint-limit bounds. mink's `check_limits` (a debug log when the
-configuration is outside its limits) is not repeated: the arm is clipped into range on `reset`
-and the joint-limit rows keep it there.
+`compute_qp_residual`), the posture error and the joint-limit bounds. mink's `check_limits` (a
+debug log when the configuration is outside its limits) is not repeated: the arm is clipped into
+range on `reset` and the joint-limit rows keep it there. The assembly follows mink 1.3's
+`build_ik` and qpsolvers' daqp interface; the bitwise test fails if a new version assembles
+differently.
 """
 
 from __future__ import annotations
