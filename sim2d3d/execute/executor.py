@@ -39,7 +39,7 @@ from sim2d3d.execute.ik import TcpIK
 from sim2d3d.execute.interpolate import Pose, plan_segment
 from sim2d3d.execute.monitor import Hold, ReachMonitor
 from sim2d3d.execute.plan import Waypoint
-from sim2d3d.execute.servo import ControlCallback, IKSettings, Servo, ServoLog, Stop
+from sim2d3d.execute.servo import ControlCallback, IKSettings, Servo, ServoLog, Stop, substeps
 from sim2d3d.robot.loader import RobotInfo, require_names
 
 STATUSES = ("ok", "unreachable", "ik_failure", "unstable", "timeout")
@@ -227,8 +227,7 @@ def execute(
     `ExecResult.status`, code bugs (e.g. names of `info` not in `model`) raise. Pass a prebuilt
     `ik` (TcpIK on `model`) to reuse it across calls."""
     cfg = cfg or ExecConfig()
-    run = _Run(float(data.time), time.perf_counter(), max(1, int(round(cfg.control_dt / model.opt.timestep))),
-               np.full(len(plan), np.nan), ())
+    run = _Run(float(data.time), time.perf_counter(), substeps(model, cfg.control_dt), np.full(len(plan), np.nan), ())
     require_names(model, info)
     for i, wp in enumerate(plan):  # an invalid waypoint is an IK failure before anything moves
         why = _valid_waypoint(wp)

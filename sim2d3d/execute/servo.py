@@ -28,6 +28,11 @@ from sim2d3d.robot.loader import RobotInfo
 ControlCallback = Callable[[mujoco.MjModel, mujoco.MjData, float], None]
 
 
+def substeps(model: mujoco.MjModel, control_dt: float) -> int:
+    """Physics steps per control step: control_dt [s] rounded to a multiple of the timestep."""
+    return max(1, int(round(control_dt / model.opt.timestep)))
+
+
 class Stop(Exception):
     """The plan stops at waypoint `index` with `status` (one of executor.STATUSES)."""
 
@@ -91,7 +96,7 @@ class Servo:
         on_control_step: ControlCallback | None = None,
     ):
         self.model, self.data, self.ik, self.ik_settings = model, data, ik, ik_settings
-        self.nsub = max(1, int(round(control_dt / model.opt.timestep)))
+        self.nsub = substeps(model, control_dt)
         self.dt = self.nsub * model.opt.timestep  # [s] actual control period
         self.site = model.site(info.tcp_site).id
         self.act = _Actuators.of(model, info, velocity_ff)
