@@ -8,6 +8,7 @@ import time
 import pytest
 
 from sim2d3d.config import ConfigError
+from sim2d3d.results import EpisodeResult
 from sim2d3d.sweep.config import episode_key, make_plan, parse_seeds
 from sim2d3d.sweep.inference import InferenceQueue
 from sim2d3d.sweep.store import EpisodeStore, load_records
@@ -61,21 +62,33 @@ def _rec(key, scene="a", success=True, failure="none", dfd=10.0, iou=0.8, noise=
             "ik_converged_fraction": 1.0 if failure == "none" else None, "timings_s": {"total": 0.5}}
 
 
+def _record(key, **kw) -> EpisodeResult:
+    r = _rec(key, **kw)
+    r["parse"] = {**r["parse"], "failures": [], "convention": "norm1000"}
+    return EpisodeResult.from_dict(r)
+
+
 def test_store_tolerates_truncated_line(tmp_path):
     s = EpisodeStore(tmp_path)
-    s.append(_rec("k1"))
-    s.append(_rec("k2"))
+    s.append(_record("k1"))
+    s.append(_record("k2"))
     s.close()
     with open(tmp_path / "episodes.jsonl", "ab") as f:
         f.write(b'{"key": "k3", "scene": "a", "succ')  # SIGKILL mid-write
     s = EpisodeStore(tmp_path)
     assert set(s.records) == {"k1", "k2"} and s.dropped_bytes > 0
-    s.append(_rec("k3"))
+    s.append(_record("k3", dfd=float("nan")))  # NaN: stored as null, flagged
     with pytest.raises(RuntimeError, match="another sweep"):
         EpisodeStore(tmp_path)
     s.close()
-    assert set(load_records(tmp_path / "episodes.jsonl")) == {"k1", "k2", "k3"}
+    recs = load_records(tmp_path / "episodes.jsonl")
+    assert set(recs) == {"k1", "k2", "k3"} and recs["k3"] == s.records["k3"]
+    assert recs["k3"].metrics["dfd"] is None and "non_finite:metrics.dfd" in recs["k3"].flags
     assert all(json.loads(line) for line in (tmp_path / "episodes.jsonl").read_text().splitlines())
+    with open(tmp_path / "episodes.jsonl", "ab") as f:  # a JSON line that is no record: an error naming it
+        f.write(b'{"key": "k4", "scene": "a", "seed": 0, "failure": "exploded"}\n')
+    with pytest.raises(ValueError, match="episodes.jsonl:4: not an episode record"):
+        load_records(tmp_path / "episodes.jsonl")
 
 
 def test_summary_counts_failures_and_writes_files(tmp_path):

@@ -12,8 +12,9 @@ from pathlib import Path
 
 import pytest
 
+from sim2d3d.results import EpisodeResult, Failure
 from sim2d3d.sweep import run_sweep
-from sim2d3d.sweep.store import iter_records
+from sim2d3d.sweep.store import iter_records, load_records
 
 BASE = ["scenes=[wipe_table]", "progress=false", "plots=false", "sample_images=0"]
 VOLATILE = ("timings_s", "run")
@@ -22,8 +23,8 @@ VOLATILE = ("timings_s", "run")
 def _stable(out: Path) -> dict:
     recs = {}
     for r in iter_records(out / "episodes.jsonl"):
-        assert r["key"] not in recs, f"duplicate record {r['key']}"
-        recs[r["key"]] = {k: v for k, v in r.items() if k not in VOLATILE}
+        assert isinstance(r, EpisodeResult) and r.key not in recs, f"duplicate record {r.key}"
+        recs[r.key] = {k: v for k, v in r.to_dict().items() if k not in VOLATILE}
     return dict(sorted(recs.items()))
 
 
@@ -32,10 +33,11 @@ def one_worker(tmp_path_factory):
     out = tmp_path_factory.mktemp("w1")
     res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=1", f"out={out}", "sample_images=1"])
     assert res.ran == 4 and not res.interrupted
-    return out
+    return out, res
 
 
 def test_deterministic_across_workers_and_modes(one_worker, tmp_path):
+    one_worker, _ = one_worker
     ref = _stable(one_worker)
     assert len(ref) == 4 and sum(r["success"] for r in ref.values()) >= 2
     assert ref["wipe_table/seed=0/policy.noise_px=20.0"]["sweep"] == {"policy.noise_px": 20.0}
@@ -55,13 +57,57 @@ def test_deterministic_across_workers_and_modes(one_worker, tmp_path):
     assert len(list(one_worker.glob("episodes/*/overlay.png"))) == 1
 
 
+def test_stored_lines_round_trip(one_worker):
+    out, res = one_worker
+    lines = (out / "episodes.jsonl").read_text().splitlines()
+    assert len(lines) == 4
+    loaded = load_records(out / "episodes.jsonl")
+    for line in lines:
+        rec = EpisodeResult.from_json(line)
+        assert json.loads(rec.to_json()) == json.loads(line)  # nothing lost, nothing added
+        assert EpisodeResult.from_dict(rec.to_dict()) == rec
+        assert loaded[rec.key] == rec == res.records[rec.key]  # what the sweep returned is what a resume reads
+        assert rec.key.startswith(f"{rec.episode_id.scene}/seed={rec.episode_id.seed}/")
+        assert rec.config_hash and rec.run["stage"] == "full" and not rec.extra
+
+
+def _raise_os_error(*args, **kwargs):
+    raise OSError("disk full")
+
+
+def test_sample_pictures_never_change_the_category(monkeypatch, tmp_path):
+    from sim2d3d.sweep import stages
+    from sim2d3d.sweep.config import make_plan
+    from sim2d3d.sweep.jobs import FullJob
+
+    plan = make_plan(BASE + ["seeds=0", "sample_images=1", f"out={tmp_path / 'x'}"])
+    job = FullJob(plan.specs[0], plan.base_hash)
+    assert job.spec.sample
+    good = stages.run_full(job)
+    assert {"overlay.png", "prompt.png", "result.json"} <= set(good.files) and good.record.flags == ()
+    monkeypatch.setattr("sim2d3d.report.result.write_episode", _raise_os_error)  # in the worker
+    bad = stages.run_full(job)
+    assert bad.files == {} and bad.record.flags == ("sample_files_failed: OSError: disk full",)
+    assert bad.record.failure is good.record.failure and bad.record.success == good.record.success
+    assert bad.record.replace(flags=(), timings_s={}, run={}) == good.record.replace(timings_s={}, run={})
+    # writing them in the main process fails: the record is stored, flagged, its category kept
+    monkeypatch.undo()
+    monkeypatch.setattr("sim2d3d.sweep.store.EpisodeStore.write_file", _raise_os_error)
+    res = run_sweep(BASE + ["seeds=0", "sample_images=1", "workers=1", f"out={tmp_path / 'y'}"])
+    rec = res.records[job.spec.key]
+    assert rec.flags == ("sample_files_failed: OSError: disk full",)
+    assert rec.failure is good.record.failure and rec.success == good.record.success
+    assert not list((tmp_path / "y").glob("episodes/*/*"))
+
+
 def test_ray_backend_same_records(one_worker, tmp_path):
     pytest.importorskip("ray")
+    one_worker, _ = one_worker
     out = tmp_path / "ray"
     res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "backend=ray", "ray.num_cpus=2", f"out={out}"])
     assert res.ran == 4 and res.workers == 2
     assert _stable(out) == _stable(one_worker)
-    assert all(r["run"]["worker"].startswith("ray-") for r in iter_records(out / "episodes.jsonl"))
+    assert all(r.run["worker"].startswith("ray-") for r in iter_records(out / "episodes.jsonl"))
 
 
 PLUGIN = '''
@@ -115,12 +161,13 @@ def test_failures_are_records_and_hung_workers_replaced(plugin, tmp_path):
     t0 = time.monotonic()
     res = run_sweep(BASE + ["seeds=0:5", "policy=sweeptest_flaky_oracle", "workers=2", "episode_timeout_s=4",
                             f"imports=[{plugin}]", f"out={out}"])
-    recs = {r["seed"]: r for r in iter_records(out / "episodes.jsonl")}
+    recs = {r.seed: r for r in iter_records(out / "episodes.jsonl")}
     assert sorted(recs) == [0, 1, 2, 3, 4]
-    assert recs[0]["success"] and recs[4]["success"]
-    assert recs[1]["failure"] == "timeout" and "wall clock" in recs[1]["failure_detail"]
-    assert recs[2]["failure"] == "model_error" and "exploded" in recs[2]["failure_detail"]
-    assert recs[3]["failure"] == "error" and "worker died" in recs[3]["failure_detail"]
+    assert recs[0].success and recs[4].success
+    assert recs[1].failure is Failure.TIMEOUT and "wall clock" in recs[1].failure_detail
+    assert recs[2].failure is Failure.MODEL_ERROR and "exploded" in recs[2].failure_detail
+    assert recs[3].failure is Failure.ERROR and "worker died" in recs[3].failure_detail
+    assert recs[1].run["stage"] == "full" and recs[1].key == "wipe_table/seed=1"
     assert res.respawns == 2 and time.monotonic() - t0 < 60
     assert "fail_timeout" in (out / "summary.csv").read_text().splitlines()[0]
 
@@ -132,16 +179,17 @@ def test_main_process_inference_pipelined(plugin, tmp_path):
     has_model_error = hasattr(policies, "ModelError")
     res = run_sweep(BASE + ["seeds=0:6", "policy=sweeptest_remote", "workers=2", f"imports=[{plugin}]", f"out={out}"])
     assert res.mode == "main" and res.inference["max_in_flight"] >= 2
-    recs = {r["seed"]: r for r in iter_records(out / "episodes.jsonl")}
+    recs = {r.seed: r for r in iter_records(out / "episodes.jsonl")}
     assert sorted(recs) == list(range(6))
     for s, r in recs.items():
         if s % 2:
-            assert r["failure"] == "model_error" and "server down" in r["failure_detail"]
-            assert r["ground_truth"]["box"] is not None
+            assert r.failure is Failure.MODEL_ERROR and "server down" in r.failure_detail
+            assert r.ground_truth.box is not None and r.instruction and r.run["stage"] == "inference"
         elif s == 4 and has_model_error:
-            assert r["failure"] == "model_error" and "overloaded" in r["failure_detail"]
+            assert r.failure is Failure.MODEL_ERROR and "overloaded" in r.failure_detail
         else:
-            assert r["failure"] == "invalid_output" and r["answers"][0] == "I cannot see a box here."
+            assert r.failure is Failure.INVALID_OUTPUT and r.answers[0] == "I cannot see a box here."
+            assert r.run["stage"] == "answers" and r.timings_s["policy"] >= 1.0  # the main process' call
 
 
 def _wait_lines(path: Path, n: int, proc, limit=60.0):
@@ -185,7 +233,7 @@ def test_interrupt_and_sigkill_then_resume(tmp_path):
             os.killpg(p.pid, signal.SIGKILL)  # workers still finishing an episode
         except ProcessLookupError:
             pass
-    done_before = {r["key"] for r in iter_records(jsonl)}
+    done_before = {r.key for r in iter_records(jsonl)}
     assert 0 < len(done_before) < 6
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stderr

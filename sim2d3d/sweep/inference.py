@@ -123,9 +123,12 @@ class InferenceQueue:
         return out
 
     def close(self) -> None:
+        """Stops the calls and closes the policies (a second call does nothing)."""
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
-        for p in self._policies.values():
+            self._pool = None
+        policies, self._policies = list(self._policies.values()), {}
+        for p in policies:
             try:
                 p.close()
             except Exception:  # noqa: BLE001

@@ -13,15 +13,24 @@ import multiprocessing as mp
 import os
 import signal
 import time
+from enum import Enum
 from multiprocessing.connection import wait
 from typing import Any, NamedTuple, Sequence
 
 
+class EventKind(str, Enum):
+    """How a submitted job ended."""
+
+    OK = "ok"  # the stage returned: value is its result (EpisodeDone or PromptsReady)
+    TIMEOUT = "timeout"  # past its wall-clock limit; the worker was killed and replaced
+    ERROR = "error"  # the stage raised or its worker died: value is the message
+
+
 class Event(NamedTuple):
-    """What became of a submitted job: kind is ok | timeout | error; value the stage's result or a message."""
+    """What became of a submitted job (a :mod:`sim2d3d.sweep.jobs` job); `worker` names where it ran."""
 
     job: Any
-    kind: str
+    kind: EventKind
     value: Any
     worker: str
 
@@ -41,16 +50,15 @@ def _worker_main(conn, imports: Sequence[str]) -> None:
         return
     while True:
         try:
-            msg = conn.recv()
+            job = conn.recv()
         except (EOFError, OSError):
             return
-        if msg is None:
+        if job is None:
             return
-        stage, args = msg
         try:
-            out = ("ok", stages.run_stage(stage, args))
+            out = (EventKind.OK, stages.run_job(job))
         except Exception as e:  # noqa: BLE001
-            out = ("error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}")
+            out = (EventKind.ERROR, f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}")
         try:
             conn.send(out)
         except (EOFError, OSError, BrokenPipeError):
@@ -109,7 +117,7 @@ class _Worker:
 
 
 class LocalPool:
-    """`submit(job, stage, args, timeout_s)` / `poll(timeout) -> [Event]`."""
+    """`submit(job, timeout_s)` / `poll(timeout) -> [Event]`; a job is sent to its worker as it is."""
 
     def __init__(self, n_workers: int, imports: Sequence[str] = (), start_method: str = "spawn"):
         self.ctx = mp.get_context(start_method)
@@ -133,10 +141,10 @@ class LocalPool:
     def busy(self) -> int:
         return sum(1 for w in self.workers if w.job is not None)
 
-    def submit(self, job, stage: str, args: tuple, timeout_s: float) -> None:
+    def submit(self, job, timeout_s: float) -> None:
         for w in self.workers:
             if w.ready and w.job is None:
-                w.conn.send((stage, args))
+                w.conn.send(job)
                 w.job, w.started = job, time.monotonic()
                 w.deadline = w.started + float(timeout_s)
                 return
@@ -173,8 +181,8 @@ class LocalPool:
             if msg is not None and msg[0] == "ready":
                 w.ready = True
                 continue
-            if msg is not None and msg[0] in ("ok", "error"):
-                events.append(Event(w.job, msg[0], msg[1], w.name))
+            if msg is not None and msg[0] in (EventKind.OK, EventKind.ERROR):
+                events.append(Event(w.job, EventKind(msg[0]), msg[1], w.name))
                 w.job = w.deadline = None
                 continue
             # the worker died (or failed to start)
@@ -186,12 +194,12 @@ class LocalPool:
                     raise RuntimeError(f"sweep worker failed to start:\n{why}")
             w.proc.join(1)
             if w.job is not None:
-                events.append(Event(w.job, "error", f"worker died (exit code {w.proc.exitcode})", w.name))
+                events.append(Event(w.job, EventKind.ERROR, f"worker died (exit code {w.proc.exitcode})", w.name))
             self._replace(w)
         now = time.monotonic()
         for w in list(self.workers):
             if w.job is not None and w.deadline is not None and now >= w.deadline:
-                events.append(Event(w.job, "timeout", f"exceeded {w.deadline - w.started:.0f} s wall clock", w.name))
+                events.append(Event(w.job, EventKind.TIMEOUT, f"exceeded {w.deadline - w.started:.0f} s wall clock", w.name))
                 self._replace(w)
         return events
 

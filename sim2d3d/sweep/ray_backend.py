@@ -15,16 +15,16 @@ import os
 import time
 from typing import Sequence
 
-from sim2d3d.sweep.pool import Event
+from sim2d3d.sweep.pool import Event, EventKind
 
 
-def _ray_stage(stage: str, args: tuple, imports: Sequence[str]) -> dict:
+def _ray_stage(job, imports: Sequence[str]) -> dict:
     from sim2d3d.sweep import stages
 
     stages.import_plugins(imports)
     import socket
 
-    return {"result": stages.run_stage(stage, args), "worker": f"ray-{socket.gethostname()}:{os.getpid()}"}
+    return {"result": stages.run_job(job), "worker": f"ray-{socket.gethostname()}:{os.getpid()}"}
 
 
 class RayBackend:
@@ -65,8 +65,8 @@ class RayBackend:
     def busy(self) -> int:
         return len(self.inflight)
 
-    def submit(self, job, stage: str, args: tuple, timeout_s: float) -> None:
-        ref = self._remote.remote(stage, args, self.imports)
+    def submit(self, job, timeout_s: float) -> None:
+        ref = self._remote.remote(job, self.imports)
         now = time.monotonic()
         self.inflight[ref] = (job, now, now + float(timeout_s))
 
@@ -86,9 +86,9 @@ class RayBackend:
             job, _, _ = self.inflight.pop(ref)
             try:
                 out = ray.get(ref)
-                events.append(Event(job, "ok", out["result"], out["worker"]))
+                events.append(Event(job, EventKind.OK, out["result"], out["worker"]))
             except Exception as e:  # noqa: BLE001 - RayTaskError, WorkerCrashedError, ...
-                events.append(Event(job, "error", f"{type(e).__name__}: {str(e)[:2000]}", "ray"))
+                events.append(Event(job, EventKind.ERROR, f"{type(e).__name__}: {str(e)[:2000]}", "ray"))
         now = time.monotonic()
         for ref, (job, started, deadline) in list(self.inflight.items()):
             if now >= deadline:
@@ -97,7 +97,7 @@ class RayBackend:
                     ray.cancel(ref, force=True)
                 except Exception:  # noqa: BLE001
                     pass
-                events.append(Event(job, "timeout", f"exceeded {deadline - started:.0f} s wall clock", "ray"))
+                events.append(Event(job, EventKind.TIMEOUT, f"exceeded {deadline - started:.0f} s wall clock", "ray"))
         return events
 
     def close(self) -> None:

@@ -8,8 +8,11 @@
 - :func:`run_with_answers` (phase B): rebuilds the episode deterministically and runs it with the
   given answer texts (via :class:`GivenAnswers`); the prompt image is checked against phase A's.
 
-Exceptions never escape as anything but a categorised record: a policy exception is
-`model_error`, anything else `error` (with the traceback in `failure_detail`).
+Each takes its typed job (:mod:`sim2d3d.sweep.jobs`) and returns an :class:`EpisodeDone` (an
+`EpisodeResult` with the sweep's fields) or, phase A, :class:`PromptsReady`. Exceptions never escape
+as anything but a categorised record: a policy exception is `model_error`, anything else `error`
+(with the traceback in `failure_detail`). Writing a sampled episode's pictures is outside that: a
+failure there is a record flag.
 """
 
 from __future__ import annotations
@@ -20,7 +23,9 @@ import time
 import traceback
 from typing import Any, Sequence
 
+from sim2d3d.results import EpisodeResult, Failure, Geometry2D
 from sim2d3d.sweep.config import VOLATILE_RUN_KEYS, EpisodeSpec
+from sim2d3d.sweep.jobs import AnswerJob, EpisodeDone, FullJob, Job, PromptJob, PromptsReady
 
 _POLICIES: dict[str, Any] = {}
 _IMPORTED: set[str] = set()
@@ -126,43 +131,35 @@ def _policy_for(cfg):
     return _POLICIES[pkey]
 
 
-def failure_record(spec: EpisodeSpec, failure: str, detail: str, config: dict | None = None,
-                   instruction: str | None = None, image_size=None, ground_truth=None) -> dict:
-    """A result record (same keys as pipeline's) for an episode that produced none."""
-    return {
-        "scene": spec.scene,
-        "seed": int(spec.seed),
-        "instruction": instruction,
-        "attributes": {},
-        "success": False,
-        "progress": 0.0,
-        "failure": failure,
-        "failure_detail": detail,
-        "metrics": {},
-        "tracking_error_mean_m": None,
-        "tracking_error_max_m": None,
-        "ik_converged_fraction": None,
-        "parse": None,
-        "lift_flags": [],
-        "skill_flags": [],
-        "answers": [],
-        "ground_truth": ground_truth,
-        "prediction": None,
-        "outcome": {},
-        "execution": None,
-        "image_size": image_size,
-        "versions": {},
-        "config": config or {},
-        "timings_s": {},
-    }
+def as_record(result) -> EpisodeResult:
+    """The pipeline's result as a record. The one adapter while `run_episode(...).result` may still be a dict."""
+    return result if isinstance(result, EpisodeResult) else EpisodeResult.from_dict(result)
 
 
-def finish_record(spec: EpisodeSpec, record: dict, config_hash: str) -> dict:
-    """Adds the sweep's fields: key, swept values, base config hash (volatile ones go under `run`)."""
-    out = {"key": spec.key, "sweep": {k: v for k, v in spec.swept}, "config_hash": config_hash}
-    out.update(record)
-    out.setdefault("run", {})
-    return out
+def _geometry(gt) -> Geometry2D:
+    import numpy as np
+
+    def tolist(x):
+        return None if x is None else np.asarray(x, float).round(4).tolist()
+
+    return Geometry2D(tolist(gt.box), tolist(gt.trace))
+
+
+def failure_result(spec: EpisodeSpec, failure: Failure, detail: str, config: dict | None = None,
+                   instruction: str | None = None, image_size=None, ground_truth=None) -> EpisodeResult:
+    """The record of an episode that produced none (`ground_truth`: a GroundTruth, when phase A got that far)."""
+    return EpisodeResult(spec.scene, int(spec.seed), failure=failure, failure_detail=detail, config=config or {},
+                         instruction=instruction, image_size=image_size,
+                         ground_truth=None if ground_truth is None else _geometry(ground_truth))
+
+
+def with_sweep_fields(spec: EpisodeSpec, record: EpisodeResult, config_hash: str, **run) -> EpisodeResult:
+    """Adds the sweep's fields: key, swept values, base config hash; `run` (volatile facts) goes under `run`."""
+    return record.replace(key=spec.key, sweep=dict(spec.swept), config_hash=config_hash, run={**record.run, **run})
+
+
+def _crash_detail(e: Exception) -> str:
+    return f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}"
 
 
 def _sample_files(output) -> dict[str, bytes]:
@@ -173,67 +170,66 @@ def _sample_files(output) -> dict[str, bytes]:
         return {p.name: p.read_bytes() for p in paths.values()}
 
 
-def _episode(spec: EpisodeSpec, config_hash: str, policy_factory) -> dict:
+def _samples(output, record: EpisodeResult) -> tuple[dict[str, bytes], EpisodeResult]:
+    """A sampled episode's pictures. Failing to draw them is a record flag, never the episode's category."""
+    try:
+        return _sample_files(output), record
+    except Exception as e:  # noqa: BLE001 - pictures are for a person to look at; the record stands
+        return {}, record.replace(flags=record.flags + (f"sample_files_failed: {type(e).__name__}: {e}",))
+
+
+def _episode(spec: EpisodeSpec, config_hash: str, policy_factory) -> EpisodeDone:
     from sim2d3d.pipeline import run_episode
 
     t0, c0 = time.perf_counter(), _cpu()
     cfg, cfg_dict = _load(spec)
-    files = {}
+    output = None
     try:
         output = run_episode(cfg, policy=policy_factory(cfg), config_dict=cfg_dict)
-        record = output.result
-        if spec.sample:
-            files = _sample_files(output)
+        record = as_record(output.result)
     except PolicyFailed as e:
-        record = failure_record(spec, "model_error", str(e), cfg_dict)
+        record = failure_result(spec, Failure.MODEL_ERROR, str(e), cfg_dict)
     except Exception as e:  # noqa: BLE001 - a bad episode never stops a sweep
-        record = failure_record(spec, "error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}", cfg_dict)
-    record = finish_record(spec, record, config_hash)
-    record["run"]["worker_s"] = round(time.perf_counter() - t0, 4)
-    record["run"]["cpu_s"] = round(_cpu() - c0, 4)
-    return {"record": record, "files": files}
+        record = failure_result(spec, Failure.ERROR, _crash_detail(e), cfg_dict)
+    files = {}
+    if spec.sample and output is not None:
+        files, record = _samples(output, record)
+    record = with_sweep_fields(spec, record, config_hash, worker_s=round(time.perf_counter() - t0, 4),
+                               cpu_s=round(_cpu() - c0, 4))
+    return EpisodeDone(record, files)
 
 
-def run_full(spec: EpisodeSpec, config_hash: str) -> dict:
+def run_full(job: FullJob) -> EpisodeDone:
     """Phase A + policy + phase B in this process (the policy is built here, once per config)."""
-    return _episode(spec, config_hash, lambda cfg: _Guarded(_policy_for(cfg)))
+    return _episode(job.spec, job.config_hash, lambda cfg: _Guarded(_policy_for(cfg)))
 
 
-def run_with_answers(spec: EpisodeSpec, config_hash: str, answers: Sequence[Any], digests: Sequence[str],
-                     parse_options: dict | None = None) -> dict:
+def run_with_answers(job: AnswerJob) -> EpisodeDone:
     """Phase B: the episode with answers obtained by the main process (and that policy's parse options)."""
-    return _episode(spec, config_hash, lambda cfg: GivenAnswers(answers, digests, parse_options))
+    return _episode(job.spec, job.config_hash, lambda cfg: GivenAnswers(job.answers, job.digests, job.parse_options))
 
 
-def run_prompts(spec: EpisodeSpec, config_hash: str) -> dict:
+def run_prompts(job: PromptJob) -> PromptsReady | EpisodeDone:
     """Phase A: the prompts (and ground truth) of the episode, or a failure record."""
     t0 = time.perf_counter()
+    spec = job.spec
     cfg, cfg_dict = _load(spec)
     try:
         from sim2d3d.pipeline import prepare
 
-        W, H = int(cfg.render.width), int(cfg.render.height)
         prep = prepare(cfg)
         prep.renderer.close()
-        prompts, gt, ep = prep.prompts, prep.ground_truth, prep.episode
     except Exception as e:  # noqa: BLE001
-        record = failure_record(spec, "error", f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}", cfg_dict)
-        record = finish_record(spec, record, config_hash)
-        record["run"]["worker_s"] = round(time.perf_counter() - t0, 4)
-        return {"record": record}
-    return {
-        "prompts": list(prompts),
-        "ground_truth": gt,
-        "digests": [image_digest(p.image) for p in prompts],
-        "instruction": ep.instruction,
-        "image_size": [W, H],
-        "config": cfg_dict,
-        "worker_s": round(time.perf_counter() - t0, 4),
-    }
+        record = failure_result(spec, Failure.ERROR, _crash_detail(e), cfg_dict)
+        return EpisodeDone(with_sweep_fields(spec, record, job.config_hash,
+                                             worker_s=round(time.perf_counter() - t0, 4)))
+    return PromptsReady(tuple(prep.prompts), prep.ground_truth, tuple(image_digest(p.image) for p in prep.prompts),
+                        prep.episode.instruction, (int(cfg.render.width), int(cfg.render.height)), cfg_dict)
 
 
-STAGES = {"full": run_full, "prompts": run_prompts, "answers": run_with_answers}
+_STAGES = {FullJob: run_full, PromptJob: run_prompts, AnswerJob: run_with_answers}
 
 
-def run_stage(stage: str, args: tuple) -> dict:
-    return STAGES[stage](*args)
+def run_job(job: Job) -> EpisodeDone | PromptsReady:
+    """Runs `job`'s stage in this process (a worker)."""
+    return _STAGES[type(job)](job)

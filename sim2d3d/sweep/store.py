@@ -1,4 +1,5 @@
-"""episodes.jsonl: one full result record per line, appended (flush + fsync) as each episode ends.
+"""episodes.jsonl: one `EpisodeResult` per line (``to_dict()``), appended (flush + fsync) as each
+episode ends; read back with ``EpisodeResult.from_dict``.
 
 Opening tolerates a truncated last line (a SIGKILL mid-write): it is dropped and the file cut back
 to the last complete line, so the next append starts on a line of its own. An exclusive lock
@@ -14,43 +15,41 @@ import os
 from pathlib import Path
 from typing import Iterator
 
+from sim2d3d.results import EpisodeResult
+
 EPISODES = "episodes.jsonl"
 MANIFEST = "sweep.json"
 
 
-def iter_records(path: str | Path) -> Iterator[dict]:
-    """Records of a episodes.jsonl, skipping lines that do not parse (a truncated last line)."""
+def iter_records(path: str | Path) -> Iterator[EpisodeResult]:
+    """Records of an episodes.jsonl, skipping lines that are not JSON (a truncated line).
+
+    A JSON line that is not a record (e.g. a failure category no version knows) is an error naming
+    the line: corrupt data is never silently re-run.
+    """
     p = Path(path)
     if not p.exists():
         return
     with open(p, "rb") as f:
-        for line in f:
+        for i, line in enumerate(f, 1):
             line = line.strip()
             if not line:
                 continue
             try:
-                rec = json.loads(line)
+                data = json.loads(line)
             except (json.JSONDecodeError, UnicodeDecodeError):
                 continue
-            if isinstance(rec, dict) and "key" in rec:
-                yield rec
+            if not (isinstance(data, dict) and "key" in data):
+                continue
+            try:
+                yield EpisodeResult.from_dict(data)
+            except (TypeError, ValueError) as e:
+                raise ValueError(f"{p}:{i}: not an episode record: {e}") from None
 
 
-def load_records(path: str | Path) -> dict[str, dict]:
+def load_records(path: str | Path) -> dict[str, EpisodeResult]:
     """Records by key (the last one wins)."""
-    return {r["key"]: r for r in iter_records(path)}
-
-
-def _finite(obj):
-    import math
-
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite(v) for v in obj]
-    return obj
+    return {r.key: r for r in iter_records(path)}
 
 
 class ManifestMismatch(RuntimeError):
@@ -119,15 +118,18 @@ class EpisodeStore:
     def done(self, key: str) -> bool:
         return key in self.records
 
-    def append(self, record: dict) -> None:
-        try:
-            line = json.dumps(record, allow_nan=False, default=str, separators=(",", ":")) + "\n"
-        except ValueError:  # NaN / inf somewhere: stored as null
-            line = json.dumps(_finite(record), allow_nan=False, default=str, separators=(",", ":")) + "\n"
+    def append(self, record: EpisodeResult) -> EpisodeResult:
+        """Appends `record` (a sweep's: its `key` set) as one line; returns it as a later read will load it."""
+        if not record.key:
+            raise ValueError(f"record of {record.episode_id} has no sweep key")
+        data = record.to_dict()  # strict JSON: NaN / inf already null (and flagged)
+        line = json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
         self._f.write(line.encode())
         self._f.flush()
         os.fsync(self._f.fileno())
-        self.records[record["key"]] = record
+        stored = EpisodeResult.from_dict(data)
+        self.records[stored.key] = stored
+        return stored
 
     def write_file(self, rel: str, data: bytes) -> Path:
         p = self.dir / rel
