@@ -173,13 +173,8 @@ def stable_hash(obj: Any) -> str:
     return hashlib.sha256(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-def make_plan(argv: Sequence[str]) -> SweepPlan:
-    """Parses the command line and lists every episode of the sweep (in a fixed order)."""
-    sweep_items, run_items = _split_argv(argv)
-    cfg = load_sweep_config(sweep_items)
-    scenes = parse_scenes(cfg.scenes)
-    seeds = parse_seeds(cfg.seeds)
-
+def _split_swept(run_items) -> tuple[list[str], list[tuple[str, list[str]]]]:
+    """Fixed overrides, and per swept key (sorted) its `key=value` items (a list value is swept)."""
     fixed, swept_raw = [], []
     for key, value in run_items:
         try:
@@ -192,11 +187,12 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
             swept_raw.append((key, [f"{key}={_value_text(v)}" for v in parsed]))
         else:
             fixed.append(f"{key}={value}")
-    swept_raw.sort()
-    swept_keys = tuple(k for k, _ in swept_raw)
+    return fixed, sorted(swept_raw)
 
-    base_cfg = load_config(fixed)  # validates the fixed overrides (ConfigError lists valid keys)
-    base_config = to_dict(base_cfg)
+
+def _base_config(fixed: list[str], swept_keys: Sequence[str]) -> dict:
+    """The config every episode shares (scene, seed, volatile and swept keys removed)."""
+    base_config = to_dict(load_config(fixed))  # validates the fixed overrides (ConfigError lists valid keys)
     for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
         base_config.pop(k, None)
     for k in swept_keys:  # swept keys are part of the episode key, not of the base
@@ -205,35 +201,49 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
         for p in parts[:-1]:
             node = node.get(p, {})
         node.pop(parts[-1], None)
-    base_hash = stable_hash(base_config)
+    return base_config
 
+
+def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str]) -> list[tuple[list[str], tuple]]:
+    """Every combination of swept values: (its overrides, its typed ((key, value), ...)), duplicates dropped."""
     combos = []
     for values in itertools.product(*[vals for _, vals in swept_raw]):
         cfg_combo = load_config(fixed + list(values))  # typed values (5 -> 5.0 for a float field)
         swept = tuple((k, OmegaConf.select(cfg_combo, k)) for k in swept_keys)
         combos.append((list(values), swept))
-    # de-duplicate combos that type to the same value ([5, 5.0])
-    seen, unique = set(), []
+    seen, unique = set(), []  # combos that type to the same value ([5, 5.0])
     for values, swept in combos:
         if swept not in seen:
             seen.add(swept)
             unique.append((values, swept))
+    return unique
 
+
+def _scene_specs(cfg, scene: str, seeds, fixed: list[str], combos) -> list[EpisodeSpec]:
+    """The scene's episodes; `sample_images` of them (hash-chosen) marked for pictures."""
     specs = []
-    for scene in scenes:
-        scene_specs = []
-        for values, swept in unique:
-            for seed in seeds:
-                key = episode_key(scene, seed, swept)
-                overrides = tuple(fixed + values + [f"scene={scene}", f"seed={seed}"])
-                scene_specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
-        chosen = set(sorted((s.key for s in scene_specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
-        for s in scene_specs:
-            if s.key in chosen:
-                s = EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
-                                s.swept, sample=True, video=bool(cfg.video))
-            specs.append(s)
-    return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, base_hash, tuple(argv))
+    for values, swept in combos:
+        for seed in seeds:
+            key = episode_key(scene, seed, swept)
+            overrides = tuple(fixed + values + [f"scene={scene}", f"seed={seed}"])
+            specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
+    chosen = set(sorted((s.key for s in specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
+    return [EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
+                        s.swept, sample=True, video=bool(cfg.video)) if s.key in chosen else s for s in specs]
+
+
+def make_plan(argv: Sequence[str]) -> SweepPlan:
+    """Parses the command line and lists every episode of the sweep (in a fixed order)."""
+    sweep_items, run_items = _split_argv(argv)
+    cfg = load_sweep_config(sweep_items)
+    scenes = parse_scenes(cfg.scenes)
+    seeds = parse_seeds(cfg.seeds)
+    fixed, swept_raw = _split_swept(run_items)
+    swept_keys = tuple(k for k, _ in swept_raw)
+    base_config = _base_config(fixed, swept_keys)
+    combos = _combos(fixed, swept_raw, swept_keys)
+    specs = [s for scene in scenes for s in _scene_specs(cfg, scene, seeds, fixed, combos)]
+    return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, stable_hash(base_config), tuple(argv))
 
 
 def default_workers(n_specs: int) -> int:
