@@ -131,11 +131,6 @@ def _policy_for(cfg):
     return _POLICIES[pkey]
 
 
-def as_record(result) -> EpisodeResult:
-    """The pipeline's result as a record. The one adapter while `run_episode(...).result` may still be a dict."""
-    return result if isinstance(result, EpisodeResult) else EpisodeResult.from_dict(result)
-
-
 def _geometry(gt) -> Geometry2D:
     import numpy as np
 
@@ -185,8 +180,9 @@ def _episode(spec: EpisodeSpec, config_hash: str, policy_factory) -> EpisodeDone
     cfg, cfg_dict = _load(spec)
     output = None
     try:
-        output = run_episode(cfg, policy=policy_factory(cfg), config_dict=cfg_dict)
-        record = as_record(output.result)
+        # the final frame only for the overlay of a sampled episode
+        output = run_episode(cfg, policy=policy_factory(cfg), config_dict=cfg_dict, pictures=spec.sample)
+        record = output.result
     except PolicyFailed as e:
         record = failure_result(spec, Failure.MODEL_ERROR, str(e), cfg_dict)
     except Exception as e:  # noqa: BLE001 - a bad episode never stops a sweep
@@ -224,7 +220,7 @@ def run_prompts(job: PromptJob) -> PromptsReady | EpisodeDone:
         return EpisodeDone(with_sweep_fields(spec, record, job.config_hash,
                                              worker_s=round(time.perf_counter() - t0, 4)))
     return PromptsReady(tuple(prep.prompts), prep.ground_truth, tuple(image_digest(p.image) for p in prep.prompts),
-                        prep.episode.instruction, (int(cfg.render.width), int(cfg.render.height)), cfg_dict)
+                        prep.episode.instruction, prep.image_size, cfg_dict)
 
 
 _STAGES = {FullJob: run_full, PromptJob: run_prompts, AnswerJob: run_with_answers}
