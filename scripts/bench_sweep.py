@@ -27,14 +27,14 @@ def measure(args: list[str], workers: int) -> dict:
         res = run_sweep(args + [f"workers={workers}", f"out={out}", "progress=false", "plots=false", "sample_images=0"],
                         log=lambda m: None)
         wall = time.monotonic() - t0
-        recs = list(iter_records(f"{out}/episodes.jsonl"))
-    done = sorted(r["run"]["since_start_s"] for r in recs)
+        recs = list(iter_records(f"{out}/episodes.jsonl"))  # EpisodeResult records
+    done = sorted(r.run["since_start_s"] for r in recs)
     n = len(recs)
     steady = (n - 1) / (done[-1] - done[0]) * 3600 if n > 1 and done[-1] > done[0] else float("nan")
-    mean_ep = sum(r["timings_s"].get("total", 0.0) for r in recs) / max(n, 1)
-    cpu = sum(r["run"].get("cpu_s", 0.0) for r in recs) / max(n, 1)
+    mean_ep = sum(r.timings_s.get("total", 0.0) for r in recs) / max(n, 1)
+    cpu = sum(r.run.get("cpu_s", 0.0) for r in recs) / max(n, 1)
     return {"cpu_s": cpu, "workers": res.workers, "n": n, "wall_s": wall, "e2e_per_h": n / wall * 3600, "steady_per_h": steady,
-            "success": sum(bool(r["success"]) for r in recs) / max(n, 1), "episode_s": mean_ep}
+            "success": sum(bool(r.success) for r in recs) / max(n, 1), "episode_s": mean_ep}
 
 
 def main(argv: list[str]) -> int:
