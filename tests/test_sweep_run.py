@@ -189,7 +189,7 @@ def test_main_process_inference_pipelined(plugin, tmp_path):
             assert r.failure is Failure.MODEL_ERROR and "overloaded" in r.failure_detail
         else:
             assert r.failure is Failure.INVALID_OUTPUT and r.answers[0] == "I cannot see a box here."
-            assert r.run["stage"] == "answers" and r.timings_s["policy"] >= 1.0  # the main process' call
+            assert r.run["stage"] == "answers" and r.timings_s["policy"] == r.run["inference_s"] > 0  # the main process' call
 
 
 def _wait_lines(path: Path, n: int, proc, limit=60.0):

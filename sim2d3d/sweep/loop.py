@@ -206,7 +206,7 @@ class EventLoop:
             for name, data in files.items():
                 self.store.write_file(f"episodes/{key_dir(spec.key)}/{name}", data)
         except OSError as e:
-            return record.replace(flags=record.flags + (f"sample_files_failed: {type(e).__name__}: {e}",))
+            return stages.samples_failed(record, e)
         return record
 
 

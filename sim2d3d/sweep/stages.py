@@ -165,12 +165,17 @@ def _sample_files(output) -> dict[str, bytes]:
         return {p.name: p.read_bytes() for p in paths.values()}
 
 
+def samples_failed(record: EpisodeResult, e: Exception) -> EpisodeResult:
+    """`record` flagged: its sample files could not be made or written (its category stands)."""
+    return record.replace(flags=record.flags + (f"sample_files_failed: {type(e).__name__}: {e}",))
+
+
 def _samples(output, record: EpisodeResult) -> tuple[dict[str, bytes], EpisodeResult]:
     """A sampled episode's pictures. Failing to draw them is a record flag, never the episode's category."""
     try:
         return _sample_files(output), record
     except Exception as e:  # noqa: BLE001 - pictures are for a person to look at; the record stands
-        return {}, record.replace(flags=record.flags + (f"sample_files_failed: {type(e).__name__}: {e}",))
+        return {}, samples_failed(record, e)
 
 
 def _episode(spec: EpisodeSpec, config_hash: str, policy_factory) -> EpisodeDone:
