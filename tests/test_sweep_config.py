@@ -63,9 +63,7 @@ def _rec(key, scene="a", success=True, failure="none", dfd=10.0, iou=0.8, noise=
 
 
 def _record(key, **kw) -> EpisodeResult:
-    r = _rec(key, **kw)
-    r["parse"] = {**r["parse"], "failures": [], "convention": "norm1000"}
-    return EpisodeResult.from_dict(r)
+    return EpisodeResult.from_dict(_rec(key, **kw))
 
 
 def test_store_tolerates_truncated_line(tmp_path):

@@ -34,16 +34,15 @@ def main(argv: list[str] | None = None) -> int:
         if len(argv) != 2:
             print("usage: python -m sim2d3d.sweep summarize DIR", file=sys.stderr)
             return 2
-        from sim2d3d.sweep.runner import summarize
         from sim2d3d.sweep.store import EPISODES, load_records
-        from sim2d3d.sweep.summary import load_swept_keys
+        from sim2d3d.sweep.summary import load_swept_keys, write_summaries
 
         try:
             records = load_records(f"{argv[1]}/{EPISODES}")
         except ValueError as e:  # a line that is not a record
             print(f"error: {e}", file=sys.stderr)
             return 2
-        paths = summarize(argv[1], records.values(), load_swept_keys(argv[1]))
+        paths = write_summaries(argv[1], records.values(), load_swept_keys(argv[1]))
         print(paths["summary_md"].read_text())
         return 0
 

@@ -62,7 +62,7 @@ class PromptsReady(NamedTuple):
 
     prompts: tuple  # sim2d3d.prompts Prompt objects (image + messages)
     ground_truth: Any  # sim2d3d.tasks.groundtruth.GroundTruth (for the oracle)
-    digests: tuple  # sha1 of each prompt image
+    digests: tuple  # sim2d3d.prompts.image_hash of each prompt image
     instruction: str
     image_size: tuple  # (W, H) [px]
     config: dict  # the episode's RunConfig as a dict

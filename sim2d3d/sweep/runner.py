@@ -10,9 +10,10 @@ Two ways an episode gets its answers (``inference=``):
   simulating other episodes, then phase B in a worker rebuilds the episode and runs it with those
   answers (an :class:`~jobs.AnswerJob`).
 
-:class:`loop.EventLoop` runs the jobs (:mod:`sim2d3d.sweep.jobs`) on the backend. Records (:class:`~sim2d3d.results.EpisodeResult`) are appended in completion
-order; each is a pure function of its key and the base config, so the worker count, backend and
-order change only the volatile fields (``timings_s``, ``run``).
+:class:`loop.EventLoop` runs the jobs (:mod:`sim2d3d.sweep.jobs`) on the backend. Records
+(:class:`~sim2d3d.results.EpisodeResult`) are appended in completion order; each is a pure
+function of its key and the base config, so the worker count, backend and order change only the
+volatile fields (``timings_s``, ``run``).
 """
 
 from __future__ import annotations
@@ -21,9 +22,8 @@ import shlex
 import sys
 import time
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
+from typing import Sequence
 
-from sim2d3d.results import EpisodeResult
 from sim2d3d.sweep import stages
 from sim2d3d.sweep.config import SweepPlan, make_plan
 from sim2d3d.sweep.loop import EventLoop
@@ -99,18 +99,11 @@ def resume_hint(plan: SweepPlan) -> str:
     return "python -m sim2d3d.sweep " + " ".join(shlex.quote(a) for a in plan.argv)
 
 
-def summarize(out, records: Iterable[EpisodeResult], swept_keys: Sequence[str], plots: bool = True) -> dict:
-    """summary.csv / summary.md / correlations.csv (and plots) of `records`; returns their paths."""
-    from sim2d3d.sweep.summary import write_summaries
-
-    # summary.py reads record dicts until it reads EpisodeResult: the one conversion
-    return write_summaries(out, [r.to_dict() for r in records], swept_keys, plots=plots)
-
-
 def run_sweep(argv: Sequence[str] | SweepPlan, *, log=None) -> SweepResult:
     """Runs (or resumes) the sweep described by `argv` (sweep keys and RunConfig overrides)."""
     from sim2d3d.policies import make_policy
     from sim2d3d.sweep.inference import InferenceQueue
+    from sim2d3d.sweep.summary import write_summaries
 
     log = log or (lambda msg: print(msg, file=sys.stderr))
     plan = argv if isinstance(argv, SweepPlan) else make_plan(list(argv))
@@ -135,7 +128,7 @@ def run_sweep(argv: Sequence[str] | SweepPlan, *, log=None) -> SweepResult:
             log(f"all {len(plan.specs)} episodes already in {store.path}")
         result.records = dict(store.records)
         result.wall_s = time.monotonic() - t_start if todo else 0.0
-        summarize(cfg.out, store.records.values(), plan.swept_keys, plots=bool(cfg.plots))
+        write_summaries(cfg.out, store.records.values(), plan.swept_keys, plots=bool(cfg.plots))
         if result.interrupted:
             done = sum(1 for s in plan.specs if store.done(s.key))
             log(f"\ninterrupted: {done}/{len(plan.specs)} episodes in {store.path}; summaries written.\n"

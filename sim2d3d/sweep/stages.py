@@ -17,7 +17,6 @@ failure there is a record flag.
 
 from __future__ import annotations
 
-import hashlib
 import tempfile
 import time
 import traceback
@@ -49,13 +48,6 @@ def warm_up() -> None:
         get_gl_context()
     except Exception:  # noqa: BLE001 - reported by the first episode as a categorised error
         pass
-
-
-def image_digest(image) -> str:
-    import numpy as np
-
-    a = np.ascontiguousarray(image)
-    return hashlib.sha1(a.tobytes() + str(a.shape).encode()).hexdigest()
 
 
 class PolicyFailed(Exception):
@@ -92,7 +84,9 @@ class GivenAnswers:
         if len(requests) != len(self.answers):
             raise RuntimeError(f"phase B asked {len(requests)} prompts, phase A gave {len(self.answers)} answers")
         if self.digests is not None:
-            got = [image_digest(r.prompt.image) for r in requests]
+            from sim2d3d.prompts import image_hash
+
+            got = [image_hash(r.prompt.image) for r in requests]
             if got != self.digests:
                 raise RuntimeError("prompt image differs between phase A and phase B (non-deterministic scene?)")
         return list(self.answers)
@@ -217,6 +211,7 @@ def run_prompts(job: PromptJob) -> PromptsReady | EpisodeDone:
     cfg, cfg_dict = _load(spec)
     try:
         from sim2d3d.pipeline import prepare
+        from sim2d3d.prompts import image_hash
 
         prep = prepare(cfg)
         prep.renderer.close()
@@ -224,7 +219,7 @@ def run_prompts(job: PromptJob) -> PromptsReady | EpisodeDone:
         record = failure_result(spec, Failure.ERROR, _crash_detail(e), cfg_dict)
         return EpisodeDone(with_sweep_fields(spec, record, job.config_hash,
                                              worker_s=round(time.perf_counter() - t0, 4)))
-    return PromptsReady(tuple(prep.prompts), prep.ground_truth, tuple(image_digest(p.image) for p in prep.prompts),
+    return PromptsReady(tuple(prep.prompts), prep.ground_truth, tuple(image_hash(p.image) for p in prep.prompts),
                         prep.episode.instruction, prep.image_size, cfg_dict)
 
 
