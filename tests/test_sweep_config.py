@@ -180,3 +180,25 @@ def test_inference_queue_batches():
     assert sorted(job for job, *_ in out) == [0, 1, 2, 3, 4]
     assert dict((j, a) for j, a, *_ in out)[3] == ["answer to 3a", "answer to 3b"]
     q.close()
+
+
+def test_scheduler_phase_b_first_and_phase_a_capped():
+    from sim2d3d.sweep.jobs import AnswerJob, FullJob, PromptJob
+    from sim2d3d.sweep.loop import _Scheduler
+
+    specs = make_plan(["scenes=[wipe_table]", "seeds=0:5", "sample_images=0"]).specs
+    s = _Scheduler(specs, "main", "h", max_between=2)
+    a, b = s.next_job(), s.next_job()
+    assert isinstance(a, PromptJob) and [a.spec, b.spec] == specs[:2] and a.config_hash == "h"
+    assert s.next_job() is None and s.saturated()  # two episodes between phase A and phase B: no third
+    s.answered(AnswerJob(a.spec, "h", ("answer",), ("digest",)))
+    first = s.next_job()
+    assert isinstance(first, AnswerJob) and first.spec == a.spec  # an answered episode goes first
+    c = s.next_job()
+    assert isinstance(c, PromptJob) and c.spec == specs[2] and s.next_job() is None
+    s.dropped()  # b ended in phase A (a record): room for one more
+    assert s.next_job().spec == specs[3] and s.next_job() is None and s.pending()
+    w = _Scheduler(specs, "worker", "h", max_between=0)  # worker mode: whole episodes, no cap
+    jobs = [w.next_job() for _ in specs]
+    assert all(isinstance(j, FullJob) for j in jobs) and [j.spec for j in jobs] == specs
+    assert w.next_job() is None and not w.pending()
