@@ -126,12 +126,10 @@ def _policy_for(cfg):
 
 
 def _geometry(gt) -> Geometry2D:
-    import numpy as np
+    """A GroundTruth as the record holds it (rounded as the pipeline's records)."""
+    from sim2d3d.pipeline.record import rounded_list
 
-    def tolist(x):
-        return None if x is None else np.asarray(x, float).round(4).tolist()
-
-    return Geometry2D(tolist(gt.box), tolist(gt.trace))
+    return Geometry2D(rounded_list(gt.box), rounded_list(gt.trace))
 
 
 def failure_result(spec: EpisodeSpec, failure: Failure, detail: str, config: dict | None = None,
