@@ -121,7 +121,7 @@ except ImportError:
 
 @register("sweeptest_flaky_oracle")
 class FlakyOracle(OraclePolicy):
-    run_in_worker = True
+    runs_in_worker = True
     def respond(self, requests):
         if requests[0].seed == 1:
             time.sleep(3600)

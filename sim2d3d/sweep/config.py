@@ -19,7 +19,7 @@ from typing import Any, Sequence
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from sim2d3d.config import GROUPS, ConfigError, load_config, to_dict
+from sim2d3d.config import GROUPS, ConfigError, for_chosen_policy, load_config, to_dict
 
 
 @dataclass
@@ -190,9 +190,16 @@ def _split_swept(run_items) -> tuple[list[str], list[tuple[str, list[str]]]]:
     return fixed, sorted(swept_raw)
 
 
+def _applicable(swept_keys: Sequence[str]):
+    """Which overrides apply to a combination: a sweep over policy names keeps each adapter's own
+    `policy.<field>=` overrides (see `sim2d3d.config.for_chosen_policy`)."""
+    return for_chosen_policy if "policy.name" in swept_keys else list
+
+
 def _base_config(fixed: list[str], swept_keys: Sequence[str]) -> dict:
     """The config every episode shares (scene, seed, volatile and swept keys removed)."""
-    base_config = to_dict(load_config(fixed))  # validates the fixed overrides (ConfigError lists valid keys)
+    # validates the fixed overrides (ConfigError lists valid keys)
+    base_config = to_dict(load_config(_applicable(swept_keys)(fixed)))
     for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
         base_config.pop(k, None)
     for k in swept_keys:  # swept keys are part of the episode key, not of the base
@@ -205,12 +212,18 @@ def _base_config(fixed: list[str], swept_keys: Sequence[str]) -> dict:
 
 
 def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str]) -> list[tuple[list[str], tuple]]:
-    """Every combination of swept values: (its overrides, its typed ((key, value), ...)), duplicates dropped."""
+    """Every combination of swept values: (all its overrides, fixed ones included, and its typed
+    ((key, value), ...)), duplicates dropped; an override that applies to none is an error."""
+    applicable = _applicable(swept_keys)
     combos = []
     for values in itertools.product(*[vals for _, vals in swept_raw]):
-        cfg_combo = load_config(fixed + list(values))  # typed values (5 -> 5.0 for a float field)
-        swept = tuple((k, OmegaConf.select(cfg_combo, k)) for k in swept_keys)
-        combos.append((list(values), swept))
+        combo = applicable(fixed + list(values))
+        cfg_combo = load_config(combo)  # typed values (5 -> 5.0 for a float field)
+        swept = tuple((k, OmegaConf.select(cfg_combo, k, default=None)) for k in swept_keys)
+        combos.append((combo, swept))
+    unused = sorted(set(fixed).union(*[v for _, v in swept_raw]) - {o for combo, _ in combos for o in combo})
+    if unused:
+        raise ConfigError(f"{', '.join(unused)}: a field of none of the swept policies")
     seen, unique = set(), []  # combos that type to the same value ([5, 5.0])
     for values, swept in combos:
         if swept not in seen:
@@ -219,13 +232,13 @@ def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str]) -> list[tupl
     return unique
 
 
-def _scene_specs(cfg, scene: str, seeds, fixed: list[str], combos) -> list[EpisodeSpec]:
+def _scene_specs(cfg, scene: str, seeds, combos) -> list[EpisodeSpec]:
     """The scene's episodes; `sample_images` of them (hash-chosen) marked for pictures."""
     specs = []
-    for values, swept in combos:
+    for overrides_combo, swept in combos:
         for seed in seeds:
             key = episode_key(scene, seed, swept)
-            overrides = tuple(fixed + values + [f"scene={scene}", f"seed={seed}"])
+            overrides = tuple(overrides_combo + [f"scene={scene}", f"seed={seed}"])
             specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
     chosen = set(sorted((s.key for s in specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
     return [EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
@@ -242,7 +255,7 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
     swept_keys = tuple(k for k, _ in swept_raw)
     base_config = _base_config(fixed, swept_keys)
     combos = _combos(fixed, swept_raw, swept_keys)
-    specs = [s for scene in scenes for s in _scene_specs(cfg, scene, seeds, fixed, combos)]
+    specs = [s for scene in scenes for s in _scene_specs(cfg, scene, seeds, combos)]
     return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, stable_hash(base_config), tuple(argv))
 
 

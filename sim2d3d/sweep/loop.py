@@ -147,7 +147,7 @@ class EventLoop:
         from sim2d3d.policies import PolicyRequest
 
         eid = EpisodeId(job.spec.scene, job.spec.seed)
-        requests = [PolicyRequest(p, ready.ground_truth, str(eid), eid.seed) for p in ready.prompts]
+        requests = [PolicyRequest(p, ready.ground_truth, eid) for p in ready.prompts]
         self.infer.put((job, ready._replace(prompts=())), self.run_cfgs[job.spec.key].policy, requests)
 
     def _on_timeout(self, ev: Event) -> None:

@@ -2,8 +2,8 @@
 
 Two ways an episode gets its answers (``inference=``):
 
-- ``worker`` (default for policies that need the ground truth, i.e. the oracle, or whose class sets
-  ``run_in_worker = True``): the whole episode runs in one worker (a :class:`~jobs.FullJob`).
+- ``worker`` (default for policies whose scheduling traits say ``runs_in_worker``: those that need
+  the ground truth, i.e. the oracle): the whole episode runs in one worker (a :class:`~jobs.FullJob`).
 - ``main`` (default for every other policy: model adapters): phase A in a worker renders the
   prompts (a :class:`~jobs.PromptJob`), the main process gets the answers
   (:class:`inference.InferenceQueue`: many calls in flight and/or batched) while workers go on
@@ -61,23 +61,13 @@ def _run_configs(specs) -> dict:
     return {s.key: by_combo[_combo(s)] for s in specs}
 
 
-def _runs_in_worker(policy_name: str) -> bool:
-    """The policy's scheduling trait, read from its class without building it (the oracle: True)."""
-    from sim2d3d.policies.base import POLICIES
-    import sim2d3d.policies.oracle  # noqa: F401  (registers)
-
-    cls = POLICIES.get(policy_name)
-    flag = getattr(cls, "run_in_worker", None) if cls is not None else None
-    if flag is None:
-        flag = bool(getattr(cls, "needs_ground_truth", policy_name == "oracle"))
-    return bool(flag)
-
-
 def _inference_mode(cfg, run_cfgs: dict) -> str:
+    """`worker` when every policy answers in the episode's worker (its traits say so, e.g. the oracle)."""
+    from sim2d3d.policies import policy_traits
+
     if cfg.inference != "auto":
         return str(cfg.inference)
-    names = {c.policy.name for c in run_cfgs.values()}
-    return "worker" if all(_runs_in_worker(n) for n in names) else "main"
+    return "worker" if all(policy_traits(c.policy).runs_in_worker for c in run_cfgs.values()) else "main"
 
 
 def _open_policies(run_cfgs: dict, mode: str, infer) -> None:
