@@ -116,7 +116,7 @@ def test_summary_counts_failures_and_writes_files(tmp_path):
 
 class _SlowPolicy:
     batch_size = 1
-    max_concurrency = 3
+    concurrency = 3
 
     def __init__(self):
         self.lock = threading.Lock()

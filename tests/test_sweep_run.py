@@ -134,7 +134,7 @@ class FlakyOracle(OraclePolicy):
 
 @register("sweeptest_remote")
 class Remote(Policy):
-    max_concurrency = 4
+    concurrency = 4
     def __init__(self, cfg):
         pass
     def respond(self, requests):

@@ -42,8 +42,8 @@ class SweepConfig:
     video: bool = False  # also an episode.mp4 for the sampled episodes
     episode_timeout_s: float = 300.0  # wall clock per episode stage; beyond: a `timeout` record
     inference: str = "auto"  # auto | worker | main (where the policy answers; see sweep.runner)
-    batch_size: int = 0  # main-process inference: prompts per policy call (0: policy.batch_size or 1)
-    concurrency: int = 0  # main-process inference: policy calls in flight (0: policy.max_concurrency or 1)
+    batch_size: int = 0  # main-process inference: prompts per policy call (0: the policy's `batch_size` trait)
+    concurrency: int = 0  # main-process inference: policy calls in flight (0: the policy's `concurrency` trait)
     imports: list = field(default_factory=list)  # modules imported in every worker (custom policies / scenes)
     progress: bool = True
     start_method: str = "spawn"  # spawn | forkserver (never fork: GL contexts)

@@ -6,8 +6,9 @@ prompts will come soon). Up to `concurrency` calls run at once in a thread pool 
 should be thread-safe; a local model uses concurrency 1 and a batch size > 1). The policy is built
 once per distinct policy config (a swept policy setting gives one policy per value).
 
-Policy attributes it honours when the sweep does not set them: ``batch_size`` (prompts per call;
-the hf adapter's) and ``max_concurrency`` or ``concurrency`` (calls in flight; the openai adapter's).
+The scheduling attributes declared on `Policy` that it honours when the sweep does not set them:
+``batch_size`` (prompts per call; the hf adapter's) and ``concurrency`` (calls in flight; the openai
+adapter's).
 Answers may be texts or the adapters' ``ModelError`` objects (passed on: phase B's pipeline makes
 the episode a ``model_error``); a policy that raises makes its episodes ``model_error`` records here.
 """
@@ -60,7 +61,7 @@ class InferenceQueue:
     def concurrency(self) -> int:
         if self._concurrency:
             return self._concurrency
-        return max([int(getattr(p, "max_concurrency", getattr(p, "concurrency", 1)) or 1)
+        return max([int(getattr(p, "concurrency", 1) or 1)
                     for p in self._policies.values()] or [1])
 
     def in_flight(self) -> int:
