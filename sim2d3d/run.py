@@ -1,6 +1,7 @@
 """`python -m sim2d3d.run scene=wipe_table seed=0 policy=oracle video=true out=DIR`: one episode.
 
-`--help policy=NAME` lists the fields of that policy (oracle, hf, openai, replay) with the defaults.
+`--help policy=NAME` lists the fields of that policy (oracle, hf, openai, replay) with the defaults;
+`scene.<field>=value` sets a field of the chosen scene's config (`scene=NAME --help` lists them).
 """
 
 from __future__ import annotations
@@ -12,11 +13,11 @@ from sim2d3d.config import ConfigError, config_help, load_config, to_dict
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if any(a in ("-h", "--help") for a in argv):
-        print(__doc__)
-        print(config_help(argv))
-        return 0
     try:
+        if any(a in ("-h", "--help") for a in argv):
+            print(__doc__)
+            print(config_help(argv))
+            return 0
         cfg = load_config(argv)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)

@@ -1,13 +1,16 @@
 """The pull skill (sim2d3d/skills/pull.py) and the articulated scenes' success predicates."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
+from skill_lifts import ROBOT
 from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.execute.plan import quat_to_mat
 from sim2d3d.lift.depth import LiftResult
 from sim2d3d.skills import get_skill
-from sim2d3d.skills.pull import PullParams, fit_circle_xy, horizontal_quat, pull_path
+from sim2d3d.skills.pull import PullParams, fit_circle_xy, horizontal_quat, pull_path, pull_plan
 from sim2d3d.tasks.registry import make_task
 
 
@@ -49,11 +52,26 @@ def _lift(box_pts, trace_dirs):
 def test_skill_flags_bad_input_instead_of_raising():
     skill = get_skill("pull")
     down = [[-0.6, -0.4, -0.7]] * 3
-    assert skill.plan(_lift(np.zeros((0, 3)), down), {}).failure == "invalid_output"  # no handle seen
-    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, down[:1]), {}).failure == "invalid_output"  # 1 point
-    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, down), {"pull_speed": -1}).failure == "invalid_output"
+    assert skill.plan(_lift(np.zeros((0, 3)), down), {}, ROBOT).failure == "invalid_output"  # no handle seen
+    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, down[:1]), {}, ROBOT).failure == "invalid_output"  # 1 point
     up = [[0.0, 0.0, 1.0]] * 3  # rays that never reach the handle height
-    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, up), {}).failure == "unreachable"
+    assert skill.plan(_lift(np.ones((20, 3)) * 0.1, up), {}, ROBOT).failure == "unreachable"
+
+
+def test_bad_params_raise_naming_the_field():
+    down = [[-0.6, -0.4, -0.7]] * 3
+    with pytest.raises(ValueError, match="pull_speed"):
+        get_skill("pull").plan(_lift(np.ones((20, 3)) * 0.1, down), {"pull_speed": -1}, ROBOT)
+
+
+def test_the_pull_retreats_beside_the_robots_retreat_position():
+    pts = np.array([[0.5, -0.2, 0.1], [0.52, -0.14, 0.1]])
+    path, facing, _ = pull_path(pts, PullParams())
+    robot = ROBOT._replace(retreat_position=(0.3, -0.1, 0.5))
+    plan = pull_plan(path, facing, PullParams(), retreat_world=robot.retreat_position)
+    assert np.allclose(plan[-1].position, np.add(robot.retreat_position, PullParams().retreat_offset_m))
+    default = pull_plan(path, facing, PullParams(), retreat_world=ROBOT.retreat_position)
+    assert np.allclose(default[-1].position, [0.35, 0.05, 0.45])  # the pull's retreat before RobotInfo had one
 
 
 def _run_expert(task, ep):
@@ -65,11 +83,11 @@ def _run_expert(task, ep):
 def test_opening_the_wrong_drawer_fails():
     task = make_task("open_drawer")
     ep = task.build(1)
-    named = ep.state["which"]
-    other = next(k for k in ep.state["joints"] if k != named)
-    ep.state["which"] = other  # the expert pulls the other drawer...
+    named = ep.state.which
+    other = next(k for k in ep.state.joints if k != named)
+    ep.state = dataclasses.replace(ep.state, which=other)  # the expert pulls the other drawer...
     plan_other = task.expert(ep)
-    ep.state["which"] = named
+    ep.state = dataclasses.replace(ep.state, which=named)
     res = execute(ep.model, ep.data, plan_other.plan, ep.robot, ExecConfig(max_time=task.horizon_s))
     assert res.status == "ok"
     out = task.evaluate(ep)  # ...which is not the one the instruction names
@@ -78,8 +96,6 @@ def test_opening_the_wrong_drawer_fails():
 
 @pytest.mark.parametrize("angle_rad, opens", [(0.6, False), (1.3, True)])
 def test_door_success_needs_the_threshold_angle(angle_rad, opens):
-    import dataclasses
-
     task = make_task("open_door")
     task.config = dataclasses.replace(task.config, pull_angle_rad=angle_rad)
     out = _run_expert(task, task.build(3))

@@ -13,17 +13,16 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from sim2d3d.skills.push import PushParams, push_plan
+from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_xy
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
 
 HERE = Path(__file__).resolve().parent
 
 
 @dataclass(frozen=True)
-class PushToTargetConfig:
+class PushToTargetConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success threshold of push_to_target."""
 
     instruction: str = "Push the {color} block to the {target_color} mark"
@@ -45,9 +44,21 @@ class PushToTargetConfig:
     decoy_x: tuple[float, float] = (0.33, 0.68)
     decoy_abs_y: float = 0.27
     success_radius_m: float = 0.03
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class PushToTargetState(TaskState):
+    """The block (size x, y, height [m], start xy, yaw, body id), the push direction [rad], the named
+    mark's centre and the marks' radius [m], and the decoy marks."""
+
+    block_size: np.ndarray
+    block_xy0: np.ndarray
+    block_yaw: float
+    push_angle: float
+    target_xy: np.ndarray
+    mark_radius: float
+    decoys: tuple[Placed, ...]
+    block_body: int
 
 
 class PushToTarget(Task):
@@ -56,6 +67,7 @@ class PushToTarget(Task):
     camera = "front"
 
     config_class = PushToTargetConfig
+    state_class = PushToTargetState
 
     def __init__(self, config: PushToTargetConfig | None = None):
         super().__init__(config)
@@ -64,13 +76,12 @@ class PushToTarget(Task):
     def _layout(self, rng: np.random.Generator, half_x: float):
         """Block centre, push direction and target mark centre inside the reachable workspace."""
         c = self.config
-        back = half_x + self.push.finger_half_thickness_m + self.push.clearance_m
         for _ in range(1000):
             block = np.array([rng.uniform(*c.block_x), rng.uniform(*c.block_y)])
             ang = rng.uniform(-np.pi, np.pi)
             d = np.array([np.cos(ang), np.sin(ang)])
             target = block + d * rng.uniform(*c.push_distance)
-            start = block - d * back
+            start = push_start_xy(block, d, half_x, self.push)
             if (c.target_x[0] <= target[0] <= c.target_x[1] and abs(target[1]) <= c.target_abs_y
                     and c.start_x[0] <= start[0] <= c.start_x[1]):
                 return block, ang, target
@@ -124,10 +135,7 @@ class PushToTarget(Task):
         keep += segment_keepouts(block_xy - 0.06 * d, target_xy + 0.03 * d, 0.08)
         used = (color, target_color, *decoy_colors[: len(decoys)])
         distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=used)
-        jitter_lights(spec, rng)
-        if c.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
-        model, data, robot = compose_with_robot(spec, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
 
         return Episode(
             task_name=self.name,
@@ -139,39 +147,34 @@ class PushToTarget(Task):
             camera=self.camera,
             affordance_geom_ids=(model.geom("block").id,),
             attributes={"color": color, "target_color": target_color},
-            state={
-                "block_size": size,
-                "block_xy0": block_xy,
-                "block_yaw": yaw,
-                "push_angle": push_ang,
-                "target_xy": target_xy,
-                "mark_radius": radius,
-                "decoys": [{"xy": xy.round(4).tolist(), "color": col} for xy, col in zip(decoys, decoy_colors)],
-                "block_body": model.body("block").id,
-                "distractors": distractors,
-            },
+            state=PushToTargetState(
+                block_size=size, block_xy0=block_xy, block_yaw=yaw, push_angle=push_ang, target_xy=target_xy,
+                mark_radius=radius, block_body=model.body("block").id, distractors=distractors,
+                decoys=tuple(Placed(f"mark_decoy{k}", "disc", col, tuple(xy.round(4).tolist()))
+                             for k, (xy, col) in enumerate(zip(decoys, decoy_colors)))),
         )
 
     def expert(self, episode: Episode) -> Expert:
         s, p = episode.state, self.push
-        d = np.array([np.cos(s["push_angle"]), np.sin(s["push_angle"])])
-        half = float(s["block_size"][0]) / 2  # the face that ends up against the fingers
-        start = s["block_xy0"] - d * (half + p.finger_half_thickness_m + p.clearance_m)
-        end = s["target_xy"] - d * (half + p.finger_half_thickness_m)
-        plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s["block_size"][2]), TABLE_TOP_Z, p)
+        d = np.array([np.cos(s.push_angle), np.sin(s.push_angle)])
+        half = float(s.block_size[0]) / 2  # the face that ends up against the fingers
+        start = push_start_xy(s.block_xy0, d, half, p)
+        end = push_stop_xy(s.target_xy, d, half, p)
+        plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s.block_size[2]), TABLE_TOP_Z, p,
+                                retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
 
     def skill_params(self, episode: Episode) -> dict:
         return {}
 
     def _block_xy(self, episode: Episode) -> np.ndarray:
-        return episode.data.xpos[episode.state["block_body"], :2].copy()
+        return episode.data.xpos[episode.state.block_body, :2].copy()
 
     def evaluate(self, episode: Episode) -> Outcome:
         s = episode.state
         xy = self._block_xy(episode)
-        dist = float(np.linalg.norm(xy - s["target_xy"]))
-        dist0 = float(np.linalg.norm(s["block_xy0"] - s["target_xy"]))
+        dist = float(np.linalg.norm(xy - s.target_xy))
+        dist0 = float(np.linalg.norm(s.block_xy0 - s.target_xy))
         r = self.config.success_radius_m
         progress = float(np.clip(1.0 - (dist - r) / max(dist0 - r, 1e-6), 0.0, 1.0))  # 1 inside the radius
         return Outcome(

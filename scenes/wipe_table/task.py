@@ -14,15 +14,16 @@ import numpy as np
 
 from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.objects import add_block
 from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
 
 HERE = Path(__file__).resolve().parent
 
 
 @dataclass(frozen=True)
-class WipeTableConfig:
+class WipeTableConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success threshold of wipe_table."""
 
     instruction: str = "Wipe the table with the {color} towel"
@@ -40,9 +41,18 @@ class WipeTableConfig:
     stain_semi_y: tuple[float, float] = (0.05, 0.085)
     stain_rgba: tuple[float, float, float, float] = (0.33, 0.2, 0.09, 1.0)
     success_fraction: float = 0.8
-    horizon_s: float = 30.0
-    n_distractors: int = 2
-    camera_jitter: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class WipeTableState(TaskState):
+    """The towel's size (x, y, height) [m] and pose, the stain, and its tracker (mutable: it marks the
+    cells wiped so far, every control step)."""
+
+    towel_size: np.ndarray
+    towel_xy: np.ndarray
+    towel_yaw: float
+    stain: StainShape
+    tracker: StainTracker
 
 
 class WipeTable(Task):
@@ -51,6 +61,7 @@ class WipeTable(Task):
     camera = "front"
 
     config_class = WipeTableConfig
+    state_class = WipeTableState
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
         c = self.config
@@ -68,22 +79,7 @@ class WipeTable(Task):
         )
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        body = spec.worldbody.add_body(
-            name="towel",
-            pos=[*towel_xy, TABLE_TOP_Z + size[2] / 2],
-            quat=[np.cos(towel_yaw / 2), 0, 0, np.sin(towel_yaw / 2)],
-        )
-        body.add_freejoint(name="towel_free")
-        body.add_geom(
-            name="towel",
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=(size / 2).tolist(),
-            rgba=palette.rgba(color),
-            mass=c.towel_mass,
-            friction=[1.0, 0.01, 0.001],
-            condim=4,
-            group=0,
-        )
+        add_block(spec, "towel", towel_xy, towel_yaw, size / 2, palette.rgba(color), c.towel_mass)
         add_stain(spec, stain, c.stain_rgba, TABLE_TOP_Z)
         keep = [Keepout(*towel_xy, 0.1), Keepout(*stain.center_xy, float(np.hypot(*stain.semi_axes)) + 0.08)]
         keep += segment_keepouts(towel_xy, stain.center_xy, 0.09)
@@ -102,36 +98,30 @@ class WipeTable(Task):
             camera=self.camera,
             affordance_geom_ids=(towel_geom,),
             attributes={"color": color},
-            state={
-                "towel_size": size,
-                "towel_xy": towel_xy,
-                "towel_yaw": towel_yaw,
-                "stain": stain,
-                "tracker": tracker,
-                "distractors": distractors,
-            },
+            state=WipeTableState(towel_size=size, towel_xy=towel_xy, towel_yaw=towel_yaw, stain=stain,
+                                 tracker=tracker, distractors=distractors),
         )
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
         geom = WipeGeometry(
-            grasp_xy=s["towel_xy"],
-            yaw=s["towel_yaw"],
-            object_height=float(s["towel_size"][2]),
+            grasp_xy=s.towel_xy,
+            yaw=s.towel_yaw,
+            object_height=float(s.towel_size[2]),
             support_z=TABLE_TOP_Z,
         )
-        path_xy = stroke_path(s["stain"], s["towel_size"], s["towel_yaw"], s["towel_xy"])
-        plan, trace_world = wipe_plan(geom, path_xy)
+        path_xy = stroke_path(s.stain, s.towel_size, s.towel_yaw, s.towel_xy)
+        plan, trace_world = wipe_plan(geom, path_xy, retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace_world)
 
     def skill_params(self, episode: Episode) -> dict:
         return {}
 
     def on_control_step(self, episode: Episode) -> None:
-        episode.state["tracker"].update(episode.data)
+        episode.state.tracker.update(episode.data)
 
     def evaluate(self, episode: Episode) -> Outcome:
-        tracker: StainTracker = episode.state["tracker"]
+        tracker = episode.state.tracker
         frac = tracker.fraction
         return Outcome(
             success=frac >= self.config.success_fraction,

@@ -19,7 +19,7 @@ from typing import Any, Sequence
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from sim2d3d.config import GROUPS, ConfigError, for_chosen_policy, load_config, to_dict
+from sim2d3d.config import GROUPS, TASK_SECTION, ConfigError, config_key, for_chosen_policy, load_config, to_dict
 
 
 @dataclass
@@ -42,8 +42,8 @@ class SweepConfig:
     video: bool = False  # also an episode.mp4 for the sampled episodes
     episode_timeout_s: float = 300.0  # wall clock per episode stage; beyond: a `timeout` record
     inference: str = "auto"  # auto | worker | main (where the policy answers; see sweep.runner)
-    batch_size: int = 0  # main-process inference: prompts per policy call (0: the policy's `batch_size` trait)
-    concurrency: int = 0  # main-process inference: policy calls in flight (0: the policy's `concurrency` trait)
+    batch_size: int = 0  # main-process inference: prompts per policy call (0: policy.batch_size or 1)
+    concurrency: int = 0  # main-process inference: policy calls in flight (0: policy.max_concurrency or 1)
     imports: list = field(default_factory=list)  # modules imported in every worker (custom policies / scenes)
     progress: bool = True
     start_method: str = "spawn"  # spawn | forkserver (never fork: GL contexts)
@@ -173,6 +173,23 @@ def stable_hash(obj: Any) -> str:
     return hashlib.sha256(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def _base_config(fixed: list[str], scene: str, swept_keys: Sequence[str]) -> dict:
+    """What every episode shares (a resumed sweep must match it): the run config of the fixed
+    overrides without scene, seed, volatile and swept keys; of the scene config only the fields set."""
+    base = to_dict(load_config(fixed + [f"scene={scene}"]))
+    for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
+        base.pop(k, None)
+    given = {config_key(o.split("=", 1)[0]) for o in fixed}
+    base[TASK_SECTION] = {k: v for k, v in base[TASK_SECTION].items() if f"{TASK_SECTION}.{k}" in given}
+    for k in swept_keys:  # swept keys are part of the episode key, not of the base
+        node = base
+        parts = config_key(k).split(".")
+        for p in parts[:-1]:
+            node = node.get(p, {})
+        node.pop(parts[-1], None)
+    return base
+
+
 def _split_swept(run_items) -> tuple[list[str], list[tuple[str, list[str]]]]:
     """Fixed overrides, and per swept key (sorted) its `key=value` items (a list value is swept)."""
     fixed, swept_raw = [], []
@@ -196,50 +213,35 @@ def _applicable(swept_keys: Sequence[str]):
     return for_chosen_policy if "policy.name" in swept_keys else list
 
 
-def _base_config(fixed: list[str], swept_keys: Sequence[str]) -> dict:
-    """The config every episode shares (scene, seed, volatile and swept keys removed)."""
-    # validates the fixed overrides (ConfigError lists valid keys)
-    base_config = to_dict(load_config(_applicable(swept_keys)(fixed)))
-    for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
-        base_config.pop(k, None)
-    for k in swept_keys:  # swept keys are part of the episode key, not of the base
-        node = base_config
-        parts = k.split(".")
-        for p in parts[:-1]:
-            node = node.get(p, {})
-        node.pop(parts[-1], None)
-    return base_config
-
-
-def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str]) -> list[tuple[list[str], tuple]]:
+def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str], scenes: Sequence[str]) -> list[tuple[list, tuple]]:
     """Every combination of swept values: (all its overrides, fixed ones included, and its typed
     ((key, value), ...)), duplicates dropped; an override that applies to none is an error."""
     applicable = _applicable(swept_keys)
     combos = []
     for values in itertools.product(*[vals for _, vals in swept_raw]):
-        combo = applicable(fixed + list(values))
-        cfg_combo = load_config(combo)  # typed values (5 -> 5.0 for a float field)
-        swept = tuple((k, OmegaConf.select(cfg_combo, k, default=None)) for k in swept_keys)
+        combo = applicable(fixed + list(values))  # each scene checks `scene.<field>` overrides; typed values
+        checked = scenes if any(config_key(o).startswith(TASK_SECTION + ".") for o in combo) else scenes[:1]
+        cfg_combo = [load_config(combo + [f"scene={s}"]) for s in checked][0]
+        swept = tuple((k, OmegaConf.select(cfg_combo, config_key(k), default=None)) for k in swept_keys)
         combos.append((combo, swept))
     unused = sorted(set(fixed).union(*[v for _, v in swept_raw]) - {o for combo, _ in combos for o in combo})
     if unused:
         raise ConfigError(f"{', '.join(unused)}: a field of none of the swept policies")
     seen, unique = set(), []  # combos that type to the same value ([5, 5.0])
-    for values, swept in combos:
+    for combo, swept in combos:
         if swept not in seen:
             seen.add(swept)
-            unique.append((values, swept))
+            unique.append((combo, swept))
     return unique
 
 
 def _scene_specs(cfg, scene: str, seeds, combos) -> list[EpisodeSpec]:
     """The scene's episodes; `sample_images` of them (hash-chosen) marked for pictures."""
     specs = []
-    for overrides_combo, swept in combos:
+    for combo, swept in combos:
         for seed in seeds:
             key = episode_key(scene, seed, swept)
-            overrides = tuple(overrides_combo + [f"scene={scene}", f"seed={seed}"])
-            specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
+            specs.append(EpisodeSpec(key, scene, int(seed), tuple(combo + [f"scene={scene}", f"seed={seed}"]), swept))
     chosen = set(sorted((s.key for s in specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
     return [EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
                         s.swept, sample=True, video=bool(cfg.video)) if s.key in chosen else s for s in specs]
@@ -253,8 +255,9 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
     seeds = parse_seeds(cfg.seeds)
     fixed, swept_raw = _split_swept(run_items)
     swept_keys = tuple(k for k, _ in swept_raw)
-    base_config = _base_config(fixed, swept_keys)
-    combos = _combos(fixed, swept_raw, swept_keys)
+    # validates the fixed overrides (ConfigError lists the valid keys)
+    base_config = _base_config(_applicable(swept_keys)(fixed), scenes[0], swept_keys)
+    combos = _combos(fixed, swept_raw, swept_keys, scenes)
     specs = [s for scene in scenes for s in _scene_specs(cfg, scene, seeds, combos)]
     return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, stable_hash(base_config), tuple(argv))
 

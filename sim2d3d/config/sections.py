@@ -1,0 +1,142 @@
+"""The typed sections of a run's configuration: one per policy adapter, robot, render, execution,
+and `RunConfig` that holds them (the scene's own fields are its `TaskConfig`, see config.scene)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass
+class PolicyConfig:
+    """What every policy has: its registered `name` (set by `policy=NAME`) and the prompt protocol.
+
+    Each built-in adapter has its own section (below); `policy=NAME` picks it, and only its fields
+    may be set. A plugin policy gets this section unless it registers its own.
+    """
+
+    name: str = ""
+    preset: str = "default"  # prompt protocol; fixes the answer's coordinate convention
+
+
+@dataclass
+class OracleConfig(PolicyConfig):
+    """`policy=oracle`: the ground truth, as answer text (optionally with seeded pixel noise)."""
+
+    name: str = "oracle"
+    noise_px: float = 0.0  # std of the Gaussian pixel noise added to box corners and trace [px]
+
+
+@dataclass
+class ModelPolicyConfig(PolicyConfig):
+    """Shared by the model adapters (hf, openai): the model, generation settings and response cache."""
+
+    model: str = ""  # hf: checkpoint folder or hub id; openai: the model name the server knows
+    # generation settings (part of the response-cache key)
+    max_new_tokens: int = 512
+    temperature: float = 0.0  # 0 = greedy (the seed's evaluation); > 0 samples
+    top_p: float = 1.0  # with temperature > 0
+    top_k: int = 0  # with temperature > 0; 0 = off
+    sample_seed: int = 0  # with temperature > 0: torch seed (hf) / request `seed` (openai), + episode seed
+    # response cache on disk: "auto" (on when generation is greedy), "on", "off"
+    cache: str = "auto"
+    cache_dir: str = ""  # "" = $SIM2D3D_CACHE_DIR or ~/.cache/sim2d3d/responses
+
+
+@dataclass
+class HFConfig(ModelPolicyConfig):
+    """`policy=hf`: a local transformers checkpoint (Qwen2.5-VL family), run in this process."""
+
+    name: str = "hf"
+    repetition_penalty: float = 1.0  # explicit: the checkpoint's generation_config is not used
+    device: str = "auto"  # "auto" (cuda if available, else cpu), "cpu", "cuda", "cuda:1", ...
+    dtype: str = "auto"  # "auto" (bfloat16 on cuda, float32 on cpu), "float32", "bfloat16", "float16"
+    attn_implementation: str = ""  # "" = transformers' default (sdpa); "eager", "flash_attention_2"
+    batch_size: int = 8  # prompts per generate() call
+    min_pixels: int | None = None  # Qwen processor resize bounds; None = the checkpoint's preprocessor_config
+    max_pixels: int | None = None
+    trust_remote_code: bool = False
+
+
+@dataclass
+class OpenAIConfig(ModelPolicyConfig):
+    """`policy=openai`: an OpenAI-compatible chat-completions server (vLLM, SGLang, hosted APIs)."""
+
+    name: str = "openai"
+    base_url: str = "http://127.0.0.1:8000/v1"
+    api_key_env: str = ""  # name of the environment variable holding the key ("" = no key); the value is never logged
+    concurrency: int = 4  # requests in flight
+    timeout_s: float = 120.0  # per request (socket timeout) [s]
+    max_retries: int = 3  # on 408 / 429 / 5xx / connection errors, then the episode is a model_error
+    backoff_s: float = 1.0  # first retry delay [s], doubled each retry (with jitter), honours Retry-After
+    backoff_max_s: float = 30.0
+
+
+@dataclass
+class ReplayConfig(PolicyConfig):
+    """`policy=replay`: answers produced elsewhere (python -m sim2d3d.export, then a model run)."""
+
+    name: str = "replay"
+    replay_path: str = ""  # JSONL: scene, seed, asks, prompt_hash, answer
+    replay_check_hash: bool = True  # the prompt hash in the file must match the prompt built now
+
+
+POLICY_SECTIONS: dict[str, type] = {"oracle": OracleConfig, "hf": HFConfig, "openai": OpenAIConfig,
+                                    "replay": ReplayConfig}
+"""The config section of each policy name (plugins add theirs through `policies.base.register`)."""
+
+
+def policy_section(name: str) -> type:
+    """The section class of policy `name` (the bare :class:`PolicyConfig` for an unknown name)."""
+    return POLICY_SECTIONS.get(name, PolicyConfig)
+
+
+@dataclass
+class RobotConfig:
+    """`ours` (assets/panda, primitive geoms) or `menagerie` (real meshes from `path`)."""
+
+    kind: str = "ours"
+    path: str | None = None
+
+
+@dataclass
+class RenderConfig:
+    width: int = 640
+    height: int = 480
+    shadows: bool = False
+
+
+@dataclass
+class ExecutionConfig:
+    """Control loop settings passed to sim2d3d.execute."""
+
+    control_dt: float = 0.02
+    reach_tol_m: float = 0.01
+
+
+@dataclass
+class RunConfig:
+    """One episode: `python -m sim2d3d.run scene=wipe_table seed=3 video=true`."""
+
+    scene: str = "wipe_table"  # scene=NAME; its config fields: scene.<field>=value (see `task`)
+    seed: int = 0
+    task: Any = None  # the scene.<field>=value overrides, typed by load_config (None: the scene's defaults)
+    policy: PolicyConfig = field(default_factory=OracleConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    render: RenderConfig = field(default_factory=RenderConfig)
+    execution: ExecutionConfig = field(default_factory=ExecutionConfig)
+    video: bool = False
+    video_fps: int = 25
+    out: str = "outputs/${scene}/seed${seed}"
+    quiet: bool = False
+
+
+GROUPS = {"policy": "name", "robot": "kind"}
+"""Config groups: `group=value` is shorthand for `group.<field>=value`."""
+
+SCENE_PREFIX, TASK_SECTION = "scene.", "task"
+"""`scene.<field>` on the command line is `task.<field>` in the config."""
+
+
+class ConfigError(ValueError):
+    """A bad override; the message says what is valid."""
