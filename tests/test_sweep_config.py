@@ -8,6 +8,7 @@ import time
 import pytest
 
 from sim2d3d.config import ConfigError
+from sim2d3d.results import EpisodeResult
 from sim2d3d.sweep.config import episode_key, make_plan, parse_seeds
 from sim2d3d.sweep.inference import InferenceQueue
 from sim2d3d.sweep.store import EpisodeStore, load_records
@@ -61,21 +62,31 @@ def _rec(key, scene="a", success=True, failure="none", dfd=10.0, iou=0.8, noise=
             "ik_converged_fraction": 1.0 if failure == "none" else None, "timings_s": {"total": 0.5}}
 
 
+def _record(key, **kw) -> EpisodeResult:
+    return EpisodeResult.from_dict(_rec(key, **kw))
+
+
 def test_store_tolerates_truncated_line(tmp_path):
     s = EpisodeStore(tmp_path)
-    s.append(_rec("k1"))
-    s.append(_rec("k2"))
+    s.append(_record("k1"))
+    s.append(_record("k2"))
     s.close()
     with open(tmp_path / "episodes.jsonl", "ab") as f:
         f.write(b'{"key": "k3", "scene": "a", "succ')  # SIGKILL mid-write
     s = EpisodeStore(tmp_path)
     assert set(s.records) == {"k1", "k2"} and s.dropped_bytes > 0
-    s.append(_rec("k3"))
+    s.append(_record("k3", dfd=float("nan")))  # NaN: stored as null, flagged
     with pytest.raises(RuntimeError, match="another sweep"):
         EpisodeStore(tmp_path)
     s.close()
-    assert set(load_records(tmp_path / "episodes.jsonl")) == {"k1", "k2", "k3"}
+    recs = load_records(tmp_path / "episodes.jsonl")
+    assert set(recs) == {"k1", "k2", "k3"} and recs["k3"] == s.records["k3"]
+    assert recs["k3"].metrics["dfd"] is None and "non_finite:metrics.dfd" in recs["k3"].flags
     assert all(json.loads(line) for line in (tmp_path / "episodes.jsonl").read_text().splitlines())
+    with open(tmp_path / "episodes.jsonl", "ab") as f:  # a JSON line that is no record: an error naming it
+        f.write(b'{"key": "k4", "scene": "a", "seed": 0, "failure": "exploded"}\n')
+    with pytest.raises(ValueError, match="episodes.jsonl:4: not an episode record"):
+        load_records(tmp_path / "episodes.jsonl")
 
 
 def test_summary_counts_failures_and_writes_files(tmp_path):
@@ -105,7 +116,7 @@ def test_summary_counts_failures_and_writes_files(tmp_path):
 
 class _SlowPolicy:
     batch_size = 1
-    max_concurrency = 3
+    concurrency = 3
 
     def __init__(self):
         self.lock = threading.Lock()
@@ -169,3 +180,25 @@ def test_inference_queue_batches():
     assert sorted(job for job, *_ in out) == [0, 1, 2, 3, 4]
     assert dict((j, a) for j, a, *_ in out)[3] == ["answer to 3a", "answer to 3b"]
     q.close()
+
+
+def test_scheduler_phase_b_first_and_phase_a_capped():
+    from sim2d3d.sweep.jobs import AnswerJob, FullJob, PromptJob
+    from sim2d3d.sweep.loop import _Scheduler
+
+    specs = make_plan(["scenes=[wipe_table]", "seeds=0:5", "sample_images=0"]).specs
+    s = _Scheduler(specs, "main", "h", max_between=2)
+    a, b = s.next_job(), s.next_job()
+    assert isinstance(a, PromptJob) and [a.spec, b.spec] == specs[:2] and a.config_hash == "h"
+    assert s.next_job() is None and s.saturated()  # two episodes between phase A and phase B: no third
+    s.answered(AnswerJob(a.spec, "h", ("answer",), ("digest",)))
+    first = s.next_job()
+    assert isinstance(first, AnswerJob) and first.spec == a.spec  # an answered episode goes first
+    c = s.next_job()
+    assert isinstance(c, PromptJob) and c.spec == specs[2] and s.next_job() is None
+    s.dropped()  # b ended in phase A (a record): room for one more
+    assert s.next_job().spec == specs[3] and s.next_job() is None and s.pending()
+    w = _Scheduler(specs, "worker", "h", max_between=0)  # worker mode: whole episodes, no cap
+    jobs = [w.next_job() for _ in specs]
+    assert all(isinstance(j, FullJob) for j in jobs) and [j.spec for j in jobs] == specs
+    assert w.next_job() is None and not w.pending()

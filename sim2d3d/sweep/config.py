@@ -190,13 +190,8 @@ def _base_config(fixed: list[str], scene: str, swept_keys: Sequence[str]) -> dic
     return base
 
 
-def make_plan(argv: Sequence[str]) -> SweepPlan:
-    """Parses the command line and lists every episode of the sweep (in a fixed order)."""
-    sweep_items, run_items = _split_argv(argv)
-    cfg = load_sweep_config(sweep_items)
-    scenes = parse_scenes(cfg.scenes)
-    seeds = parse_seeds(cfg.seeds)
-
+def _split_swept(run_items) -> tuple[list[str], list[tuple[str, list[str]]]]:
+    """Fixed overrides, and per swept key (sorted) its `key=value` items (a list value is swept)."""
     fixed, swept_raw = [], []
     for key, value in run_items:
         try:
@@ -209,14 +204,19 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
             swept_raw.append((key, [f"{key}={_value_text(v)}" for v in parsed]))
         else:
             fixed.append(f"{key}={value}")
-    swept_raw.sort()
-    swept_keys = tuple(k for k, _ in swept_raw)
+    return fixed, sorted(swept_raw)
 
-    # a sweep over policy names: each combination keeps its own adapter's `policy.<field>=` overrides
-    applicable = for_chosen_policy if "policy.name" in swept_keys else list
-    base_config = _base_config(applicable(fixed), scenes[0], swept_keys)  # validates the fixed overrides
-    base_hash = stable_hash(base_config)
 
+def _applicable(swept_keys: Sequence[str]):
+    """Which overrides apply to a combination: a sweep over policy names keeps each adapter's own
+    `policy.<field>=` overrides (see `sim2d3d.config.for_chosen_policy`)."""
+    return for_chosen_policy if "policy.name" in swept_keys else list
+
+
+def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str], scenes: Sequence[str]) -> list[tuple[list, tuple]]:
+    """Every combination of swept values: (all its overrides, fixed ones included, and its typed
+    ((key, value), ...)), duplicates dropped; an override that applies to none is an error."""
+    applicable = _applicable(swept_keys)
     combos = []
     for values in itertools.product(*[vals for _, vals in swept_raw]):
         combo = applicable(fixed + list(values))  # each scene checks `scene.<field>` overrides; typed values
@@ -227,28 +227,39 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
     unused = sorted(set(fixed).union(*[v for _, v in swept_raw]) - {o for combo, _ in combos for o in combo})
     if unused:
         raise ConfigError(f"{', '.join(unused)}: a field of none of the swept policies")
-    # de-duplicate combos that type to the same value ([5, 5.0])
-    seen, unique = set(), []
-    for values, swept in combos:
+    seen, unique = set(), []  # combos that type to the same value ([5, 5.0])
+    for combo, swept in combos:
         if swept not in seen:
             seen.add(swept)
-            unique.append((values, swept))
+            unique.append((combo, swept))
+    return unique
 
+
+def _scene_specs(cfg, scene: str, seeds, combos) -> list[EpisodeSpec]:
+    """The scene's episodes; `sample_images` of them (hash-chosen) marked for pictures."""
     specs = []
-    for scene in scenes:
-        scene_specs = []
-        for values, swept in unique:
-            for seed in seeds:
-                key = episode_key(scene, seed, swept)
-                overrides = tuple(values + [f"scene={scene}", f"seed={seed}"])
-                scene_specs.append(EpisodeSpec(key, scene, int(seed), overrides, swept))
-        chosen = set(sorted((s.key for s in scene_specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
-        for s in scene_specs:
-            if s.key in chosen:
-                s = EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
-                                s.swept, sample=True, video=bool(cfg.video))
-            specs.append(s)
-    return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, base_hash, tuple(argv))
+    for combo, swept in combos:
+        for seed in seeds:
+            key = episode_key(scene, seed, swept)
+            specs.append(EpisodeSpec(key, scene, int(seed), tuple(combo + [f"scene={scene}", f"seed={seed}"]), swept))
+    chosen = set(sorted((s.key for s in specs), key=_sample_rank)[: max(int(cfg.sample_images), 0)])
+    return [EpisodeSpec(s.key, s.scene, s.seed, s.overrides + (("video=true",) if cfg.video else ()),
+                        s.swept, sample=True, video=bool(cfg.video)) if s.key in chosen else s for s in specs]
+
+
+def make_plan(argv: Sequence[str]) -> SweepPlan:
+    """Parses the command line and lists every episode of the sweep (in a fixed order)."""
+    sweep_items, run_items = _split_argv(argv)
+    cfg = load_sweep_config(sweep_items)
+    scenes = parse_scenes(cfg.scenes)
+    seeds = parse_seeds(cfg.seeds)
+    fixed, swept_raw = _split_swept(run_items)
+    swept_keys = tuple(k for k, _ in swept_raw)
+    # validates the fixed overrides (ConfigError lists the valid keys)
+    base_config = _base_config(_applicable(swept_keys)(fixed), scenes[0], swept_keys)
+    combos = _combos(fixed, swept_raw, swept_keys, scenes)
+    specs = [s for scene in scenes for s in _scene_specs(cfg, scene, seeds, combos)]
+    return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, stable_hash(base_config), tuple(argv))
 
 
 def default_workers(n_specs: int) -> int:
