@@ -71,13 +71,13 @@ def test_expert_succeeds_on_19_of_20_seeds(scene):
 def test_oracle_succeeds_on_18_of_20_seeds_with_valid_ground_truth(scene):
     results = [run_episode(load_config([f"scene={scene}", f"seed={s}"])).result for s in SEEDS]
     for r in results:
-        x0, y0, x1, y1 = r["ground_truth"]["box"]
+        x0, y0, x1, y1 = r.ground_truth.box
         assert 0 <= x0 < x1 <= 1000 and 0 <= y0 < y1 <= 1000
         assert (x1 - x0) >= 5 and (y1 - y0) >= 5  # at least ~3 px on each side: visible, not degenerate
-        trace = np.asarray(r["ground_truth"]["trace"])
+        trace = np.asarray(r.ground_truth.trace)
         assert 3 <= len(trace) <= 10 and np.all((trace >= 0) & (trace < 1000))
-    wins = [r["success"] for r in results]
-    assert sum(wins) >= 18, [(r["seed"], r["failure"], r["progress"]) for r in results]
+    wins = [r.success for r in results]
+    assert sum(wins) >= 18, [(r.seed, r.failure, r.progress) for r in results]
 
 
 @pytest.mark.parametrize("scene", SCENES)
@@ -88,7 +88,7 @@ def test_a_trace_that_stays_at_the_start_fails_on_every_seed(scene):
 
     for seed in SEEDS:
         r = run_episode(load_config([f"scene={scene}", f"seed={seed}"]), policy=FixedAnswer(stay)).result
-        assert not r["success"], (seed, r["progress"])
+        assert not r.success, (seed, r.progress)
 
 
 @pytest.mark.parametrize("scene", SCENES)
@@ -106,9 +106,9 @@ def test_camera_jitter_from_the_command_line_keeps_the_oracle_working():
     cfg = load_config(["seed=0", "scene.camera_jitter=true"])
     r = run_episode(cfg, config_dict=to_dict(cfg)).result
     plain = run_episode(load_config(["seed=0"])).result
-    assert r["config"]["task"]["camera_jitter"] is True
-    assert r["ground_truth"]["box"] != plain["ground_truth"]["box"]  # the view moved
-    assert r["success"], (r["failure"], r["progress"])
+    assert r.config["task"]["camera_jitter"] is True
+    assert r.ground_truth.box != plain.ground_truth.box  # the view moved
+    assert r.success, (r.failure, r.progress)
 
 
 def _matches(value, hint) -> bool:
