@@ -40,9 +40,12 @@ from sim2d3d.execute.interpolate import Pose, plan_segment
 from sim2d3d.execute.monitor import Hold, ReachMonitor
 from sim2d3d.execute.plan import Waypoint
 from sim2d3d.execute.servo import ControlCallback, IKSettings, Servo, ServoLog, Stop, substeps
+from sim2d3d.results import Failure
 from sim2d3d.robot.loader import RobotInfo, require_names
 
-STATUSES = ("ok", "unreachable", "ik_failure", "unstable", "timeout")
+STOPS = (Failure.UNREACHABLE, Failure.IK_FAILURE, Failure.UNSTABLE, Failure.TIMEOUT)
+"""The failure categories the controller can stop a plan with."""
+STATUSES = ("ok", *(f.value for f in STOPS))
 IK_FALLBACK_FLAG = "ik_full_model_fallback"
 """`ExecResult.flags` entry: the IK ran on the whole scene model (see `TcpIK.fallback`)."""
 
@@ -68,7 +71,7 @@ class ExecConfig:
 
 
 class ExecResult(NamedTuple):
-    status: str  # one of STATUSES
+    status: str  # "ok", or the Failure (a str enum, one of STOPS) the plan stopped with
     failed_waypoint: int  # index of the waypoint that failed, -1 when ok
     message: str  # human-readable reason ("" when ok)
     tcp_path: np.ndarray  # (T, 3) physical TCP position after each control step [m]
@@ -90,6 +93,11 @@ class ExecResult(NamedTuple):
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    @property
+    def failure(self) -> Failure:
+        """The episode failure category of this run (Failure.NONE when the plan ran to its end)."""
+        return Failure.NONE if self.ok else Failure.parse(self.status)
 
 
 class _Run(NamedTuple):
@@ -162,7 +170,7 @@ def _goal(wp: Waypoint) -> tuple[Pose, np.ndarray]:
 def _check_reach_sphere(servo: Servo, shoulder_joint: int, i: int, goal: Pose, radius: float) -> None:
     dist = float(np.linalg.norm(goal.pos - servo.data.xanchor[shoulder_joint]))
     if dist > radius:
-        raise Stop("unreachable", i, f"waypoint {i} is {dist:.3f} m from the shoulder (> {radius} m)")
+        raise Stop(Failure.UNREACHABLE, i, f"waypoint {i} is {dist:.3f} m from the shoulder (> {radius} m)")
 
 
 def _reach(servo: Servo, i: int, goal: Pose, R: np.ndarray, cfg: ExecConfig) -> None:
@@ -176,7 +184,7 @@ def _reach(servo: Servo, i: int, goal: Pose, R: np.ndarray, cfg: ExecConfig) -> 
     ik_pe, ik_oe = servo.ik.errors(goal.pos, R)
     if ik_pe > cfg.reach_tol or ik_oe > cfg.ori_tol:
         raise Stop(
-            "unreachable", i,
+            Failure.UNREACHABLE, i,
             f"waypoint {i}: IK stays {ik_pe * 1000:.1f} mm / {np.degrees(ik_oe):.1f} deg from the target",
         )
 
@@ -232,7 +240,7 @@ def execute(
     for i, wp in enumerate(plan):  # an invalid waypoint is an IK failure before anything moves
         why = _valid_waypoint(wp)
         if why is not None:
-            return _result(data, ServoLog(), run, "ik_failure", i, f"waypoint {i}: {why}")
+            return _result(data, ServoLog(), run, Failure.IK_FAILURE, i, f"waypoint {i}: {why}")
     ik = ik or make_ik(model, info, cfg)
     ik.reset(data)
     run = run._replace(flags=(IK_FALLBACK_FLAG,) if ik.fallback is not None else ())

@@ -23,6 +23,7 @@ import numpy as np
 
 from sim2d3d.execute.ik import IKResult, TcpIK
 from sim2d3d.execute.interpolate import Pose
+from sim2d3d.results import Failure
 from sim2d3d.robot.loader import RobotInfo
 
 ControlCallback = Callable[[mujoco.MjModel, mujoco.MjData, float], None]
@@ -34,9 +35,9 @@ def substeps(model: mujoco.MjModel, control_dt: float) -> int:
 
 
 class Stop(Exception):
-    """The plan stops at waypoint `index` with `status` (one of executor.STATUSES)."""
+    """The plan stops at waypoint `index` with `status`, the episode's failure category."""
 
-    def __init__(self, status: str, index: int, message: str):
+    def __init__(self, status: Failure, index: int, message: str):
         super().__init__(message)
         self.status, self.index, self.message = status, index, message
 
@@ -131,7 +132,7 @@ class Servo:
         log.time_ik += time.perf_counter() - t0
         log.n_solves += res.n_solves
         if res.error is not None:
-            raise Stop("ik_failure", i, f"waypoint {i}: IK failed: {res.error}")
+            raise Stop(Failure.IK_FAILURE, i, f"waypoint {i}: IK failed: {res.error}")
         log.n_converged += bool(res.converged)
         return res
 
@@ -147,14 +148,14 @@ class Servo:
         new = d.warning.number > self.warn0
         if new.any() or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             names = [mujoco.mjtWarning(k).name for k in np.nonzero(new)[0]]
-            raise Stop("unstable", i, f"waypoint {i}: simulation unstable {names or 'NaN state'}")
+            raise Stop(Failure.UNSTABLE, i, f"waypoint {i}: simulation unstable {names or 'NaN state'}")
 
     def step(self, i: int, target: Pose) -> tuple[IKResult, np.ndarray]:
         """One control step towards `target` for waypoint i; returns the IK result and the
         physical TCP position after the physics (before `on_control_step`)."""
         d, log = self.data, self.log
         if d.time - self.t_start > self.max_time - 1e-9:
-            raise Stop("timeout", i, f"plan exceeded max_time {self.max_time:.1f} s")
+            raise Stop(Failure.TIMEOUT, i, f"plan exceeded max_time {self.max_time:.1f} s")
         res = self._solve(i, target)
         self._command(res.q_arm)
         t0 = time.perf_counter()

@@ -71,8 +71,8 @@ def lift(prep: Prepared, parsed: ParsedAnswer) -> LiftResult:
 def plan(prep: Prepared, lifted: LiftResult) -> tuple[SkillPlan, Verdict]:
     """The task's skill turns the lifted answer into TCP waypoints (or a planning failure)."""
     splan = get_skill(prep.task.skill).plan(lifted, prep.task.skill_params(prep.episode), prep.episode.robot)
-    if splan.failure != "none":
-        return splan, Verdict(Failure.parse(splan.failure), ",".join(splan.flags))
+    if splan.failure is not Failure.NONE:
+        return splan, Verdict(splan.failure, ",".join(splan.flags))
     return splan, Verdict()
 
 
@@ -97,8 +97,8 @@ def act(prep: Prepared, splan: SkillPlan, exec_cfg: ExecConfig, hooks: EpisodeHo
     timer.add("ik", res.time_ik_s)
     timer.add("physics", res.time_physics_s)
     timer.add("other", max(t_exec.total - res.time_ik_s - res.time_physics_s, 0.0))
-    if res.status != "ok":
-        return res, Verdict(Failure.parse(res.status), f"waypoint {res.failed_waypoint}")
+    if not res.ok:
+        return res, Verdict(res.failure, f"waypoint {res.failed_waypoint}")
     return res, Verdict()
 
 

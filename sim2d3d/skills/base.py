@@ -20,6 +20,7 @@ import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint
 from sim2d3d.lift.depth import LiftResult
+from sim2d3d.results import Failure
 
 if TYPE_CHECKING:
     from sim2d3d.robot.loader import RobotInfo
@@ -31,12 +32,12 @@ class SkillPlan(NamedTuple):
     plan: Plan
     path_world: object  # np.ndarray (N, 3)
     flags: tuple[str, ...]
-    failure: str  # "none" or an episode failure category (e.g. "unreachable") found at planning
+    failure: Failure  # Failure.NONE, or the episode failure category found at planning
 
     @classmethod
-    def failed(cls, failure: str, flags: Iterable[str]) -> "SkillPlan":
-        """No plan: the episode fails at planning with `failure` (e.g. "invalid_output")."""
-        return cls((), np.zeros((0, 3)), tuple(flags), failure)
+    def failed(cls, failure: Failure, flags: Iterable[str]) -> "SkillPlan":
+        """No plan: the episode fails at planning with `failure` (e.g. Failure.INVALID_OUTPUT)."""
+        return cls((), np.zeros((0, 3)), tuple(flags), Failure.parse(failure))
 
 
 class SkillParams:
@@ -90,7 +91,7 @@ class Skill(abc.ABC):
         """
         p = self.resolve_params(params)
         if not has_trace(lift):
-            return SkillPlan.failed("invalid_output", (*self.flags_without_trace(lift, p), "trace_too_short"))
+            return SkillPlan.failed(Failure.INVALID_OUTPUT, (*self.flags_without_trace(lift, p), "trace_too_short"))
         return self.plan_with(lift, p, robot)
 
     def flags_without_trace(self, lift: LiftResult, p: SkillParams) -> tuple[str, ...]:

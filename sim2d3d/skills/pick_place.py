@@ -35,6 +35,7 @@ from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
+from sim2d3d.results import Failure
 
 OPEN, CLOSED = 1.0, 0.0
 MODES = ("place", "insert")
@@ -152,15 +153,15 @@ class PickPlaceSkill(Skill):
                                      min_height_m=p.min_object_height_m)
         flags = obj.flags
         if not obj.found:
-            return SkillPlan.failed("invalid_output", flags)
+            return SkillPlan.failed(Failure.INVALID_OUTPUT, flags)
         geom = grasp_geometry(obj)
         off = grasp_offset(geom.height, p)
         release = rays_to_plane(lift, geom.support_z + p.place_height_m + off)[-1]
         vias = rays_to_plane(lift, geom.support_z + p.carry_height_m)[1:-1]
         if not (np.all(np.isfinite(release)) and np.all(np.isfinite(vias))):
-            return SkillPlan.failed("unreachable", (*flags, "ray_misses_plane"))
+            return SkillPlan.failed(Failure.UNREACHABLE, (*flags, "ray_misses_plane"))
         plan, world = pick_place_plan(geom, vias[:, :2], release[:2], p, retreat_world=robot.retreat_position)
-        return SkillPlan(plan, world, tuple(flags), "none")
+        return SkillPlan(plan, world, tuple(flags), Failure.NONE)
 
 
 register(PickPlaceSkill())

@@ -23,6 +23,7 @@ from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat
 from sim2d3d.lift.depth import LiftResult
 from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
+from sim2d3d.results import Failure
 
 CLOSED = 0.0
 
@@ -96,11 +97,11 @@ class PressSkill(Skill):
         cap = estimate_cap(lift, p)
         flags = list(cap.flags)
         if not cap.found:
-            return SkillPlan.failed("invalid_output", flags)
+            return SkillPlan.failed(Failure.INVALID_OUTPUT, flags)
         xy, top_z = cap.centre_xy, cap.top_z
         zs = heights_on_vertical(lift, xy)
         if not np.any(np.isfinite(zs)):
-            return SkillPlan.failed("unreachable", (*flags, "trace_not_liftable"))
+            return SkillPlan.failed(Failure.UNREACHABLE, (*flags, "trace_not_liftable"))
         tip_z = float(np.nanmin(zs)) - p.fingertip_below_tcp_m  # deepest fingertip height
         if tip_z >= top_z:
             flags.append("trace_no_press")
@@ -109,7 +110,7 @@ class PressSkill(Skill):
             tip_z = top_z - p.max_press_m
         tip_z = min(tip_z, top_z + p.approach_height_m)
         plan, world = press_plan(xy, top_z, tip_z + p.fingertip_below_tcp_m, p, retreat_world=robot.retreat_position)
-        return SkillPlan(plan, world, tuple(flags), "none")
+        return SkillPlan(plan, world, tuple(flags), Failure.NONE)
 
 
 register(PressSkill())

@@ -31,6 +31,7 @@ from sim2d3d.execute.plan import Plan, Waypoint, mat_to_quat, quat_angle, top_do
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
+from sim2d3d.results import Failure
 
 OPEN, CLOSED = 1.0, 0.0
 
@@ -164,11 +165,11 @@ class PullSkill(Skill):
     def plan_with(self, lift: LiftResult, p: PullParams, robot) -> SkillPlan:
         top = handle_top_z(lift)
         if not np.isfinite(top):
-            return SkillPlan.failed("invalid_output", ("no_handle_in_box",))
+            return SkillPlan.failed(Failure.INVALID_OUTPUT, ("no_handle_in_box",))
         z = top - p.grasp_below_top_m
         pts = rays_to_plane(lift, z)
         if len(pts) < 2 or not np.all(np.isfinite(pts)):
-            return SkillPlan.failed("unreachable", ("ray_misses_plane",))
+            return SkillPlan.failed(Failure.UNREACHABLE, ("ray_misses_plane",))
         path, tang, kind = pull_path(pts, p)
         flags = [f"pull_{kind}"]
         if kind == "none":  # no motion asked: grasp and let go (a do-nothing answer)
@@ -176,7 +177,7 @@ class PullSkill(Skill):
             tang /= max(np.linalg.norm(tang), 1e-9)
             flags.append("no_pull_direction")
         plan = pull_plan(path, tang, p, retreat_world=robot.retreat_position)
-        return SkillPlan(plan, path, tuple(flags), "none")
+        return SkillPlan(plan, path, tuple(flags), Failure.NONE)
 
 
 register(PullSkill())

@@ -27,6 +27,7 @@ from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
+from sim2d3d.results import Failure
 
 CLOSED = 0.0
 
@@ -110,7 +111,7 @@ class PushSkill(Skill):
         path = rays_to_plane(lift, support + p.push_height_m)
         first, last = path[0, :2], path[-1, :2]
         if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))):
-            return SkillPlan.failed("unreachable", ("ray_misses_table",))
+            return SkillPlan.failed(Failure.UNREACHABLE, ("ray_misses_table",))
         flags = list(obj.flags)
         if not obj.found:  # nothing seen in the box: push along the trace as drawn
             center, top_z, half = first + 0.0, support + 0.05, p.default_half_extent_m
@@ -125,7 +126,7 @@ class PushSkill(Skill):
             z_over = top_z + p.approach_clearance_m
             plan = (Waypoint(np.array([*first, z_over]), q, CLOSED, p.move_speed, 0.2),
                     retreat(robot.retreat_position, q, CLOSED, p.move_speed))
-            return SkillPlan(plan, np.array([[*first, z_over]]), tuple(flags), "none")
+            return SkillPlan(plan, np.array([[*first, z_over]]), tuple(flags), Failure.NONE)
         d = d / np.linalg.norm(d)
         if obj.found:
             half = half_extent_along(obj.axes_var, obj.axes_xy, d)
@@ -135,7 +136,7 @@ class PushSkill(Skill):
         if np.dot(last - start, d) <= 0:
             flags.append("trace_ends_behind_object")
         plan, world = push_plan(start, last, top_z, support, p, retreat_world=robot.retreat_position)
-        return SkillPlan(plan, world, tuple(flags), "none")
+        return SkillPlan(plan, world, tuple(flags), Failure.NONE)
 
 
 register(PushSkill())

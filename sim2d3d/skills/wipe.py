@@ -10,6 +10,7 @@ from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat
 from sim2d3d.lift.depth import LiftResult, rays_to_plane
 from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
+from sim2d3d.results import Failure
 
 OPEN, CLOSED = 1.0, 0.0
 
@@ -102,9 +103,9 @@ class WipeSkill(Skill):
             geom = WipeGeometry(path[0, :2], geom.yaw, geom.object_height, geom.support_z)
         path_xy = path[1:, :2]
         if not np.all(np.isfinite(path_xy)) or not np.all(np.isfinite(geom.grasp_xy)):
-            return SkillPlan.failed("unreachable", (*flags, "ray_misses_table"))
+            return SkillPlan.failed(Failure.UNREACHABLE, (*flags, "ray_misses_table"))
         plan, world = wipe_plan(geom, path_xy, p, retreat_world=robot.retreat_position)
-        return SkillPlan(plan, world, tuple(flags), "none")
+        return SkillPlan(plan, world, tuple(flags), Failure.NONE)
 
 
 register(WipeSkill())
