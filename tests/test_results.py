@@ -79,3 +79,9 @@ def test_episode_id_parse(text, expected):
 def test_episode_id_rejects(bad):
     with pytest.raises(ValueError, match="scene/seed"):
         EpisodeId.parse(bad)
+
+
+def test_partial_nested_records_of_older_files_load():
+    r = EpisodeResult.from_dict({"scene": "wipe_table", "seed": 0, "parse": {"failure": "empty"},
+                                 "execution": {"status": "ok"}})
+    assert r.parse.failure == "empty" and r.parse.failures == () and r.execution.n_ik_solves == 0

@@ -26,9 +26,9 @@ SCHEMA = 1
 class ParseInfo(NamedTuple):
     """What the parser made of the answer: its category, every problem it saw, the convention read."""
 
-    failure: str
-    failures: tuple[str, ...]
-    convention: str
+    failure: str = "none"
+    failures: tuple[str, ...] = ()
+    convention: str = ""
 
 
 class Geometry2D(NamedTuple):
@@ -43,9 +43,9 @@ class ExecutionInfo(NamedTuple):
     """How the executed plan went: the controller's status and its step counts."""
 
     status: str
-    sim_time_s: float
-    n_ik_solves: int
-    n_physics_steps: int
+    sim_time_s: float = 0.0
+    n_ik_solves: int = 0
+    n_physics_steps: int = 0
 
 
 def _nested(cls, value):
