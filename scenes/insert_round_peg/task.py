@@ -20,7 +20,7 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as pick_place
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import touches_robot
 
@@ -96,25 +96,18 @@ def _slot(body, name: str, shape: str, cy: float, c: InsertRoundPegConfig, rgba)
                   rgba=[0.08, 0.08, 0.09, 1], group=1, contype=0, conaffinity=0)
 
 
-class InsertRoundPeg(Task):
-    name = "insert_round_peg"
-    skill = "pick_place"
-    camera = "front"
+class InsertRoundPeg(Task, name="insert_round_peg", skill="pick_place",
+                     config=InsertRoundPegConfig, state=InsertRoundPegState):
 
-    config_class = InsertRoundPegConfig
-    state_class = InsertRoundPegState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        peg_color, decoy_color, board_color = palette.pick(rng, c.colors, k=3)
-        side = 1.0 if rng.random() < 0.5 else -1.0
-        r, h = u(c.peg_radius), u(c.peg_height)
-        peg_xy = np.array([u(c.peg_x), side * u(c.peg_abs_y)])
-        board_xy = np.array([u(c.board_x), -side * u(c.board_y)])
-        board_yaw = u(c.board_yaw)
-        order = [SLOTS[i] for i in rng.permutation(3)]
+        peg_color, decoy_color, board_color = palette.pick(draw.rng, c.colors, k=3)
+        side = draw.sign()
+        r, h = draw.uniform(c.peg_radius), draw.uniform(c.peg_height)
+        peg_xy = np.array([draw.uniform(c.peg_x), side * draw.uniform(c.peg_abs_y)])
+        board_xy = np.array([draw.uniform(c.board_x), -side * draw.uniform(c.board_y)])
+        board_yaw = draw.uniform(c.board_yaw)
+        order = [SLOTS[i] for i in draw.rng.permutation(3)]
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         peg = spec.worldbody.add_body(name="peg", pos=[*peg_xy, TABLE_TOP_Z + h / 2])
         peg.add_freejoint(name="peg_free")
@@ -131,7 +124,7 @@ class InsertRoundPeg(Task):
             slot_xy[shape] = board_xy + R @ np.array([0.0, cy])
         keep = [Keepout(*peg_xy, 0.08), Keepout(*board_xy, 0.2)] + segment_keepouts(peg_xy, slot_xy["round"], 0.07)
         for _ in range(200):  # decoy: a square block of another colour
-            dxy = np.array([u((0.33, 0.5)), u((-0.3, 0.3))])
+            dxy = np.array([draw.uniform((0.33, 0.5)), draw.uniform((-0.3, 0.3))])
             if all(np.hypot(*(dxy - [o.x, o.y])) > o.radius + 0.03 for o in keep):
                 break
         dec = spec.worldbody.add_body(name="decoy_square", pos=[*dxy, TABLE_TOP_Z + 0.03],
@@ -140,9 +133,9 @@ class InsertRoundPeg(Task):
         dec.add_geom(name="decoy_square", type=G.mjGEOM_BOX, size=[0.017, 0.017, 0.03], mass=0.06,
                      rgba=palette.rgba(decoy_color), group=0)
         keep.append(Keepout(*dxy, 0.04))
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors,
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors,
                                       exclude_colors=(peg_color, decoy_color))
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         return Episode(
             task_name=self.name, seed=seed, instruction=c.instruction.format(shape="round"),
             model=model, data=data, robot=robot, camera=self.camera,

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.skills.pull import PullParams, pull_plan
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.cabinet import CabinetSpec, HandleSpec, add_carcass, add_door
 from sim2d3d.tasks.distractors import Keepout, add_distractors
 
@@ -66,40 +66,32 @@ class OpenDoorState(TaskState):
     joint: str
 
 
-class OpenDoor(Task):
-    name = "open_door"
-    skill = "pull"
-    camera = "front"
+class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, state=OpenDoorState):
 
-    config_class = OpenDoorConfig
-    state_class = OpenDoorState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
         cab = CabinetSpec(
-            pos_xy=(u(c.front_x), u(c.front_y)),
-            front_yaw_rad=u(c.front_yaw),
-            width=u(c.width),
-            depth=u(c.depth),
-            height=u(c.height),
-            plinth=u(c.plinth),
-            carcass_rgba=CARCASS_RGBA[int(rng.integers(len(CARCASS_RGBA)))],
-            front_rgba=FRONT_RGBA[int(rng.integers(len(FRONT_RGBA)))],
+            pos_xy=(draw.uniform(c.front_x), draw.uniform(c.front_y)),
+            front_yaw_rad=draw.uniform(c.front_yaw),
+            width=draw.uniform(c.width),
+            depth=draw.uniform(c.depth),
+            height=draw.uniform(c.height),
+            plinth=draw.uniform(c.plinth),
+            carcass_rgba=draw.choice(CARCASS_RGBA),
+            front_rgba=draw.choice(FRONT_RGBA),
         )
-        handle = HandleSpec(length=u(c.handle_length), radius=u(c.handle_radius), standoff=u(c.handle_standoff),
-                            rgba=HANDLE_RGBA[int(rng.integers(len(HANDLE_RGBA)))])
+        handle = HandleSpec(length=draw.uniform(c.handle_length), radius=draw.uniform(c.handle_radius),
+                            standoff=draw.uniform(c.handle_standoff), rgba=draw.choice(HANDLE_RGBA))
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         body = add_carcass(spec, cab)
-        door = add_door(body, cab, handle, "door", c.max_angle_rad, handle_inset=u(c.handle_inset))
+        door = add_door(body, cab, handle, "door", c.max_angle_rad, handle_inset=draw.uniform(c.handle_inset))
         hinge_w = cab.to_world(door["hinge_local"])
         reach = float(np.hypot(*door["handle_in_door"][:2]))
         centre = cab.to_world([0, -cab.depth / 2, 0])[:2]
         keep = [Keepout(*centre, float(np.hypot(cab.width, cab.depth)) / 2 + 0.03),
                 Keepout(*hinge_w[:2], reach + 0.12)]
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors)
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         return Episode(
             task_name=self.name,
             seed=seed,

@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.skills.pull import PullParams, pull_plan
-from sim2d3d.tasks.base import Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.cabinet import CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 
@@ -78,38 +78,30 @@ class OpenDrawerState(TaskState):
     joints: Mapping[str, str]
 
 
-class OpenDrawer(Task):
-    name = "open_drawer"
-    skill = "pull"
-    camera = "front"
+class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig, state=OpenDrawerState):
 
-    config_class = OpenDrawerConfig
-    state_class = OpenDrawerState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        layout = c.layouts[int(rng.integers(len(c.layouts)))]
+        layout = draw.choice(c.layouts)
         names = LAYOUTS[layout]
-        which = names[int(rng.integers(len(names)))]
-        dh = u(getattr(c, f"{layout}_drawer_height"))
-        plinth = u(c.plinth)
+        which = draw.choice(names)
+        dh = draw.uniform(getattr(c, f"{layout}_drawer_height"))
+        plinth = draw.uniform(c.plinth)
         row = layout.startswith("row")
-        width = u(c.row_width if row else c.stack_width)
+        width = draw.uniform(c.row_width if row else c.stack_width)
         height = plinth + dh * (1 if row else len(names)) + 0.012
         cab = CabinetSpec(
-            pos_xy=(u(c.front_x), u(c.front_y)),
-            front_yaw_rad=u(c.front_yaw),
+            pos_xy=(draw.uniform(c.front_x), draw.uniform(c.front_y)),
+            front_yaw_rad=draw.uniform(c.front_yaw),
             width=width,
-            depth=u(c.depth),
+            depth=draw.uniform(c.depth),
             height=height,
             plinth=plinth,
-            carcass_rgba=CARCASS_RGBA[int(rng.integers(len(CARCASS_RGBA)))],
-            front_rgba=FRONT_RGBA[int(rng.integers(len(FRONT_RGBA)))],
+            carcass_rgba=draw.choice(CARCASS_RGBA),
+            front_rgba=draw.choice(FRONT_RGBA),
         )
-        handle = HandleSpec(length=u(c.handle_length), radius=u(c.handle_radius), standoff=u(c.handle_standoff),
-                            rgba=HANDLE_RGBA[int(rng.integers(len(HANDLE_RGBA)))])
+        handle = HandleSpec(length=draw.uniform(c.handle_length), radius=draw.uniform(c.handle_radius),
+                            standoff=draw.uniform(c.handle_standoff), rgba=draw.choice(HANDLE_RGBA))
         inner_w = width - 2 * 0.012
         if row:
             w = inner_w / len(names)
@@ -127,8 +119,8 @@ class OpenDrawer(Task):
         centre = cab.to_world([0, -cab.depth / 2, 0])[:2]
         keep = [Keepout(*centre, float(np.hypot(width, cab.depth)) / 2 + 0.03)]
         keep += segment_keepouts(handle_w[:2], handle_w[:2] + 0.32 * n[:2], 0.13)
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors)
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         target = drawers[which]
         return Episode(
             task_name=self.name,
@@ -154,9 +146,6 @@ class OpenDrawer(Task):
         path = np.vstack([start, start + c.pull_fraction * c.travel * n])
         plan = pull_plan(path, np.vstack([n, n]), p, retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=path)
-
-    def skill_params(self, episode: Episode) -> dict:
-        return {}
 
     def _openings(self, episode: Episode) -> dict:
         m, d = episode.model, episode.data

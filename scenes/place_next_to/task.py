@@ -22,7 +22,7 @@ import numpy as np
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.skills.pick_place import GraspGeometry, PickPlaceParams
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_bowl, touches_robot
 
@@ -142,31 +142,23 @@ def rect_distance(p_xy, center_xy, yaw: float, half) -> float:
     return float(np.linalg.norm(np.maximum(np.abs(local) - np.asarray(half), 0.0)))
 
 
-class PlaceNextTo(Task):
-    name = "place_next_to"
-    skill = "pick_place"
-    camera = "front"
+class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNextToConfig, state=PlaceNextToState):
 
-    config_class = PlaceNextToConfig
-    state_class = PlaceNextToState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        kind = c.objects[int(rng.integers(len(c.objects)))]
-        target = c.targets[int(rng.integers(len(c.targets)))]
-        decoy = c.targets[int(rng.integers(len(c.targets)))]
-        target_color, decoy_color = palette.pick(rng, c.target_colors, k=2)
-        side = 1.0 if rng.random() < 0.5 else -1.0
-        obj_xy = np.array([u(c.object_x), side * u(c.object_abs_y)])
-        obj_yaw = u(c.grasp_yaw) + (np.pi / 2 if kind in ("corn", "carrot") else 0.0)
+        kind = draw.choice(c.objects)
+        target = draw.choice(c.targets)
+        decoy = draw.choice(c.targets)
+        target_color, decoy_color = palette.pick(draw.rng, c.target_colors, k=2)
+        side = draw.sign()
+        obj_xy = np.array([draw.uniform(c.object_x), side * draw.uniform(c.object_abs_y)])
+        obj_yaw = draw.uniform(c.grasp_yaw) + (np.pi / 2 if kind in ("corn", "carrot") else 0.0)
         r_t = TARGET_RADIUS_M[target]
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        obj = _add_object(spec, kind, rng, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
+        obj = _add_object(spec, kind, draw.rng, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
         best = -np.inf
         for _ in range(200):  # the object starts clearly not next to the target
-            xy = np.array([u(c.target_x), -side * u(c.target_y)])
+            xy = np.array([draw.uniform(c.target_x), -side * draw.uniform(c.target_y)])
             gap = rect_distance(xy, obj_xy, obj_yaw, obj["foot_half"]) - r_t
             if gap > best:
                 best, tgt_xy = gap, xy
@@ -174,7 +166,7 @@ class PlaceNextTo(Task):
                 break
         # decoy: beyond the target, on the far side from the object, clear of the placing area
         r_d = TARGET_RADIUS_M[decoy]
-        decoy_xy = np.array([u((0.42, 0.62)), tgt_xy[1] - side * (r_t + r_d + u((0.06, 0.1)))])
+        decoy_xy = np.array([draw.uniform((0.42, 0.62)), tgt_xy[1] - side * (r_t + r_d + draw.uniform((0.06, 0.1)))])
         _add_target(spec, target, "target", tgt_xy, palette.rgba(target_color))
         _add_target(spec, decoy, "decoy", decoy_xy, palette.rgba(decoy_color))
 
@@ -184,9 +176,10 @@ class PlaceNextTo(Task):
         keep = [Keepout(*obj_xy, 0.11), Keepout(*tgt_xy, r_t + 0.05), Keepout(*decoy_xy, r_d + 0.04),
                 Keepout(*place_xy, 0.1)]
         keep += segment_keepouts(obj_xy, place_xy, 0.08)
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=(target_color, decoy_color))
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors,
+                                      exclude_colors=(target_color, decoy_color))
         state = dataclasses.replace(state, distractors=distractors)
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         geoms = tuple(model.geom(n).id for n in ("object", "object_husk", "object_leaves", "object_lid")
                       if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) >= 0)
         return Episode(

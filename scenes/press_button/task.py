@@ -17,7 +17,7 @@ import numpy as np
 
 from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors
 
 HERE = Path(__file__).resolve().parent
@@ -74,27 +74,19 @@ class PressButtonState(TaskState):
     max_travel: MaxTravel
 
 
-class PressButton(Task):
-    name = "press_button"
-    skill = "press"
-    camera = "front"
+class PressButton(Task, name="press_button", skill="press", config=PressButtonConfig, state=PressButtonState):
 
-    config_class = PressButtonConfig
-    state_class = PressButtonState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        n = int(rng.integers(c.n_buttons[0], c.n_buttons[1] + 1))
-        colors = palette.pick(rng, c.colors, k=n)
-        target = int(rng.integers(n))
-        xy = np.array([u(c.panel_x), u(c.panel_y)])
-        yaw = u(c.panel_yaw)
-        h = u(c.panel_height)
-        spacing, radius = u(c.spacing), u(c.button_radius)
+        n = int(draw.rng.integers(c.n_buttons[0], c.n_buttons[1] + 1))
+        colors = palette.pick(draw.rng, c.colors, k=n)
+        target = int(draw.rng.integers(n))
+        xy = np.array([draw.uniform(c.panel_x), draw.uniform(c.panel_y)])
+        yaw = draw.uniform(c.panel_yaw)
+        h = draw.uniform(c.panel_height)
+        spacing, radius = draw.uniform(c.spacing), draw.uniform(c.button_radius)
         half_len = n * spacing / 2 + 0.01
-        shade = u(c.panel_shade)
+        shade = draw.uniform(c.panel_shade)
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         panel = spec.worldbody.add_body(name="panel", pos=[*xy, TABLE_TOP_Z],
@@ -114,8 +106,8 @@ class PressButton(Task):
                        pos=[0, 0, c.protrusion_m - cap_half], rgba=palette.rgba(col), mass=0.015, group=0)
             spec.add_exclude(bodyname1="panel", bodyname2=f"button{k}")  # the cap slides into its hole
         keep = [Keepout(*xy, half_len + 0.07)]
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=colors)
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=colors)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
 
         qadr = np.array([model.joint(f"button{k}_slide").qposadr[0] for k in range(n)])
         return Episode(
@@ -143,9 +135,6 @@ class PressButton(Task):
         plan, trace = press_plan(base[:2].copy(), top_z, top_z - c.expert_press_m + p.fingertip_below_tcp_m, p,
                                  retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
-
-    def skill_params(self, episode: Episode) -> dict:
-        return {}
 
     def on_control_step(self, episode: Episode) -> None:
         episode.state.max_travel.update(episode.data)

@@ -15,7 +15,7 @@ import numpy as np
 
 from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_xy
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 
 HERE = Path(__file__).resolve().parent
@@ -61,13 +61,7 @@ class PushToTargetState(TaskState):
     block_body: int
 
 
-class PushToTarget(Task):
-    name = "push_to_target"
-    skill = "push"
-    camera = "front"
-
-    config_class = PushToTargetConfig
-    state_class = PushToTargetState
+class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTargetConfig, state=PushToTargetState):
 
     def __init__(self, config: PushToTargetConfig | None = None):
         super().__init__(config)
@@ -103,17 +97,15 @@ class PushToTarget(Task):
                 placed.append(p)
         return placed
 
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        n_dec = int(rng.integers(c.n_decoys[0], c.n_decoys[1] + 1))
-        color, target_color, *decoy_colors = palette.pick(rng, c.colors, k=2 + n_dec)
-        size = np.array([u(c.block_size_xy), u(c.block_size_xy), u(c.block_height)])
-        block_xy, push_ang, target_xy = self._layout(rng, size[0] / 2)
-        yaw = push_ang + u(c.block_yaw_off)  # block local x roughly along the push
-        radius = u(c.mark_radius)
-        decoys = self._decoys(rng, n_dec, block_xy, target_xy, radius)
+        n_dec = int(draw.rng.integers(c.n_decoys[0], c.n_decoys[1] + 1))
+        color, target_color, *decoy_colors = palette.pick(draw.rng, c.colors, k=2 + n_dec)
+        size = np.array([draw.uniform(c.block_size_xy), draw.uniform(c.block_size_xy), draw.uniform(c.block_height)])
+        block_xy, push_ang, target_xy = self._layout(draw.rng, size[0] / 2)
+        yaw = push_ang + draw.uniform(c.block_yaw_off)  # block local x roughly along the push
+        radius = draw.uniform(c.mark_radius)
+        decoys = self._decoys(draw.rng, n_dec, block_xy, target_xy, radius)
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         body = spec.worldbody.add_body(name="block", pos=[*block_xy, TABLE_TOP_Z + size[2] / 2],
@@ -134,8 +126,8 @@ class PushToTarget(Task):
         keep += [Keepout(*xy, radius + 0.03) for xy in decoys]
         keep += segment_keepouts(block_xy - 0.06 * d, target_xy + 0.03 * d, 0.08)
         used = (color, target_color, *decoy_colors[: len(decoys)])
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=used)
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=used)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
 
         return Episode(
             task_name=self.name,
@@ -163,9 +155,6 @@ class PushToTarget(Task):
         plan, trace = push_plan(start, end, TABLE_TOP_Z + float(s.block_size[2]), TABLE_TOP_Z, p,
                                 retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace)
-
-    def skill_params(self, episode: Episode) -> dict:
-        return {}
 
     def _block_xy(self, episode: Episode) -> np.ndarray:
         return episode.data.xpos[episode.state.block_body, :2].copy()

@@ -16,7 +16,7 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as pick_place
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_block, add_bowl, touches_robot
 
@@ -61,45 +61,37 @@ class PutInBowlState(TaskState):
     decoys: tuple[Placed, ...]
 
 
-class PutInBowl(Task):
-    name = "put_in_bowl"
-    skill = "pick_place"
-    camera = "front"
+class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlConfig, state=PutInBowlState):
 
-    config_class = PutInBowlConfig
-    state_class = PutInBowlState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        colors = palette.pick(rng, c.colors, k=1 + c.n_decoy_blocks)
-        side = 1.0 if rng.random() < 0.5 else -1.0
-        half = np.array([u(c.block_half), u(c.block_half), u(c.block_half_height)])
-        block_xy = np.array([u(c.block_x), side * u(c.block_abs_y)])
-        block_yaw = u(c.block_yaw)
-        bowl_xy = np.array([u(c.bowl_x), -side * u(c.bowl_y)])
-        bowl_r = u(c.bowl_radius)
+        colors = palette.pick(draw.rng, c.colors, k=1 + c.n_decoy_blocks)
+        side = draw.sign()
+        half = np.array([draw.uniform(c.block_half), draw.uniform(c.block_half), draw.uniform(c.block_half_height)])
+        block_xy = np.array([draw.uniform(c.block_x), side * draw.uniform(c.block_abs_y)])
+        block_yaw = draw.uniform(c.block_yaw)
+        bowl_xy = np.array([draw.uniform(c.bowl_x), -side * draw.uniform(c.bowl_y)])
+        bowl_r = draw.uniform(c.bowl_radius)
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         add_block(spec, "block", block_xy, block_yaw, half, palette.rgba(colors[0]), c.block_mass)
-        r_floor = add_bowl(spec, "bowl", bowl_xy, c.bowl_rgba[int(rng.integers(len(c.bowl_rgba)))],
+        r_floor = add_bowl(spec, "bowl", bowl_xy, draw.choice(c.bowl_rgba),
                            bowl_r, c.bowl_height)
         keep = [Keepout(*block_xy, 0.09), Keepout(*bowl_xy, bowl_r + 0.06)]
         keep += segment_keepouts(block_xy, bowl_xy, 0.07)
         decoys = []
         for k, col in enumerate(colors[1:]):  # decoy blocks: same shape, other colours
             for _ in range(200):
-                xy = np.array([u((0.33, 0.66)), u((-0.3, 0.3))])
+                xy = np.array([draw.uniform((0.33, 0.66)), draw.uniform((-0.3, 0.3))])
                 if all(np.hypot(*(xy - [o.x, o.y])) > o.radius + 0.035 for o in keep):
                     break
             else:
                 continue
-            dh = np.array([u(c.block_half), u(c.block_half), u(c.block_half_height)])
-            add_block(spec, f"decoy_block{k}", xy, u((-0.8, 0.8)), dh, palette.rgba(col), c.block_mass)
+            dh = np.array([draw.uniform(c.block_half), draw.uniform(c.block_half), draw.uniform(c.block_half_height)])
+            add_block(spec, f"decoy_block{k}", xy, draw.uniform((-0.8, 0.8)), dh, palette.rgba(col), c.block_mass)
             keep.append(Keepout(*xy, 0.04))
             decoys.append(Placed(f"decoy_block{k}", "box", col, tuple(xy.round(4).tolist())))
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=tuple(colors))
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=tuple(colors))
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         return Episode(
             task_name=self.name, seed=seed, instruction=c.instruction.format(color=colors[0]),
             model=model, data=data, robot=robot, camera=self.camera,

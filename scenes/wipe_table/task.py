@@ -14,7 +14,7 @@ import numpy as np
 
 from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_block
 from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
@@ -55,27 +55,19 @@ class WipeTableState(TaskState):
     tracker: StainTracker
 
 
-class WipeTable(Task):
-    name = "wipe_table"
-    skill = "wipe"
-    camera = "front"
+class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, state=WipeTableState):
 
-    config_class = WipeTableConfig
-    state_class = WipeTableState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        color = palette.pick(rng, c.colors)[0]
-        size = np.array([u(c.towel_size_x), u(c.towel_size_y), u(c.towel_height)])
-        side = 1.0 if rng.random() < 0.5 else -1.0
-        towel_xy = np.array([u(c.towel_x), side * u(c.towel_abs_y)])
-        towel_yaw = u(c.towel_yaw)
+        color = palette.pick(draw.rng, c.colors)[0]
+        size = np.array([draw.uniform(c.towel_size_x), draw.uniform(c.towel_size_y), draw.uniform(c.towel_height)])
+        side = draw.sign()
+        towel_xy = np.array([draw.uniform(c.towel_x), side * draw.uniform(c.towel_abs_y)])
+        towel_yaw = draw.uniform(c.towel_yaw)
         stain = StainShape(
-            center_xy=(u(c.stain_x), u(c.stain_y) - side * 0.02),
-            semi_axes=(u(c.stain_semi_x), u(c.stain_semi_y)),
-            phases=tuple(float(p) for p in rng.uniform(0, 2 * np.pi, 3)),
+            center_xy=(draw.uniform(c.stain_x), draw.uniform(c.stain_y) - side * 0.02),
+            semi_axes=(draw.uniform(c.stain_semi_x), draw.uniform(c.stain_semi_y)),
+            phases=tuple(float(p) for p in draw.rng.uniform(0, 2 * np.pi, 3)),
         )
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
@@ -83,8 +75,8 @@ class WipeTable(Task):
         add_stain(spec, stain, c.stain_rgba, TABLE_TOP_Z)
         keep = [Keepout(*towel_xy, 0.1), Keepout(*stain.center_xy, float(np.hypot(*stain.semi_axes)) + 0.08)]
         keep += segment_keepouts(towel_xy, stain.center_xy, 0.09)
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=(color,))
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=(color,))
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
 
         towel_geom = model.geom("towel").id
         tracker = StainTracker(model, towel_geom, model.geom("table_top").id)
@@ -113,9 +105,6 @@ class WipeTable(Task):
         path_xy = stroke_path(s.stain, s.towel_size, s.towel_yaw, s.towel_xy)
         plan, trace_world = wipe_plan(geom, path_xy, retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace_world)
-
-    def skill_params(self, episode: Episode) -> dict:
-        return {}
 
     def on_control_step(self, episode: Episode) -> None:
         episode.state.tracker.update(episode.data)

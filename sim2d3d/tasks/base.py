@@ -9,7 +9,7 @@ from __future__ import annotations
 import abc
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any, Mapping, NamedTuple
+from typing import Any, Mapping, NamedTuple, Sequence
 
 import mujoco
 import numpy as np
@@ -18,6 +18,9 @@ from sim2d3d.execute.plan import Plan
 
 TABLE_TOP_Z = 0.0
 """Height of the table surface in the world frame [m]; every scene shares it."""
+
+CAMERAS = ("front",)
+"""The cameras every scene has (the fixed views of assets/tabletop/tabletop.xml); a task renders one."""
 
 
 @dataclass(frozen=True)
@@ -103,12 +106,42 @@ class Episode:
     attributes: dict = field(default_factory=dict)  # e.g. {"color": "yellow"}
 
 
-class Task(abc.ABC):
-    """A registered scene. Subclasses live in `scenes/<name>/task.py` next to their MJCF.
+class Draw:
+    """The seeded random draws of one episode; a scene makes them all, in a fixed order, from here.
 
-    `config_class` is the task's config, a `TaskConfig` subclass (instruction template, palette,
-    randomization ranges, thresholds), and `state_class` the `TaskState` subclass its `build`
-    returns in `Episode.state`; both are defined next to it.
+    `rng` is the generator itself (for helpers that take one); each method is one call on it, a
+    short form of a draw scenes make often.
+    """
+
+    __slots__ = ("rng",)
+
+    def __init__(self, rng: np.random.Generator):
+        self.rng = rng
+
+    def uniform(self, lo_hi: tuple[float, float]) -> float:
+        """One uniform draw in [lo, hi) from a config range."""
+        return float(self.rng.uniform(*lo_hi))
+
+    def choice(self, options: Sequence):
+        """One of `options`, each equally likely."""
+        return options[int(self.rng.integers(len(options)))]
+
+    def sign(self) -> float:
+        """+1.0 or -1.0, equally likely (e.g. which side of the table)."""
+        return 1.0 if self.rng.random() < 0.5 else -1.0
+
+
+class Task(abc.ABC):
+    """A registered scene. Subclasses live in `scenes/<name>/task.py` next to their MJCF and declare
+    themselves with class keywords, checked when the class is made:
+
+        class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, state=WipeTableState):
+
+    `skill` names a registered skill, `config` is the task's config, a `TaskConfig` subclass
+    (instruction template, palette, randomization ranges, thresholds), `state` the frozen `TaskState`
+    subclass its episodes carry in `Episode.state`, and `camera` (default "front") one of `CAMERAS`.
+    They are read back as the class attributes `name`, `skill`, `camera`, `config_class` and
+    `state_class`. A subclass without a `name` is an intermediate base, not a task.
     """
 
     name: str = ""
@@ -117,11 +150,21 @@ class Task(abc.ABC):
     config_class: type[TaskConfig] | None = None
     state_class: type[TaskState] | None = None
 
+    def __init_subclass__(cls, *, name: str | None = None, skill: str | None = None,
+                          config: type[TaskConfig] | None = None, state: type[TaskState] | None = None,
+                          camera: str | None = None, **kwargs):
+        super().__init_subclass__(**kwargs)
+        declared = {"name": name, "skill": skill, "camera": camera, "config_class": config, "state_class": state}
+        for attr, value in declared.items():
+            if value is not None:
+                setattr(cls, attr, value)
+        if cls.name:
+            _check_declaration(cls)
+
     def __init__(self, config: TaskConfig | None = None):
-        for attr, base in (("config_class", TaskConfig), ("state_class", TaskState)):
-            cls = getattr(self, attr)
-            if not (isinstance(cls, type) and issubclass(cls, base)):
-                raise TypeError(f"{type(self).__name__}.{attr} must be a {base.__name__} subclass, got {cls!r}")
+        if not self.name:
+            raise TypeError(f"{type(self).__name__} is not a task: declare it with class {type(self).__name__}"
+                            "(Task, name=..., skill=..., config=..., state=...)")
         config = config if config is not None else self.config_class()
         if not isinstance(config, self.config_class):
             raise TypeError(f"{type(self).__name__} needs a {self.config_class.__name__}, got {type(config).__name__}")
@@ -139,17 +182,21 @@ class Task(abc.ABC):
             jitter_camera(spec, self.camera, rng)
         return compose_with_robot(spec, robot_kind, robot_path)
 
-    @abc.abstractmethod
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
-        """Compile a seeded instance with the robot at home."""
+        """Compile a seeded instance with the robot at home: `make_episode` with this seed's draws."""
+        return self.make_episode(Draw(rng_for(self.name, seed)), seed, robot_kind, robot_path)
+
+    @abc.abstractmethod
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+        """The scene's seeded instance: every random choice comes from `draw`, in a fixed order."""
 
     @abc.abstractmethod
     def expert(self, episode: Episode) -> Expert:
         """A TCP plan from privileged state that solves the task, and the path its trace shows."""
 
-    @abc.abstractmethod
     def skill_params(self, episode: Episode) -> dict:
-        """Parameters the task's skill needs beyond the lifted answer (non-privileged)."""
+        """Parameters the task's skill needs beyond the lifted answer (non-privileged); none by default."""
+        return {}
 
     def on_control_step(self, episode: Episode) -> None:
         """Called after each control step (e.g. to erase wiped stain)."""
@@ -162,6 +209,27 @@ class Task(abc.ABC):
     def horizon_s(self) -> float:
         """Simulated-time budget for one episode [s] (the config's `horizon_s`)."""
         return float(self.config.horizon_s)
+
+
+def _check_declaration(cls: type[Task]) -> None:
+    """Raises TypeError/ValueError, naming the valid choices, unless `cls` declares a usable task."""
+    from sim2d3d.skills.base import get_skill
+
+    where = f"task {cls.__name__} ({cls.name!r})"
+    if not (isinstance(cls.name, str) and cls.name.isidentifier()):
+        raise ValueError(f"{where}: name must be an identifier (its scenes/ folder name), got {cls.name!r}")
+    try:
+        get_skill(cls.skill)
+    except ValueError as e:
+        raise ValueError(f"{where}: {e}") from None
+    if cls.camera not in CAMERAS:
+        raise ValueError(f"{where}: camera {cls.camera!r} not one of {CAMERAS}")
+    for key, cls_attr, base in (("config", "config_class", TaskConfig), ("state", "state_class", TaskState)):
+        value = getattr(cls, cls_attr)
+        if not (isinstance(value, type) and issubclass(value, base)):
+            raise TypeError(f"{where}: {key} must be a {base.__name__} subclass, got {value!r}")
+    if not cls.state_class.__dataclass_params__.frozen or "__dataclass_fields__" not in vars(cls.state_class):
+        raise TypeError(f"{where}: state {cls.state_class.__name__} must be a @dataclass(frozen=True, kw_only=True)")
 
 
 def rng_for(task_name: str, seed: int) -> np.random.Generator:
