@@ -136,9 +136,8 @@ class InsertRoundPeg(Task, name="insert_round_peg", skill="pick_place",
         distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors,
                                       exclude_colors=(peg_color, decoy_color))
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        return Episode(
-            task_name=self.name, seed=seed, instruction=c.instruction.format(shape="round"),
-            model=model, data=data, robot=robot, camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction.format(shape="round"),
             affordance_geom_ids=(model.geom("peg").id,), attributes={"shape": "round"},
             state=InsertRoundPegState(peg_xy=peg_xy, peg_radius=r, peg_height=h, board_xy=board_xy,
                                       board_yaw=board_yaw, slot_order=tuple(order), slot_xy=MappingProxyType(slot_xy),

@@ -92,16 +92,9 @@ class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, stat
                 Keepout(*hinge_w[:2], reach + 0.12)]
         distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        return Episode(
-            task_name=self.name,
-            seed=seed,
-            instruction=c.instruction,
-            model=model,
-            data=data,
-            robot=robot,
-            camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction,
             affordance_geom_ids=tuple(model.geom(g).id for g in door["handle_geoms"]),
-            attributes={},
             state=OpenDoorState(cabinet=cab, handle=handle, hinge_world=hinge_w,
                                 handle_in_door=np.asarray(door["handle_in_door"], float), joint=door["joint"],
                                 distractors=distractors),

@@ -122,14 +122,8 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
         distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         target = drawers[which]
-        return Episode(
-            task_name=self.name,
-            seed=seed,
-            instruction=c.instruction.format(which=which),
-            model=model,
-            data=data,
-            robot=robot,
-            camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction.format(which=which),
             affordance_geom_ids=tuple(model.geom(g).id for g in target["handle_geoms"]),
             attributes={"which": which},
             state=OpenDrawerState(layout=layout, which=which, cabinet=cab, handle=handle,

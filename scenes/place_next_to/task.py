@@ -182,10 +182,10 @@ class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNe
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         geoms = tuple(model.geom(n).id for n in ("object", "object_husk", "object_leaves", "object_lid")
                       if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) >= 0)
-        return Episode(
-            task_name=self.name, seed=seed,
+        return self.episode(
+            seed, model, data, robot,
             instruction=c.instruction.format(object=kind, target_color=target_color, target=target),
-            model=model, data=data, robot=robot, camera=self.camera, affordance_geom_ids=geoms,
+            affordance_geom_ids=geoms,
             attributes={"object": kind, "target_color": target_color, "target": target},
             state=state,
         )

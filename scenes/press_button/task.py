@@ -110,14 +110,8 @@ class PressButton(Task, name="press_button", skill="press", config=PressButtonCo
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
 
         qadr = np.array([model.joint(f"button{k}_slide").qposadr[0] for k in range(n)])
-        return Episode(
-            task_name=self.name,
-            seed=seed,
-            instruction=c.instruction.format(color=colors[target]),
-            model=model,
-            data=data,
-            robot=robot,
-            camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction.format(color=colors[target]),
             affordance_geom_ids=(model.geom(f"button{target}").id,),
             attributes={"color": colors[target]},
             state=PressButtonState(colors=tuple(colors), target=target, panel_xy=xy, panel_yaw=yaw, panel_height=h,

@@ -129,14 +129,8 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=used)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
 
-        return Episode(
-            task_name=self.name,
-            seed=seed,
-            instruction=c.instruction.format(color=color, target_color=target_color),
-            model=model,
-            data=data,
-            robot=robot,
-            camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction.format(color=color, target_color=target_color),
             affordance_geom_ids=(model.geom("block").id,),
             attributes={"color": color, "target_color": target_color},
             state=PushToTargetState(

@@ -92,9 +92,8 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
             decoys.append(Placed(f"decoy_block{k}", "box", col, tuple(xy.round(4).tolist())))
         distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=tuple(colors))
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        return Episode(
-            task_name=self.name, seed=seed, instruction=c.instruction.format(color=colors[0]),
-            model=model, data=data, robot=robot, camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction.format(color=colors[0]),
             affordance_geom_ids=(model.geom("block").id,), attributes={"color": colors[0]},
             state=PutInBowlState(block_half=half, block_xy=block_xy, block_yaw=block_yaw, bowl_xy=bowl_xy,
                                  bowl_radius=bowl_r, bowl_floor_radius=r_floor, decoys=tuple(decoys),

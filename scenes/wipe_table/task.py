@@ -80,14 +80,8 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
 
         towel_geom = model.geom("towel").id
         tracker = StainTracker(model, towel_geom, model.geom("table_top").id)
-        return Episode(
-            task_name=self.name,
-            seed=seed,
-            instruction=c.instruction.format(color=color),
-            model=model,
-            data=data,
-            robot=robot,
-            camera=self.camera,
+        return self.episode(
+            seed, model, data, robot, instruction=c.instruction.format(color=color),
             affordance_geom_ids=(towel_geom,),
             attributes={"color": color},
             state=WipeTableState(towel_size=size, towel_xy=towel_xy, towel_yaw=towel_yaw, stain=stain,

@@ -186,6 +186,13 @@ class Task(abc.ABC):
         """Compile a seeded instance with the robot at home: `make_episode` with this seed's draws."""
         return self.make_episode(Draw(rng_for(self.name, seed)), seed, robot_kind, robot_path)
 
+    def episode(self, seed: int, model: mujoco.MjModel, data: mujoco.MjData, robot, *, instruction: str,
+                affordance_geom_ids: tuple[int, ...], state: TaskState, attributes: dict | None = None) -> Episode:
+        """An `Episode` of this task (its name and camera filled in) from what `make_episode` made."""
+        return Episode(task_name=self.name, seed=seed, instruction=instruction, model=model, data=data, robot=robot,
+                       camera=self.camera, affordance_geom_ids=affordance_geom_ids, state=state,
+                       attributes={} if attributes is None else attributes)
+
     @abc.abstractmethod
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         """The scene's seeded instance: every random choice comes from `draw`, in a fixed order."""
