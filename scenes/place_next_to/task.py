@@ -74,17 +74,17 @@ class PlaceNextToState(TaskState):
     decoy_xy: np.ndarray
 
 
-def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=()) -> dict:
+def _add_object(spec, kind: str, draw: Draw, c: PlaceNextToConfig, xy, yaw, exclude=()) -> dict:
     """Adds the graspable item; returns its footprint half extents (body x, y), height, upright rule."""
-    u = lambda a, b: float(rng.uniform(a, b))  # noqa: E731
     if kind in ("corn", "carrot"):
-        r, half = (u(0.022, 0.025), u(0.025, 0.033)) if kind == "corn" else (u(0.02, 0.022), u(0.03, 0.038))
+        r_range, half_range = ((0.022, 0.025), (0.025, 0.033)) if kind == "corn" else ((0.02, 0.022), (0.03, 0.038))
+        r, half = draw.uniform(r_range), draw.uniform(half_range)
         z, height, foot = r, 2 * r, (half + r, r)
     elif kind == "can":
-        r, half = u(0.022, 0.026), u(0.03, 0.036)
+        r, half = draw.uniform((0.022, 0.026)), draw.uniform((0.03, 0.036))
         z, height, foot = half, 2 * half, (r, r)
     else:
-        hx, hy, hz = u(0.021, 0.025), u(0.022, 0.028), u(0.02, 0.024)
+        hx, hy, hz = (draw.uniform(lo_hi) for lo_hi in ((0.021, 0.025), (0.022, 0.028), (0.02, 0.024)))
         z, height, foot = hz, 2 * hz, (hx, hy)
     body = spec.worldbody.add_body(name="object", pos=[*xy, TABLE_TOP_Z + z],
                                    quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
@@ -103,12 +103,12 @@ def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=())
                       pos=[half + r + 0.01, 0, 0], rgba=[0.2, 0.6, 0.2, 1], mass=0.005, group=0,
                       contype=0, conaffinity=0)
     elif kind == "can":
-        color = palette.pick(rng, tuple(k for k in ("red", "blue", "green", "orange") if k not in exclude))[0]
+        color = palette.pick(draw.rng, tuple(k for k in ("red", "blue", "green", "orange") if k not in exclude))[0]
         body.add_geom(name="object", type=G.mjGEOM_CYLINDER, size=[r, half, 0], rgba=palette.rgba(color), **kw)
         body.add_geom(name="object_lid", type=G.mjGEOM_CYLINDER, size=[r * 0.92, 0.0015, 0], pos=[0, 0, half],
                       rgba=[0.8, 0.8, 0.82, 1], group=0, contype=0, conaffinity=0, mass=0.001)
     else:
-        color = palette.pick(rng, tuple(k for k in palette.COLORS if k not in exclude))[0]
+        color = palette.pick(draw.rng, tuple(k for k in palette.COLORS if k not in exclude))[0]
         body.add_geom(name="object", type=G.mjGEOM_BOX, size=[hx, hy, hz], rgba=palette.rgba(color), **kw)
     capsule = kind in ("corn", "carrot")
     return {"foot_half": np.array(foot), "height": height, "lying_capsule": capsule, "color": color}
@@ -155,7 +155,7 @@ class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNe
         obj_yaw = draw.uniform(c.grasp_yaw) + (np.pi / 2 if kind in ("corn", "carrot") else 0.0)
         r_t = TARGET_RADIUS_M[target]
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        obj = _add_object(spec, kind, draw.rng, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
+        obj = _add_object(spec, kind, draw, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
         best = -np.inf
         for _ in range(200):  # the object starts clearly not next to the target
             xy = np.array([draw.uniform(c.target_x), -side * draw.uniform(c.target_y)])
