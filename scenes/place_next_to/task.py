@@ -22,7 +22,7 @@ import numpy as np
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.skills.pick_place import GraspGeometry, PickPlaceParams
 from sim2d3d.tasks import palette
-from sim2d3d.tasks.base import TABLE_TOP_Z, Episode, Expert, Outcome, Task, TaskConfig, TaskState, rng_for
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_bowl, touches_robot
 
@@ -74,17 +74,17 @@ class PlaceNextToState(TaskState):
     decoy_xy: np.ndarray
 
 
-def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=()) -> dict:
+def _add_object(spec, kind: str, draw: Draw, c: PlaceNextToConfig, xy, yaw, exclude=()) -> dict:
     """Adds the graspable item; returns its footprint half extents (body x, y), height, upright rule."""
-    u = lambda a, b: float(rng.uniform(a, b))  # noqa: E731
     if kind in ("corn", "carrot"):
-        r, half = (u(0.022, 0.025), u(0.025, 0.033)) if kind == "corn" else (u(0.02, 0.022), u(0.03, 0.038))
+        r_range, half_range = ((0.022, 0.025), (0.025, 0.033)) if kind == "corn" else ((0.02, 0.022), (0.03, 0.038))
+        r, half = draw.uniform(r_range), draw.uniform(half_range)
         z, height, foot = r, 2 * r, (half + r, r)
     elif kind == "can":
-        r, half = u(0.022, 0.026), u(0.03, 0.036)
+        r, half = draw.uniform((0.022, 0.026)), draw.uniform((0.03, 0.036))
         z, height, foot = half, 2 * half, (r, r)
     else:
-        hx, hy, hz = u(0.021, 0.025), u(0.022, 0.028), u(0.02, 0.024)
+        hx, hy, hz = (draw.uniform(lo_hi) for lo_hi in ((0.021, 0.025), (0.022, 0.028), (0.02, 0.024)))
         z, height, foot = hz, 2 * hz, (hx, hy)
     body = spec.worldbody.add_body(name="object", pos=[*xy, TABLE_TOP_Z + z],
                                    quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
@@ -103,12 +103,12 @@ def _add_object(spec, kind: str, rng, c: PlaceNextToConfig, xy, yaw, exclude=())
                       pos=[half + r + 0.01, 0, 0], rgba=[0.2, 0.6, 0.2, 1], mass=0.005, group=0,
                       contype=0, conaffinity=0)
     elif kind == "can":
-        color = palette.pick(rng, tuple(k for k in ("red", "blue", "green", "orange") if k not in exclude))[0]
+        color = palette.pick(draw.rng, tuple(k for k in ("red", "blue", "green", "orange") if k not in exclude))[0]
         body.add_geom(name="object", type=G.mjGEOM_CYLINDER, size=[r, half, 0], rgba=palette.rgba(color), **kw)
         body.add_geom(name="object_lid", type=G.mjGEOM_CYLINDER, size=[r * 0.92, 0.0015, 0], pos=[0, 0, half],
                       rgba=[0.8, 0.8, 0.82, 1], group=0, contype=0, conaffinity=0, mass=0.001)
     else:
-        color = palette.pick(rng, tuple(k for k in palette.COLORS if k not in exclude))[0]
+        color = palette.pick(draw.rng, tuple(k for k in palette.COLORS if k not in exclude))[0]
         body.add_geom(name="object", type=G.mjGEOM_BOX, size=[hx, hy, hz], rgba=palette.rgba(color), **kw)
     capsule = kind in ("corn", "carrot")
     return {"foot_half": np.array(foot), "height": height, "lying_capsule": capsule, "color": color}
@@ -142,31 +142,23 @@ def rect_distance(p_xy, center_xy, yaw: float, half) -> float:
     return float(np.linalg.norm(np.maximum(np.abs(local) - np.asarray(half), 0.0)))
 
 
-class PlaceNextTo(Task):
-    name = "place_next_to"
-    skill = "pick_place"
-    camera = "front"
+class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNextToConfig, state=PlaceNextToState):
 
-    config_class = PlaceNextToConfig
-    state_class = PlaceNextToState
-
-    def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None) -> Episode:
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        rng = rng_for(self.name, seed)
-        u = lambda lo_hi: float(rng.uniform(*lo_hi))  # noqa: E731
-        kind = c.objects[int(rng.integers(len(c.objects)))]
-        target = c.targets[int(rng.integers(len(c.targets)))]
-        decoy = c.targets[int(rng.integers(len(c.targets)))]
-        target_color, decoy_color = palette.pick(rng, c.target_colors, k=2)
-        side = 1.0 if rng.random() < 0.5 else -1.0
-        obj_xy = np.array([u(c.object_x), side * u(c.object_abs_y)])
-        obj_yaw = u(c.grasp_yaw) + (np.pi / 2 if kind in ("corn", "carrot") else 0.0)
+        kind = draw.choice(c.objects)
+        target = draw.choice(c.targets)
+        decoy = draw.choice(c.targets)
+        target_color, decoy_color = palette.pick(draw.rng, c.target_colors, k=2)
+        side = draw.sign()
+        obj_xy = np.array([draw.uniform(c.object_x), side * draw.uniform(c.object_abs_y)])
+        obj_yaw = draw.uniform(c.grasp_yaw) + (np.pi / 2 if kind in ("corn", "carrot") else 0.0)
         r_t = TARGET_RADIUS_M[target]
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        obj = _add_object(spec, kind, rng, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
+        obj = _add_object(spec, kind, draw, c, obj_xy, obj_yaw, exclude=(target_color, decoy_color))
         best = -np.inf
         for _ in range(200):  # the object starts clearly not next to the target
-            xy = np.array([u(c.target_x), -side * u(c.target_y)])
+            xy = np.array([draw.uniform(c.target_x), -side * draw.uniform(c.target_y)])
             gap = rect_distance(xy, obj_xy, obj_yaw, obj["foot_half"]) - r_t
             if gap > best:
                 best, tgt_xy = gap, xy
@@ -174,7 +166,7 @@ class PlaceNextTo(Task):
                 break
         # decoy: beyond the target, on the far side from the object, clear of the placing area
         r_d = TARGET_RADIUS_M[decoy]
-        decoy_xy = np.array([u((0.42, 0.62)), tgt_xy[1] - side * (r_t + r_d + u((0.06, 0.1)))])
+        decoy_xy = np.array([draw.uniform((0.42, 0.62)), tgt_xy[1] - side * (r_t + r_d + draw.uniform((0.06, 0.1)))])
         _add_target(spec, target, "target", tgt_xy, palette.rgba(target_color))
         _add_target(spec, decoy, "decoy", decoy_xy, palette.rgba(decoy_color))
 
@@ -184,15 +176,16 @@ class PlaceNextTo(Task):
         keep = [Keepout(*obj_xy, 0.11), Keepout(*tgt_xy, r_t + 0.05), Keepout(*decoy_xy, r_d + 0.04),
                 Keepout(*place_xy, 0.1)]
         keep += segment_keepouts(obj_xy, place_xy, 0.08)
-        distractors = add_distractors(spec, rng, keep, n=c.n_distractors, exclude_colors=(target_color, decoy_color))
+        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors,
+                                      exclude_colors=(target_color, decoy_color))
         state = dataclasses.replace(state, distractors=distractors)
-        model, data, robot = self.compose(spec, rng, robot_kind, robot_path)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         geoms = tuple(model.geom(n).id for n in ("object", "object_husk", "object_leaves", "object_lid")
                       if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) >= 0)
-        return Episode(
-            task_name=self.name, seed=seed,
+        return self.episode(
+            seed, model, data, robot,
             instruction=c.instruction.format(object=kind, target_color=target_color, target=target),
-            model=model, data=data, robot=robot, camera=self.camera, affordance_geom_ids=geoms,
+            affordance_geom_ids=geoms,
             attributes={"object": kind, "target_color": target_color, "target": target},
             state=state,
         )
