@@ -27,11 +27,7 @@ from sim2d3d.robot import attach_robot, load_robot, set_home
 import mujoco  # noqa: E402
 
 from shared_paths import MENAGERIE_DIR  # noqa: E402
-KINDS = [
-    "ours",
-    pytest.param("menagerie", marks=pytest.mark.skipif(
-        not (MENAGERIE_DIR / "panda.xml").is_file(), reason="no menagerie")),
-]
+from shared_paths import ROBOT_KINDS as KINDS  # noqa: E402
 T = 0.4  # table top height; robot base on the table's near edge
 DOWN = top_down_quat(0.0)
 

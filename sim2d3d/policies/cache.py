@@ -12,7 +12,7 @@ import os
 import time
 from pathlib import Path
 
-from sim2d3d.prompts import Prompt
+from sim2d3d.prompts import Prompt, image_hash
 
 MODES = ("auto", "on", "off")
 
@@ -20,12 +20,6 @@ MODES = ("auto", "on", "off")
 def default_cache_dir() -> Path:
     env = os.environ.get("SIM2D3D_CACHE_DIR")
     return Path(env) if env else Path.home() / ".cache" / "sim2d3d" / "responses"
-
-
-def image_hash(prompt: Prompt) -> str:
-    h = hashlib.sha256(repr(prompt.image.shape).encode("ascii"))
-    h.update(prompt.image.tobytes())
-    return h.hexdigest()
 
 
 def cache_key(adapter: str, model_id: str, prompt: Prompt, generation: dict) -> str:
@@ -36,7 +30,7 @@ def cache_key(adapter: str, model_id: str, prompt: Prompt, generation: dict) -> 
         "preset": prompt.preset,
         "asks": prompt.asks,
         "text": prompt.text_hash(),
-        "image": image_hash(prompt),
+        "image": image_hash(prompt.image),
         "generation": generation,
     }, sort_keys=True)
     return hashlib.sha256(blob.encode("utf-8")).hexdigest()
