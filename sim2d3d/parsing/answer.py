@@ -127,6 +127,95 @@ def _range_check(arr: np.ndarray, tol: float):
     return clipped, F.NONE, (("clipped",) if np.any(clipped != arr) else ())
 
 
+def _check_settings(want: str, convention: str, image_size, qwen: dict) -> None:
+    """Raise ValueError for invalid settings (never for the text)."""
+    if want not in WANTS:
+        raise ValueError(f"want must be one of {WANTS}, got {want!r}")
+    if convention not in coords.ALL_CONVENTIONS:
+        raise ValueError(f"unknown convention {convention!r}; valid: {', '.join(coords.ALL_CONVENTIONS)}")
+    if convention in coords.NEEDS_IMAGE_SIZE:
+        coords.scale_to_canonical(convention, image_size, **qwen)  # validates image_size
+
+
+def _unusable_text(text, convention: str, want: str) -> ParsedAnswer | None:
+    """The failed answer for a non-string or blank ``text``; ``None`` when it can be parsed."""
+    if not isinstance(text, str):
+        try:
+            raw = repr(text)[:1000]
+        except Exception:  # a hostile __repr__ must not break parsing
+            raw = "<unrepresentable>"
+        return _fail(raw, F.NOT_A_STRING, convention, want)
+    if not text.strip():
+        return _fail(text, F.EMPTY, convention, want)
+    return None
+
+
+def _extract(cands: list, want: str, min_points: int, max_points: int | None):
+    """Raw (box values, box failure, trace values, trace failure, notes) from the regions."""
+    notes: list = []
+    box_vals = trace_vals = None
+    bf = tf = F.NONE
+    if want in ("both", "box"):
+        box_vals, bf, n = _choose(cands, _pick_box)
+        notes += n
+    if want in ("both", "trace"):
+        trace_vals, tf, n = _choose(cands, _pick_trace, min_points, max_points)
+        notes += n
+    return box_vals, bf, trace_vals, tf, notes
+
+
+def _decide(convention: str, box_vals, trace_vals, image_size, auto_fallback: str, qwen: dict):
+    """(convention used, notes): ``auto`` is decided once from all the answer's numbers."""
+    if convention != coords.AUTO:
+        return convention, []
+    pairs = [np.reshape(v, (-1, 2)) for v in (box_vals, trace_vals) if v is not None]
+    values = np.concatenate(pairs) if pairs else np.zeros((0, 2))
+    used, reason = coords.decide_convention(values, image_size, fallback=auto_fallback, **qwen)
+    return used, [f"auto:{used} ({reason})"]
+
+
+def _validate_box(box_vals, bf: str, used: str, image_size, qwen: dict, range_tol: float):
+    """(canonical box, failure, notes): range policy, then sorted corners (rules 4 and 5)."""
+    if box_vals is None:
+        return None, bf, []
+    raw_box = np.asarray(box_vals, dtype=float)
+    with np.errstate(all="ignore"):
+        box = coords.to_canonical(raw_box, used, image_size, **qwen)
+    box, bf, n = _range_check(box, range_tol)
+    notes = list(n)
+    if box is not None:
+        if box[0] > box[2] or box[1] > box[3]:
+            box = np.array([min(box[0], box[2]), min(box[1], box[3]), max(box[0], box[2]), max(box[1], box[3])])
+            notes.append("box_corners_swapped")
+        if box[0] == box[2] or box[1] == box[3]:
+            notes.append("degenerate_box")
+    return box, bf, notes
+
+
+def _validate_trace(trace_vals, tf: str, used: str, image_size, qwen: dict, range_tol: float,
+                    min_points: int, max_points: int | None):
+    """(canonical (N, 2) trace, failure, notes): range policy, then the points count."""
+    if trace_vals is None:
+        return None, tf, []
+    with np.errstate(all="ignore"):
+        trace = coords.to_canonical(np.asarray(trace_vals, dtype=float).reshape(-1, 2), used, image_size, **qwen)
+    trace, tf, n = _range_check(trace, range_tol)
+    if trace is not None and tf == F.NONE:
+        if len(trace) < min_points:
+            tf = F.TOO_FEW_POINTS
+        elif max_points is not None and len(trace) > max_points:
+            tf = F.TOO_MANY_POINTS
+    return trace, tf, list(n)
+
+
+def _all_failures(bf: str, tf: str, missing_tag: bool) -> tuple:
+    """Every failure category, deduplicated: a missing answer tag first, then box, then trace."""
+    fails = [f for f in (bf, tf) if f != F.NONE]
+    if missing_tag:
+        fails.insert(0, F.NO_ANSWER_TAG)
+    return tuple(dict.fromkeys(fails))
+
+
 def parse_answer(
     text,
     *,
@@ -142,69 +231,18 @@ def parse_answer(
     max_pixels: int = coords.QWEN_MAX_PIXELS,
 ) -> ParsedAnswer:
     """Parse ``text`` into a canonical box and/or trace (rules in the module docstring)."""
-    if want not in WANTS:
-        raise ValueError(f"want must be one of {WANTS}, got {want!r}")
-    if convention not in coords.ALL_CONVENTIONS:
-        raise ValueError(f"unknown convention {convention!r}; valid: {', '.join(coords.ALL_CONVENTIONS)}")
     qwen = {"min_pixels": min_pixels, "max_pixels": max_pixels}
-    if convention in coords.NEEDS_IMAGE_SIZE:
-        coords.scale_to_canonical(convention, image_size, **qwen)  # validates image_size
-    if not isinstance(text, str):
-        try:
-            raw = repr(text)[:1000]
-        except Exception:  # a hostile __repr__ must not break parsing
-            raw = "<unrepresentable>"
-        return _fail(raw, F.NOT_A_STRING, convention, want)
-    if not text.strip():
-        return _fail(text, F.EMPTY, convention, want)
-
+    _check_settings(want, convention, image_size, qwen)
+    unusable = _unusable_text(text, convention, want)
+    if unusable is not None:
+        return unusable
     regions = answer_regions(text)
     cands = [find_candidates(t) for t in regions.texts]
-    notes: list = []
-    box_vals = trace_vals = None
-    bf = tf = F.NONE
-    if want in ("both", "box"):
-        box_vals, bf, n = _choose(cands, _pick_box)
-        notes += n
-    if want in ("both", "trace"):
-        trace_vals, tf, n = _choose(cands, _pick_trace, min_points, max_points)
-        notes += n
-
-    used = convention
-    if convention == coords.AUTO:
-        pairs = [np.reshape(v, (-1, 2)) for v in (box_vals, trace_vals) if v is not None]
-        values = np.concatenate(pairs) if pairs else np.zeros((0, 2))
-        used, reason = coords.decide_convention(values, image_size, fallback=auto_fallback, **qwen)
-        notes.append(f"auto:{used} ({reason})")
-
-    box = trace = None
-    if box_vals is not None:
-        raw_box = np.asarray(box_vals, dtype=float)
-        with np.errstate(all="ignore"):
-            box = coords.to_canonical(raw_box, used, image_size, **qwen)
-        box, bf, n = _range_check(box, range_tol)
-        notes += n
-        if box is not None:
-            if box[0] > box[2] or box[1] > box[3]:
-                box = np.array([min(box[0], box[2]), min(box[1], box[3]), max(box[0], box[2]), max(box[1], box[3])])
-                notes.append("box_corners_swapped")
-            if box[0] == box[2] or box[1] == box[3]:
-                notes.append("degenerate_box")
-    if trace_vals is not None:
-        with np.errstate(all="ignore"):
-            trace = coords.to_canonical(np.asarray(trace_vals, dtype=float).reshape(-1, 2), used, image_size, **qwen)
-        trace, tf, n = _range_check(trace, range_tol)
-        notes += n
-        if trace is not None and tf == F.NONE:
-            if len(trace) < min_points:
-                tf = F.TOO_FEW_POINTS
-            elif max_points is not None and len(trace) > max_points:
-                tf = F.TOO_MANY_POINTS
-
-    fails = [f for f in (bf, tf) if f != F.NONE]
-    if require_tags and not regions.has_answer:
-        fails.insert(0, F.NO_ANSWER_TAG)
-    fails = tuple(dict.fromkeys(fails))
+    box_vals, bf, trace_vals, tf, notes = _extract(cands, want, min_points, max_points)
+    used, n_conv = _decide(convention, box_vals, trace_vals, image_size, auto_fallback, qwen)
+    box, bf, n_box = _validate_box(box_vals, bf, used, image_size, qwen, range_tol)
+    trace, tf, n_trace = _validate_trace(trace_vals, tf, used, image_size, qwen, range_tol, min_points, max_points)
+    fails = _all_failures(bf, tf, require_tags and not regions.has_answer)
     return ParsedAnswer(
         box=box,
         trace=trace,
@@ -214,7 +252,7 @@ def parse_answer(
         raw=text,
         box_failure=bf,
         trace_failure=tf,
-        notes=tuple(notes),
+        notes=tuple(notes + n_conv + n_box + n_trace),
         has_think=regions.has_think,
         has_answer=regions.has_answer,
     )
