@@ -81,72 +81,96 @@ _EGL_OPENGL_BIT = 0x0008
 _EGL_DEPTH_SIZE = 0x3025
 
 
+def _load_library(names: tuple[str, ...]) -> tuple[ctypes.CDLL | None, str]:
+    """(library, name) for the first of ``names`` that loads; ``(None, names[-1])`` if none does."""
+    for name in names:
+        try:
+            return ctypes.CDLL(name), name
+        except OSError:
+            continue
+    return None, names[-1]
+
+
+def _bind_egl(lib: ctypes.CDLL) -> None:
+    """Declare the ctypes signatures of the core EGL functions the probe calls."""
+    vp, c_int = ctypes.c_void_p, ctypes.c_int
+    lib.eglGetProcAddress.restype = vp
+    lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+    lib.eglInitialize.restype = ctypes.c_uint
+    lib.eglInitialize.argtypes = [vp, ctypes.POINTER(c_int), ctypes.POINTER(c_int)]
+    lib.eglTerminate.restype = ctypes.c_uint
+    lib.eglTerminate.argtypes = [vp]
+    lib.eglQueryString.restype = ctypes.c_char_p
+    lib.eglQueryString.argtypes = [vp, c_int]
+    lib.eglGetError.restype = ctypes.c_int
+    lib.eglGetError.argtypes = []
+    lib.eglChooseConfig.restype = ctypes.c_uint
+    lib.eglChooseConfig.argtypes = [vp, ctypes.POINTER(c_int), ctypes.POINTER(vp), c_int,
+                                    ctypes.POINTER(c_int)]
+
+
+def _egl_devices(lib: ctypes.CDLL):
+    """(get_display, devices, count, failure): the EGL device extensions and the devices found."""
+    vp, c_int = ctypes.c_void_p, ctypes.c_int
+    q_addr = lib.eglGetProcAddress(b"eglQueryDevicesEXT")
+    g_addr = lib.eglGetProcAddress(b"eglGetPlatformDisplayEXT")
+    if not q_addr or not g_addr:
+        return None, None, 0, "EGL lacks EGL_EXT_device_enumeration / EGL_EXT_platform_device"
+    query_devices = ctypes.CFUNCTYPE(ctypes.c_uint, c_int, ctypes.POINTER(vp),
+                                     ctypes.POINTER(c_int))(q_addr)
+    get_display = ctypes.CFUNCTYPE(vp, ctypes.c_uint, vp, vp)(g_addr)
+    devices = (vp * 32)()
+    n = c_int(0)
+    if not query_devices(32, devices, ctypes.byref(n)) or n.value < 1:
+        return None, None, 0, "eglQueryDevicesEXT found no EGL device"
+    return get_display, devices, n.value, None
+
+
+def _probe_egl_device(lib: ctypes.CDLL, get_display, device, i: int) -> tuple[bool, str]:
+    """(ok, detail) for device ``i``: display opens, initialises and has an OpenGL pbuffer config."""
+    c_int = ctypes.c_int
+    display = get_display(_EGL_PLATFORM_DEVICE_EXT, device, None)
+    if not display:
+        return False, f"device {i}: no display"
+    # EGL displays are per-process singletons and eglTerminate is not reference-counted:
+    # never terminate a display that is already initialised (e.g. by a live GL context).
+    in_use = lib.eglQueryString(display, _EGL_VERSION) is not None
+    lib.eglGetError()  # clear EGL_NOT_INITIALIZED left by the query
+    major, minor = c_int(0), c_int(0)
+    if not lib.eglInitialize(display, ctypes.byref(major), ctypes.byref(minor)):
+        lib.eglGetError()
+        return False, f"device {i}: eglInitialize failed"
+    try:
+        attribs = (c_int * 9)(_EGL_SURFACE_TYPE, _EGL_PBUFFER_BIT, _EGL_RENDERABLE_TYPE,
+                              _EGL_OPENGL_BIT, _EGL_DEPTH_SIZE, 24, _EGL_NONE, 0, 0)
+        config = ctypes.c_void_p()
+        nconf = c_int(0)
+        ok = lib.eglChooseConfig(display, attribs, ctypes.byref(config), 1, ctypes.byref(nconf))
+        vendor = (lib.eglQueryString(display, _EGL_VENDOR) or b"?").decode(errors="replace")
+        if ok and nconf.value > 0:
+            return True, f"EGL {major.value}.{minor.value} device {i} ({vendor})"
+        return False, f"device {i} ({vendor}): no OpenGL pbuffer config"
+    finally:
+        if not in_use:
+            lib.eglTerminate(display)
+
+
 def _probe_egl() -> tuple[bool, str]:
     """True when mujoco's EGL backend can open a device display with desktop-GL configs."""
     try:
-        lib = None
-        for name in ("libEGL.so.1", "libEGL.so"):
-            try:
-                lib = ctypes.CDLL(name)
-                break
-            except OSError:
-                continue
+        lib, _ = _load_library(("libEGL.so.1", "libEGL.so"))
         if lib is None:
             return False, "libEGL.so.1 not found"
-        vp, c_int = ctypes.c_void_p, ctypes.c_int
-        lib.eglGetProcAddress.restype = vp
-        lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-        lib.eglInitialize.restype = ctypes.c_uint
-        lib.eglInitialize.argtypes = [vp, ctypes.POINTER(c_int), ctypes.POINTER(c_int)]
-        lib.eglTerminate.restype = ctypes.c_uint
-        lib.eglTerminate.argtypes = [vp]
-        lib.eglQueryString.restype = ctypes.c_char_p
-        lib.eglQueryString.argtypes = [vp, c_int]
-        lib.eglGetError.restype = ctypes.c_int
-        lib.eglGetError.argtypes = []
-        lib.eglChooseConfig.restype = ctypes.c_uint
-        lib.eglChooseConfig.argtypes = [vp, ctypes.POINTER(c_int), ctypes.POINTER(vp), c_int,
-                                        ctypes.POINTER(c_int)]
-        q_addr = lib.eglGetProcAddress(b"eglQueryDevicesEXT")
-        g_addr = lib.eglGetProcAddress(b"eglGetPlatformDisplayEXT")
-        if not q_addr or not g_addr:
-            return False, "EGL lacks EGL_EXT_device_enumeration / EGL_EXT_platform_device"
-        query_devices = ctypes.CFUNCTYPE(ctypes.c_uint, c_int, ctypes.POINTER(vp),
-                                         ctypes.POINTER(c_int))(q_addr)
-        get_display = ctypes.CFUNCTYPE(vp, ctypes.c_uint, vp, vp)(g_addr)
-        devices = (vp * 32)()
-        n = c_int(0)
-        if not query_devices(32, devices, ctypes.byref(n)) or n.value < 1:
-            return False, "eglQueryDevicesEXT found no EGL device"
-        attribs = (c_int * 9)(_EGL_SURFACE_TYPE, _EGL_PBUFFER_BIT, _EGL_RENDERABLE_TYPE,
-                              _EGL_OPENGL_BIT, _EGL_DEPTH_SIZE, 24, _EGL_NONE, 0, 0)
+        _bind_egl(lib)
+        get_display, devices, n, failure = _egl_devices(lib)
+        if failure is not None:
+            return False, failure
         reasons = []
-        for i in range(n.value):
-            display = get_display(_EGL_PLATFORM_DEVICE_EXT, devices[i], None)
-            if not display:
-                reasons.append(f"device {i}: no display")
-                continue
-            # EGL displays are per-process singletons and eglTerminate is not reference-counted:
-            # never terminate a display that is already initialised (e.g. by a live GL context).
-            in_use = lib.eglQueryString(display, _EGL_VERSION) is not None
-            lib.eglGetError()  # clear EGL_NOT_INITIALIZED left by the query
-            major, minor = c_int(0), c_int(0)
-            if not lib.eglInitialize(display, ctypes.byref(major), ctypes.byref(minor)):
-                lib.eglGetError()
-                reasons.append(f"device {i}: eglInitialize failed")
-                continue
-            try:
-                config = vp()
-                nconf = c_int(0)
-                ok = lib.eglChooseConfig(display, attribs, ctypes.byref(config), 1,
-                                         ctypes.byref(nconf))
-                vendor = (lib.eglQueryString(display, _EGL_VENDOR) or b"?").decode(errors="replace")
-                if ok and nconf.value > 0:
-                    return True, f"EGL {major.value}.{minor.value} device {i} ({vendor})"
-                reasons.append(f"device {i} ({vendor}): no OpenGL pbuffer config")
-            finally:
-                if not in_use:
-                    lib.eglTerminate(display)
+        for i in range(n):
+            ok, detail = _probe_egl_device(lib, get_display, devices[i], i)
+            if ok:
+                return True, detail
+            reasons.append(detail)
         return False, "; ".join(reasons) or "no usable EGL device"
     except Exception as exc:  # noqa: BLE001 - a probe must never raise
         return False, f"EGL probe error: {exc!r}"
@@ -158,13 +182,7 @@ _OSMESA_RGBA = 0x1908
 def _probe_osmesa() -> tuple[bool, str]:
     """True when libOSMesa loads and can create a context."""
     try:
-        lib = None
-        for name in ("libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"):
-            try:
-                lib = ctypes.CDLL(name)
-                break
-            except OSError:
-                continue
+        lib, name = _load_library(("libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"))
         if lib is None:
             return False, "libOSMesa.so.8 / libOSMesa.so.6 not found"
         lib.OSMesaCreateContextExt.restype = ctypes.c_void_p
