@@ -138,6 +138,20 @@ class Preset:
         return tuple(out)
 
 
+def _robobrain2(name: str, generation_suffix: str, description: str) -> Preset:
+    """A RoboBrain 2.0 preset: both variants make the same two calls and differ only in the suffix."""
+    return Preset(
+        name,
+        "pixels",
+        (ROBOBRAIN2_AFFORDANCE, ROBOBRAIN_TRAJECTORY),
+        ("list", "tuples"),
+        generation_suffix=generation_suffix,
+        min_points=2,
+        asks=("box", "trace"),
+        description=description,
+    )
+
+
 PRESETS: dict[str, Preset] = {
     p.name: p
     for p in (
@@ -162,25 +176,15 @@ PRESETS: dict[str, Preset] = {
             asks=("box", "trace"),
             description="RoboBrain 1.0: two calls, [0,1] with 3 decimals",
         ),
-        Preset(
+        _robobrain2(
             "robobrain2",
-            "pixels",
-            (ROBOBRAIN2_AFFORDANCE, ROBOBRAIN_TRAJECTORY),
-            ("list", "tuples"),
-            generation_suffix=ROBOBRAIN2_NO_THINKING_SUFFIX,
-            min_points=2,
-            asks=("box", "trace"),
-            description="RoboBrain 2.0, thinking off: two calls, absolute integer pixels, tuples",
+            ROBOBRAIN2_NO_THINKING_SUFFIX,
+            "RoboBrain 2.0, thinking off: two calls, absolute integer pixels, tuples",
         ),
-        Preset(
+        _robobrain2(
             "robobrain2_thinking",
-            "pixels",
-            (ROBOBRAIN2_AFFORDANCE, ROBOBRAIN_TRAJECTORY),
-            ("list", "tuples"),
-            generation_suffix=ROBOBRAIN2_THINKING_SUFFIX,
-            min_points=2,
-            asks=("box", "trace"),
-            description="RoboBrain 2.0, thinking on (\"<think>\" appended after the chat template)",
+            ROBOBRAIN2_THINKING_SUFFIX,
+            "RoboBrain 2.0, thinking on (\"<think>\" appended after the chat template)",
         ),
         Preset(
             "qwen2_5_vl",
