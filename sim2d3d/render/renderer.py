@@ -1,10 +1,10 @@
 """Offscreen MuJoCo rendering with one GL context per process: RGB, metric depth, segmentation.
 
-- One GL context per process (:func:`get_gl_context`): created lazily for the backend chosen by
-  :mod:`sim2d3d.render.gl`, made current at creation, shared by every :class:`SceneRenderer` and
-  model. Each renderer re-asserts it as current before each pass (``eglMakeCurrent`` on an already
-  current context costs ~5 us), so other GL users in the process (``mujoco.Renderer``, dm_control)
-  cannot silently break us. Rendering is single-threaded: use renderers from one thread.
+- One GL context per process (:func:`get_gl_context`, :mod:`sim2d3d.render.context`): created
+  lazily for the backend chosen by :mod:`sim2d3d.render.gl`, made current at creation, shared by
+  every :class:`SceneRenderer` and model. Each renderer re-asserts it as current before each pass
+  (``eglMakeCurrent`` on an already current context costs ~5 us), so other GL users in the process
+  (``mujoco.Renderer``, dm_control) cannot silently break us. Rendering is single-threaded: use renderers from one thread.
 - Each :class:`SceneRenderer` owns an ``MjrContext`` (GPU copies of its model's meshes / textures
   and an offscreen framebuffer) and an ``MjvScene``. The model's ``vis.global_.offwidth/offheight``
   are raised to the requested size (only ever increased) before the ``MjrContext`` is made.
@@ -27,16 +27,17 @@
 
 from __future__ import annotations
 
-import atexit
-import weakref
 from typing import Any, Iterable, NamedTuple, Sequence, Union
 
-from sim2d3d.render.gl import GLBackendError, select_gl_backend
-
-try:  # before mujoco is imported (no-op when `import sim2d3d` already did it)
-    select_gl_backend()
-except GLBackendError:
-    pass  # raised again (cached) when a GL context is first needed
+# First: importing the context module chooses the GL backend before mujoco is imported.
+from sim2d3d.render.context import (  # noqa: F401  (GL_MAX_SIZE, _LIVE ... re-exported)
+    _LIVE,
+    GL_MAX_SIZE,
+    _gl_context_class,
+    _shutdown,
+    get_gl_context,
+    make_current_if_open,
+)
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
@@ -60,65 +61,15 @@ __all__ = [
 DEPTH_BACKGROUND = np.inf
 """Depth value of pixels where nothing is drawn (or the surface is beyond zfar)."""
 
-GL_MAX_SIZE = (2048, 2048)
-"""Size the process-wide GL context is created with (EGL ignores it; OSMesa / GLFW allocate it)."""
-
 Camera = Union[str, int, FreeCamera, "mujoco.MjvCamera"]
 
 _NGROUP = int(mujoco.mjNGROUP)
-_GL_CONTEXT: Any = None
-_LIVE: "weakref.WeakSet[SceneRenderer]" = weakref.WeakSet()
 
 
 class RenderOutput(NamedTuple):
     rgb: np.ndarray | None  # (H, W, 3) uint8
     depth: np.ndarray | None  # (H, W) float32 [m], +inf background
     seg: np.ndarray | None  # (H, W) int32 geom id, -1 background
-
-
-def _gl_context_class() -> type:
-    backend = select_gl_backend()  # raises GLBackendError with install hints
-    if backend == "egl":
-        from mujoco.egl import GLContext
-    elif backend == "osmesa":
-        from mujoco.osmesa import GLContext
-    elif backend == "glfw":
-        from mujoco.glfw import GLContext
-    else:
-        GLContext = getattr(mujoco, "GLContext", None)
-        if GLContext is None:
-            raise GLBackendError(f"mujoco has no GL context for MUJOCO_GL={backend!r}")
-    # Freed explicitly by _shutdown (at exit, before mujoco.egl terminates the display); a
-    # __del__ running later, after some other library's atexit eglTerminate, would only raise.
-    return type(f"_Shared{GLContext.__name__}", (GLContext,), {"__del__": lambda self: None})
-
-
-def get_gl_context() -> Any:
-    """The process-wide GL context (created and made current on first call)."""
-    global _GL_CONTEXT
-    if _GL_CONTEXT is None:
-        ctx = _gl_context_class()(*GL_MAX_SIZE)
-        ctx.make_current()
-        _GL_CONTEXT = ctx
-        # Registered after mujoco.egl registers its eglTerminate, so this runs first (LIFO).
-        atexit.register(_shutdown)
-    return _GL_CONTEXT
-
-
-def _shutdown() -> None:
-    """Free every live MjrContext while the GL context still exists, then the context."""
-    global _GL_CONTEXT
-    for r in list(_LIVE):
-        try:
-            r.close()
-        except Exception:  # noqa: BLE001 - best effort at exit
-            pass
-    if _GL_CONTEXT is not None:
-        try:
-            _GL_CONTEXT.free()
-        except Exception:  # noqa: BLE001
-            pass
-        _GL_CONTEXT = None
 
 
 HIDDEN_GROUPS = (3, 4, 5)
@@ -421,8 +372,7 @@ class SceneRenderer:
         mjr, self._mjr = self._mjr, None
         if mjr is not None:
             try:
-                if _GL_CONTEXT is not None:
-                    _GL_CONTEXT.make_current()
+                make_current_if_open()
                 mjr.free()
             finally:
                 _LIVE.discard(self)
