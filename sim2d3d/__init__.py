@@ -8,7 +8,7 @@ from sim2d3d.render.gl import GLBackendError as _GLBackendError
 from sim2d3d.render.gl import select_gl_backend as _select_gl_backend
 
 try:
-    _select_gl_backend()
+    _select_gl_backend(quick=True)  # a ~2 ms listing; the full probe runs at the first render
 except _GLBackendError as _exc:  # rendering unavailable; the rest of the package still works
     import warnings as _warnings
 

@@ -461,3 +461,41 @@ def test_msaa_off_keeps_depth_and_segmentation(scene):
     assert np.array_equal(a.seg, b.seg)
     np.testing.assert_array_equal(a.depth, b.depth)
     assert np.abs(a.rgb.astype(int) - b.rgb.astype(int)).mean() < 2.0  # only edges differ
+
+
+def test_import_only_lists_and_the_first_render_probes():
+    code = (
+        "import os, sys; os.environ.pop('MUJOCO_GL', None); os.environ.pop('PYOPENGL_PLATFORM', None)\n"
+        "import sim2d3d\n"
+        "from sim2d3d.render import gl\n"
+        "print(gl.backend_info().source)\n"
+        "from sim2d3d.render import get_gl_context\n"
+        "get_gl_context()\n"
+        "print(gl.backend_info().source)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["listed", "probed"]
+
+
+def test_a_listed_backend_that_fails_its_probe_says_what_to_do(fresh_gl):
+    fresh_gl.setitem(gl._LISTS, "egl", lambda: (True, "1 EGL device(s) listed"))
+    fresh_gl.setitem(gl._LISTS, "osmesa", lambda: (True, "libOSMesa.so.8 loads"))
+    fresh_gl.setitem(gl._PROBES, "egl", lambda: (False, "device 0: eglInitialize failed"))
+    with pytest.warns(RuntimeWarning, match="mujoco was imported"):  # it is, in this test process
+        assert gl.select_gl_backend(force=True, quick=True) == "egl"
+    assert gl.backend_info().source == "listed"
+    with pytest.raises(gl.GLBackendError) as err:
+        gl.select_gl_backend()
+    assert "eglInitialize failed" in str(err.value) and "MUJOCO_GL=osmesa" in str(err.value)
+
+
+def test_a_listed_backend_that_passes_its_probe_is_confirmed(fresh_gl):
+    fresh_gl.setitem(gl._LISTS, "egl", lambda: (False, "libEGL.so.1 not found"))
+    fresh_gl.setitem(gl._LISTS, "osmesa", lambda: (True, "libOSMesa.so.8 loads"))
+    fresh_gl.setitem(gl._PROBES, "osmesa", lambda: (True, "OSMesa (fake)"))
+    with pytest.warns(RuntimeWarning, match="mujoco was imported"):
+        assert gl.select_gl_backend(force=True, quick=True) == "osmesa"
+    assert gl.select_gl_backend() == "osmesa"
+    assert gl.backend_info() == gl.GLBackendInfo("osmesa", "probed", "OSMesa (fake)")

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 from sim2d3d.render.gl import GLBackendError, select_gl_backend
 
 try:  # before mujoco is imported (no-op when `import sim2d3d` already did it)
-    select_gl_backend()
+    select_gl_backend(quick=True)
 except GLBackendError:
     pass  # raised again (cached) when a GL context is first needed
 

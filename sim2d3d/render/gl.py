@@ -9,7 +9,11 @@ Behaviour of :func:`select_gl_backend`:
 
 1. ``MUJOCO_GL`` set (non-empty) by the user: respected as is, nothing is probed. For ``egl`` and
    ``osmesa`` an unset ``PYOPENGL_PLATFORM`` is set to the same value (what mujoco's backends need).
-2. Otherwise ``egl`` is probed with ctypes, exactly the way mujoco's EGL backend opens its display:
+2. Otherwise ``import sim2d3d`` only *lists* what is there (``select_gl_backend(quick=True)``, about
+   2 ms: libEGL loads and enumerates a device, else libOSMesa loads) and sets the variables; the
+   full probe below runs at the first render (``get_gl_context``). mujoco is set up for the listed
+   backend by then, so if its full probe fails there is no fallback in that process: the error
+   says to start with ``MUJOCO_GL=osmesa`` (or which packages to install). The full probe: ``egl`` is probed with ctypes, exactly the way mujoco's EGL backend opens its display:
    load ``libEGL.so.1``, enumerate devices (``eglQueryDevicesEXT``), open each with
    ``eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, ...)``, ``eglInitialize`` it and check that an
    OpenGL-renderable pbuffer config exists (``eglChooseConfig``), then ``eglTerminate`` (skipped
@@ -59,7 +63,7 @@ class GLBackendError(RuntimeError):
 
 class GLBackendInfo(NamedTuple):
     backend: str  # value of MUJOCO_GL in effect ('egl', 'osmesa', 'glfw', ...)
-    source: str  # 'user' (MUJOCO_GL was set) or 'probed'
+    source: str  # 'user' (MUJOCO_GL was set), 'listed' (import's quick check only) or 'probed'
     detail: str  # human-readable note (probe result, vendor string, ...)
 
 
@@ -176,6 +180,28 @@ def _probe_egl() -> tuple[bool, str]:
         return False, f"EGL probe error: {exc!r}"
 
 
+def _list_egl() -> tuple[bool, str]:
+    """The cheap check made at import: libEGL loads and lists a device (no display initialised)."""
+    try:
+        lib, _ = _load_library(("libEGL.so.1", "libEGL.so"))
+        if lib is None:
+            return False, "libEGL.so.1 not found"
+        _bind_egl(lib)
+        _, _, n, failure = _egl_devices(lib)
+        return (False, failure) if failure is not None else (True, f"{n} EGL device(s) listed")
+    except Exception as exc:  # noqa: BLE001 - a probe must never raise
+        return False, f"EGL probe error: {exc!r}"
+
+
+def _list_osmesa() -> tuple[bool, str]:
+    """The cheap check made at import: libOSMesa loads (no context created)."""
+    try:
+        lib, name = _load_library(("libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"))
+        return (True, f"{name} loads") if lib is not None else (False, "libOSMesa.so.8 / libOSMesa.so.6 not found")
+    except Exception as exc:  # noqa: BLE001
+        return False, f"OSMesa probe error: {exc!r}"
+
+
 _OSMESA_RGBA = 0x1908
 
 
@@ -206,6 +232,7 @@ def _pyopengl_available() -> bool:
 
 
 _PROBES: dict[str, Callable[[], tuple[bool, str]]] = {"egl": _probe_egl, "osmesa": _probe_osmesa}
+_LISTS: dict[str, Callable[[], tuple[bool, str]]] = {"egl": _list_egl, "osmesa": _list_osmesa}
 _PACKAGES = {"egl": EGL_PACKAGES, "osmesa": OSMESA_PACKAGES}
 
 # --------------------------------------------------------------------------------------------------
@@ -224,16 +251,21 @@ def _error_message(reasons: dict[str, str]) -> str:
     return "\n".join(lines)
 
 
-def select_gl_backend(*, force: bool = False) -> str:
+def select_gl_backend(*, force: bool = False, quick: bool = False) -> str:
     """Choose the GL backend for mujoco, set ``MUJOCO_GL`` / ``PYOPENGL_PLATFORM``; return it.
 
-    Idempotent (cached; ``force=True`` re-probes). Raises :class:`GLBackendError` when neither EGL
-    nor OSMesa works and the user did not set ``MUJOCO_GL``. See the module docstring.
+    quick: only list what is there (libEGL loads and lists a device; libOSMesa loads), ~2 ms, what
+    ``import sim2d3d`` does; the full probe (a display initialised, a config chosen) then runs at the
+    first render, through a call without `quick`. Idempotent (cached; ``force=True`` re-probes).
+    Raises :class:`GLBackendError` when neither EGL nor OSMesa works and the user did not set
+    ``MUJOCO_GL``. See the module docstring.
     """
     global _INFO, _ERROR
     if not force:
-        if _INFO is not None:
+        if _INFO is not None and (quick or _INFO.source != "listed"):
             return _INFO.backend
+        if _INFO is not None:
+            return _confirm(_INFO.backend)
         if _ERROR is not None:
             raise _ERROR
     _INFO, _ERROR = None, None
@@ -256,11 +288,11 @@ def select_gl_backend(*, force: bool = False) -> str:
         reasons["PyOpenGL"] = "python package 'PyOpenGL' is not installed (pip install PyOpenGL)"
     else:
         for name in candidates:
-            ok, detail = _PROBES[name]()
+            ok, detail = (_LISTS if quick else _PROBES)[name]()
             if ok:
                 os.environ["MUJOCO_GL"] = name
                 os.environ.setdefault("PYOPENGL_PLATFORM", name)
-                _INFO = GLBackendInfo(name, "probed", detail)
+                _INFO = GLBackendInfo(name, "listed" if quick else "probed", detail)
                 if mujoco_already_imported:
                     warnings.warn(
                         "mujoco was imported before sim2d3d chose the GL backend; "
@@ -274,6 +306,22 @@ def select_gl_backend(*, force: bool = False) -> str:
     if pyopengl and pyopengl not in ("egl", "osmesa"):
         reasons["PYOPENGL_PLATFORM"] = f"set to {pyopengl!r}"
     _ERROR = GLBackendError(_error_message(reasons))
+    raise _ERROR
+
+
+def _confirm(name: str) -> str:
+    """The full probe of the backend chosen by a quick listing (at the first render). mujoco is set
+    up for `name` by then, so a failure cannot fall back in this process: the error says what to do."""
+    global _INFO, _ERROR
+    ok, detail = _PROBES[name]()
+    if ok:
+        _INFO = GLBackendInfo(name, "probed", detail)
+        return name
+    other = "osmesa" if name == "egl" else "egl"
+    hint = (f"  {other} is there ({_LISTS[other]()[1]}): start Python with MUJOCO_GL={other}"
+            if _LISTS[other]()[0] else f"  {other}: not installed either (packages: {_PACKAGES[other]})")
+    _INFO, _ERROR = None, GLBackendError(
+        f"{name} was listed at import but does not work: {detail} (packages: {_PACKAGES[name]})\n{hint}")
     raise _ERROR
 
 
