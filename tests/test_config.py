@@ -23,3 +23,10 @@ def test_bad_overrides_name_the_valid_keys(bad):
         load_config(bad)
     if "=" in bad[0]:
         assert "valid keys" in str(e.value) and "policy.noise_px" in str(e.value)
+
+
+def test_base60_looking_values_stay_text():
+    """YAML 1.1 reads `1:30` as 90: an int field rejects it (naming the key), a string keeps it."""
+    with pytest.raises(ConfigError, match="seed"):
+        load_config(["seed=1:30"])
+    assert load_config(["out=1:30"]).out == "1:30"

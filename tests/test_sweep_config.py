@@ -26,6 +26,38 @@ def test_seeds():
             parse_seeds(bad)
 
 
+def _brute_force_range(a: int, b: int, step: int) -> list[int]:
+    out, s = [], a
+    while s < b:
+        out.append(s)
+        s += step
+    return out
+
+
+@pytest.mark.parametrize("a", [0, 1, 2, 5, 6, 59])
+def test_seed_ranges_from_the_raw_text_match_a_brute_force_list(a):
+    """`a:b` / `a:b:step` read as text on the sweep's command line, never as YAML 1.1 base-60 ints
+    (`5:2` was 302, `6:12` 372, `1:30` 90); an empty range is an error naming `seeds`."""
+    for b in (0, 1, 2, 3, 5, 12, 30, 59, 61):
+        for step in (None, 1, 2, 7):
+            text = f"{a}:{b}" + (f":{step}" if step else "")
+            expected = _brute_force_range(a, b, step or 1)
+            if expected:
+                assert [s.seed for s in make_plan(["scenes=wipe_table", f"seeds={text}", "sample_images=0"]).specs] \
+                    == expected, text
+            else:
+                with pytest.raises(ConfigError, match=r"^seeds: .*empty"):
+                    make_plan(["scenes=wipe_table", f"seeds={text}"])
+
+
+def test_seed_lists_and_bad_seeds():
+    assert [s.seed for s in make_plan(["scenes=wipe_table", "seeds=[1,2,5]", "sample_images=0"]).specs] == [1, 2, 5]
+    assert [s.seed for s in make_plan(["scenes=wipe_table", "seeds=0:20", "sample_images=0"]).specs] == list(range(20))
+    for bad in ("-1", "[1,-2]", "2:10:0", "1.5", "[a]"):
+        with pytest.raises(ConfigError, match=r"^seeds: "):
+            make_plan(["scenes=wipe_table", f"seeds={bad}"])
+
+
 def test_plan_keys_and_swept_values(tmp_path):
     plan = make_plan(["scenes=[wipe_table]", "seeds=0:3", "policy.noise_px=[0,5]", f"out={tmp_path}", "sample_images=2"])
     assert plan.swept_keys == ("policy.noise_px",)

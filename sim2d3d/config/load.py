@@ -9,6 +9,7 @@ first and decides which fields `policy.<field>=` may set (each adapter has its o
 from __future__ import annotations
 
 import dataclasses
+import re
 from typing import Any, Sequence
 
 import yaml
@@ -20,6 +21,16 @@ from sim2d3d.config.sections import (GROUPS, POLICY_SECTIONS, TASK_SECTION, Conf
                                      RunConfig, policy_section)
 
 
+_SEXAGESIMAL = re.compile(r"[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?")
+"""What YAML 1.1 (OmegaConf's parser) reads as a base-60 number: `1:30` -> 90, `5:2` -> 302."""
+
+
+def literal_colons(value: str) -> str:
+    """`value`, quoted when YAML 1.1 would read it as a base-60 number: `a:b` stays the text `a:b`
+    (a range for `seeds=`, an error for an int field), never silently another number."""
+    return f"'{value}'" if _SEXAGESIMAL.fullmatch(value.strip()) else value
+
+
 def _expand_groups(overrides: Sequence[str]) -> list[str]:
     out = []
     for item in overrides:
@@ -29,7 +40,7 @@ def _expand_groups(overrides: Sequence[str]) -> list[str]:
         key = config_key(key.lstrip("+"))
         if key in GROUPS:
             key = f"{key}.{GROUPS[key]}"
-        out.append(f"{key}={value}")
+        out.append(f"{key}={literal_colons(value)}")
     return out
 
 

@@ -20,6 +20,7 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import GROUPS, TASK_SECTION, ConfigError, config_key, for_chosen_policy, load_config, to_dict
+from sim2d3d.config.load import literal_colons
 
 
 @dataclass
@@ -88,7 +89,7 @@ def _split_argv(argv: Sequence[str]) -> tuple[list[str], list[tuple[str, str]]]:
         key = key.lstrip("+")
         head = key.split(".", 1)[0]
         if head in SWEEP_KEYS:
-            sweep_items.append(f"{key}={value}")
+            sweep_items.append(f"{key}={literal_colons(value)}")  # `seeds=5:2` stays text (not 302)
             continue
         if key in RUN_RESERVED:
             hint = RUN_RESERVED[key]
@@ -116,25 +117,37 @@ def load_sweep_config(items: Sequence[str]) -> Any:
     return cfg
 
 
+_SEEDS_FORMS = "'a:b' (a..b-1), 'a:b:step', a non-negative integer or a list of them"
+
+
+def _seed(value: Any, spec: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ConfigError(f"seeds: expected {_SEEDS_FORMS}, got {spec!r}")
+    return value
+
+
 def parse_seeds(spec: Any) -> list[int]:
-    """`"0:50"` -> 0..49, `"0:50:5"`, an int, or a list of ints; sorted and unique."""
+    """`"0:50"` -> 0..49, `"0:50:5"`, an int, or a list of ints; sorted and unique. An empty range
+    (`5:2`, `3:3`), a step of 0 or a negative seed is an error naming `seeds`."""
     if OmegaConf.is_config(spec):
         spec = OmegaConf.to_container(spec)
     if isinstance(spec, (list, tuple)):
-        seeds = [int(s) for s in spec]
-    elif isinstance(spec, int):
-        seeds = [spec]
-    else:
-        text = str(spec).strip()
-        m = re.fullmatch(r"(-?\d+):(-?\d+)(?::(\d+))?", text)
+        seeds = [_seed(int(s) if isinstance(s, str) and re.fullmatch(r"\d+", s.strip()) else s, spec) for s in spec]
+    elif isinstance(spec, str):
+        text = spec.strip()
+        m = re.fullmatch(r"(\d+):(\d+)(?::(\d+))?", text)
         if m:
+            if int(m[3] or 1) == 0:
+                raise ConfigError(f"seeds: the step of {text!r} must be >= 1")
             seeds = list(range(int(m[1]), int(m[2]), int(m[3] or 1)))
-        elif re.fullmatch(r"-?\d+", text):
-            seeds = [int(text)]
+            if not seeds:
+                raise ConfigError(f"seeds: the range {text!r} is empty (a:b runs a..b-1, so b must be > a)")
         else:
-            raise ConfigError(f"seeds must be 'a:b', 'a:b:step', an int or a list, got {spec!r}")
+            seeds = [_seed(int(text) if re.fullmatch(r"\d+", text) else spec, spec)]
+    else:
+        seeds = [_seed(spec, spec)]
     if not seeds:
-        raise ConfigError(f"seeds {spec!r} is empty")
+        raise ConfigError(f"seeds: {spec!r} is empty")
     return sorted(set(seeds))
 
 
