@@ -9,6 +9,7 @@ first and decides which fields `policy.<field>=` may set (each adapter has its o
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 from typing import Any, Sequence
 
@@ -17,8 +18,8 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
-from sim2d3d.config.sections import (GROUPS, POLICY_SECTIONS, TASK_SECTION, ConfigError, PolicyConfig,
-                                     RunConfig, policy_section)
+from sim2d3d.config.sections import (GROUPS, MIN_IMAGE_PX, POLICY_SECTIONS, TASK_SECTION, ConfigError,
+                                     PolicyConfig, RunConfig, policy_section)
 
 
 _SEXAGESIMAL = re.compile(r"[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?")
@@ -135,9 +136,37 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
         where = f"{key}: " if key else ""
         msg = f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}"
         raise ConfigError(f"{msg}\nvalid keys: {', '.join(valid)}") from None
+    validate(cfg)
     if TASK_SECTION in cfg:
         task_config(cfg)  # the scene config's own checks
     return cfg
+
+
+def _positive(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+
+
+def _int_at_least(low: int):
+    return lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= low
+
+
+VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
+    ("seed", _int_at_least(0), "a non-negative integer"),
+    ("render.width", _int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
+    ("render.height", _int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
+    ("execution.control_dt", _positive, "a finite number > 0 [s] (rounded to a multiple of the physics timestep)"),
+    ("execution.reach_tol_m", _positive, "a finite number > 0 [m]"),
+    ("video_fps", _int_at_least(1), "an integer >= 1"),
+)
+"""(key, check, what is valid) of the run config's values: one place for `run` and the sweep."""
+
+
+def validate(cfg: Any) -> None:
+    """Raises a one-line ConfigError naming the first key whose value is out of range."""
+    for key, ok, expected in VALUE_RULES:
+        value = OmegaConf.select(cfg, key, default=None)
+        if value is not None and not ok(value):
+            raise ConfigError(f"{key}: expected {expected}, got {value!r}")
 
 
 def config_help(overrides: Sequence[str] = (), schema: type = RunConfig) -> str:

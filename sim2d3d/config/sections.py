@@ -99,8 +99,15 @@ class RobotConfig:
     path: str | None = None
 
 
+MIN_IMAGE_PX = 64
+"""Smallest image side accepted [px]: below, a scene's affordance object may cover no pixel (8x8:
+wipe_table, 32x32: open_door seed 0), and the episode cannot start. 48 still worked for every scene."""
+
+
 @dataclass
 class RenderConfig:
+    """The camera image: `width` x `height` [px], each >= MIN_IMAGE_PX."""
+
     width: int = 640
     height: int = 480
     shadows: bool = False
@@ -110,8 +117,8 @@ class RenderConfig:
 class ExecutionConfig:
     """Control loop settings passed to sim2d3d.execute."""
 
-    control_dt: float = 0.02
-    reach_tol_m: float = 0.01
+    control_dt: float = 0.02  # [s] > 0, rounded to a multiple of the physics timestep
+    reach_tol_m: float = 0.01  # [m] > 0
 
 
 @dataclass
