@@ -31,6 +31,9 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:  # bad names (scene, policy, preset, robot): the message lists valid ones
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except RuntimeError as e:  # the episode cannot start (e.g. the affordance object is not visible)
+        print(f"error: {e}", file=sys.stderr)
+        return 1
     write_episode(cfg.out, output)
     if not cfg.quiet:
         print(summarize(output.result, str(cfg.out)))

@@ -234,3 +234,43 @@ def test_scheduler_phase_b_first_and_phase_a_capped():
     jobs = [w.next_job() for _ in specs]
     assert all(isinstance(j, FullJob) for j in jobs) and [j.spec for j in jobs] == specs
     assert w.next_job() is None and not w.pending()
+
+
+BAD_LINES = [  # (run argv, sweep argv, the key the one-line error names)
+    (["seed=-1"], ["seeds=-1"], "seed"),
+    (["seed=1:30"], ["seeds=5:2"], "seed"),
+    (["seed=abc"], ["seeds=3:3"], "seed"),
+    (["render.width=0"], ["render.width=0"], "render.width"),
+    (["render.width=8", "render.height=8"], ["render.width=[640,0]"], "render.width"),
+    (["render.height=8"], ["render.height=[480,8]"], "render.height"),
+    (["execution.control_dt=0"], ["execution.control_dt=0"], "execution.control_dt"),
+    (["execution.control_dt=-0.02"], ["execution.control_dt=[0.02,-0.02]"], "execution.control_dt"),
+    (["execution.reach_tol_m=0"], ["execution.reach_tol_m=-1"], "execution.reach_tol_m"),
+    (["video_fps=0"], ["video_fps=[25,0]"], "video_fps"),
+    (["policy.nois_px=1"], ["policy.nois_px=[0,1]"], "policy.nois_px"),
+]
+
+
+@pytest.mark.parametrize("run_argv, sweep_argv, key", BAD_LINES)
+def test_bad_command_lines_give_rc2_and_one_line_naming_the_key(run_argv, sweep_argv, key, tmp_path, capsys):
+    """Checked before anything runs: rc 2, a single stderr line, no traceback, no episode written."""
+    from sim2d3d.run import main as run_main
+    from sim2d3d.sweep.__main__ import main as sweep_main
+
+    assert run_main(run_argv + [f"out={tmp_path}/run", "quiet=true"]) == 2
+    assert sweep_main(["scenes=wipe_table", "seeds=0:2", f"out={tmp_path}/sweep", "progress=false"] + sweep_argv) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and all(ln.startswith("error: ") and key in ln and "Traceback" not in ln for ln in err), err
+    assert not (tmp_path / "run").exists() and not (tmp_path / "sweep").exists()
+
+
+@pytest.mark.parametrize("module, argv", [("sim2d3d.run", ["render.width=8", "render.height=8"]),
+                                          ("sim2d3d.sweep", ["scenes=wipe_table", "seeds=5:2"])])
+def test_bad_command_line_process_exits_2_without_traceback(module, argv, tmp_path):
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", module, *argv, f"out={tmp_path}/o"], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr, p.stderr
+    assert not (tmp_path / "o").exists()

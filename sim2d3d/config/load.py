@@ -135,7 +135,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
             valid += [f.key for f in scene_fields(cli.get("scene", base.scene))]
         where = f"{key}: " if key else ""
         msg = f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}"
-        raise ConfigError(f"{msg}\nvalid keys: {', '.join(valid)}") from None
+        raise ConfigError(f"{msg}; valid keys: {', '.join(valid)}") from None  # one line
     validate(cfg)
     if TASK_SECTION in cfg:
         task_config(cfg)  # the scene config's own checks
