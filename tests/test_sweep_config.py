@@ -43,8 +43,8 @@ def test_seed_ranges_from_the_raw_text_match_a_brute_force_list(a):
             text = f"{a}:{b}" + (f":{step}" if step else "")
             expected = _brute_force_range(a, b, step or 1)
             if expected:
-                assert [s.seed for s in make_plan(["scenes=wipe_table", f"seeds={text}", "sample_images=0"]).specs] \
-                    == expected, text
+                plan = make_plan(["scenes=wipe_table", f"seeds={text}", "sample_images=0"])
+                assert [s.seed for s in plan.specs] == expected, text
             else:
                 with pytest.raises(ConfigError, match=r"^seeds: .*empty"):
                     make_plan(["scenes=wipe_table", f"seeds={text}"])
@@ -52,7 +52,8 @@ def test_seed_ranges_from_the_raw_text_match_a_brute_force_list(a):
 
 def test_seed_lists_and_bad_seeds():
     assert [s.seed for s in make_plan(["scenes=wipe_table", "seeds=[1,2,5]", "sample_images=0"]).specs] == [1, 2, 5]
-    assert [s.seed for s in make_plan(["scenes=wipe_table", "seeds=0:20", "sample_images=0"]).specs] == list(range(20))
+    plan = make_plan(["scenes=wipe_table", "seeds=0:20", "sample_images=0"])
+    assert [s.seed for s in plan.specs] == list(range(20))
     for bad in ("-1", "[1,-2]", "2:10:0", "1.5", "[a]"):
         with pytest.raises(ConfigError, match=r"^seeds: "):
             make_plan(["scenes=wipe_table", f"seeds={bad}"])

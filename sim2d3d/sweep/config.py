@@ -105,7 +105,8 @@ def load_sweep_config(items: Sequence[str]) -> Any:
     try:
         cfg = OmegaConf.merge(base, OmegaConf.from_dotlist(list(items)))
     except OmegaConfBaseException as e:
-        raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}; sweep keys: {', '.join(sorted(SWEEP_KEYS))}") from None
+        keys = ", ".join(sorted(SWEEP_KEYS))
+        raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}; sweep keys: {keys}") from None
     if cfg.backend not in ("local", "ray"):
         raise ConfigError(f"backend must be local or ray, got {cfg.backend!r}")
     if cfg.inference not in ("auto", "worker", "main"):
