@@ -66,7 +66,7 @@ class OpenAIConfig(ModelPolicyConfig):
     base_url: str = "http://127.0.0.1:8000/v1"
     api_key_env: str = ""  # name of the environment variable holding the key ("" = no key); the value is never logged
     concurrency: int = 4  # requests in flight
-    timeout_s: float = 120.0  # per request (socket timeout) [s]
+    timeout_s: float = 120.0  # total deadline per request attempt (connect + headers + body) [s]
     max_retries: int = 3  # on 408 / 429 / 5xx / connection errors, then the episode is a model_error
     backoff_s: float = 1.0  # first retry delay [s], doubled each retry (with jitter), honours Retry-After
     backoff_max_s: float = 30.0

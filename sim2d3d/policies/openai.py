@@ -1,8 +1,10 @@
 """`policy=openai`: any OpenAI-compatible chat-completions server (vLLM, SGLang, `transformers serve`,
 hosted APIs), with the standard library only (urllib + a thread pool).
 
-Images go as base64 PNG data URLs. ``policy.concurrency`` requests are in flight; each has a socket
-timeout of ``policy.timeout_s``; 408 / 429 / 5xx / connection errors and timeouts are retried
+Images go as base64 PNG data URLs. ``policy.concurrency`` requests are in flight; each attempt has a
+total deadline of ``policy.timeout_s`` (connect, headers and body together: a watchdog cuts the socket
+at the deadline, and the body is read in chunks with the socket timeout set to the time left, so a
+server dripping bytes cannot hold a request longer); 408 / 429 / 5xx / connection errors and timeouts are retried
 ``policy.max_retries`` times with exponential backoff (jitter, Retry-After honoured), then the
 request's answer is a :class:`ModelError` and the run goes on. The key is read from
 ``os.environ[policy.api_key_env]`` at request time only; it is never logged and is scrubbed from
@@ -21,6 +23,7 @@ import logging
 import os
 import random
 import socket
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -60,6 +63,73 @@ def chat_messages(prompt: Prompt) -> list[dict]:
                 parts.append({"type": "text", "text": p.text})
         out.append({"role": m.role, "content": parts})
     return out
+
+
+class _Attempt:
+    """One request attempt's deadline [monotonic s] and socket, so a watchdog can cut it when time is up."""
+
+    def __init__(self, timeout_s: float):
+        self.deadline = time.monotonic() + timeout_s
+        self.sock: socket.socket | None = None
+        self.cut = False
+        self._timer = threading.Timer(timeout_s, self._cut)
+        self._timer.daemon = True
+
+    def wrap(self, http_class):
+        """`http_class` (HTTP(S)Connection) that records its socket here once connected."""
+        att = self
+
+        class Tracked(http_class):
+            def connect(self):
+                super().connect()
+                att.sock = self.sock
+                if att.cut:  # the deadline passed while connecting
+                    att._cut()
+        return Tracked
+
+    def left(self) -> float:
+        return self.deadline - time.monotonic()
+
+    def expired(self) -> bool:
+        return self.cut or self.left() <= 0
+
+    def set_socket_timeout(self) -> None:
+        if self.sock is not None:
+            self.sock.settimeout(max(self.left(), 1e-3))
+
+    def _cut(self) -> None:
+        self.cut = True
+        if self.sock is not None:
+            try:  # the base-class call also works on an SSL socket and on one urllib has marked closed
+                socket.socket.shutdown(self.sock, socket.SHUT_RDWR)
+            except OSError:
+                pass
+
+    def __enter__(self):
+        self._timer.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._timer.cancel()
+
+
+class _DeadlineHandler:
+    """urllib handler mixin: opens connections through :meth:`_Attempt.wrap`."""
+
+    def __init__(self, attempt: _Attempt):
+        super().__init__()
+        self._attempt = attempt
+
+    def do_open(self, http_class, req, **kw):
+        return super().do_open(self._attempt.wrap(http_class), req, **kw)
+
+
+class _HTTP(_DeadlineHandler, urllib.request.HTTPHandler):
+    pass
+
+
+class _HTTPS(_DeadlineHandler, urllib.request.HTTPSHandler):
+    pass
 
 
 class _Retryable(Exception):
@@ -125,31 +195,61 @@ class OpenAIPolicy(ModelPolicy):
         if key:
             headers["Authorization"] = f"Bearer {key}"
         req = urllib.request.Request(self.url, data=payload, headers=headers, method="POST")
-        try:
-            with urllib.request.urlopen(req, timeout=self.timeout_s) as r:
-                raw = r.read()
-        except urllib.error.HTTPError as e:
-            detail = self._scrub(e.read(500).decode("utf-8", "replace")) if e.fp else ""
-            ra = e.headers.get("Retry-After") if e.headers else None
+        with _Attempt(self.timeout_s) as att:
             try:
-                ra = float(ra) if ra is not None else None
-            except ValueError:
-                ra = None
-            if e.code in RETRY_STATUS:
-                raise _Retryable(f"http_{e.code}", detail[:300], ra) from None
-            raise _Fatal(f"http_{e.code}", detail[:300]) from None
-        except (socket.timeout, TimeoutError):
-            raise _Retryable("timeout", f"no answer within {self.timeout_s:g} s") from None
-        except urllib.error.URLError as e:
-            reason = e.reason
-            kind = "timeout" if isinstance(reason, (socket.timeout, TimeoutError)) else "connection"
-            raise _Retryable(kind, self._scrub(f"{type(reason).__name__}: {reason}")) from None
-        except (ConnectionError, http.client.HTTPException, OSError) as e:
-            raise _Retryable("connection", self._scrub(f"{type(e).__name__}: {e}")) from None
+                raw = self._exchange(req, att)
+            except (_Retryable, _Fatal):
+                raise
+            except urllib.error.HTTPError as e:
+                raise self._http_error(e, att) from None
+            except (urllib.error.URLError, ConnectionError, http.client.HTTPException, OSError, ValueError) as e:
+                raise self._transport_error(e, att) from None
         try:
             return json.loads(raw)
         except ValueError:
             raise _Fatal("bad_response", "the server's answer is not JSON") from None
+
+    def _exchange(self, req, att: _Attempt) -> bytes:
+        """The response body, read in chunks against the attempt's deadline."""
+        opener = urllib.request.build_opener(_HTTP(att), _HTTPS(att))
+        with opener.open(req, timeout=max(att.left(), 1e-3)) as r:
+            chunks = []
+            while True:
+                if att.expired():
+                    raise self._timeout()
+                att.set_socket_timeout()
+                chunk = r.read1(65536)
+                if not chunk:
+                    break
+                chunks.append(chunk)
+        if att.cut:  # a cut socket reads as a (clean) end of the body
+            raise self._timeout()
+        return b"".join(chunks)
+
+    def _timeout(self) -> _Retryable:
+        return _Retryable("timeout", f"no complete answer within policy.timeout_s={self.timeout_s:g} s")
+
+    def _http_error(self, e: urllib.error.HTTPError, att: _Attempt) -> Exception:
+        try:
+            detail = self._scrub(e.read(500).decode("utf-8", "replace")) if e.fp else ""
+        except (OSError, http.client.HTTPException, ValueError):
+            detail = ""
+        if att.expired():
+            return self._timeout()
+        ra = e.headers.get("Retry-After") if e.headers else None
+        try:
+            ra = float(ra) if ra is not None else None
+        except ValueError:
+            ra = None
+        if e.code in RETRY_STATUS:
+            return _Retryable(f"http_{e.code}", detail[:300], ra)
+        return _Fatal(f"http_{e.code}", detail[:300])
+
+    def _transport_error(self, e: Exception, att: _Attempt) -> _Retryable:
+        reason = e.reason if isinstance(e, urllib.error.URLError) else e
+        if att.expired() or isinstance(reason, (socket.timeout, TimeoutError)):
+            return self._timeout()
+        return _Retryable("connection", self._scrub(f"{type(reason).__name__}: {reason}"))
 
     def _one(self, prompt: Prompt, seed: int) -> Answer:
         try:

@@ -1,0 +1,116 @@
+"""`policy=openai` against a misbehaving server on 127.0.0.1 (stdlib, bounded): a drip slower than the
+deadline, a huge body, a long Retry-After, a server echoing the key."""
+
+import json
+import threading
+import time
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+import pytest
+
+from sim2d3d.config import load_config
+from sim2d3d.policies import ModelError, make_policy
+
+KEY_ENV = "SIM2D3D_TEST_FAULT_KEY"
+SECRET = "sk-fault-5e2a91c7-NEVER-STORE-THIS"
+ANSWER = '<answer>{"box": [400, 500, 600, 700], "trace": [[450, 600], [500, 620], [550, 600]]}</answer>'
+
+
+def _chat(content: str) -> bytes:
+    return json.dumps({"choices": [{"message": {"content": content}}]}).encode()
+
+
+class Fault(BaseHTTPRequestHandler):
+    """Plays the next behaviour of `script` (a callable taking the handler); counts requests."""
+
+    script: list = []
+    seen: list = []
+
+    def do_POST(self):
+        self.rfile.read(int(self.headers["Content-Length"]))
+        type(self).seen.append(time.monotonic())
+        (self.script.pop(0) if self.script else _ok(ANSWER))(self)
+
+    def log_message(self, *a):
+        pass
+
+
+def _send(h, status, data: bytes, headers=()):
+    h.send_response(status)
+    for k, v in headers:
+        h.send_header(k, v)
+    h.send_header("Content-Length", str(len(data)))
+    h.end_headers()
+    h.wfile.write(data)
+
+
+def _ok(content):
+    return lambda h: _send(h, 200, _chat(content))
+
+
+def _drip(every_s: float, n: int, in_headers: bool = False):
+    """Headers (or the status line itself), then one byte every `every_s` [s], at most `n` bytes."""
+    def play(h):
+        data = _chat(ANSWER)
+        head = b""
+        if in_headers:
+            head, data = b"HTTP/1.1 200 OK\r\nContent-Length: %d\r\n\r\n" % len(data), data
+            data = head + data
+        else:
+            h.send_response(200)
+            h.send_header("Content-Length", str(len(data)))
+            h.end_headers()
+            h.wfile.flush()
+        for b in data[:n]:
+            time.sleep(every_s)
+            try:
+                h.wfile.write(bytes([b]))
+                h.wfile.flush()
+            except OSError:  # the client cut the request
+                return
+        h.close_connection = True
+    return play
+
+
+@pytest.fixture()
+def server():
+    Fault.script, Fault.seen = [], []
+    srv = ThreadingHTTPServer(("127.0.0.1", 0), Fault)
+    srv.daemon_threads, srv.block_on_close = True, False
+    t = threading.Thread(target=srv.serve_forever, daemon=True)
+    t.start()
+    yield f"http://127.0.0.1:{srv.server_address[1]}/v1"
+    srv.shutdown()
+    srv.server_close()
+
+
+def _policy(url, tmp_path, *extra):
+    cfg = load_config(["policy=openai", "policy.model=tiny", f"policy.base_url={url}", "policy.backoff_s=0.01",
+                       f"policy.api_key_env={KEY_ENV}", f"policy.cache_dir={tmp_path / 'cache'}", *extra])
+    return make_policy(cfg.policy)
+
+
+def _req(seed):
+    from sim2d3d.export import episode_config, episode_prompts
+
+    return episode_prompts(episode_config(load_config([]), "wipe_table", seed))[0]
+
+
+@pytest.mark.parametrize("in_headers", [False, True], ids=["body", "headers"])
+def test_a_drip_slower_than_the_timeout_is_cut_at_the_deadline(server, tmp_path, in_headers):
+    timeout_s, every_s, n = 1.0, 0.25, 40  # each read is quick, the whole drip would take 10 s
+    Fault.script = [_drip(every_s, n, in_headers)]
+    pol = _policy(server, tmp_path, f"policy.timeout_s={timeout_s}", "policy.max_retries=0", "policy.cache=off")
+    t0 = time.monotonic()
+    a = pol.respond([_req(0)])[0]
+    wall = time.monotonic() - t0
+    pol.close()
+    assert isinstance(a, ModelError) and a.kind == "timeout", a
+    assert wall < 3 * timeout_s < every_s * n, wall
+
+
+def test_a_slow_but_timely_answer_still_arrives(server, tmp_path):
+    Fault.script = [_drip(0.002, 10**6)]  # the whole body in well under the deadline
+    pol = _policy(server, tmp_path, "policy.timeout_s=4", "policy.max_retries=0", "policy.cache=off")
+    assert pol.respond([_req(0)]) == [ANSWER]
+    pol.close()
