@@ -114,3 +114,47 @@ def test_a_slow_but_timely_answer_still_arrives(server, tmp_path):
     pol = _policy(server, tmp_path, "policy.timeout_s=4", "policy.max_retries=0", "policy.cache=off")
     assert pol.respond([_req(0)]) == [ANSWER]
     pol.close()
+
+
+def _huge(with_length: bool, nbytes: int = 5_000_000):
+    """A 5 MB answer, announced by Content-Length or (HTTP/1.0) ended by closing the connection."""
+    def play(h):
+        data = _chat("x" * nbytes)
+        if with_length:
+            return _send(h, 200, data)
+        h.send_response(200)
+        h.end_headers()
+        try:
+            for i in range(0, len(data), 65536):
+                h.wfile.write(data[i:i + 65536])
+        except OSError:  # the client stopped reading
+            pass
+    return play
+
+
+def _files(root):
+    return [f for f in root.rglob("*") if f.is_file()] if root.exists() else []
+
+
+@pytest.mark.parametrize("with_length", [True, False], ids=["content_length", "streamed"])
+def test_a_5mb_body_is_a_model_error_and_is_not_cached(server, tmp_path, with_length):
+    Fault.script = [_huge(with_length)]
+    pol = _policy(server, tmp_path, "policy.timeout_s=4", "policy.max_retries=2")
+    a = pol.respond([_req(0)])[0]
+    assert isinstance(a, ModelError) and a.kind == "response_too_large" and a.attempts == 1, a  # not retried
+    assert "max_response_bytes=1000000" in a.message
+    assert _files(tmp_path / "cache") == [] and len(Fault.seen) == 1
+    assert pol.respond([_req(0)]) == [ANSWER]  # the next (small) answer goes through and is cached
+    assert len(_files(tmp_path / "cache")) == 1
+    pol.close()
+
+
+def test_a_too_large_answer_ends_the_episode_as_a_model_error_record(server, tmp_path):
+    from sim2d3d.pipeline import run_episode
+
+    Fault.script = [_huge(True, 3000)]
+    cfg = load_config(["policy=openai", "policy.model=tiny", f"policy.base_url={server}", "policy.cache=off",
+                       "policy.max_response_bytes=2000", "seed=0"])
+    r = run_episode(cfg).result.to_dict()
+    assert r["failure"] == "model_error" and r["failure_detail"].startswith("response_too_large:")
+    assert r["execution"] is None

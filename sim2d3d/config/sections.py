@@ -70,6 +70,7 @@ class OpenAIConfig(ModelPolicyConfig):
     max_retries: int = 3  # on 408 / 429 / 5xx / connection errors, then the episode is a model_error
     backoff_s: float = 1.0  # first retry delay [s], doubled each retry (with jitter), honours Retry-After
     backoff_max_s: float = 30.0
+    max_response_bytes: int = 1_000_000  # larger response bodies are not read: a `response_too_large` model_error
 
 
 @dataclass

@@ -4,7 +4,8 @@ hosted APIs), with the standard library only (urllib + a thread pool).
 Images go as base64 PNG data URLs. ``policy.concurrency`` requests are in flight; each attempt has a
 total deadline of ``policy.timeout_s`` (connect, headers and body together: a watchdog cuts the socket
 at the deadline, and the body is read in chunks with the socket timeout set to the time left, so a
-server dripping bytes cannot hold a request longer); 408 / 429 / 5xx / connection errors and timeouts are retried
+server dripping bytes cannot hold a request longer); a body over ``policy.max_response_bytes`` is not
+read further and the request is a ``response_too_large`` :class:`ModelError` (never cached); 408 / 429 / 5xx / connection errors and timeouts are retried
 ``policy.max_retries`` times with exponential backoff (jitter, Retry-After honoured), then the
 request's answer is a :class:`ModelError` and the run goes on. The key is read from
 ``os.environ[policy.api_key_env]`` at request time only; it is never logged and is scrubbed from
@@ -157,6 +158,9 @@ class OpenAIPolicy(ModelPolicy):
         self.timeout_s = float(cfg.timeout_s)
         self.max_retries = int(cfg.max_retries)
         self.backoff_s, self.backoff_max_s = float(cfg.backoff_s), float(cfg.backoff_max_s)
+        self.max_response_bytes = int(cfg.max_response_bytes)
+        if self.max_response_bytes < 1:
+            raise ValueError(f"policy.max_response_bytes must be >= 1, got {cfg.max_response_bytes!r}")
         if self.concurrency < 1 or self.timeout_s <= 0 or self.max_retries < 0:
             raise ValueError("policy.concurrency >= 1, policy.timeout_s > 0 and policy.max_retries >= 0 are required")
         self.api_key_env = str(cfg.api_key_env or "")
@@ -213,7 +217,10 @@ class OpenAIPolicy(ModelPolicy):
         """The response body, read in chunks against the attempt's deadline."""
         opener = urllib.request.build_opener(_HTTP(att), _HTTPS(att))
         with opener.open(req, timeout=max(att.left(), 1e-3)) as r:
-            chunks = []
+            length = r.headers.get("Content-Length", "")
+            if length.strip().isdigit() and int(length) > self.max_response_bytes:
+                raise self._too_large(f"Content-Length {int(length)}")
+            chunks, size = [], 0
             while True:
                 if att.expired():
                     raise self._timeout()
@@ -221,10 +228,17 @@ class OpenAIPolicy(ModelPolicy):
                 chunk = r.read1(65536)
                 if not chunk:
                     break
+                size += len(chunk)
+                if size > self.max_response_bytes:
+                    raise self._too_large(f"more than {size} bytes read")
                 chunks.append(chunk)
         if att.cut:  # a cut socket reads as a (clean) end of the body
             raise self._timeout()
         return b"".join(chunks)
+
+    def _too_large(self, what: str) -> "_Fatal":
+        return _Fatal("response_too_large",
+                      f"response body over policy.max_response_bytes={self.max_response_bytes} ({what})")
 
     def _timeout(self) -> _Retryable:
         return _Retryable("timeout", f"no complete answer within policy.timeout_s={self.timeout_s:g} s")
