@@ -158,3 +158,35 @@ def test_a_too_large_answer_ends_the_episode_as_a_model_error_record(server, tmp
     r = run_episode(cfg).result.to_dict()
     assert r["failure"] == "model_error" and r["failure_detail"].startswith("response_too_large:")
     assert r["execution"] is None
+
+
+def _status(code, headers=()):
+    return lambda h: _send(h, code, json.dumps({"error": "slow down"}).encode(), headers)
+
+
+def test_retry_after_longer_than_backoff_max_is_honoured_up_to_its_cap(server, tmp_path):
+    Fault.script = [_status(429, [("Retry-After", "0.3")])]
+    pol = _policy(server, tmp_path, "policy.backoff_max_s=0.1", "policy.retry_after_max_s=0.5", "policy.cache=off")
+    assert pol.respond([_req(0)]) == [ANSWER]
+    assert len(Fault.seen) == 2 and Fault.seen[1] - Fault.seen[0] >= 0.3  # not cut to backoff_max_s
+    # beyond the cap: no retry, a model_error that says why
+    Fault.script, Fault.seen[:] = [_status(503, [("Retry-After", "2")])], []
+    t0 = time.monotonic()
+    a = pol.respond([_req(1)])[0]
+    assert time.monotonic() - t0 < 1.0 and len(Fault.seen) == 1
+    assert isinstance(a, ModelError) and a.kind == "http_503" and a.attempts == 1, a
+    assert "retry after 2 s" in a.message and "policy.retry_after_max_s=0.5" in a.message
+    pol.close()
+
+
+def test_retry_after_as_an_http_date():
+    from email.utils import format_datetime
+    from datetime import datetime, timedelta, timezone
+
+    from sim2d3d.policies.openai import _retry_after_s
+
+    soon = format_datetime(datetime.now(timezone.utc) + timedelta(seconds=90), usegmt=True)
+    assert 85 <= _retry_after_s(soon) <= 90
+    assert _retry_after_s("Mon, 01 Jan 2001 00:00:00 GMT") == 0.0  # in the past: now
+    assert _retry_after_s("1.5") == 1.5 and _retry_after_s("-3") == 0.0
+    assert _retry_after_s(None) is None and _retry_after_s("soon") is None and _retry_after_s("inf") is None

@@ -60,7 +60,7 @@ def test_each_adapter_has_only_its_own_fields():
     assert set(hf) - shared == {"repetition_penalty", "device", "dtype", "attn_implementation", "batch_size",
                                 "min_pixels", "max_pixels", "trust_remote_code"}
     assert set(openai) - shared == {"base_url", "api_key_env", "concurrency", "timeout_s", "max_retries", "backoff_s",
-                                    "backoff_max_s", "max_response_bytes"}
+                                    "backoff_max_s", "max_response_bytes", "retry_after_max_s"}
     assert hf["batch_size"] == 8 and openai["concurrency"] == 4 and hf["name"] == "hf"
     # the generation / cache settings are the same fields for both model adapters
     for name in ("hf", "openai"):

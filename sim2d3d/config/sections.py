@@ -69,7 +69,8 @@ class OpenAIConfig(ModelPolicyConfig):
     timeout_s: float = 120.0  # total deadline per request attempt (connect + headers + body) [s]
     max_retries: int = 3  # on 408 / 429 / 5xx / connection errors, then the episode is a model_error
     backoff_s: float = 1.0  # first retry delay [s], doubled each retry (with jitter), honours Retry-After
-    backoff_max_s: float = 30.0
+    backoff_max_s: float = 30.0  # cap of the own backoff [s]; a server's Retry-After may ask for more, up to:
+    retry_after_max_s: float = 120.0  # longest Retry-After honoured [s]; a longer one ends the request (model_error)
     max_response_bytes: int = 1_000_000  # larger response bodies are not read: a `response_too_large` model_error
 
 

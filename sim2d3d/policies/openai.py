@@ -6,8 +6,9 @@ total deadline of ``policy.timeout_s`` (connect, headers and body together: a wa
 at the deadline, and the body is read in chunks with the socket timeout set to the time left, so a
 server dripping bytes cannot hold a request longer); a body over ``policy.max_response_bytes`` is not
 read further and the request is a ``response_too_large`` :class:`ModelError` (never cached); 408 / 429 / 5xx / connection errors and timeouts are retried
-``policy.max_retries`` times with exponential backoff (jitter, Retry-After honoured), then the
-request's answer is a :class:`ModelError` and the run goes on. The key is read from
+``policy.max_retries`` times with exponential backoff (jitter, at most ``policy.backoff_max_s``) or
+after the server's Retry-After (seconds or an HTTP date) when that is longer, up to
+``policy.retry_after_max_s``: a server asking for a longer wait ends the request, then the request's answer is a :class:`ModelError` and the run goes on. The key is read from
 ``os.environ[policy.api_key_env]`` at request time only; it is never logged and is scrubbed from
 every error message.
 
@@ -18,9 +19,12 @@ with ``continue_final_message`` / ``add_generation_prompt=false`` (vLLM / SGLang
 from __future__ import annotations
 
 import base64
+import datetime
+import email.utils
 import http.client
 import json
 import logging
+import math
 import os
 import random
 import socket
@@ -133,6 +137,24 @@ class _HTTPS(_DeadlineHandler, urllib.request.HTTPSHandler):
     pass
 
 
+def _retry_after_s(value: str | None) -> float | None:
+    """A Retry-After header [s from now]: delta-seconds or an HTTP date; None if absent or unreadable."""
+    if value is None:
+        return None
+    try:
+        s = float(value)
+        return max(s, 0.0) if math.isfinite(s) else None
+    except ValueError:
+        pass
+    try:
+        when = email.utils.parsedate_to_datetime(value)
+    except (TypeError, ValueError, IndexError):
+        return None
+    if when.tzinfo is None:
+        when = when.replace(tzinfo=datetime.timezone.utc)
+    return max((when - datetime.datetime.now(datetime.timezone.utc)).total_seconds(), 0.0)
+
+
 class _Retryable(Exception):
     def __init__(self, kind: str, message: str, retry_after: float | None = None):
         super().__init__(message)
@@ -161,6 +183,9 @@ class OpenAIPolicy(ModelPolicy):
         self.max_response_bytes = int(cfg.max_response_bytes)
         if self.max_response_bytes < 1:
             raise ValueError(f"policy.max_response_bytes must be >= 1, got {cfg.max_response_bytes!r}")
+        self.retry_after_max_s = float(cfg.retry_after_max_s)
+        if not self.retry_after_max_s >= 0:
+            raise ValueError(f"policy.retry_after_max_s must be >= 0 [s], got {cfg.retry_after_max_s!r}")
         if self.concurrency < 1 or self.timeout_s <= 0 or self.max_retries < 0:
             raise ValueError("policy.concurrency >= 1, policy.timeout_s > 0 and policy.max_retries >= 0 are required")
         self.api_key_env = str(cfg.api_key_env or "")
@@ -250,11 +275,7 @@ class OpenAIPolicy(ModelPolicy):
             detail = ""
         if att.expired():
             return self._timeout()
-        ra = e.headers.get("Retry-After") if e.headers else None
-        try:
-            ra = float(ra) if ra is not None else None
-        except ValueError:
-            ra = None
+        ra = _retry_after_s(e.headers.get("Retry-After") if e.headers else None)
         if e.code in RETRY_STATUS:
             return _Retryable(f"http_{e.code}", detail[:300], ra)
         return _Fatal(f"http_{e.code}", detail[:300])
@@ -280,14 +301,24 @@ class OpenAIPolicy(ModelPolicy):
                 log.warning("openai: %s: %s", e.kind, e.message)
                 return ModelError(e.kind, e.message, attempt)
             except _Retryable as e:
-                if attempt > self.max_retries:
+                delay = self._delay(attempt, e) if attempt <= self.max_retries else None
+                if delay is None:
                     log.warning("openai: giving up after %d attempts: %s: %s", attempt, e.kind, e.message)
                     return ModelError(e.kind, e.message, attempt)
-                delay = min(self.backoff_s * 2 ** (attempt - 1), self.backoff_max_s) * (0.5 + random.random() / 2)
-                if e.retry_after is not None:
-                    delay = min(max(delay, e.retry_after), self.backoff_max_s)
                 log.info("openai: %s (attempt %d), retrying in %.2f s", e.kind, attempt, delay)
                 time.sleep(delay)
+
+    def _delay(self, attempt: int, e: "_Retryable") -> float | None:
+        """Seconds before retry `attempt` + 1; None (with the reason in `e.message`) if Retry-After is too long."""
+        delay = min(self.backoff_s * 2 ** (attempt - 1), self.backoff_max_s) * (0.5 + random.random() / 2)
+        if e.retry_after is None:
+            return delay
+        if e.retry_after > self.retry_after_max_s:
+            why = (f"the server asks to retry after {e.retry_after:g} s, "
+                   f"over policy.retry_after_max_s={self.retry_after_max_s:g}")
+            e.message = f"{e.message}; {why}" if e.message else why
+            return None
+        return max(delay, e.retry_after)
 
     @staticmethod
     def _content(rec) -> str:
