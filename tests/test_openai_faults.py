@@ -190,3 +190,36 @@ def test_retry_after_as_an_http_date():
     assert _retry_after_s("Mon, 01 Jan 2001 00:00:00 GMT") == 0.0  # in the past: now
     assert _retry_after_s("1.5") == 1.5 and _retry_after_s("-3") == 0.0
     assert _retry_after_s(None) is None and _retry_after_s("soon") is None and _retry_after_s("inf") is None
+
+
+def _echo_key(h):
+    """Puts the bearer token it was sent into its answer (content parts, and the plain text)."""
+    key = (h.headers.get("Authorization") or "").removeprefix("Bearer ")
+    payload = {"choices": [{"message": {"content": [{"type": "text", "text": f"key={key} {ANSWER} again {key}"}]}}]}
+    _send(h, 200, json.dumps(payload).encode())
+
+
+def _grep(root, needle: str) -> list[str]:
+    return [str(f) for f in _files(root) if needle.encode() in f.read_bytes()]
+
+
+def test_a_server_echoing_the_key_gets_it_into_no_answer_and_no_file(server, tmp_path, monkeypatch, caplog):
+    from sim2d3d.config import to_dict
+    from sim2d3d.pipeline import run_episode
+    from sim2d3d.report.result import write_episode
+
+    monkeypatch.setenv(KEY_ENV, SECRET)
+    Fault.script = [_echo_key] * 2
+    pol = _policy(server, tmp_path)
+    a = pol.respond([_req(0)])[0]
+    assert a == f"key=[redacted] {ANSWER} again [redacted]"
+    assert len(_files(tmp_path / "cache")) == 1
+    cfg = load_config(["policy=openai", "policy.model=tiny", f"policy.base_url={server}",
+                       f"policy.api_key_env={KEY_ENV}", f"policy.cache_dir={tmp_path / 'cache'}",
+                       "seed=1", f"out={tmp_path / 'ep'}"])
+    out = run_episode(cfg, policy=pol, config_dict=to_dict(cfg))
+    write_episode(cfg.out, out)
+    pol.close()
+    assert out.result.to_dict()["answers"][0].startswith("key=[redacted] <answer>")
+    assert len(_files(tmp_path / "ep")) > 0 and len(_files(tmp_path / "cache")) == 2
+    assert _grep(tmp_path, SECRET) == [] and SECRET not in caplog.text

@@ -1,16 +1,18 @@
 """`policy=openai`: any OpenAI-compatible chat-completions server (vLLM, SGLang, `transformers serve`,
 hosted APIs), with the standard library only (urllib + a thread pool).
 
-Images go as base64 PNG data URLs. ``policy.concurrency`` requests are in flight; each attempt has a
+Images go as base64 PNG data URLs. ``policy.concurrency`` requests are in flight. Each attempt has a
 total deadline of ``policy.timeout_s`` (connect, headers and body together: a watchdog cuts the socket
 at the deadline, and the body is read in chunks with the socket timeout set to the time left, so a
-server dripping bytes cannot hold a request longer); a body over ``policy.max_response_bytes`` is not
-read further and the request is a ``response_too_large`` :class:`ModelError` (never cached); 408 / 429 / 5xx / connection errors and timeouts are retried
-``policy.max_retries`` times with exponential backoff (jitter, at most ``policy.backoff_max_s``) or
-after the server's Retry-After (seconds or an HTTP date) when that is longer, up to
-``policy.retry_after_max_s``: a server asking for a longer wait ends the request, then the request's answer is a :class:`ModelError` and the run goes on. The key is read from
-``os.environ[policy.api_key_env]`` at request time only; it is never logged and is scrubbed from
-every error message.
+server dripping bytes cannot hold a request longer). A body over ``policy.max_response_bytes`` is not
+read further: the request is a ``response_too_large`` :class:`ModelError` (never cached).
+408 / 429 / 5xx / connection errors and timeouts are retried ``policy.max_retries`` times with
+exponential backoff (jitter, at most ``policy.backoff_max_s``), or after the server's Retry-After
+(seconds or an HTTP date) when that is longer, up to ``policy.retry_after_max_s`` (a server asking for
+a longer wait ends the request); then the request's answer is a :class:`ModelError` and the run goes on.
+The key is read from ``os.environ[policy.api_key_env]`` at request time only; it is never logged, is
+scrubbed ("***") from every error message and ("[redacted]") from every answer text before it is
+returned or cached, so a server echoing it gets it into no written file.
 
 A preset's generation suffix (RoboBrain 2.0's "<think>") is sent as a trailing assistant message
 with ``continue_final_message`` / ``add_generation_prompt=false`` (vLLM / SGLang extensions).
@@ -198,10 +200,11 @@ class OpenAIPolicy(ModelPolicy):
     def _key(self) -> str:
         return os.environ.get(self.api_key_env, "") if self.api_key_env else ""
 
-    def _scrub(self, text: str) -> str:
+    def _scrub(self, text: str, mark: str = "***") -> str:
+        """`text` without the key's value (`mark` in its place)."""
         key = self._key()
         text = str(text)
-        return text.replace(key, "***") if key else text
+        return text.replace(key, mark) if key else text
 
     # --- requests --------------------------------------------------------------------------
     def body(self, prompt: Prompt, seed: int) -> dict:
@@ -296,7 +299,7 @@ class OpenAIPolicy(ModelPolicy):
             attempt += 1
             try:
                 rec = self._post(payload)
-                return self._content(rec)
+                return self._scrub(self._content(rec), "[redacted]")
             except _Fatal as e:
                 log.warning("openai: %s: %s", e.kind, e.message)
                 return ModelError(e.kind, e.message, attempt)
