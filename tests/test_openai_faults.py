@@ -223,3 +223,15 @@ def test_a_server_echoing_the_key_gets_it_into_no_answer_and_no_file(server, tmp
     assert out.result.to_dict()["answers"][0].startswith("key=[redacted] <answer>")
     assert len(_files(tmp_path / "ep")) > 0 and len(_files(tmp_path / "cache")) == 2
     assert _grep(tmp_path, SECRET) == [] and SECRET not in caplog.text
+
+
+def test_a_cached_answer_holding_the_key_is_scrubbed_on_the_way_out(server, tmp_path, monkeypatch):
+    from sim2d3d.policies.cache import cache_key
+
+    monkeypatch.setenv(KEY_ENV, SECRET)
+    pol = _policy(server, tmp_path)
+    req = _req(0)
+    pol.cache.put(cache_key(pol.name, pol.cache_model_id(), req.prompt, pol.generation), f"{ANSWER} {SECRET}")
+    assert pol.respond([req]) == [f"{ANSWER} [redacted]"]
+    assert pol.stats["cache_hits"] == 1 and Fault.seen == []  # from the (old) cache entry, no request
+    pol.close()

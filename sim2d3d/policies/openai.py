@@ -337,6 +337,10 @@ class OpenAIPolicy(ModelPolicy):
     def generate(self, prompts: Sequence[Prompt], seeds: Sequence[int]) -> list[Answer]:
         return list(self._pool.map(self._one, prompts, seeds))
 
+    def respond(self, requests):
+        """As :meth:`ModelPolicy.respond`, also scrubbing cache hits (entries cached before answers were)."""
+        return [self._scrub(a, "[redacted]") if isinstance(a, str) else a for a in super().respond(requests)]
+
     def close(self) -> None:
         self._pool.shutdown(wait=True, cancel_futures=True)
 
