@@ -323,3 +323,38 @@ def test_adversarial_inputs_never_raise(text):
         p = parse_answer(text, want=want)
         assert isinstance(p, ParsedAnswer)
         assert (p.failure == "none") == (p.failures == ())
+
+
+# --- Unicode signs and digits (issue 10) ------------------------------------------------------
+@pytest.mark.parametrize("minus", ["\u2212", "\u2013", "\u2014", "\u2010", "\ufe63", "\uff0d"])
+def test_unicode_minus_is_a_minus(minus):
+    text = f'{{"box": [{minus}300, 100, 200, 400], "trace": [[1, 2], [3, 4], [5, 6]]}}'
+    p = parse_answer(text)
+    assert p.box_failure == F.OUT_OF_RANGE  # -300, never the swapped [200, 100, 300, 400]
+    np.testing.assert_allclose(p.box, [-300, 100, 200, 400])
+    t = trace_of(f"[[0.5, 0.5], [0.2, {minus}0.3], [0.1, 0.1]]", convention="norm1")
+    assert t.failure == F.OUT_OF_RANGE and t.trace[1, 1] == pytest.approx(-300)
+    assert box_of(f"[{minus}5, 0, 100, 100]").ok  # within the tolerance: clipped like ASCII "-5"
+    np.testing.assert_allclose(box_of(f"[{minus}5, 0, 100, 100]").box, box_of("[-5, 0, 100, 100]").box)
+
+
+@pytest.mark.parametrize(
+    "digits",
+    [
+        "\uff11\uff10\uff10",  # full-width 100
+        "\u0661\u0660\u0660",  # Arabic-Indic 100
+        "\u0967\u0966\u0966",  # Devanagari 100
+        "\U0001d7cf\U0001d7ce\U0001d7ce",  # mathematical bold 100
+    ],
+)
+def test_unicode_digits_parse(digits):
+    p = box_of(f"[{digits}, 200, 300, 400]")
+    assert p.ok, p
+    np.testing.assert_allclose(p.box, [100, 200, 300, 400])
+
+
+def test_full_width_punctuation_parses():
+    p = box_of("\uff3b\uff11\uff10\uff0c\u3000\uff12\uff10\uff0c 30\uff0e5\uff0c 40\uff3d")
+    assert p.ok, p
+    np.testing.assert_allclose(p.box, [10, 20, 30.5, 40])
+    assert p.raw.startswith("\uff3b")  # raw keeps the original text

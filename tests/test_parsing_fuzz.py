@@ -124,6 +124,31 @@ def mutated(draw):
     return text
 
 
+UNICODE_MINUS = ["\u2212", "\u2013", "\u2014", "\u2010", "\ufe63", "\uff0d"]
+UNICODE_ZERO = [0xFF10, 0x0660, 0x0966, 0x1D7CE]  # full-width, Arabic-Indic, Devanagari, math bold
+
+
+@st.composite
+def unicodified(draw):
+    """A rendered answer (with some negative numbers) and the same text in Unicode signs/digits."""
+    text = draw(rendered())["text"]
+    text = "".join("-" + c if c in "0123456789" and draw(st.integers(0, 7)) == 0 and k and not text[k - 1].isdigit()
+                   and text[k - 1] not in ".eE-" else c for k, c in enumerate(text))
+    minus, zero = draw(st.sampled_from(UNICODE_MINUS)), draw(st.sampled_from(UNICODE_ZERO))
+    uni = "".join(minus if c == "-" else chr(zero + int(c)) if c in "0123456789" and draw(st.booleans()) else c for c in text)
+    return text, uni
+
+
+def check_unicode_same(pair, want):
+    """Unicode minus signs and digits parse exactly as their ASCII forms (never skipped)."""
+    ascii_text, uni = pair
+    a, u = parse_answer(ascii_text, want=want), parse_answer(uni, want=want)
+    check_invariants(u, want)
+    assert (a.failure, a.failures, a.notes) == (u.failure, u.failures, u.notes), (ascii_text, uni)
+    for x, y in ((a.box, u.box), (a.trace, u.trace)):
+        assert (x is None) == (y is None) and (x is None or np.array_equal(x, y)), (ascii_text, uni)
+
+
 def _run(test, strategy_args, profile):
     def fresh(args):  # a new function object each time: settings may decorate it only once
         return test(*args)
@@ -146,6 +171,10 @@ def test_answer_like_text_never_raises():
 
 def test_roundtrip_every_format_and_convention():
     _run(check_roundtrip, (rendered(),), FAST)
+
+
+def test_unicode_signs_and_digits_parse_as_ascii():
+    _run(check_unicode_same, (unicodified(), WANTS), FAST)
 
 
 def test_mutated_answers_never_raise():

@@ -2,6 +2,8 @@
 
 Selection rules (documented because models often give several candidates):
 
+0. Text: Unicode minus signs/dashes, decimal digits and full-width punctuation are folded to
+   ASCII first (``extract.normalize_text``), so ``−300`` is read as -300, never as 300.
 1. Regions: with ``<answer>`` tags, the answer blocks after the last ``</think>`` (latest block
    first); without them, the text after the last ``</think>`` (numbers inside a closed think block
    are never used).  Per wanted item, the latest block holding a usable candidate wins.
@@ -30,7 +32,7 @@ import numpy as np
 
 from . import coords
 from . import failures as F
-from .extract import BOX_KEYS, TRACE_KEYS, Candidates, answer_regions, find_candidates
+from .extract import BOX_KEYS, TRACE_KEYS, Candidates, answer_regions, find_candidates, normalize_text
 from .render import FORMATS, render_answer  # noqa: F401  (re-exported)
 
 WANTS = ("both", "box", "trace")
@@ -236,7 +238,7 @@ def parse_answer(
     unusable = _unusable_text(text, convention, want)
     if unusable is not None:
         return unusable
-    regions = answer_regions(text)
+    regions = answer_regions(normalize_text(text))
     cands = [find_candidates(t) for t in regions.texts]
     box_vals, bf, trace_vals, tf, notes = _extract(cands, want, min_points, max_points)
     used, n_conv = _decide(convention, box_vals, trace_vals, image_size, auto_fallback, qwen)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 from dataclasses import dataclass, field
 
 BOX_KEYS = frozenset({"bbox_2d", "bbox", "box", "affordance", "affordance_box", "bounding_box"})
@@ -34,6 +35,33 @@ _TOKEN = re.compile(
     re.IGNORECASE,
 )
 _NUM_FULL = re.compile(rf"\s{{0,20}}{_NUM}\s{{0,20}}")
+
+
+#: Unicode minus signs and dashes read as ASCII "-" (U+2212 minus, U+2010-U+2015 hyphens and dashes,
+#: U+FE58/U+FE63 small dash/hyphen-minus, U+FF0D full-width hyphen-minus, U+2796 heavy minus).
+MINUS_SIGNS = "\u2212\u2010\u2011\u2012\u2013\u2014\u2015\ufe58\ufe63\uff0d\u2796"
+_NON_ASCII = re.compile(r"[^\x00-\x7f]")
+
+
+def _ascii_char(m: re.Match) -> str:
+    ch = m.group()
+    if ch in MINUS_SIGNS:
+        return "-"
+    digit = unicodedata.decimal(ch, None)  # every Unicode decimal digit (Nd): full-width, Arabic-Indic, ...
+    if digit is not None:
+        return str(digit)
+    if "\uff01" <= ch <= "\uff5e":  # full-width ASCII forms (brackets, comma, period, plus), as NFKC
+        return chr(ord(ch) - 0xFEE0)
+    return ch
+
+
+def normalize_text(text: str) -> str:
+    """NFKC-style per-character folding of signs, digits and full-width punctuation to ASCII.
+
+    One character in, one out (positions are kept), so a non-ASCII minus is read as a minus and a
+    Unicode digit as its digit instead of being skipped (which could form a different answer).
+    """
+    return text if text.isascii() else _NON_ASCII.sub(_ascii_char, text)
 
 
 def _to_float(s: str) -> float:
