@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from sim2d3d.parsing import (
+    FORMATS,
     ParsedAnswer,
     canonical_to_pixels,
     combine,
@@ -13,6 +14,7 @@ from sim2d3d.parsing import (
     from_canonical,
     parse_answer,
     pixels_to_canonical,
+    render_answer,
     smart_resize,
     to_canonical,
 )
@@ -75,7 +77,6 @@ TRACE = [[137, 116], [169, 94], [200, 50]]
         "[137, 116, 169, 94, 200, 50]",  # flat list of pairs
         "[[[137, 116], [169, 94], [200, 50]]]",  # extra nesting
         "<answer>[[137, 116], [169, 94], [200, 50]]",  # unclosed tag
-        "The answer is [[137, 116], [169, 94], [200, 50]",  # truncated list
     ],
 )
 def test_trace_shapes(text):
@@ -164,6 +165,38 @@ def test_failure_categories(text, want, failure):
     arr = p.box if want == "box" else p.trace
     assert (arr is None) == (failure in F.STRUCTURAL)
     assert not p.ok
+
+
+@pytest.mark.parametrize(
+    "text,want",
+    [
+        ('{"box": [100, 200, 400, 5', "box"),  # cut inside a number: never the box [100, 200, 400, 5]
+        ("[[137, 116], [169, 94], [200, 50]", "trace"),  # unclosed list
+        ('<answer>{"box": [10, 20, 30, 40], "trace": [[1, 2], [3, 4], [5, 6]]', "both"),  # unclosed object
+        ('<answer>{"box": [10, 20, 30, 40], "trace": [[1, 2], [3, 4], [5, 6]]', "box"),
+        ("<answer>[1, 2, 3, 4]</answer><answer>[5, 6, 7", "box"),  # the older block is not used
+    ],
+)
+def test_truncated_answers(text, want):
+    p = parse_answer(text, want=want)
+    assert p.failure == F.TRUNCATED and p.failures == (F.TRUNCATED,)
+    assert p.box is None and p.trace is None
+
+
+def test_unclosed_bracket_without_numbers_is_not_truncated():
+    assert box_of("[10, 20, 30, 40] (hope this helps").ok
+    assert box_of("<answer>[5, 6, 7</answer><answer>[1, 2, 3, 4]</answer>").ok  # latest block complete
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_every_prefix_fails_or_gives_the_full_answer(fmt):
+    box, trace = np.array([100.0, 200.0, 300.0, 400.0]), np.array([[137.0, 116.0], [169.0, 94.0], [200.0, 50.0]])
+    text = render_answer(box, trace, fmt=fmt, convention="norm1000", tags=True, think="reach (1, 2")
+    for n in range(len(text)):
+        for want, full in (("box", box), ("trace", trace)):
+            p = parse_answer(text[:n], want=want)
+            arr = p.box if want == "box" else p.trace
+            assert not p.ok or np.array_equal(arr, full), (text[:n], p)
 
 
 def test_value_failures_keep_arrays():

@@ -149,6 +149,17 @@ def check_unicode_same(pair, want):
         assert (x is None) == (y is None) and (x is None or np.array_equal(x, y)), (ascii_text, uni)
 
 
+def check_cut(case, frac):
+    """A rendered answer cut anywhere fails, or parses to exactly what the whole answer gives."""
+    kw = dict(want=case["want"], convention=case["conv"], image_size=case["size"])
+    full, text = parse_answer(case["text"], **kw), case["text"]
+    cut = parse_answer(text[: int(frac * len(text))], **kw)
+    check_invariants(cut, case["want"])
+    if cut.ok:
+        for x, y in ((full.box, cut.box), (full.trace, cut.trace)):
+            assert (x is None) == (y is None) and (x is None or np.array_equal(x, y)), (text, cut)
+
+
 def _run(test, strategy_args, profile):
     def fresh(args):  # a new function object each time: settings may decorate it only once
         return test(*args)
@@ -175,6 +186,10 @@ def test_roundtrip_every_format_and_convention():
 
 def test_unicode_signs_and_digits_parse_as_ascii():
     _run(check_unicode_same, (unicodified(), WANTS), FAST)
+
+
+def test_cut_answers_fail_or_match():
+    _run(check_cut, (rendered(), st.floats(0, 1)), FAST)
 
 
 def test_mutated_answers_never_raise():

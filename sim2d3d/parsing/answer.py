@@ -11,7 +11,9 @@ Selection rules (documented because models often give several candidates):
    4-number group, else two (x, y) pairs (corners); the trace is the last keyed pair list
    (``trace``/``points``/...), else the last whole bracketed pair list of acceptable length
    (``min_points``..``max_points``), else the last pair run of acceptable length, else the last
-   pair run, else the last even flat list of >= 6 numbers read as pairs.
+   pair run, else the last even flat list of >= 6 numbers read as pairs.  A region that ends
+   inside an unclosed bracket holding numbers (``[400, 5``) fails ``truncated`` (the cut value
+   is never used; an older block behind it is not used either).
 3. Convention: values are converted to canonical [0, 1000); ``auto`` decides once per answer
    from all its numbers (``coords.decide_convention``) and reports the decision.
 4. Range policy: canonical values within ``range_tol`` outside [0, 1000] are clipped to [0, 1000]
@@ -107,13 +109,20 @@ def _choose(cands: list, pick, *args):
     """Latest region with a usable candidate; else the latest region's diagnosis."""
     first = None
     for c in reversed(cands):
+        if c.truncated:  # a cut-off region is never used, nor an older block behind it
+            return (None, F.TRUNCATED, ()) if first is None else _diagnosis(first)
         got = pick(c, *args)
         if got[0] is not None and all(math.isfinite(v) for v in np.ravel(got[0])):
             return got
         if first is None:
             first = got
-    values, failure, notes = first
-    if values is not None:  # found, but holds nan/inf
+    return _diagnosis(first)
+
+
+def _diagnosis(got):
+    """The failure of the latest region's pick (found but non-finite -> ``non_finite``)."""
+    values, failure, notes = got
+    if values is not None:
         return None, F.NON_FINITE, notes
     return values, failure, notes
 

@@ -2,7 +2,8 @@
 
 The text is tokenized once by a regex with bounded backtracking (brackets, numbers, JSON keys,
 quoted strings); brackets of any kind (``[] () {}``) nest into groups, tolerating mismatches (a
-closer closes the innermost open group; unclosed groups close at the end).  Groups are finalized
+closer closes the innermost open group; unclosed groups close at the end, and one that holds numbers
+or groups marks the region ``truncated``: the answer was cut off, e.g. ``[[1, 2], [400, 5``).  Groups are finalized
 iteratively, so deep nesting cannot overflow the stack.
 
 - a *box candidate* is a leaf group of numbers (``[x1, y1, x2, y2]``, ``(..)``);
@@ -90,6 +91,7 @@ class Candidates:
     traces: list = field(default_factory=list)  # (list of (x, y), key, clean, order)
     flats: list = field(default_factory=list)  # all leaf tuples (diagnosis / flat fallback)
     n_numbers: int = 0
+    truncated: bool = False  # the text ends inside a bracket that holds numbers or groups
 
 
 def _finalize(g: Group, out: Candidates, order: list, is_root: bool) -> None:
@@ -162,7 +164,9 @@ def find_candidates(text: str) -> Candidates:
             out.n_numbers += 1
             pending_key = None
     while len(stack) > 1:
-        _finalize(stack.pop(), out, order, is_root=False)
+        g = stack.pop()
+        out.truncated = out.truncated or bool(g.items)  # "[400, 5": cut off, not "(see below"
+        _finalize(g, out, order, is_root=False)
     _finalize(root, out, order, is_root=True)
     return out
 

@@ -15,6 +15,7 @@ TOO_FEW_POINTS = "too_few_points"  #: fewer than ``min_points`` trace points (tr
 TOO_MANY_POINTS = "too_many_points"  #: more than ``max_points`` trace points (trace kept)
 OUT_OF_RANGE = "out_of_range"  #: a canonical coordinate beyond [-tol, 1000 + tol] (values kept)
 NON_FINITE = "non_finite"  #: nan / inf / a number that overflows float
+TRUNCATED = "truncated"  #: the answer ends inside an unclosed bracket holding numbers (``[400, 5``)
 
 ALL = (
     NONE,
@@ -27,7 +28,8 @@ ALL = (
     TOO_MANY_POINTS,
     OUT_OF_RANGE,
     NON_FINITE,
+    TRUNCATED,
 )
 
 #: Failures after which the corresponding array is ``None``.
-STRUCTURAL = frozenset({NOT_A_STRING, EMPTY, NO_NUMBERS, WRONG_ARITY, NON_FINITE})
+STRUCTURAL = frozenset({NOT_A_STRING, EMPTY, NO_NUMBERS, WRONG_ARITY, NON_FINITE, TRUNCATED})
