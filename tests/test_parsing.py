@@ -328,9 +328,26 @@ def test_auto_in_parse_reports_decision():
 @pytest.mark.timeout(60)
 def test_ten_thousand_points():
     text = "<answer>[" + ", ".join(f"[{i % 1000}, {(7 * i) % 1000}]" for i in range(10_000)) + "]</answer>"
-    p = trace_of(text, max_points=None)
+    assert trace_of(text, max_points=None).failure == F.TOO_LONG  # ~120,000 characters
+    p = trace_of(text, max_points=None, max_chars=None)
     assert p.ok and p.trace.shape == (10_000, 2)
     assert p.trace[1234].tolist() == [234, (7 * 1234) % 1000]
+
+
+def test_too_long_answers():
+    box = "[100, 200, 300, 400]"
+    assert box_of(box + " " * 99_980).ok  # exactly 100,000 characters
+    p = box_of(box + " " * 99_981)
+    assert p.failure == F.TOO_LONG and p.box is None and p.raw.startswith(box)
+    assert box_of(box + " " * 50, max_chars=50).failure == F.TOO_LONG
+    assert box_of(box + " " * 200_000, max_chars=None).ok
+    for text in ("[" * 33 + "1", "[" * 100_000 + "1" + "]" * 100_000):  # deeper than MAX_DEPTH
+        p = parse_answer(text)
+        assert p.failures == (F.TOO_LONG,) and p.box is None and p.trace is None
+    assert box_of("[" * 31 + "1, 2, 3, 4" + "]" * 31).ok  # 31 levels are fine
+    for bad in (0, -5, 1.5, True, "100"):
+        with pytest.raises(ValueError, match="max_chars"):
+            box_of(box, max_chars=bad)
 
 
 @pytest.mark.parametrize(

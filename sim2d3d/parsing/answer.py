@@ -22,6 +22,10 @@ Selection rules (documented because models often give several candidates):
 5. Box corners are sorted (note ``box_corners_swapped``).  Value failures (points count, range)
    keep the arrays; structural ones (``failures.STRUCTURAL``) leave them ``None``.
 
+6. Size: an answer longer than ``max_chars`` (default ``DEFAULT_MAX_CHARS`` = 100,000 characters)
+   or nested deeper than ``extract.MAX_DEPTH`` brackets fails ``too_long`` without being parsed
+   further, so a runaway answer costs at most ~50 ms.
+
 Invalid *settings* (unknown convention, missing image size) raise ``ValueError`` up front.
 """
 
@@ -34,11 +38,15 @@ import numpy as np
 
 from . import coords
 from . import failures as F
-from .extract import BOX_KEYS, TRACE_KEYS, Candidates, answer_regions, find_candidates, normalize_text
+from .extract import BOX_KEYS, MAX_DEPTH, TRACE_KEYS, Candidates, answer_regions, find_candidates, normalize_text
 from .render import FORMATS, render_answer  # noqa: F401  (re-exported)
 
 WANTS = ("both", "box", "trace")
 DEFAULT_RANGE_TOL = 10.0  # canonical units (1 % of the image side)
+#: Longest answer parsed [characters]; longer ones fail ``too_long`` (real answers are < 2,000
+#: characters; parsing stays under ~50 ms up to this size).  Set per call with ``max_chars``
+#: (``None``: no limit).
+DEFAULT_MAX_CHARS = 100_000
 
 
 class ParsedAnswer(NamedTuple):
@@ -109,6 +117,8 @@ def _choose(cands: list, pick, *args):
     """Latest region with a usable candidate; else the latest region's diagnosis."""
     first = None
     for c in reversed(cands):
+        if c.too_deep:
+            return None, F.TOO_LONG, (f"nested_deeper_than_{MAX_DEPTH}",)
         if c.truncated:  # a cut-off region is never used, nor an older block behind it
             return (None, F.TRUNCATED, ()) if first is None else _diagnosis(first)
         got = pick(c, *args)
@@ -138,8 +148,10 @@ def _range_check(arr: np.ndarray, tol: float):
     return clipped, F.NONE, (("clipped",) if np.any(clipped != arr) else ())
 
 
-def _check_settings(want: str, convention: str, image_size, qwen: dict) -> None:
+def _check_settings(want: str, convention: str, image_size, qwen: dict, max_chars: int | None) -> None:
     """Raise ValueError for invalid settings (never for the text)."""
+    if max_chars is not None and (isinstance(max_chars, bool) or not isinstance(max_chars, int) or max_chars < 1):
+        raise ValueError(f"max_chars must be a positive integer or None (no limit), got {max_chars!r}")
     if want not in WANTS:
         raise ValueError(f"want must be one of {WANTS}, got {want!r}")
     if convention not in coords.ALL_CONVENTIONS:
@@ -148,8 +160,8 @@ def _check_settings(want: str, convention: str, image_size, qwen: dict) -> None:
         coords.scale_to_canonical(convention, image_size, **qwen)  # validates image_size
 
 
-def _unusable_text(text, convention: str, want: str) -> ParsedAnswer | None:
-    """The failed answer for a non-string or blank ``text``; ``None`` when it can be parsed."""
+def _unusable_text(text, convention: str, want: str, max_chars: int | None) -> ParsedAnswer | None:
+    """The failed answer for a non-string, blank or too long ``text``; ``None`` when it can be parsed."""
     if not isinstance(text, str):
         try:
             raw = repr(text)[:1000]
@@ -158,6 +170,8 @@ def _unusable_text(text, convention: str, want: str) -> ParsedAnswer | None:
         return _fail(raw, F.NOT_A_STRING, convention, want)
     if not text.strip():
         return _fail(text, F.EMPTY, convention, want)
+    if max_chars is not None and len(text) > max_chars:
+        return _fail(text, F.TOO_LONG, convention, want)
     return None
 
 
@@ -240,11 +254,12 @@ def parse_answer(
     auto_fallback: str = coords.NORM1000,
     min_pixels: int = coords.QWEN_MIN_PIXELS,
     max_pixels: int = coords.QWEN_MAX_PIXELS,
+    max_chars: int | None = DEFAULT_MAX_CHARS,
 ) -> ParsedAnswer:
     """Parse ``text`` into a canonical box and/or trace (rules in the module docstring)."""
     qwen = {"min_pixels": min_pixels, "max_pixels": max_pixels}
-    _check_settings(want, convention, image_size, qwen)
-    unusable = _unusable_text(text, convention, want)
+    _check_settings(want, convention, image_size, qwen, max_chars)
+    unusable = _unusable_text(text, convention, want, max_chars)
     if unusable is not None:
         return unusable
     regions = answer_regions(normalize_text(text))

@@ -35,6 +35,9 @@ _TOKEN = re.compile(
     r"|(?<![\w.])(?P<nonfin>[-+]?(?:nan|inf(?:inity)?))(?!\w)",
     re.IGNORECASE,
 )
+#: No answer shape nests deeper than a few brackets; deeper text stops the tokenizer (linear, but
+#: "[" * 100_000 would otherwise cost a group object per character).
+MAX_DEPTH = 32
 _NUM_FULL = re.compile(rf"\s{{0,20}}{_NUM}\s{{0,20}}")
 
 
@@ -92,6 +95,7 @@ class Candidates:
     flats: list = field(default_factory=list)  # all leaf tuples (diagnosis / flat fallback)
     n_numbers: int = 0
     truncated: bool = False  # the text ends inside a bracket that holds numbers or groups
+    too_deep: bool = False  # brackets nested deeper than MAX_DEPTH: tokenizing stopped there
 
 
 def _finalize(g: Group, out: Candidates, order: list, is_root: bool) -> None:
@@ -128,9 +132,14 @@ def _finalize(g: Group, out: Candidates, order: list, is_root: bool) -> None:
     close_run()
 
 
+_ANY_NUMBER = re.compile(r"[0-9]|nan|inf", re.IGNORECASE)
+
+
 def find_candidates(text: str) -> Candidates:
     """Tokenize ``text`` and collect box/trace candidates (never raises on a str)."""
     out = Candidates()
+    if not _ANY_NUMBER.search(text):  # fast path: nothing to find ("<answer>" * 10_000)
+        return out
     root = Group()
     stack = [root]
     pending_key: str | None = None
@@ -138,6 +147,9 @@ def find_candidates(text: str) -> Candidates:
     for m in _TOKEN.finditer(text):
         kind = m.lastgroup
         if kind == "open":
+            if len(stack) > MAX_DEPTH:
+                out.too_deep = True
+                break
             g = Group(key=pending_key)
             stack[-1].items.append(g)
             stack.append(g)
@@ -165,7 +177,7 @@ def find_candidates(text: str) -> Candidates:
             pending_key = None
     while len(stack) > 1:
         g = stack.pop()
-        out.truncated = out.truncated or bool(g.items)  # "[400, 5": cut off, not "(see below"
+        out.truncated = out.truncated or (bool(g.items) and not out.too_deep)  # "[400, 5": cut off, not "(see below"
         _finalize(g, out, order, is_root=False)
     _finalize(root, out, order, is_root=True)
     return out

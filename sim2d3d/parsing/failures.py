@@ -15,6 +15,7 @@ TOO_FEW_POINTS = "too_few_points"  #: fewer than ``min_points`` trace points (tr
 TOO_MANY_POINTS = "too_many_points"  #: more than ``max_points`` trace points (trace kept)
 OUT_OF_RANGE = "out_of_range"  #: a canonical coordinate beyond [-tol, 1000 + tol] (values kept)
 NON_FINITE = "non_finite"  #: nan / inf / a number that overflows float
+TOO_LONG = "too_long"  #: more than ``max_chars`` characters, or brackets nested deeper than ``MAX_DEPTH``
 TRUNCATED = "truncated"  #: the answer ends inside an unclosed bracket holding numbers (``[400, 5``)
 
 ALL = (
@@ -29,7 +30,8 @@ ALL = (
     OUT_OF_RANGE,
     NON_FINITE,
     TRUNCATED,
+    TOO_LONG,
 )
 
 #: Failures after which the corresponding array is ``None``.
-STRUCTURAL = frozenset({NOT_A_STRING, EMPTY, NO_NUMBERS, WRONG_ARITY, NON_FINITE, TRUNCATED})
+STRUCTURAL = frozenset({NOT_A_STRING, EMPTY, NO_NUMBERS, WRONG_ARITY, NON_FINITE, TRUNCATED, TOO_LONG})
