@@ -150,12 +150,16 @@ def check_unicode_same(pair, want):
 
 
 def check_cut(case, frac):
-    """A rendered answer cut anywhere fails, or parses to exactly what the whole answer gives."""
+    """A rendered answer cut anywhere fails, or parses to exactly what the whole answer gives.
+
+    Except the "text" format: its points are loose in prose, so a cut between two of them leaves
+    a shorter, complete-looking trace that no bracket marks as truncated (a known limit).
+    """
     kw = dict(want=case["want"], convention=case["conv"], image_size=case["size"])
     full, text = parse_answer(case["text"], **kw), case["text"]
     cut = parse_answer(text[: int(frac * len(text))], **kw)
     check_invariants(cut, case["want"])
-    if cut.ok:
+    if cut.ok and case["fmt"] != "text":  # see the docstring
         for x, y in ((full.box, cut.box), (full.trace, cut.trace)):
             assert (x is None) == (y is None) and (x is None or np.array_equal(x, y)), (text, cut)
 
