@@ -213,6 +213,34 @@ def test_out_of_range_tolerance():
     assert box_of("[0, 0, 1005, 1000]", range_tol=0).failure == F.OUT_OF_RANGE
 
 
+@pytest.mark.parametrize(
+    "text,conv,size",
+    [
+        ("[[1000, 1000], [500, 1000], [1000, 0]]", "norm1000", (640, 480)),
+        ("[[1003, 1000], [500, 1008], [1000, 0]]", "norm1000", (1920, 1080)),  # clipped from beyond
+        ("[[640, 480], [320, 480], [640, 0]]", "pixels", (640, 480)),  # W, H in pixels
+        ("[[1.0, 1.0], [0.5, 1.0], [1.0, 0.0]]", "norm1", (333, 777)),
+        ("[[1000, 1000], [500, 1000], [1000, 0]]", "norm1000", (999_999, 3)),
+    ],
+)
+def test_point_at_the_far_edge_is_inside_for_the_lift(text, conv, size):
+    """Trace points at exactly 1000 / W are clipped into [0, 1000): the lift sees them in the image."""
+    from sim2d3d.lift.depth import CameraView, lift_answer
+
+    p = trace_of(text, convention=conv, image_size=size)
+    assert p.ok and "clipped" in p.notes and np.all(p.trace < 1000)
+    np.testing.assert_allclose(p.trace.max(axis=0), [1000, 1000], atol=1e-5)
+    w, h = size
+    view = CameraView(np.ones((h, w)), np.array([[100.0, 0, w / 2], [0, 100.0, h / 2], [0, 0, 1]]), np.eye(4))
+    lift = lift_answer(view, None, p.trace)
+    assert not [f for f in lift.flags if f.startswith("trace_out_of_image")], lift.flags
+    assert np.all(np.isfinite(lift.trace_surface_world))
+    # the box keeps its far edge at the border (an edge, not a point), and the lift keeps it inside
+    b = box_of("[500, 500, 1000, 1000]")
+    assert b.ok and b.box.tolist() == [500, 500, 1000, 1000]
+    assert "box_out_of_image" not in lift_answer(view, b.box, None).flags
+
+
 def test_point_limits_configurable():
     assert trace_of("[[1, 2], [3, 4]]", min_points=2).ok
     many = "[" + ", ".join(f"[{i}, {i}]" for i in range(50)) + "]"

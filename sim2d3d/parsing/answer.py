@@ -19,6 +19,9 @@ Selection rules (documented because models often give several candidates):
 4. Range policy: canonical values within ``range_tol`` outside [0, 1000] are clipped to [0, 1000]
    (note ``clipped``); beyond that the values are *kept* and the answer fails ``out_of_range``, so
    a closed-loop run classifies the episode instead of moving to a silently clamped point.
+   Box edges lie in the closed [0, 1000] (1000 = W is the image border); trace points in the
+   half-open [0, 1000) like pixels in [0, W): a point at exactly 1000 (or W pixels) is clipped
+   to ``coords.CANONICAL_POINT_MAX`` (note ``clipped``), so the lift sees it inside the image.
 5. Box corners are sorted (note ``box_corners_swapped``).  Value failures (points count, range)
    keep the arrays; structural ones (``failures.STRUCTURAL``) leave them ``None``.
 
@@ -137,12 +140,12 @@ def _diagnosis(got):
     return values, failure, notes
 
 
-def _range_check(arr: np.ndarray, tol: float):
-    """(array, failure, notes) after the range policy (module docstring, rule 4)."""
+def _range_check(arr: np.ndarray, tol: float, hi: float = coords.CANONICAL_EXTENT):
+    """(array, failure, notes) after the range policy (module docstring, rule 4); clips to [0, hi]."""
     if not np.all(np.isfinite(arr)):
         return None, F.NON_FINITE, ()
-    lo, hi = 0.0, coords.CANONICAL_EXTENT
-    if np.any(arr < lo - tol) or np.any(arr > hi + tol):
+    lo = 0.0
+    if np.any(arr < lo - tol) or np.any(arr > coords.CANONICAL_EXTENT + tol):
         return arr, F.OUT_OF_RANGE, ()
     clipped = np.clip(arr, lo, hi)
     return clipped, F.NONE, (("clipped",) if np.any(clipped != arr) else ())
@@ -224,7 +227,7 @@ def _validate_trace(trace_vals, tf: str, used: str, image_size, qwen: dict, rang
         return None, tf, []
     with np.errstate(all="ignore"):
         trace = coords.to_canonical(np.asarray(trace_vals, dtype=float).reshape(-1, 2), used, image_size, **qwen)
-    trace, tf, n = _range_check(trace, range_tol)
+    trace, tf, n = _range_check(trace, range_tol, hi=coords.CANONICAL_POINT_MAX)
     if trace is not None and tf == F.NONE:
         if len(trace) < min_points:
             tf = F.TOO_FEW_POINTS

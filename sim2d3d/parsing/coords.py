@@ -29,6 +29,10 @@ ALL_CONVENTIONS = CONVENTIONS + (AUTO,)
 NEEDS_IMAGE_SIZE = frozenset({PIXELS, QWEN_RESIZED})
 
 CANONICAL_EXTENT = 1000.0
+#: Largest canonical coordinate of a *point* (trace): points lie in the half-open [0, 1000), as
+#: pixels in [0, W) (the lift takes x_px = W as outside the image), so 1000 is clipped to this,
+#: which maps to a pixel < W for any image below 10^6 px.  Box *edges* may be 1000 (the border).
+CANONICAL_POINT_MAX = CANONICAL_EXTENT - 1e-6
 
 QWEN_FACTOR = 28
 QWEN_MIN_PIXELS = 3136  # 56 * 56 = 4 * 28 * 28
