@@ -436,3 +436,18 @@ def test_full_width_punctuation_parses():
     assert p.ok, p
     np.testing.assert_allclose(p.box, [10, 20, 30.5, 40])
     assert p.raw.startswith("\uff3b")  # raw keeps the original text
+
+
+def test_readme_points_match_presets():
+    """The README's failure-category sentence names each preset's min_points-max_points."""
+    import pathlib
+    import re
+
+    from sim2d3d.prompts.presets import PRESETS
+
+    readme = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    said = {}
+    for lo, hi, names in re.findall(r"(\d+)–(\d+) for ((?:`\w+`(?:, | and )?)+)", readme):
+        for name in re.findall(r"`(\w+)`", names):
+            said[name] = (int(lo), int(hi))
+    assert said == {n: (p.min_points, p.max_points) for n, p in PRESETS.items()}
