@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from sim2d3d.parsing import (
+    FORMATS,
     ParsedAnswer,
     canonical_to_pixels,
     combine,
@@ -13,6 +14,7 @@ from sim2d3d.parsing import (
     from_canonical,
     parse_answer,
     pixels_to_canonical,
+    render_answer,
     smart_resize,
     to_canonical,
 )
@@ -75,7 +77,6 @@ TRACE = [[137, 116], [169, 94], [200, 50]]
         "[137, 116, 169, 94, 200, 50]",  # flat list of pairs
         "[[[137, 116], [169, 94], [200, 50]]]",  # extra nesting
         "<answer>[[137, 116], [169, 94], [200, 50]]",  # unclosed tag
-        "The answer is [[137, 116], [169, 94], [200, 50]",  # truncated list
     ],
 )
 def test_trace_shapes(text):
@@ -166,6 +167,38 @@ def test_failure_categories(text, want, failure):
     assert not p.ok
 
 
+@pytest.mark.parametrize(
+    "text,want",
+    [
+        ('{"box": [100, 200, 400, 5', "box"),  # cut inside a number: never the box [100, 200, 400, 5]
+        ("[[137, 116], [169, 94], [200, 50]", "trace"),  # unclosed list
+        ('<answer>{"box": [10, 20, 30, 40], "trace": [[1, 2], [3, 4], [5, 6]]', "both"),  # unclosed object
+        ('<answer>{"box": [10, 20, 30, 40], "trace": [[1, 2], [3, 4], [5, 6]]', "box"),
+        ("<answer>[1, 2, 3, 4]</answer><answer>[5, 6, 7", "box"),  # the older block is not used
+    ],
+)
+def test_truncated_answers(text, want):
+    p = parse_answer(text, want=want)
+    assert p.failure == F.TRUNCATED and p.failures == (F.TRUNCATED,)
+    assert p.box is None and p.trace is None
+
+
+def test_unclosed_bracket_without_numbers_is_not_truncated():
+    assert box_of("[10, 20, 30, 40] (hope this helps").ok
+    assert box_of("<answer>[5, 6, 7</answer><answer>[1, 2, 3, 4]</answer>").ok  # latest block complete
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_every_prefix_fails_or_gives_the_full_answer(fmt):
+    box, trace = np.array([100.0, 200.0, 300.0, 400.0]), np.array([[137.0, 116.0], [169.0, 94.0], [200.0, 50.0]])
+    text = render_answer(box, trace, fmt=fmt, convention="norm1000", tags=True, think="reach (1, 2")
+    for n in range(len(text)):
+        for want, full in (("box", box), ("trace", trace)):
+            p = parse_answer(text[:n], want=want)
+            arr = p.box if want == "box" else p.trace
+            assert not p.ok or np.array_equal(arr, full), (text[:n], p)
+
+
 def test_value_failures_keep_arrays():
     p = trace_of("[[1, 2], [3, 4]]")
     np.testing.assert_allclose(p.trace, [[1, 2], [3, 4]])
@@ -178,6 +211,34 @@ def test_out_of_range_tolerance():
     np.testing.assert_allclose(box_of("[0, 0, 1005, 1000]").box, [0, 0, 1000, 1000])
     assert box_of("[0, 0, 1011, 1000]").failure == F.OUT_OF_RANGE
     assert box_of("[0, 0, 1005, 1000]", range_tol=0).failure == F.OUT_OF_RANGE
+
+
+@pytest.mark.parametrize(
+    "text,conv,size",
+    [
+        ("[[1000, 1000], [500, 1000], [1000, 0]]", "norm1000", (640, 480)),
+        ("[[1003, 1000], [500, 1008], [1000, 0]]", "norm1000", (1920, 1080)),  # clipped from beyond
+        ("[[640, 480], [320, 480], [640, 0]]", "pixels", (640, 480)),  # W, H in pixels
+        ("[[1.0, 1.0], [0.5, 1.0], [1.0, 0.0]]", "norm1", (333, 777)),
+        ("[[1000, 1000], [500, 1000], [1000, 0]]", "norm1000", (999_999, 3)),
+    ],
+)
+def test_point_at_the_far_edge_is_inside_for_the_lift(text, conv, size):
+    """Trace points at exactly 1000 / W are clipped into [0, 1000): the lift sees them in the image."""
+    from sim2d3d.lift.depth import CameraView, lift_answer
+
+    p = trace_of(text, convention=conv, image_size=size)
+    assert p.ok and "clipped" in p.notes and np.all(p.trace < 1000)
+    np.testing.assert_allclose(p.trace.max(axis=0), [1000, 1000], atol=1e-5)
+    w, h = size
+    view = CameraView(np.ones((h, w)), np.array([[100.0, 0, w / 2], [0, 100.0, h / 2], [0, 0, 1]]), np.eye(4))
+    lift = lift_answer(view, None, p.trace)
+    assert not [f for f in lift.flags if f.startswith("trace_out_of_image")], lift.flags
+    assert np.all(np.isfinite(lift.trace_surface_world))
+    # the box keeps its far edge at the border (an edge, not a point), and the lift keeps it inside
+    b = box_of("[500, 500, 1000, 1000]")
+    assert b.ok and b.box.tolist() == [500, 500, 1000, 1000]
+    assert "box_out_of_image" not in lift_answer(view, b.box, None).flags
 
 
 def test_point_limits_configurable():
@@ -295,9 +356,26 @@ def test_auto_in_parse_reports_decision():
 @pytest.mark.timeout(60)
 def test_ten_thousand_points():
     text = "<answer>[" + ", ".join(f"[{i % 1000}, {(7 * i) % 1000}]" for i in range(10_000)) + "]</answer>"
-    p = trace_of(text, max_points=None)
+    assert trace_of(text, max_points=None).failure == F.TOO_LONG  # ~120,000 characters
+    p = trace_of(text, max_points=None, max_chars=None)
     assert p.ok and p.trace.shape == (10_000, 2)
     assert p.trace[1234].tolist() == [234, (7 * 1234) % 1000]
+
+
+def test_too_long_answers():
+    box = "[100, 200, 300, 400]"
+    assert box_of(box + " " * 99_980).ok  # exactly 100,000 characters
+    p = box_of(box + " " * 99_981)
+    assert p.failure == F.TOO_LONG and p.box is None and p.raw.startswith(box)
+    assert box_of(box + " " * 50, max_chars=50).failure == F.TOO_LONG
+    assert box_of(box + " " * 200_000, max_chars=None).ok
+    for text in ("[" * 33 + "1", "[" * 100_000 + "1" + "]" * 100_000):  # deeper than MAX_DEPTH
+        p = parse_answer(text)
+        assert p.failures == (F.TOO_LONG,) and p.box is None and p.trace is None
+    assert box_of("[" * 31 + "1, 2, 3, 4" + "]" * 31).ok  # 31 levels are fine
+    for bad in (0, -5, 1.5, True, "100"):
+        with pytest.raises(ValueError, match="max_chars"):
+            box_of(box, max_chars=bad)
 
 
 @pytest.mark.parametrize(
@@ -323,3 +401,53 @@ def test_adversarial_inputs_never_raise(text):
         p = parse_answer(text, want=want)
         assert isinstance(p, ParsedAnswer)
         assert (p.failure == "none") == (p.failures == ())
+
+
+# --- Unicode signs and digits (issue 10) ------------------------------------------------------
+@pytest.mark.parametrize("minus", ["\u2212", "\u2013", "\u2014", "\u2010", "\ufe63", "\uff0d"])
+def test_unicode_minus_is_a_minus(minus):
+    text = f'{{"box": [{minus}300, 100, 200, 400], "trace": [[1, 2], [3, 4], [5, 6]]}}'
+    p = parse_answer(text)
+    assert p.box_failure == F.OUT_OF_RANGE  # -300, never the swapped [200, 100, 300, 400]
+    np.testing.assert_allclose(p.box, [-300, 100, 200, 400])
+    t = trace_of(f"[[0.5, 0.5], [0.2, {minus}0.3], [0.1, 0.1]]", convention="norm1")
+    assert t.failure == F.OUT_OF_RANGE and t.trace[1, 1] == pytest.approx(-300)
+    assert box_of(f"[{minus}5, 0, 100, 100]").ok  # within the tolerance: clipped like ASCII "-5"
+    np.testing.assert_allclose(box_of(f"[{minus}5, 0, 100, 100]").box, box_of("[-5, 0, 100, 100]").box)
+
+
+@pytest.mark.parametrize(
+    "digits",
+    [
+        "\uff11\uff10\uff10",  # full-width 100
+        "\u0661\u0660\u0660",  # Arabic-Indic 100
+        "\u0967\u0966\u0966",  # Devanagari 100
+        "\U0001d7cf\U0001d7ce\U0001d7ce",  # mathematical bold 100
+    ],
+)
+def test_unicode_digits_parse(digits):
+    p = box_of(f"[{digits}, 200, 300, 400]")
+    assert p.ok, p
+    np.testing.assert_allclose(p.box, [100, 200, 300, 400])
+
+
+def test_full_width_punctuation_parses():
+    p = box_of("\uff3b\uff11\uff10\uff0c\u3000\uff12\uff10\uff0c 30\uff0e5\uff0c 40\uff3d")
+    assert p.ok, p
+    np.testing.assert_allclose(p.box, [10, 20, 30.5, 40])
+    assert p.raw.startswith("\uff3b")  # raw keeps the original text
+
+
+def test_readme_points_match_presets():
+    """The README's failure-category sentence names each preset's min_points-max_points."""
+    import pathlib
+    import re
+
+    from sim2d3d.prompts.presets import PRESETS
+
+    readme = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    said = {}
+    for lo, hi, names in re.findall(r"(\d+)–(\d+) for ((?:`\w+`(?:, | and )?)+)", readme):
+        for name in re.findall(r"`(\w+)`", names):
+            said[name] = (int(lo), int(hi))
+    assert said == {n: (p.min_points, p.max_points) for n, p in PRESETS.items()}

@@ -124,6 +124,46 @@ def mutated(draw):
     return text
 
 
+UNICODE_MINUS = ["\u2212", "\u2013", "\u2014", "\u2010", "\ufe63", "\uff0d"]
+UNICODE_ZERO = [0xFF10, 0x0660, 0x0966, 0x1D7CE]  # full-width, Arabic-Indic, Devanagari, math bold
+
+
+@st.composite
+def unicodified(draw):
+    """A rendered answer (with some negative numbers) and the same text in Unicode signs/digits."""
+    text = draw(rendered())["text"]
+    text = "".join("-" + c if c in "0123456789" and draw(st.integers(0, 7)) == 0 and k and not text[k - 1].isdigit()
+                   and text[k - 1] not in ".eE-" else c for k, c in enumerate(text))
+    minus, zero = draw(st.sampled_from(UNICODE_MINUS)), draw(st.sampled_from(UNICODE_ZERO))
+    uni = "".join(minus if c == "-" else chr(zero + int(c)) if c in "0123456789" and draw(st.booleans()) else c for c in text)
+    return text, uni
+
+
+def check_unicode_same(pair, want):
+    """Unicode minus signs and digits parse exactly as their ASCII forms (never skipped)."""
+    ascii_text, uni = pair
+    a, u = parse_answer(ascii_text, want=want), parse_answer(uni, want=want)
+    check_invariants(u, want)
+    assert (a.failure, a.failures, a.notes) == (u.failure, u.failures, u.notes), (ascii_text, uni)
+    for x, y in ((a.box, u.box), (a.trace, u.trace)):
+        assert (x is None) == (y is None) and (x is None or np.array_equal(x, y)), (ascii_text, uni)
+
+
+def check_cut(case, frac):
+    """A rendered answer cut anywhere fails, or parses to exactly what the whole answer gives.
+
+    Except the "text" format: its points are loose in prose, so a cut between two of them leaves
+    a shorter, complete-looking trace that no bracket marks as truncated (a known limit).
+    """
+    kw = dict(want=case["want"], convention=case["conv"], image_size=case["size"])
+    full, text = parse_answer(case["text"], **kw), case["text"]
+    cut = parse_answer(text[: int(frac * len(text))], **kw)
+    check_invariants(cut, case["want"])
+    if cut.ok and case["fmt"] != "text":  # see the docstring
+        for x, y in ((full.box, cut.box), (full.trace, cut.trace)):
+            assert (x is None) == (y is None) and (x is None or np.array_equal(x, y)), (text, cut)
+
+
 def _run(test, strategy_args, profile):
     def fresh(args):  # a new function object each time: settings may decorate it only once
         return test(*args)
@@ -146,6 +186,14 @@ def test_answer_like_text_never_raises():
 
 def test_roundtrip_every_format_and_convention():
     _run(check_roundtrip, (rendered(),), FAST)
+
+
+def test_unicode_signs_and_digits_parse_as_ascii():
+    _run(check_unicode_same, (unicodified(), WANTS), FAST)
+
+
+def test_cut_answers_fail_or_match():
+    _run(check_cut, (rendered(), st.floats(0, 1)), FAST)
 
 
 def test_mutated_answers_never_raise():

@@ -2,6 +2,8 @@
 
 Selection rules (documented because models often give several candidates):
 
+0. Text: Unicode minus signs/dashes, decimal digits and full-width punctuation are folded to
+   ASCII first (``extract.normalize_text``), so ``−300`` is read as -300, never as 300.
 1. Regions: with ``<answer>`` tags, the answer blocks after the last ``</think>`` (latest block
    first); without them, the text after the last ``</think>`` (numbers inside a closed think block
    are never used).  Per wanted item, the latest block holding a usable candidate wins.
@@ -9,14 +11,23 @@ Selection rules (documented because models often give several candidates):
    4-number group, else two (x, y) pairs (corners); the trace is the last keyed pair list
    (``trace``/``points``/...), else the last whole bracketed pair list of acceptable length
    (``min_points``..``max_points``), else the last pair run of acceptable length, else the last
-   pair run, else the last even flat list of >= 6 numbers read as pairs.
+   pair run, else the last even flat list of >= 6 numbers read as pairs.  A region that ends
+   inside an unclosed bracket holding numbers (``[400, 5``) fails ``truncated`` (the cut value
+   is never used; an older block behind it is not used either).
 3. Convention: values are converted to canonical [0, 1000); ``auto`` decides once per answer
    from all its numbers (``coords.decide_convention``) and reports the decision.
 4. Range policy: canonical values within ``range_tol`` outside [0, 1000] are clipped to [0, 1000]
    (note ``clipped``); beyond that the values are *kept* and the answer fails ``out_of_range``, so
    a closed-loop run classifies the episode instead of moving to a silently clamped point.
+   Box edges lie in the closed [0, 1000] (1000 = W is the image border); trace points in the
+   half-open [0, 1000) like pixels in [0, W): a point at exactly 1000 (or W pixels) is clipped
+   to ``coords.CANONICAL_POINT_MAX`` (note ``clipped``), so the lift sees it inside the image.
 5. Box corners are sorted (note ``box_corners_swapped``).  Value failures (points count, range)
    keep the arrays; structural ones (``failures.STRUCTURAL``) leave them ``None``.
+
+6. Size: an answer longer than ``max_chars`` (default ``DEFAULT_MAX_CHARS`` = 100,000 characters)
+   or nested deeper than ``extract.MAX_DEPTH`` brackets fails ``too_long`` without being parsed
+   further, so a runaway answer costs at most ~50 ms.
 
 Invalid *settings* (unknown convention, missing image size) raise ``ValueError`` up front.
 """
@@ -30,11 +41,15 @@ import numpy as np
 
 from . import coords
 from . import failures as F
-from .extract import BOX_KEYS, TRACE_KEYS, Candidates, answer_regions, find_candidates
+from .extract import BOX_KEYS, MAX_DEPTH, TRACE_KEYS, Candidates, answer_regions, find_candidates, normalize_text
 from .render import FORMATS, render_answer  # noqa: F401  (re-exported)
 
 WANTS = ("both", "box", "trace")
 DEFAULT_RANGE_TOL = 10.0  # canonical units (1 % of the image side)
+#: Longest answer parsed [characters]; longer ones fail ``too_long`` (real answers are < 2,000
+#: characters; parsing stays under ~50 ms up to this size).  Set per call with ``max_chars``
+#: (``None``: no limit).
+DEFAULT_MAX_CHARS = 100_000
 
 
 class ParsedAnswer(NamedTuple):
@@ -105,30 +120,41 @@ def _choose(cands: list, pick, *args):
     """Latest region with a usable candidate; else the latest region's diagnosis."""
     first = None
     for c in reversed(cands):
+        if c.too_deep:
+            return None, F.TOO_LONG, (f"nested_deeper_than_{MAX_DEPTH}",)
+        if c.truncated:  # a cut-off region is never used, nor an older block behind it
+            return (None, F.TRUNCATED, ()) if first is None else _diagnosis(first)
         got = pick(c, *args)
         if got[0] is not None and all(math.isfinite(v) for v in np.ravel(got[0])):
             return got
         if first is None:
             first = got
-    values, failure, notes = first
-    if values is not None:  # found, but holds nan/inf
+    return _diagnosis(first)
+
+
+def _diagnosis(got):
+    """The failure of the latest region's pick (found but non-finite -> ``non_finite``)."""
+    values, failure, notes = got
+    if values is not None:
         return None, F.NON_FINITE, notes
     return values, failure, notes
 
 
-def _range_check(arr: np.ndarray, tol: float):
-    """(array, failure, notes) after the range policy (module docstring, rule 4)."""
+def _range_check(arr: np.ndarray, tol: float, hi: float = coords.CANONICAL_EXTENT):
+    """(array, failure, notes) after the range policy (module docstring, rule 4); clips to [0, hi]."""
     if not np.all(np.isfinite(arr)):
         return None, F.NON_FINITE, ()
-    lo, hi = 0.0, coords.CANONICAL_EXTENT
-    if np.any(arr < lo - tol) or np.any(arr > hi + tol):
+    lo = 0.0
+    if np.any(arr < lo - tol) or np.any(arr > coords.CANONICAL_EXTENT + tol):
         return arr, F.OUT_OF_RANGE, ()
     clipped = np.clip(arr, lo, hi)
     return clipped, F.NONE, (("clipped",) if np.any(clipped != arr) else ())
 
 
-def _check_settings(want: str, convention: str, image_size, qwen: dict) -> None:
+def _check_settings(want: str, convention: str, image_size, qwen: dict, max_chars: int | None) -> None:
     """Raise ValueError for invalid settings (never for the text)."""
+    if max_chars is not None and (isinstance(max_chars, bool) or not isinstance(max_chars, int) or max_chars < 1):
+        raise ValueError(f"max_chars must be a positive integer or None (no limit), got {max_chars!r}")
     if want not in WANTS:
         raise ValueError(f"want must be one of {WANTS}, got {want!r}")
     if convention not in coords.ALL_CONVENTIONS:
@@ -137,8 +163,8 @@ def _check_settings(want: str, convention: str, image_size, qwen: dict) -> None:
         coords.scale_to_canonical(convention, image_size, **qwen)  # validates image_size
 
 
-def _unusable_text(text, convention: str, want: str) -> ParsedAnswer | None:
-    """The failed answer for a non-string or blank ``text``; ``None`` when it can be parsed."""
+def _unusable_text(text, convention: str, want: str, max_chars: int | None) -> ParsedAnswer | None:
+    """The failed answer for a non-string, blank or too long ``text``; ``None`` when it can be parsed."""
     if not isinstance(text, str):
         try:
             raw = repr(text)[:1000]
@@ -147,6 +173,8 @@ def _unusable_text(text, convention: str, want: str) -> ParsedAnswer | None:
         return _fail(raw, F.NOT_A_STRING, convention, want)
     if not text.strip():
         return _fail(text, F.EMPTY, convention, want)
+    if max_chars is not None and len(text) > max_chars:
+        return _fail(text, F.TOO_LONG, convention, want)
     return None
 
 
@@ -199,7 +227,7 @@ def _validate_trace(trace_vals, tf: str, used: str, image_size, qwen: dict, rang
         return None, tf, []
     with np.errstate(all="ignore"):
         trace = coords.to_canonical(np.asarray(trace_vals, dtype=float).reshape(-1, 2), used, image_size, **qwen)
-    trace, tf, n = _range_check(trace, range_tol)
+    trace, tf, n = _range_check(trace, range_tol, hi=coords.CANONICAL_POINT_MAX)
     if trace is not None and tf == F.NONE:
         if len(trace) < min_points:
             tf = F.TOO_FEW_POINTS
@@ -229,14 +257,15 @@ def parse_answer(
     auto_fallback: str = coords.NORM1000,
     min_pixels: int = coords.QWEN_MIN_PIXELS,
     max_pixels: int = coords.QWEN_MAX_PIXELS,
+    max_chars: int | None = DEFAULT_MAX_CHARS,
 ) -> ParsedAnswer:
     """Parse ``text`` into a canonical box and/or trace (rules in the module docstring)."""
     qwen = {"min_pixels": min_pixels, "max_pixels": max_pixels}
-    _check_settings(want, convention, image_size, qwen)
-    unusable = _unusable_text(text, convention, want)
+    _check_settings(want, convention, image_size, qwen, max_chars)
+    unusable = _unusable_text(text, convention, want, max_chars)
     if unusable is not None:
         return unusable
-    regions = answer_regions(text)
+    regions = answer_regions(normalize_text(text))
     cands = [find_candidates(t) for t in regions.texts]
     box_vals, bf, trace_vals, tf, notes = _extract(cands, want, min_points, max_points)
     used, n_conv = _decide(convention, box_vals, trace_vals, image_size, auto_fallback, qwen)

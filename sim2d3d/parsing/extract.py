@@ -2,7 +2,8 @@
 
 The text is tokenized once by a regex with bounded backtracking (brackets, numbers, JSON keys,
 quoted strings); brackets of any kind (``[] () {}``) nest into groups, tolerating mismatches (a
-closer closes the innermost open group; unclosed groups close at the end).  Groups are finalized
+closer closes the innermost open group; unclosed groups close at the end, and one that holds numbers
+or groups marks the region ``truncated``: the answer was cut off, e.g. ``[[1, 2], [400, 5``).  Groups are finalized
 iteratively, so deep nesting cannot overflow the stack.
 
 - a *box candidate* is a leaf group of numbers (``[x1, y1, x2, y2]``, ``(..)``);
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 from dataclasses import dataclass, field
 
 BOX_KEYS = frozenset({"bbox_2d", "bbox", "box", "affordance", "affordance_box", "bounding_box"})
@@ -33,7 +35,37 @@ _TOKEN = re.compile(
     r"|(?<![\w.])(?P<nonfin>[-+]?(?:nan|inf(?:inity)?))(?!\w)",
     re.IGNORECASE,
 )
+#: No answer shape nests deeper than a few brackets; deeper text stops the tokenizer (linear, but
+#: "[" * 100_000 would otherwise cost a group object per character).
+MAX_DEPTH = 32
 _NUM_FULL = re.compile(rf"\s{{0,20}}{_NUM}\s{{0,20}}")
+
+
+#: Unicode minus signs and dashes read as ASCII "-" (U+2212 minus, U+2010-U+2015 hyphens and dashes,
+#: U+FE58/U+FE63 small dash/hyphen-minus, U+FF0D full-width hyphen-minus, U+2796 heavy minus).
+MINUS_SIGNS = "\u2212\u2010\u2011\u2012\u2013\u2014\u2015\ufe58\ufe63\uff0d\u2796"
+_NON_ASCII = re.compile(r"[^\x00-\x7f]")
+
+
+def _ascii_char(m: re.Match) -> str:
+    ch = m.group()
+    if ch in MINUS_SIGNS:
+        return "-"
+    digit = unicodedata.decimal(ch, None)  # every Unicode decimal digit (Nd): full-width, Arabic-Indic, ...
+    if digit is not None:
+        return str(digit)
+    if "\uff01" <= ch <= "\uff5e":  # full-width ASCII forms (brackets, comma, period, plus), as NFKC
+        return chr(ord(ch) - 0xFEE0)
+    return ch
+
+
+def normalize_text(text: str) -> str:
+    """NFKC-style per-character folding of signs, digits and full-width punctuation to ASCII.
+
+    One character in, one out (positions are kept), so a non-ASCII minus is read as a minus and a
+    Unicode digit as its digit instead of being skipped (which could form a different answer).
+    """
+    return text if text.isascii() else _NON_ASCII.sub(_ascii_char, text)
 
 
 def _to_float(s: str) -> float:
@@ -62,6 +94,8 @@ class Candidates:
     traces: list = field(default_factory=list)  # (list of (x, y), key, clean, order)
     flats: list = field(default_factory=list)  # all leaf tuples (diagnosis / flat fallback)
     n_numbers: int = 0
+    truncated: bool = False  # the text ends inside a bracket that holds numbers or groups
+    too_deep: bool = False  # brackets nested deeper than MAX_DEPTH: tokenizing stopped there
 
 
 def _finalize(g: Group, out: Candidates, order: list, is_root: bool) -> None:
@@ -98,9 +132,14 @@ def _finalize(g: Group, out: Candidates, order: list, is_root: bool) -> None:
     close_run()
 
 
+_ANY_NUMBER = re.compile(r"[0-9]|nan|inf", re.IGNORECASE)
+
+
 def find_candidates(text: str) -> Candidates:
     """Tokenize ``text`` and collect box/trace candidates (never raises on a str)."""
     out = Candidates()
+    if not _ANY_NUMBER.search(text):  # fast path: nothing to find ("<answer>" * 10_000)
+        return out
     root = Group()
     stack = [root]
     pending_key: str | None = None
@@ -108,6 +147,9 @@ def find_candidates(text: str) -> Candidates:
     for m in _TOKEN.finditer(text):
         kind = m.lastgroup
         if kind == "open":
+            if len(stack) > MAX_DEPTH:
+                out.too_deep = True
+                break
             g = Group(key=pending_key)
             stack[-1].items.append(g)
             stack.append(g)
@@ -134,7 +176,9 @@ def find_candidates(text: str) -> Candidates:
             out.n_numbers += 1
             pending_key = None
     while len(stack) > 1:
-        _finalize(stack.pop(), out, order, is_root=False)
+        g = stack.pop()
+        out.truncated = out.truncated or (bool(g.items) and not out.too_deep)  # "[400, 5": cut off, not "(see below"
+        _finalize(g, out, order, is_root=False)
     _finalize(root, out, order, is_root=True)
     return out
 
