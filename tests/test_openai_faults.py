@@ -2,14 +2,14 @@
 deadline, a huge body, a long Retry-After, a server echoing the key."""
 
 import json
-import threading
 import time
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import BaseHTTPRequestHandler
 
 import pytest
 
 from sim2d3d.config import load_config
 from sim2d3d.policies import ModelError, make_policy
+from loopback import loopback_server  # noqa: E402
 
 KEY_ENV = "SIM2D3D_TEST_FAULT_KEY"
 SECRET = "sk-fault-5e2a91c7-NEVER-STORE-THIS"
@@ -75,13 +75,8 @@ def _drip(every_s: float, n: int, in_headers: bool = False):
 @pytest.fixture()
 def server():
     Fault.script, Fault.seen = [], []
-    srv = ThreadingHTTPServer(("127.0.0.1", 0), Fault)
-    srv.daemon_threads, srv.block_on_close = True, False
-    t = threading.Thread(target=srv.serve_forever, daemon=True)
-    t.start()
-    yield f"http://127.0.0.1:{srv.server_address[1]}/v1"
-    srv.shutdown()
-    srv.server_close()
+    with loopback_server(Fault) as url:
+        yield url
 
 
 def _policy(url, tmp_path, *extra):

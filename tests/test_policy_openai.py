@@ -2,9 +2,8 @@
 real `transformers serve` on loopback, with a server killed mid-run."""
 
 import json
-import threading
 import time
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import BaseHTTPRequestHandler
 from pathlib import Path
 
 import pytest
@@ -15,6 +14,7 @@ from sim2d3d.policies import ModelError, make_policy
 from sim2d3d.report.result import write_episode
 
 from tiny_qwen import free_port, qwen_server, tiny_qwen_dir  # noqa: F401  (fixtures)
+from loopback import loopback_server  # noqa: E402
 
 SECRET = "sk-test-7f3c9e1d-NEVER-LOG-THIS"
 KEY_ENV = "SIM2D3D_TEST_API_KEY"
@@ -46,12 +46,8 @@ class Stub(BaseHTTPRequestHandler):
 @pytest.fixture()
 def stub():
     Stub.script, Stub.seen = [], []
-    srv = ThreadingHTTPServer(("127.0.0.1", 0), Stub)
-    t = threading.Thread(target=srv.serve_forever, daemon=True)
-    t.start()
-    yield f"http://127.0.0.1:{srv.server_address[1]}/v1"
-    srv.shutdown()
-    srv.server_close()
+    with loopback_server(Stub) as url:
+        yield url
 
 
 def _cfg(base_url, tmp_path, *extra):

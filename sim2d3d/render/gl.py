@@ -159,14 +159,19 @@ def _probe_egl_device(lib: ctypes.CDLL, get_display, device, i: int) -> tuple[bo
             lib.eglTerminate(display)
 
 
+def _egl_listing():
+    """libEGL loaded and bound, and its devices: (lib, get_display, devices, n, failure or None)."""
+    lib, _ = _load_library(("libEGL.so.1", "libEGL.so"))
+    if lib is None:
+        return None, None, None, 0, "libEGL.so.1 not found"
+    _bind_egl(lib)
+    return (lib, *_egl_devices(lib))
+
+
 def _probe_egl() -> tuple[bool, str]:
     """True when mujoco's EGL backend can open a device display with desktop-GL configs."""
     try:
-        lib, _ = _load_library(("libEGL.so.1", "libEGL.so"))
-        if lib is None:
-            return False, "libEGL.so.1 not found"
-        _bind_egl(lib)
-        get_display, devices, n, failure = _egl_devices(lib)
+        lib, get_display, devices, n, failure = _egl_listing()
         if failure is not None:
             return False, failure
         reasons = []
@@ -183,11 +188,7 @@ def _probe_egl() -> tuple[bool, str]:
 def _list_egl() -> tuple[bool, str]:
     """The cheap check made at import: libEGL loads and lists a device (no display initialised)."""
     try:
-        lib, _ = _load_library(("libEGL.so.1", "libEGL.so"))
-        if lib is None:
-            return False, "libEGL.so.1 not found"
-        _bind_egl(lib)
-        _, _, n, failure = _egl_devices(lib)
+        *_, n, failure = _egl_listing()
         return (False, failure) if failure is not None else (True, f"{n} EGL device(s) listed")
     except Exception as exc:  # noqa: BLE001 - a probe must never raise
         return False, f"EGL probe error: {exc!r}"
