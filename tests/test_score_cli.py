@@ -94,7 +94,9 @@ def test_cli_rmse_modes_differ(tmp_path):
     path = _write(tmp_path / "p.jsonl", [rec])
     arc, _ = score.score_file(path)
     trunc, _ = score.score_file(path, rmse_mode="truncate")
-    assert arc["trace"]["counted"]["rmse"] == pytest.approx(0.0, abs=1e-9)
+    # the answer's point at exactly 1000 is clipped just inside the image (1000 - 1e-6, parsing's
+    # rule for the [0, 1000) range), the ground truth's is not: the distances differ by < 1e-6
+    assert arc["trace"]["counted"]["rmse"] == pytest.approx(0.0, abs=1e-5)
     assert trunc["trace"]["counted"]["rmse"] == pytest.approx(math.sqrt((0 + 900**2) / 2))
 
 
