@@ -7,13 +7,13 @@ import os
 from pathlib import Path
 
 from sim2d3d.report.overlay import before_after, write_png
-from sim2d3d.results import EpisodeResult, json_safe
+from sim2d3d.results import EpisodeResult
 
 
-def write_json_atomic(path: Path, record) -> None:
-    """Writes a record (EpisodeResult or dict) as strict JSON via a temporary file and rename, so a
-    reader never sees half a file; non-finite numbers become null (see sim2d3d.results)."""
-    data = record.to_dict() if isinstance(record, EpisodeResult) else json_safe(record)
+def write_json_atomic(path: Path, record: EpisodeResult) -> None:
+    """Writes a record as strict JSON via a temporary file and rename, so a reader never sees half a
+    file; non-finite numbers become null (see sim2d3d.results)."""
+    data = record.to_dict()
     tmp = path.with_suffix(path.suffix + ".tmp")
     with open(tmp, "w") as f:
         json.dump(data, f, indent=2, sort_keys=False, allow_nan=False)
