@@ -38,7 +38,7 @@ def test_the_expert_episode_is_the_task_expert_plan_run_by_the_controller():
     want = task.evaluate(ep)
     r = run_episode(load_config(["scene=push_to_target", "seed=3", "policy=expert"])).result
     assert r.execution.n_physics_steps == res.n_physics_steps and r.success == want.success
-    assert r.progress == round(want.progress, 6)
+    assert r.measure == round(want.measure, 6)
     assert np.isclose(r.tracking_error_max_m, res.tracking_error_max, atol=1e-6)
 
 

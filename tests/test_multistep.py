@@ -36,9 +36,10 @@ def _inside(box, p) -> bool:
 @pytest.mark.parametrize("scene", MULTI)
 def test_one_round_does_the_first_step_only_and_two_finish(scene):
     one = run_episode(load_config([f"scene={scene}", "seed=1"]), pictures=False).result
-    assert not one.success and 0.45 <= one.progress <= 0.55, one.progress  # one of two steps
     first = {"put_both_in_bowl": 6, "drawer_then_place": 4}[scene]  # the first step's subgoals
     assert list(one.subgoals.values()) == [True] * first + [False] * (len(one.subgoals) - first), one.subgoals
+    assert not one.success and one.progress == round(first / (len(one.subgoals) + 1), 6)  # success: the last stage
+    assert 0.45 <= one.measure <= 0.55, one.measure  # one of two steps physically done
     two = run_episode(load_config([f"scene={scene}", "seed=1", "rounds=3"]), pictures=False).result
     assert two.success and two.success_round == 2 and len(two.rounds) == 2
     assert all(two.subgoals.values())
@@ -87,7 +88,7 @@ def test_put_both_plans_the_block_still_outside_from_where_it_lies():
     start, now = (float(np.hypot(*(xy - s.bowl_xy))) for xy in (s.block_xy["block_a"], moved))
     out = task.outcome(ep)
     assert not out.success
-    assert out.progress == pytest.approx(0.5 + 0.5 * np.clip((start - now) / (start - s.bowl_floor_radius), 0, 1))
+    assert out.measure == pytest.approx(0.5 + 0.5 * np.clip((start - now) / (start - s.bowl_floor_radius), 0, 1))
 
 
 def test_drawer_then_place_switches_skill_and_box_when_the_drawer_is_open():

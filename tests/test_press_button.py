@@ -74,4 +74,4 @@ def test_a_shallow_press_is_not_a_press():
     execute(ep.model, ep.data, plan, ep.robot, ExecConfig(max_time=task.horizon_s),
             on_control_step=lambda m, d, _: task.on_control_step(ep))
     out = task.evaluate(ep)
-    assert not out.success and 0.2 < out.progress < 1.0
+    assert not out.success and 0.2 < out.measure < 1.0

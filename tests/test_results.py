@@ -11,7 +11,7 @@ from sim2d3d.results import FAILURES, EpisodeId, EpisodeResult, ExecutionInfo, F
 
 def _full() -> EpisodeResult:
     return EpisodeResult(
-        "open_drawer", 7, failure="unreachable", failure_detail="waypoint 0", success=False, progress=0.25,
+        "open_drawer", 7, failure="unreachable", failure_detail="waypoint 0", success=False, progress=0.25, measure=0.4,
         instruction="open the drawer", attributes={"color": "red"}, metrics={"iou": 0.5, "dfd": 12.5},
         tracking_error_mean_m=0.01, parse={"failure": "none", "failures": [], "convention": "norm1000"},
         lift_flags=["support_unknown"], answers=["<answer>...</answer>"],

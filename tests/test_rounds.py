@@ -184,7 +184,7 @@ def test_replay_keys_answers_by_round(tmp_path):
     path = tmp_path / "answers.jsonl"
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
     replayed = _run("scene=put_in_bowl", "seed=5", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
-    keys = ("success", "success_round", "answers", "metrics", "progress", "failure")
+    keys = ("success", "success_round", "answers", "metrics", "progress", "measure", "failure")
     assert {k: getattr(replayed, k) for k in keys} == {k: getattr(direct, k) for k in keys}
     assert [x.answers for x in replayed.rounds] == [x.answers for x in direct.rounds]
     path.write_text(json.dumps(lines[0]) + "\n")  # no round-2 line: round 2 is a model_error

@@ -39,14 +39,14 @@ def test_a_drawer_opened_before_an_unreachable_last_waypoint_is_a_success_failed
     prep, steps = _oracle_plan_then_a_far_waypoint(cfg)
     try:
         res, verdict = stages.act(prep, steps.plan, stages.exec_config(cfg, prep.task), EpisodeHooks(), StageTimer())
-        steps = steps._replace(execution=res, verdict=verdict, outcome=prep.task.evaluate(prep.episode))
+        steps = steps._replace(execution=res, verdict=verdict, outcome=prep.task.outcome(prep.episode))
         opened = _opened_fraction(prep)
     finally:
         prep.renderer.close()
     assert verdict.failure is Failure.UNREACHABLE and res.failed_waypoint == len(steps.plan.plan) - 1
     assert opened >= prep.task.config.success_fraction  # the drawer was pulled open before the stop
     r = score(prep, steps, StageTimer())
-    assert r.success is True and r.failure is Failure.UNREACHABLE and r.progress == 1.0
+    assert r.success is True and r.failure is Failure.UNREACHABLE and r.progress == 1.0 and r.measure == 1.0
     assert r.failure_detail == f"waypoint {len(steps.plan.plan) - 1}"
 
 

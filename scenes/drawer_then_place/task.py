@@ -10,7 +10,7 @@ open part of the drawer). The step is read from the current state: the drawer op
 where it lies, released over the middle of the drawer's open part.
 Success: the block's centre inside the drawer's box (between its walls, front and back, below the
 walls' top) and released.
-Progress: half the opening (up to `open_fraction`), half the block's way to the drawer's open part.
+Measure: half the opening (up to `open_fraction`), half the block's way to the drawer's open part.
 Subgoals: reached, handle_grasped, opened_half, opened (the pull), then block_reached,
 block_grasped, block_lifted, block_transported (over the drawer's open part), block_placed (in
 the drawer), block_released.
@@ -200,8 +200,8 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
         open_progress = float(np.clip(opening / (c.open_fraction * c.travel), 0.0, 1.0))
         start = float(np.hypot(*(s.block_xy - self._open_part_centre(episode))))
         place_progress = 1.0 if inside else float(np.clip(1.0 - self._to_open_part(episode) / max(start, 1e-6), 0, 1))
-        progress = 0.5 * open_progress + 0.5 * (place_progress if self._drawer_open(episode) or inside else 0.0)
-        return Outcome(success=bool(inside and released), progress=progress,
+        measure = 0.5 * open_progress + 0.5 * (place_progress if self._drawer_open(episode) or inside else 0.0)
+        return Outcome(success=bool(inside and released), measure=measure,
                        details={"opened_m": round(opening, 4), "drawer_open": self._drawer_open(episode),
                                 "block_in_drawer": inside, "released": released,
                                 "block_to_drawer_m": round(self._to_open_part(episode), 4)})

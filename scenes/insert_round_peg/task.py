@@ -191,8 +191,8 @@ class InsertRoundPeg(Task, name="insert_round_peg", skill="pick_place",
         released = not touches_robot(m, d, bid, episode.robot.root_body)
         seated = self._seated(episode)
         start = float(np.hypot(*(s.peg_xy - s.slot_xy["round"])))
-        progress = 1.0 if seated else 0.8 * float(np.clip((start - off) / start, 0, 1))
-        return Outcome(success=bool(seated and released), progress=progress,
+        measure = 1.0 if seated else 0.8 * float(np.clip((start - off) / start, 0, 1))
+        return Outcome(success=bool(seated and released), measure=measure,
                        details={"seat_depth_m": round(float(depth), 4), "offset_m": round(off, 4), "released": released})
 
 

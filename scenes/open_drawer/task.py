@@ -156,8 +156,8 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
         frac = {k: v / c.travel for k, v in opened.items()}
         others_ok = all(f < c.others_max_fraction for k, f in frac.items() if k != which)
         success = frac[which] >= c.success_fraction and others_ok
-        progress = float(np.clip(frac[which] / c.success_fraction, 0.0, 1.0))
-        return Outcome(success, progress, {"opened_m": {k: round(v, 4) for k, v in opened.items()},
+        measure = float(np.clip(frac[which] / c.success_fraction, 0.0, 1.0))
+        return Outcome(success, measure, {"opened_m": {k: round(v, 4) for k, v in opened.items()},
                                            "opened_fraction": round(frac[which], 4), "others_closed": others_ok})
 
 

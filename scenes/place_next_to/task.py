@@ -253,10 +253,10 @@ class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNe
         lo, hi = c.gap_band_m
         in_band = lo <= gap <= hi
         start_gap = rect_distance(s.target_xy, s.object_xy, s.object_yaw, s.foot_half) - s.target_radius
-        progress = float(np.clip((start_gap - gap) / max(start_gap - hi, 1e-6), 0, 1)) if gap > hi else float(in_band)
+        measure = float(np.clip((start_gap - gap) / max(start_gap - hi, 1e-6), 0, 1)) if gap > hi else float(in_band)
         return Outcome(
             success=bool(in_band and tilt <= c.upright_deg and released and on_table),
-            progress=progress,
+            measure=measure,
             details={"edge_gap_m": round(gap, 4), "tilt_deg": round(float(tilt), 2), "released": released},
         )
 

@@ -149,10 +149,10 @@ class PressButton(Task, name="press_button", skill="press", config=PressButtonCo
         t = s.target
         decoy_pressed = bool(np.any(np.delete(travel, t) >= thr))
         hit = bool(travel[t] >= thr)
-        progress = 0.0 if decoy_pressed else float(np.clip(travel[t] / thr, 0.0, 1.0))
+        measure = 0.0 if decoy_pressed else float(np.clip(travel[t] / thr, 0.0, 1.0))
         return Outcome(
             success=hit and not decoy_pressed,
-            progress=progress,
+            measure=measure,
             details={"max_travel_m": travel.round(4).tolist(), "target": t, "colors": list(s.colors),
                      "decoy_pressed": decoy_pressed},
         )

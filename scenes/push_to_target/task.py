@@ -184,10 +184,10 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         dist = float(np.linalg.norm(xy - s.target_xy))
         dist0 = float(np.linalg.norm(s.block_xy0 - s.target_xy))
         r = self.config.success_radius_m
-        progress = float(np.clip(1.0 - (dist - r) / max(dist0 - r, 1e-6), 0.0, 1.0))  # 1 inside the radius
+        measure = float(np.clip(1.0 - (dist - r) / max(dist0 - r, 1e-6), 0.0, 1.0))  # 1 inside the radius
         return Outcome(
             success=dist <= self.config.success_radius_m,
-            progress=progress,
+            measure=measure,
             details={"distance_to_target_m": round(dist, 4), "initial_distance_m": round(dist0, 4),
                      "block_xy": xy.round(4).tolist()},
         )

@@ -7,7 +7,7 @@ in the bowl, grasped where it lies now and released over the free half of the bo
 bowl's centre line along world y away from a block already inside, else its own side), so the two
 blocks end side by side. The skill is pick_place, as in put_in_bowl.
 Success: both blocks' centres within the floor radius (xy), below the rim top, and released.
-Progress: the mean of the two blocks' put_in_bowl progress.
+Measure: the mean of the two blocks' put_in_bowl measure.
 Subgoals: first_reached ... first_released, then second_reached ... second_released (reached,
 grasped, lifted, transported, placed, released for whichever named block is still outside; placed:
 one, then both in the bowl).
@@ -163,18 +163,18 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
 
     def evaluate(self, episode: Episode) -> Outcome:
         s, m, d = episode.state, episode.model, episode.data
-        details, progress, done = {}, [], []
+        details, measure, done = {}, [], []
         for b in BLOCKS:
             pos, dist = self._to_bowl(episode, b)
             inside = self._inside(episode, b)
             released = not touches_robot(m, d, m.body(b).id, episode.robot.root_body)
             start = float(np.hypot(*(s.block_xy[b] - s.bowl_xy)))
-            progress.append(1.0 if inside else float(np.clip((start - dist) / max(start - s.bowl_floor_radius, 1e-6),
+            measure.append(1.0 if inside else float(np.clip((start - dist) / max(start - s.bowl_floor_radius, 1e-6),
                                                              0, 1)))
             done.append(inside and released)
             details[b] = {"dist_to_bowl_centre_m": round(dist, 4), "z_m": round(float(pos[2]), 4),
                           "inside": bool(inside), "released": bool(released)}
-        return Outcome(success=bool(all(done)), progress=float(np.mean(progress)), details=details)
+        return Outcome(success=bool(all(done)), measure=float(np.mean(measure)), details=details)
 
 
 TASK = PutBothInBowl

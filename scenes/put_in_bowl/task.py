@@ -135,8 +135,8 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
         inside = self._inside(episode)
         released = not touches_robot(m, d, bid, episode.robot.root_body)
         start = float(np.hypot(*(s.block_xy - s.bowl_xy)))
-        progress = 1.0 if inside else float(np.clip((start - dist) / max(start - s.bowl_floor_radius, 1e-6), 0, 1))
-        return Outcome(success=bool(inside and released), progress=progress,
+        measure = 1.0 if inside else float(np.clip((start - dist) / max(start - s.bowl_floor_radius, 1e-6), 0, 1))
+        return Outcome(success=bool(inside and released), measure=measure,
                        details={"dist_to_bowl_centre_m": round(dist, 4), "block_z_m": round(float(pos[2]), 4),
                                 "released": released})
 

@@ -124,7 +124,7 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
         frac = tracker.fraction
         return Outcome(
             success=frac >= self.config.success_fraction,
-            progress=frac,
+            measure=frac,
             details={"wiped_fraction": frac, "stain_cells": int(tracker.wiped.size)},
         )
 

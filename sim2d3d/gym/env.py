@@ -3,14 +3,15 @@
 `reset(seed=s)` builds scene seed `s` (the episode `python -m sim2d3d.run seed=s` plays) and shows
 it; `step(answer)` parses, lifts, plans and executes the model's answer text from the robot's
 current state (one round of `EpisodeSession`) and shows the scene as it left it. The reward is the
-task progress gained this round (`reward="progress"`, may be negative) or 1 for the round that
-finished the task (`reward="success"`); `terminated` when the task is done, `truncated` after
-round K (or when the object to act on is out of view, `info["end"]`).
+task progress gained this round (`reward="progress"`; progress derives from the scene's ordered
+subgoals, `tasks.subgoals.subgoal_progress`, so a subgoal reached stays counted and the gain is never
+negative) or 1 for the round that finished the task (`reward="success"`); `terminated` when the
+task is done, `truncated` after round K (or when the object to act on is out of view, `info["end"]`).
 
 Observation: `{"image": (H, W, 3) uint8, "instruction": str}`. Action: the answer text (`AnyText`),
 or, for a preset that asks twice (a box call, then a trace call), one text per prompt.
 `info` of `reset`: the round's prompts (chat messages; an `{"type": "image"}` part is the image),
-ground truth and the task's progress; of `step`: the round's record (`RoundResult`, strict JSON)
+ground truth and the task's progress (from its subgoals); of `step`: the round's record (`RoundResult`, strict JSON)
 with the next round's prompts and ground truth under `"next"`. Scenes share the process-wide GL
 context.
 """

@@ -70,7 +70,8 @@ def episode_entry(run: RunData, record: EpisodeResult) -> dict:
         "parse": p.failure if p else "", "parse_problems": list(p.failures) if p else [],
         "lift": list(record.lift_flags), "skill": list(record.skill_flags), "flags": list(record.flags),
         "metrics": {k: _finite(v) for k, v in record.metrics.items() if not k.endswith("_px")},
-        "progress": _finite(record.progress), "answers": _answers(record), "subgoals": subgoals,
+        "progress": _finite(record.progress), "measure": _finite(record.measure), "answers": _answers(record),
+        "subgoals": subgoals,
         "executed": record.executed,
     }
 

@@ -88,6 +88,7 @@
     kv(c, "instruction", ep.instruction);
     kv(c, "failure", ep.failure + (ep.detail ? " (" + ep.detail + ")" : ""));
     kv(c, "progress", ep.progress);
+    kv(c, "measure", ep.measure);
     kv(c, "parse", ep.parse + (ep.parse_problems.length ? " [" + ep.parse_problems.join(", ") + "]" : ""));
     kv(c, "lift flags", ep.lift);
     kv(c, "skill flags", ep.skill);

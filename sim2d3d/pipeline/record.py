@@ -127,7 +127,8 @@ def round_result(played: Played, index: int) -> RoundResult:
     return RoundResult(
         index=index, skill=played.skill or prep.task.skill, failure=steps.verdict.failure, failure_detail=steps.verdict.detail,
         success=episode_success(steps.outcome, steps.verdict.failure),
-        progress=round_finite(float(steps.outcome.progress), 6), answers=steps.answers.texts,
+        progress=round_finite(float(steps.outcome.progress), 6), measure=round_finite(float(steps.outcome.measure), 6),
+        answers=steps.answers.texts,
         parse=answer["parse"], metrics=answer["metrics"],
         ground_truth=Geometry2D(rounded_list(gt.box), rounded_list(gt.trace)), prediction=answer["prediction"],
         lift_flags=tuple(steps.lift.flags) if steps.lift is not None else (),
@@ -160,7 +161,7 @@ def score_rounds(played: Sequence[Played], timer: StageTimer, config: dict | Non
     ran = [p.steps.execution for p in played if p.steps.execution is not None]
     return EpisodeResult(
         scene=prep.task.name, seed=int(ep.seed), instruction=ep.instruction, attributes=ep.attributes,
-        success=rounds[-1].success, progress=rounds[-1].progress,
+        success=rounds[-1].success, progress=rounds[-1].progress, measure=rounds[-1].measure,
         failure=last.steps.verdict.failure, failure_detail=last.steps.verdict.detail,
         metrics=answer["metrics"], parse=answer["parse"], lift_flags=r0.lift_flags, skill_flags=r0.skill_flags,
         lift_depth=r0.lift_depth,

@@ -28,6 +28,7 @@ from sim2d3d.policies import make_policy
 from sim2d3d.report.video import VideoRecorder
 from sim2d3d.results import EpisodeId, EpisodeResult
 from sim2d3d.results.round import RoundResult
+from sim2d3d.tasks.subgoals import subgoal_progress
 from sim2d3d.timing import StageTimer
 
 NOT_VISIBLE = "rounds_stopped:affordance_not_visible"
@@ -136,9 +137,10 @@ class EpisodeSession:
 
     @property
     def progress(self) -> float:
-        """The task's progress measure on the current state, in [0, 1] (`Task.evaluate`; latches nothing)."""
-        p = self._prep
-        return float(p.task.evaluate(p.episode).progress)
+        """The task's progress now, in [0, 1]: `subgoal_progress` of the subgoals latched so far and
+        the task's success on the current state (`Task.evaluate`; latches nothing)."""
+        task, ep = self._prep.task, self._prep.episode
+        return subgoal_progress(ep.subgoals_reached, len(task.subgoals), bool(task.evaluate(ep).success))
 
     def frame(self) -> np.ndarray:
         """The current RGB frame, the robot visible (for a viewer; the session must be open)."""

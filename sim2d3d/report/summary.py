@@ -29,12 +29,14 @@ def metric_lines(metrics: dict) -> list[str]:
 
 
 def round_lines(r: EpisodeResult) -> list[str]:
-    """With more than one round played: one line per round (its failure, progress, success), and when it was done."""
+    """With more than one round played: one line per round (its failure, progress, measure, success),
+    and when it was done."""
     if len(r.rounds) <= 1:
         return []
     done = f"done in round {r.success_round}" if r.success_round is not None else "not done"
     return [f"rounds     {len(r.rounds)} played, {done}"] + [
-        f"  round {x.index}  failure {x.failure}   progress {x.progress:.2f}   success {'YES' if x.success else 'no'}"
+        f"  round {x.index}  failure {x.failure}   progress {x.progress:.2f}   measure {_fmt(x.measure, '', 2)}   "
+        f"success {'YES' if x.success else 'no'}"
         for x in r.rounds]
 
 
@@ -45,7 +47,8 @@ def summarize(result: EpisodeResult | dict, out_dir: str) -> str:
     lines = [
         f"scene      {r.scene}  seed {r.seed}",
         f"instruction {r.instruction!r}",
-        f"success    {'YES' if r.success else 'no'}   progress {r.progress:.2f}   failure {r.failure}{detail}",
+        f"success    {'YES' if r.success else 'no'}   progress {r.progress:.2f} (subgoals)   "
+        f"measure {_fmt(r.measure, '', 2)}   failure {r.failure}{detail}",
         *(metric_lines(r.metrics) if r.answered else [NO_ANSWER]),
         *round_lines(r),
         f"tracking   mean {_mm(r.tracking_error_mean_m)}   max {_mm(r.tracking_error_max_m)}",

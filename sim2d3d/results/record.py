@@ -21,7 +21,7 @@ from sim2d3d.results.failure import Failure
 from sim2d3d.results.jsonsafe import json_safe
 from sim2d3d.results.round import RoundResult, nested
 
-SCHEMA = 2  # 2: `rounds` and `success_round` (rounds=K); older records read as one round
+SCHEMA = 3  # 3: `progress` from the subgoals, `measure`; 2: `rounds` and `success_round` (older: one round)
 
 EXPERT_PLAN = "expert_plan"
 """Record flag: the episode executed the task's privileged 3D plan (`policy=expert`); no answer was
@@ -62,8 +62,15 @@ class EpisodeResult:
     `metrics`, `ground_truth`, lift and skill flags) are the first round's (the open-loop benchmark),
     `success` / `progress` / `subgoals` / `outcome` the state after the last round played, `failure` and
     `execution` the last round's; `rounds` holds every round (one entry for K=1) and `success_round`
-    the first round after which the task was done (None: never). A sweep fills `key` (episode key with its swept values), `sweep` (the
-    swept values), `config_hash` and `run` (volatile scheduling facts); a single run leaves them empty.
+    the first round after which the task was done (None: never).
+
+    `progress` is `tasks.subgoals.subgoal_progress`: 1.0 when the task succeeded, else k / (n + 1) for
+    k of the scene's n ordered subgoals reached (success is the stage after the last); `measure` is
+    the task's own physical measure in [0, 1] (wiped fraction, opening, distance covered, ...), which
+    records before schema 3 held in `progress` (they read back with `measure` = that value).
+
+    A sweep fills `key` (episode key with its swept values), `sweep` (the swept values), `config_hash`
+    and `run` (volatile scheduling facts); a single run leaves them empty.
     """
 
     scene: str
@@ -72,6 +79,7 @@ class EpisodeResult:
     failure_detail: str = ""
     success: bool = False
     progress: float = 0.0
+    measure: float | None = None  # the task's physical measure in [0, 1]
     instruction: str | None = None
     attributes: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)  # name -> value (None: not computable); see metrics.registry
@@ -159,6 +167,8 @@ class EpisodeResult:
         known = {k: v for k, v in data.items() if k in names}
         extra = {k: v for k, v in data.items() if k not in names}
         known.setdefault("schema", 0)
+        if known["schema"] < 3:
+            known = _measure_was_progress(known)
         for k in ("attributes", "metrics", "outcome", "subgoals", "versions", "config", "timings_s", "sweep", "run"):
             if k in known and known[k] is None:
                 known[k] = {}
@@ -167,3 +177,14 @@ class EpisodeResult:
     @classmethod
     def from_json(cls, text: str) -> "EpisodeResult":
         return cls.from_dict(json.loads(text))
+
+
+def _measure_was_progress(known: dict) -> dict:
+    """A record older than schema 3 (and its rounds): `measure` is what its `progress` held."""
+    def one(d: dict) -> dict:
+        return d if "measure" in d or "progress" not in d else {**d, "measure": d["progress"]}
+
+    out = one(known)
+    if out.get("rounds"):
+        out["rounds"] = [one(r) if isinstance(r, dict) else r for r in out["rounds"]]
+    return out

@@ -28,9 +28,10 @@ def nested(cls, value):
 @dataclass(frozen=True)
 class RoundResult:
     """One round: its answer and parse, open-loop metrics against this round's ground truth, the lift /
-    skill / record flags, how execution went, and the task's subgoals, progress and success after it.
+    skill / record flags, how execution went, and the task's subgoals, progress, measure and success after it.
 
     `index` counts from 1. `failure` is the round's own category (`none`: its plan ran to the end).
+    `progress` derives from the subgoals (see `EpisodeResult`), `measure` is the task's physical one.
     """
 
     index: int
@@ -39,6 +40,7 @@ class RoundResult:
     failure_detail: str = ""
     success: bool = False
     progress: float = 0.0
+    measure: float | None = None  # the task's physical measure in [0, 1] (None: a record older than it)
     answers: tuple = ()
     parse: object = None  # ParseInfo | None (None: the expert's plan, nothing parsed)
     metrics: dict = field(default_factory=dict)

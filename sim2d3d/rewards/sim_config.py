@@ -1,7 +1,9 @@
 """The settings of :class:`sim2d3d.rewards.SimReward`: the reward mix and where episodes run.
 
 The reward of an episode that ran is the weighted mean of success (0 / 1), the task's progress
-([0, 1]) and the fraction of its subgoals reached ([0, 1]), so it lies in [0, 1]. An answer the parser
+([0, 1]: the record's `progress`, derived from the subgoals, 1 on success else k / (n + 1) for k of
+its n subgoals reached; not the task's physical `measure`) and the fraction of its subgoals reached
+([0, 1]), so it lies in [0, 1]. An answer the parser
 cannot read gets `invalid_reward` (below every episode that ran: garbage ranks lowest), and an
 episode the simulator could not finish (its worker crashed or hung past `timeout_s`, or the stage
 raised) gets `error_reward` (None: TRL's "not applicable", left out of its sum).
@@ -33,7 +35,7 @@ class SimRewardConfig:
     """Reward mix, failure values, workers, cache and log of a SimReward."""
 
     success: float = 1.0  # weight of success (0 / 1)
-    progress: float = 0.5  # weight of the task's progress in [0, 1]
+    progress: float = 0.5  # weight of the task's progress in [0, 1] (from its subgoals: EpisodeResult.progress)
     subgoals: float = 0.0  # weight of the fraction of the task's subgoals reached
     invalid_reward: float = -1.0  # an answer the parser cannot read (no physics run)
     error_reward: float | None = 0.0  # a crashed / hung episode (None: not applicable for TRL)

@@ -1,8 +1,10 @@
 """Tables of a sweep (summary.csv, summary.md, correlations.csv) from its `EpisodeResult`s.
 
-Per scene and swept value: episodes, success rate with its Wilson 95% interval, mean progress,
-every registered open-loop metric (:mod:`sim2d3d.metrics.registry`: IoU, DFD / HD / RMSE /
-endpoint in [0,1000) units; over the records that hold an answer, blank for `policy=expert`)
+Per scene and swept value: episodes, success rate with its Wilson 95% interval, mean progress
+(derived from the subgoals: 1 on success, else k / (n + 1) for k of the scene's n subgoals reached)
+and mean `measure` (each task's own physical measure: wiped fraction, opening, ...), every
+registered open-loop metric (:mod:`sim2d3d.metrics.registry`: IoU, DFD / HD / RMSE / endpoint in
+[0,1000) units; over the records that hold an answer, blank for `policy=expert`)
 aggregated by :mod:`sim2d3d.metrics.aggregate` with failures *counted* (a failed answer scores the
 metric's penalty: IoU 0, the image diagonal 1414.2 for distances), failure categories (counts), IK
 convergence (mean fraction of converged IK solves over the episodes that executed), plus "all
@@ -63,7 +65,7 @@ def metric_names() -> list[str]:
 
 
 def group_row(records: list[EpisodeResult]) -> dict:
-    """Success (Wilson 95% CI), progress, metric means with failures counted, IK, timing, failures."""
+    """Success (Wilson 95% CI), progress and measure, metric means with failures counted, IK, timing, failures."""
     n = len(records)
     k = sum(1 for r in records if r.success)
     lo, hi = wilson_interval(k, n)
@@ -77,6 +79,7 @@ def group_row(records: list[EpisodeResult]) -> dict:
         "success_ci_low": lo,
         "success_ci_high": hi,
         "progress_mean": float(np.mean([r.progress or 0.0 for r in records])) if n else None,
+        "measure_mean": float(np.mean([r.measure or 0.0 for r in records])) if n else None,
         **{m.name: agg[needs]["counted"][m.name] for needs in ("box", "trace") for m in registered(needs)},
         "answer_failure_rate": agg["trace"]["failure_rate"],
         "ik_converged_rate": float(np.mean(ik)) if ik else None,
@@ -198,7 +201,8 @@ def _fmt(v, digits=4) -> str:
 def _flat(rows: list[dict], swept_keys: Sequence[str]) -> tuple[list[str], list[list]]:
     fcols = failure_columns(rows)
     base = ["scene", *swept_keys, "episodes", "successes", "success_rate", "success_ci_low", "success_ci_high",
-            "progress_mean", *metric_names(), "answer_failure_rate", "ik_converged_rate", "executed", "episode_s_mean"]
+            "progress_mean", "measure_mean", *metric_names(), "answer_failure_rate", "ik_converged_rate", "executed",
+            "episode_s_mean"]
     header = base + [f"fail_{c}" for c in fcols]
     table = [[r.get(c) for c in base] + [r["failures"].get(c, 0) for c in fcols] for r in rows]
     return header, table
@@ -223,10 +227,12 @@ def _md_metrics() -> list[tuple[str, str, int]]:
 def _md_rows(rows: list[dict], swept_keys: Sequence[str]) -> list[str]:
     fcols = failure_columns(rows)
     mcols = _md_metrics()
-    head = ["scene", *swept_keys, "n", "success [95% CI]", "progress", *(h for _, h, _ in mcols), "IK conv.",
+    head = ["scene", *swept_keys, "n", "success [95% CI]", "progress", "measure", *(h for _, h, _ in mcols), "IK conv.",
             "failures"]
     lines = ["# Sweep summary", "",
-             f"Success rate with its Wilson 95% interval; the open-loop metrics ({CANONICAL} units for distances) "
+             "Success rate with its Wilson 95% interval; progress is the mean of 1 (success) or k / (n + 1) "
+             "(k of the scene's n subgoals reached), measure the mean of the task's own physical measure; "
+             f"the open-loop metrics ({CANONICAL} units for distances) "
              f"are means with failures counted: a failure scores {penalty_summary()}; IK conv. is the mean "
              "fraction of converged IK solves over executed episodes.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -235,7 +241,8 @@ def _md_rows(rows: list[dict], swept_keys: Sequence[str]) -> list[str]:
               if r["episodes"] else "")
         fails = ", ".join(f"{c} {r['failures'][c]}" for c in fcols if c != "none" and r["failures"].get(c))
         cells = [f"**{r['scene']}**" if r["scene"] == ALL else r["scene"], *[_fmt(r.get(k)) for k in swept_keys],
-                 str(r["episodes"]), ci, _fmt(r["progress_mean"], 3), *(_fmt(r[k], d) for k, _, d in mcols),
+                 str(r["episodes"]), ci, _fmt(r["progress_mean"], 3), _fmt(r["measure_mean"], 3),
+                 *(_fmt(r[k], d) for k, _, d in mcols),
                  "" if r["ik_converged_rate"] is None else f"{100 * r['ik_converged_rate']:.1f}%", fails or "-"]
         lines.append("| " + " | ".join(cells) + " |")
     return lines

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.execute.plan import Plan
-from sim2d3d.tasks.subgoals import Subgoal, advance, as_flags, check_subgoals
+from sim2d3d.tasks.subgoals import Subgoal, advance, as_flags, check_subgoals, subgoal_progress
 
 TABLE_TOP_Z = 0.0
 """Height of the table surface in the world frame [m]; every scene shares it."""
@@ -85,13 +85,15 @@ class Expert(NamedTuple):
 
 
 class Outcome(NamedTuple):
-    """Physical task result: success, a progress measure in [0, 1], the task's details and (filled by
-    `Task.outcome`) its ordered subgoals {name: reached}."""
+    """Task result: success, the task's own physical measure in [0, 1] (e.g. the wiped fraction), its
+    details and, filled by `Task.outcome`, its ordered subgoals {name: reached} and the progress they
+    give (`subgoals.subgoal_progress`; None in what `evaluate` returns)."""
 
     success: bool
-    progress: float
+    measure: float
     details: dict
     subgoals: Mapping[str, bool] = MappingProxyType({})
+    progress: float | None = None
 
 
 @dataclass
@@ -248,13 +250,15 @@ class Task(abc.ABC):
         advance(self.subgoals, self, episode)
 
     def outcome(self, episode: Episode) -> Outcome:
-        """`evaluate` and the subgoals reached, when the episode is scored."""
+        """`evaluate`, the subgoals reached and the progress they give, when the episode is scored."""
         n = advance(self.subgoals, self, episode)
-        return self.evaluate(episode)._replace(subgoals=MappingProxyType(as_flags(self.subgoals, n)))
+        out = self.evaluate(episode)
+        return out._replace(subgoals=MappingProxyType(as_flags(self.subgoals, n)),
+                            progress=subgoal_progress(n, len(self.subgoals), bool(out.success)))
 
     @abc.abstractmethod
     def evaluate(self, episode: Episode) -> Outcome:
-        """Success predicate and progress measure on the current state."""
+        """Success predicate and the task's physical measure in [0, 1] on the current state."""
 
     @property
     def horizon_s(self) -> float:

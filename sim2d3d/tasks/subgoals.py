@@ -7,6 +7,7 @@ when it is scored): the next subgoal counts once it holds at a step at or after 
 its predecessor was reached, so `released` means let go after `placed`, and a record's subgoals are
 True up to the first one never reached. They describe the episode; `success` stays the task's
 predicate on the final state (an object placed, then knocked out, has `placed` but no success).
+An episode's `progress` derives from them (`subgoal_progress`): success is the stage after the last.
 
 The predicates below are the shared sim-state tests (contacts, the TCP, body heights); the
 `pick_place_subgoals` / `handle_subgoals` factories give the common sequences from a scene's own
@@ -55,6 +56,17 @@ def advance(subgoals: Sequence[Subgoal], task, episode) -> int:
 def as_flags(subgoals: Sequence[Subgoal], n_reached: int) -> dict[str, bool]:
     """{name: reached} in the declared order."""
     return {g.name: i < n_reached for i, g in enumerate(subgoals)}
+
+
+def subgoal_progress(n_reached: int, n: int, success: bool) -> float:
+    """An episode's progress in [0, 1]: 1 when the task succeeded, else `n_reached / (n + 1)`.
+
+    The `n` ordered subgoals are the stages before the task's success, which counts as the last one,
+    so progress is 1 exactly on success and grows with each subgoal reached, the same in every scene.
+    """
+    if not 0 <= n_reached <= n:
+        raise ValueError(f"subgoal_progress: n_reached must be in [0, n={n}], got {n_reached}")
+    return 1.0 if success else n_reached / (n + 1)
 
 
 # --- shared sim-state tests --------------------------------------------------------------------------
