@@ -139,11 +139,12 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
         raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}") from None
     name = _chosen_policy(cli, schema)
     _check_policy_keys(cli, name)
-    base = schema_for(name, schema)
+    base = _schema(name, schema)  # read-only; the merge below makes the config's own copy of it
     try:
         if TASK_SECTION in base:
             cli[TASK_SECTION] = scene_overrides(cli.get("scene", base.scene), cli)
         cfg = OmegaConf.merge(base, cli)
+        OmegaConf.set_readonly(cfg, None)  # as schema_for's copy: writable, like any config a caller builds
         OmegaConf.resolve(cfg)
     except OmegaConfBaseException as e:
         key = cli_key(error_key(e))

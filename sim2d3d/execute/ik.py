@@ -173,6 +173,8 @@ class TcpIK:
         # outside its range cannot make the QP infeasible.
         self._other = _other_limited(model, jids)
         self.configuration = mink.Configuration(model)
+        d = self.configuration.data  # views of the IK TCP, read every iteration (the data lives as long as the IK)
+        self._tcp_pos, self._tcp_mat = d.site_xpos[self.site_id], d.site_xmat[self.site_id].reshape(3, 3)
         self.frame_task = mink.FrameTask(
             info.tcp_site, "site", position_cost=position_cost, orientation_cost=orientation_cost,
             lm_damping=lm_damping,
@@ -247,9 +249,8 @@ class TcpIK:
 
     def errors(self, pos: np.ndarray, R: np.ndarray) -> tuple[float, float]:
         """|p_tcp - pos| [m] and the rotation angle between R_tcp and R [rad] (IK configuration)."""
-        d = self.configuration.data
-        dp = d.site_xpos[self.site_id] - pos
-        return math.sqrt(dp.dot(dp)), _rot_angle(d.site_xmat[self.site_id].reshape(3, 3), R)
+        dp = self._tcp_pos - pos
+        return math.sqrt(dp.dot(dp)), _rot_angle(self._tcp_mat, R)
 
     # -- solve --------------------------------------------------------------------------------
     def _step(self, h: float) -> None:

@@ -102,17 +102,21 @@ class Servo:
         self.site = model.site(info.tcp_site).id
         self.act = _Actuators.of(model, info, velocity_ff)
         self.vmax = np.array(info.joint_vel_limits, dtype=float)
+        self._vmin = -self.vmax
         self.max_time, self.on_control_step = max_time, on_control_step
         self.t_start = float(data.time)
         self.warn0 = data.warning.number.copy()
         self.log = ServoLog()
         self.q_prev = ik.q_arm  # IK arm configuration of the previous step
+        # views into `data` read every step (the arrays live as long as `data`)
+        self._tcp_pos, self._tcp_mat = data.site_xpos[self.site], data.site_xmat[self.site].reshape(3, 3)
+        self._warnings, self._qpos, self._qvel = data.warning.number, data.qpos, data.qvel
 
     def tcp_pose(self) -> Pose:
         """The physical TCP pose now."""
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, self.data.site_xmat[self.site])
-        return Pose(self.data.site_xpos[self.site].copy(), quat)
+        return Pose(self._tcp_pos.copy(), quat)
 
     def set_gripper(self, opening: float) -> None:
         """Gripper ctrl for an opening in [0, 1] (clipped): 0 closed, 1 open."""
@@ -121,7 +125,7 @@ class Servo:
 
     def tcp_errors(self, tcp_pos: np.ndarray, goal_pos: np.ndarray, goal_R: np.ndarray) -> tuple[float, float]:
         """|tcp_pos - goal_pos| [m] and the angle between the physical TCP and goal_R [rad]."""
-        Rp = self.data.site_xmat[self.site].reshape(3, 3)
+        Rp = self._tcp_mat
         e_ori = float(np.arccos(np.clip((np.trace(Rp.T @ goal_R) - 1) * 0.5, -1.0, 1.0)))
         return float(np.linalg.norm(tcp_pos - goal_pos)), e_ori
 
@@ -138,15 +142,14 @@ class Servo:
 
     def _command(self, q_arm: np.ndarray) -> None:
         """Arm ctrl = IK position + velocity feed-forward, clipped to the ctrl range."""
-        qd = ((q_arm - self.q_prev) / self.dt).clip(-self.vmax, self.vmax)
+        qd = ((q_arm - self.q_prev) / self.dt).clip(self._vmin, self.vmax)
         self.q_prev = q_arm
         a = self.act
         self.data.ctrl[a.arm] = (q_arm + a.ff * qd).clip(a.lo, a.hi)
 
     def _check_stable(self, i: int) -> None:
-        d = self.data
-        new = d.warning.number > self.warn0
-        if new.any() or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+        new = self._warnings > self.warn0
+        if new.any() or not (np.isfinite(self._qpos).all() and np.isfinite(self._qvel).all()):
             names = [mujoco.mjtWarning(k).name for k in np.nonzero(new)[0]]
             raise Stop(Failure.UNSTABLE, i, f"waypoint {i}: simulation unstable {names or 'NaN state'}")
 
@@ -163,7 +166,7 @@ class Servo:
         log.time_physics += time.perf_counter() - t0
         log.n_steps += 1
         self._check_stable(i)
-        p = d.site_xpos[self.site].copy()
+        p = self._tcp_pos.copy()
         log.tcp.append(p)
         log.target.append(np.array(target.pos, dtype=float))
         log.times.append(float(d.time))

@@ -8,7 +8,8 @@ preset's other call (box or trace) is answered by the oracle, i.e. the ground tr
 measures what this completion does. With `reuse_scene`, a worker renders each (scene, seed,
 settings) once (:class:`SceneCache`): later completions of that prompt get a fresh build of the
 episode and the first one's renders, prompts and ground truth, which the run only reads (records
-identical to a fresh prepare: checked by the tests). Importing this module registers the job with
+identical to a fresh prepare: checked by the tests); those builds copy the model the scene compiled
+(`tasks.compiled.ModelCache`) instead of compiling it again. Importing this module registers the job with
 the sweep's workers (it is in the pool's `imports`).
 """
 
@@ -65,8 +66,11 @@ class SceneCache:
     """This worker's observe stages by episode (scene, seed, settings), the `size` most recent."""
 
     def __init__(self, size: int = 16):
+        from sim2d3d.tasks.compiled import ModelCache
+
         self.size = size
         self.items: OrderedDict = OrderedDict()
+        self.models = ModelCache(size)
 
     def prepared(self, key, cfg):
         """The observe stage of `cfg` with a fresh task and episode (the run changes those)."""
@@ -79,7 +83,8 @@ class SceneCache:
             pristine.renderer.close()  # no pictures are drawn after the prompt's
         else:
             task = make_task_for(cfg)
-            fresh = pristine._replace(task=task, episode=task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path))
+            episode = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path, models=self.models)
+            fresh = pristine._replace(task=task, episode=episode)
         self.items[key] = pristine
         while len(self.items) > self.size:
             self.items.popitem(last=False)

@@ -4,7 +4,9 @@
 pipeline and making its GL context once, see :mod:`sim2d3d.sweep.pool`; ray: the sweep's
 :class:`~sim2d3d.sweep.ray_backend.RayBackend`) and runs batches of :class:`RewardJob` on it. The
 backend replaces a worker that died or ran past the timeout; the job becomes a :class:`JobOutcome`
-without a record and a log line, never an exception. A backend that breaks (its replacement worker
+without a record and a log line, never an exception. Jobs go out by prompt group (:class:`GroupQueue`):
+a worker that finished a job of a prompt gets the next completion of the same prompt, so each prompt is
+rendered once per worker that runs it (a worker's scene cache, `sim_job.SceneCache`), not once per worker. A backend that breaks (its replacement worker
 cannot start) is logged, its jobs get no record, and the next batch starts a fresh one.
 """
 
@@ -30,6 +32,36 @@ class JobOutcome(NamedTuple):
     kind: str
     message: str = ""
     worker: str = ""
+
+
+def prompt_group(job) -> tuple:
+    """The group of a reward job: its episode's overrides (scene, seed, settings), the scene cache's key."""
+    return tuple(job.spec.overrides)
+
+
+class GroupQueue:
+    """Jobs waiting, by prompt group in their order. `pop(after)`: the next job of `after`'s group (the group
+    of the job the now idle worker just finished) while it has one, else of the group with the most jobs left
+    (a fresh prompt first; at the end a worker helps with the longest group left, so none waits idle)."""
+
+    def __init__(self, jobs: Sequence):
+        self.groups: dict[tuple, list] = {}
+        for job in jobs:
+            self.groups.setdefault(prompt_group(job), []).append(job)
+
+    def __len__(self) -> int:
+        return sum(len(g) for g in self.groups.values())
+
+    def pop(self, after: tuple | None = None):
+        """The next job to submit (IndexError when none is left)."""
+        if not self.groups:
+            raise IndexError("no job left")
+        group = self.groups.get(after) if after is not None else None
+        if not group:
+            group = max(self.groups.values(), key=len)
+        job = group.pop(0)
+        self.groups = {k: g for k, g in self.groups.items() if g}
+        return job
 
 
 class EpisodeRunner:
@@ -76,14 +108,17 @@ class EpisodeRunner:
         return out
 
     def _drive(self, todo: list, out: dict) -> None:
-        pending = len(todo)
+        queue, pending = GroupQueue(todo), len(todo)
+        finished: list[tuple] = []  # groups of the jobs just done, in order: their workers are the idle ones
         while pending:
-            while todo and self.backend.idle() > 0:
-                self.backend.submit(todo.pop(0), self.cfg.timeout_s)
+            while queue and self.backend.idle() > 0:
+                self.backend.submit(queue.pop(finished.pop(0) if finished else None), self.cfg.timeout_s)
                 self.submitted += 1
+            finished.clear()
             for ev in self.backend.poll(0.5):
                 pending -= 1
                 out[ev.job.cache_key] = self._outcome(ev)
+                finished.append(prompt_group(ev.job))
 
     @staticmethod
     def _outcome(ev) -> JobOutcome:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import tempfile
 import time
 import traceback
+from collections import OrderedDict
 from typing import Any, Sequence
 
 from sim2d3d.results import EpisodeResult, Failure, Geometry2D
@@ -102,10 +103,33 @@ def _cpu() -> float:
     return t.user + t.system
 
 
+_CONFIGS: OrderedDict = OrderedDict()
+"""The configs loaded last in this worker by overrides (read-only) and their record dicts, `_CONFIGS_KEPT` of them."""
+_CONFIGS_KEPT = 32
+
+
 def _load(spec: EpisodeSpec):
+    """The run config of `spec` and its dict for the record. The config is read-only and shared by the
+    episodes of the same overrides (a reward's completions of one prompt load it once); the dict is a copy."""
+    import copy
+
+    key = tuple(spec.overrides)
+    hit = _CONFIGS.pop(key, None)
+    if hit is None:
+        hit = _load_fresh(key)
+    _CONFIGS[key] = hit
+    while len(_CONFIGS) > _CONFIGS_KEPT:
+        _CONFIGS.popitem(last=False)
+    return hit[0], copy.deepcopy(hit[1])
+
+
+def _load_fresh(overrides: tuple) -> tuple:
+    from omegaconf import OmegaConf
+
     from sim2d3d.config import load_config, to_dict
 
-    cfg = load_config(list(spec.overrides))
+    cfg = load_config(list(overrides))
+    OmegaConf.set_readonly(cfg, True)
     cfg_dict = to_dict(cfg)
     for k in VOLATILE_RUN_KEYS:
         cfg_dict.pop(k, None)

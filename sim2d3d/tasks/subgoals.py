@@ -16,7 +16,8 @@ when the step may carry any of several objects).
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple, Sequence
+import weakref
+from typing import Any, Callable, Hashable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -60,13 +61,29 @@ def as_flags(subgoals: Sequence[Subgoal], n_reached: int) -> dict[str, bool]:
 # --- shared sim-state tests --------------------------------------------------------------------------
 
 
+_IDS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+"""Per compiled model, the ids the tests below look up by name (fixed once compiled; tests run every step)."""
+
+
+def _memo(model, key: Hashable, make: Callable[[], Any]):
+    ids = _IDS.get(model)
+    if ids is None:
+        ids = _IDS[model] = {}
+    if key not in ids:
+        ids[key] = make()
+    return ids[key]
+
+
 def body_id(episode, body: str | int) -> int:
-    return int(body) if isinstance(body, (int, np.integer)) else int(episode.model.body(body).id)
+    if isinstance(body, (int, np.integer)):
+        return int(body)
+    return _memo(episode.model, ("body", body), lambda: int(episode.model.body(body).id))
 
 
 def tcp_position(episode) -> np.ndarray:
     """The TCP site's world position [m]."""
-    return episode.data.site_xpos[episode.model.site(episode.robot.tcp_site).id]
+    site = episode.robot.tcp_site
+    return episode.data.site_xpos[_memo(episode.model, ("site", site), lambda: episode.model.site(site).id)]
 
 
 def tcp_near_geoms(episode, geom_ids: Sequence[int], margin_m: float = REACH_MARGIN_M) -> bool:
@@ -77,8 +94,13 @@ def tcp_near_geoms(episode, geom_ids: Sequence[int], margin_m: float = REACH_MAR
 
 def body_geoms(episode, body: str | int) -> tuple[int, ...]:
     """The colliding geoms of `body`."""
-    m, b = episode.model, body_id(episode, body)
-    return tuple(int(g) for g in np.flatnonzero((m.geom_bodyid == b) & ((m.geom_contype | m.geom_conaffinity) > 0)))
+    m = episode.model
+
+    def find() -> tuple[int, ...]:
+        b = body_id(episode, body)
+        return tuple(int(g) for g in np.flatnonzero((m.geom_bodyid == b) & ((m.geom_contype | m.geom_conaffinity) > 0)))
+
+    return _memo(m, ("geoms", body), find)
 
 
 def tcp_near_body(episode, body: str | int, margin_m: float = REACH_MARGIN_M) -> bool:
