@@ -10,7 +10,8 @@ of the call spent waiting on the simulator, worker utilisation), the per-episode
 the records (build, render, ik, physics, ...), and a second call on the same batch (cache hits).
 The issue's target is >= 10 completions/s with 2 workers. The machine may be shared: the load
 average is printed beside the figures, and the CPU seconds per episode (what the workers used,
-whatever the load) give the rate on `workers` free cores. Prints figures; asserts nothing.
+whatever the load) give the rate on `workers` free cores; the physics alone (`mj_step`, which no
+speed-up may change) bounds it. Prints figures; asserts nothing.
 """
 
 from __future__ import annotations
@@ -94,6 +95,9 @@ def main(argv: list[str]) -> None:
     print(f"CPU per episode {1000 * means['cpu_s']:.0f} ms -> on {workers} free cores about "
           f"{workers / max(means['cpu_s'], 1e-9):.1f} completions/s (the wall figures are this shared machine's)")
     print("per episode [ms]: " + ", ".join(f"{k} {1000 * v:.0f}" for k, v in means.items() if k not in ("success",)))
+    phys = means.get("physics", 0.0)
+    print(f"floor: mj_step alone takes {1000 * phys:.0f} ms per episode -> at most "
+          f"{workers / max(phys, 1e-9):.1f} completions/s on {workers} cores with nothing else")
     print(f"second call (cache hits): {cached * 1000:.1f} ms -> {n / cached:.0f} completions/s, "
           f"{reward.stats.episodes_run} episodes run in all")
 
