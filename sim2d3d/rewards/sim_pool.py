@@ -4,10 +4,13 @@
 pipeline and making its GL context once, see :mod:`sim2d3d.sweep.pool`; ray: the sweep's
 :class:`~sim2d3d.sweep.ray_backend.RayBackend`) and runs batches of :class:`RewardJob` on it. The
 backend replaces a worker that died or ran past the timeout; the job becomes a :class:`JobOutcome`
-without a record and a log line, never an exception. Jobs go out by prompt group (:class:`GroupQueue`):
-a worker that finished a job of a prompt gets the next completion of the same prompt, so each prompt is
-rendered once per worker that runs it (a worker's scene cache, `sim_job.SceneCache`), not once per worker. A backend that breaks (its replacement worker
+without a record and a log line, never an exception. A backend that breaks (its replacement worker
 cannot start) is logged, its jobs get no record, and the next batch starts a fresh one.
+
+Jobs go out by prompt group (:class:`GroupQueue`): a worker that finished a completion of a prompt gets
+the next completion of the same prompt, so a prompt is rendered (and its model compiled, its config
+loaded) once by each worker that runs it (mostly one; `sim_job.SceneCache`), not by every worker in turn. Which worker
+runs what never changes a record (a reused prompt gives the records of fresh episodes).
 """
 
 from __future__ import annotations
