@@ -95,9 +95,10 @@ def main(argv: list[str]) -> None:
     print(f"CPU per episode {1000 * means['cpu_s']:.0f} ms -> on {workers} free cores about "
           f"{workers / max(means['cpu_s'], 1e-9):.1f} completions/s (the wall figures are this shared machine's)")
     print("per episode [ms]: " + ", ".join(f"{k} {1000 * v:.0f}" for k, v in means.items() if k not in ("success",)))
-    phys = means.get("physics", 0.0)
-    print(f"floor: mj_step alone takes {1000 * phys:.0f} ms per episode -> at most "
-          f"{workers / max(phys, 1e-9):.1f} completions/s on {workers} cores with nothing else")
+    share = means.get("physics", 0.0) / max(means["worker_s"], 1e-9)  # of the worker's wall time
+    phys = share * means["cpu_s"]  # its CPU seconds, as the load slows every part alike
+    print(f"floor: mj_step is {100 * share:.0f} % of an episode, about {1000 * phys:.0f} ms CPU -> at most "
+          f"{workers / max(phys, 1e-9):.1f} completions/s on {workers} free cores with nothing else")
     print(f"second call (cache hits): {cached * 1000:.1f} ms -> {n / cached:.0f} completions/s, "
           f"{reward.stats.episodes_run} episodes run in all")
 
