@@ -4,7 +4,9 @@
 to the hand and does not show; its weight does (tared away at the start of a guarded move), and so
 does whatever the fingers or the object bump into. A waypoint with ``stop_force_n > 0`` ends its
 move at the first control step where this force, tared at the start of the move, changed by more
-(`guarded_move`); with ``search_radius_m > 0`` too, a stop short of the goal starts `spiral_search`.
+(`guarded_move`); with ``search_radius_m > 0`` too, a stop short of the goal starts `spiral_search`,
+bounded by its radius and by the plan's time budget (the scene's horizon): no probe starts with less
+than `SEARCH_RESERVE_S` left, so the plan still releases and retreats in time.
 """
 
 from __future__ import annotations
@@ -54,10 +56,12 @@ def guarded_move(servo, i: int, here: Pose, goal: Pose, speed: float, max_ang_sp
     return None
 
 
-SEARCH_STEP_M = 0.005  # probe spacing along the spiral and between its turns [m]
+SEARCH_STEP_M = 0.01  # probe spacing along the spiral and between its turns [m]: no point of the searched disc
+# is farther than ~0.7 step (7 mm) from a probe, a peg's clearance in its slot (7-9 mm in insert_round_peg)
 SEARCH_LIFT_M = 0.006  # lift off the contact before moving to the next probe [m]
 SEARCH_SHORT_M = 0.004  # a descent that stops closer than this to its goal went through [m]
 SEARCH_MOVE_SPEEDUP = 3.0  # lift and shift between probes this many times the descent speed (no contact expected)
+SEARCH_RESERVE_S = 5.0  # no probe starts with less of the plan's time budget left [s]: release, lift and retreat
 
 
 def spiral_offsets(radius_m: float, step_m: float = SEARCH_STEP_M) -> np.ndarray:
@@ -72,12 +76,20 @@ def spiral_offsets(radius_m: float, step_m: float = SEARCH_STEP_M) -> np.ndarray
         theta += step_m / r
 
 
+def time_left(servo) -> float:
+    """Seconds of the plan's time budget left (the servo's `max_time`, the scene's horizon) [s]."""
+    return float(servo.max_time - (servo.data.time - servo.t_start))
+
+
 def spiral_search(servo, i: int, here: Pose, goal: Pose, speed: float, max_ang_speed: float, force: HandForce,
                   stop_force_n: float, radius_m: float) -> tuple[Pose, np.ndarray | None]:
     """A guarded descent to `goal`; where contact stops it short (a peg on the board), lift, move to
-    the next point of `spiral_offsets(radius_m)` and descend again. Returns the pose where it ended
-    and the xy offset [m] at which a descent went through (None: the search found no way down)."""
+    the next point of `spiral_offsets(radius_m)` and descend again, while at least `SEARCH_RESERVE_S`
+    of the time budget is left. Returns the pose where it ended and the xy offset [m] at which a
+    descent went through (None: the search found no way down)."""
     for k, off in enumerate(spiral_offsets(radius_m)):
+        if k and time_left(servo) < SEARCH_RESERVE_S:
+            return here, None
         probe = Pose(goal.pos + np.array([off[0], off[1], 0.0]), goal.quat)
         if k:
             up = Pose(here.pos + np.array([0.0, 0.0, SEARCH_LIFT_M]), goal.quat)

@@ -66,9 +66,14 @@ class PickPlaceParams(SkillParams):
     min_object_height_m: float = 0.006  # box depth points this far above the support are the object
     fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
     insert_stop_force_n: float = 2.5  # refined "insert": the descent stops on this hand force [N] ...
-    insert_search_radius_m: float = 0.02  # ... and searches for the opening on a spiral this wide [m]
+    insert_search_radius_m: float = 0.04  # ... and searches for the opening on a spiral this wide [m] (>= 0;
+    # see INSERT_SEARCH_NOTE)
+    insert_guard_clear_m: float = 0.02  # refined "insert": the guarded descent starts this much above the hover
+    # [m] (>= 0): a peg slips up to ~1.5 cm lower in the weak grip while carried, and a contact before the
+    # F/T sensor's tare (execute.contact.TARE_STEP) goes unseen
 
-    positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed")
+    positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed", "insert_stop_force_n")
+    non_negative = ("insert_search_radius_m", "insert_guard_clear_m")
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -77,7 +82,21 @@ class PickPlaceParams(SkillParams):
             raise ValueError("grasp_height_frac must be in (0, 1)")
         if self.carry_height_m <= self.min_grasp_height_m:
             raise ValueError("carry_height_m must exceed min_grasp_height_m")
+        for k in self.non_negative:
+            if not getattr(self, k) >= 0:
+                raise ValueError(f"PickPlaceParams.{k} must be >= 0, got {getattr(self, k)}")
         super().__post_init__()
+
+
+INSERT_SEARCH_NOTE = """Why the refined insertion searches 4 cm: the lifted endpoint is where the answer's last trace
+pixel's ray meets the release plane, so its xy error is the answer's pixel error seen from the camera:
+at the suite's camera (1.45 m from the board, ~41 deg down, f = 492 px at 640 px) one pixel is ~2.8 mm
+on the table across the view and ~3.8 mm along it (the oblique view stretches it). Gaussian noise of
+10 px per axis thus puts the release a mean 4.2 cm (90th percentile 7.2 cm) from the slot. A spiral
+of `insert_search_radius_m` plus the ~7 mm clearance catches the slot for errors up to ~4.7 cm (~63 %
+of such answers, against ~28 % for 2 cm); its 48 probes (execute.contact.SEARCH_STEP_M apart, ~0.4 s
+each, ~19 s) are what fits a 30 s horizon after the ~12 s pick and carry, and the search stops anyway
+while SEARCH_RESERVE_S of the horizon is left (a wider radius finds no more, measured on dev seeds)."""
 
 
 @dataclass(frozen=True)
@@ -100,7 +119,8 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
                     retreat_world, guarded: bool = False) -> tuple[Plan, np.ndarray]:
     """Plan (ending at `retreat_world` [m]) and the TCP polyline the trace shows: [grasp, via points
     at carry height, release]. `guarded` (mode "insert"): the insertion is contact-terminated with
-    a spiral search for the opening (`insert_stop_force_n`, `insert_search_radius_m`)."""
+    a spiral search for the opening (`insert_stop_force_n`, `insert_search_radius_m`), from a hover
+    `insert_guard_clear_m` higher."""
     q = top_down_quat(wrap_yaw(geom.yaw))
     s = geom.support_z
     off = grasp_offset(geom.height, p)
@@ -121,7 +141,8 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
     plan += [Waypoint(v, q, CLOSED, p.carry_speed, 0.0) for v in vias]
     plan.append(Waypoint(np.array([rx, ry, z_carry]), q, CLOSED, p.carry_speed, 0.2))
     if p.mode == "insert":
-        hover = np.array([rx, ry, min(z_release + p.insert_hover_m, z_carry)])
+        hover_m = p.insert_hover_m + p.insert_guard_clear_m if guarded else p.insert_hover_m
+        hover = np.array([rx, ry, min(z_release + hover_m, z_carry)])
         plan.append(Waypoint(hover, q, CLOSED, p.descend_speed, 0.3))
         guard = (p.insert_stop_force_n, p.insert_search_radius_m) if guarded else (0.0, 0.0)
         plan.append(Waypoint(release, q, CLOSED, p.insert_speed, 0.2, *guard))
