@@ -103,6 +103,22 @@ def test_a_stepped_panel_is_searched_on_top_of_until_the_cap():
     np.testing.assert_allclose(refined_lift(view, box, TRACE, min_height_m=0.003).box_px, [60, 50, 100, 70])
 
 
+def test_a_noisy_box_on_the_panel_between_caps_cut_out_by_depth_edges_finds_the_nearer_cap():
+    """Caps 16 mm proud of their panel (over the 1 cm depth-edge jump: cut from the panel's region, holes
+    in it) and a box 50 px wide centred on the panel next to the left cap: the panel is the nearest
+    region and smaller than the box; the press searches on top of every region, within its bounding box,
+    and finds the cap."""
+    panel, left, right = (30, 45, 130, 65, 0.04), (70, 50, 80, 60, 0.056), (100, 50, 110, 60, 0.056)
+    view = _view([panel, left, right])
+    box = _canon([57, 32, 107, 82])  # centre (82, 57): on the panel, 2 px right of the left cap
+    ratio = get_skill("press").refine_box_max_area_ratio
+    lift = refined_lift(view, box, TRACE, min_height_m=0.003, max_area_ratio=ratio)
+    np.testing.assert_allclose(lift.box_px, [71, 51, 79, 59])  # the left cap (less its depth-edge rim)
+    assert lift.support_z == pytest.approx(0.04) and np.allclose(lift.box_points_world[:, 2], 0.056)
+    panel_only = refined_lift(view, box, TRACE, min_height_m=0.003, max_area_ratio=1.0)
+    assert panel_only.box_px[2] - panel_only.box_px[0] > 90  # a panel smaller than the box is taken for the object
+
+
 def test_protrusion_finds_a_bar_standing_out_of_a_slanted_front():
     """A plane seen at a slant (depth 0.8-1.4 m across the image: no single "height" fits it) with a
     bar 4 cm proud of it: measured against the plane fitted around the box, the bar is the region."""

@@ -9,7 +9,8 @@ surfaces (`measure="height"`; a handle is cut out of its front by its protrusion
 bar are one object), and the connected region nearest the box centre within `search_px` of it is
 the object. A region much larger than the box (over `max_area_ratio` times its area, the square of
 its longer side: a panel the button stands on, a cabinet) is itself taken as the support: the
-search is repeated inside it, above its median height, and a region found there wins (again while
+search is repeated inside its bounding box (a cap standing out of the panel by more than the edge jump
+is cut from the panel's region, not part of it), above its median height, and a region found there wins (again while
 it is that large: a panel seen with its sides first gives its top, then the cap on it). The refined
 box is that region's bounding box; the box points are that region's points only, so a neighbour
 inside the rectangle does not enter the object estimate. With `measure="protrusion"` the plane of
@@ -100,6 +101,14 @@ def nearest_region(mask: np.ndarray, centre_px: np.ndarray, search_px: float, mi
     return Region(np.array([x, y, x + w, y + h], float), labels == k)
 
 
+def bbox_mask(region: Region) -> np.ndarray:
+    """The pixels (H, W) of `region`'s bounding box."""
+    out = np.zeros_like(region.mask)
+    x0, y0, x1, y1 = region.box_px.astype(int)
+    out[y0:y1, x0:x1] = True
+    return out
+
+
 def object_region(z: np.ndarray, support: float, *, free: np.ndarray, centre: np.ndarray, box_area: float,
                   min_height_m: float, search_px: float, min_pixels: int, max_area_ratio: float
                   ) -> tuple[Region | None, float]:
@@ -110,7 +119,9 @@ def object_region(z: np.ndarray, support: float, *, free: np.ndarray, centre: np
         if region is None or not region.mask.sum() > max_area_ratio * box_area:
             break
         inner_support = float(np.nanmedian(z[region.mask]))
-        inner = nearest_region(region.mask & (z > inner_support + min_height_m), centre, search_px, min_pixels)
+        # within its bounding box, not its mask: a cap standing >= edge_jump_m out of a panel is cut from it
+        inner = nearest_region(bbox_mask(region) & free & (z > inner_support + min_height_m), centre, search_px,
+                               min_pixels)
         if inner is None:
             break
         region, support = inner, inner_support

@@ -103,7 +103,8 @@ class PressSkill(Skill):
     name = "press"
     params_class = PressParams
     refine_box_min_height_m = 0.003  # the cap stands out of the panel (or the panel out of the table)
-    refine_box_max_area_ratio = 1.0  # a cap is smaller than a box drawn around it: a larger region is its panel
+    refine_box_max_area_ratio = 0.0  # every region is searched on top of: what stands on it (a cap on its panel) wins,
+    # however large a noisy box is (a box 10 px off a 10 px cap is larger than the panel region around the cap)
 
     def plan_refined(self, lift: LiftResult, p: PressParams, robot) -> SkillPlan:
         """The cap from the (snapped) box, pressed with a contact-terminated descent (module docstring)."""
