@@ -56,8 +56,9 @@ def guarded_move(servo, i: int, here: Pose, goal: Pose, speed: float, max_ang_sp
     return None
 
 
-SEARCH_STEP_M = 0.01  # probe spacing along the spiral and between its turns [m]: no point of the searched disc
-# is farther than ~0.7 step (7 mm) from a probe, a peg's clearance in its slot (7-9 mm in insert_round_peg)
+SEARCH_STEP_M = 0.007  # probe spacing along the spiral and between its turns [m]: no point of the searched disc
+# is farther than ~0.7 step (5 mm) from a probe; a peg's clearance in its slot is 7-9 mm in insert_round_peg, but
+# one hanging a few degrees tilted in the grip goes in only within ~2.5 mm of one offset (10 mm missed it at 0 px)
 SEARCH_LIFT_M = 0.006  # lift off the contact before moving to the next probe [m]
 SEARCH_SHORT_M = 0.004  # a descent that stops closer than this to its goal went through [m]
 SEARCH_MOVE_SPEEDUP = 3.0  # lift and shift between probes this many times the descent speed (no contact expected)
