@@ -66,7 +66,7 @@ class PickPlaceParams(SkillParams):
     min_object_height_m: float = 0.006  # box depth points this far above the support are the object
     fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
     insert_stop_force_n: float = 2.5  # refined "insert": the descent stops on this hand force [N] ...
-    insert_search_radius_m: float = 0.03  # ... and searches for the opening on a spiral this wide [m] (>= 0;
+    insert_search_radius_m: float = 0.045  # ... and searches for the opening on a spiral this wide [m] (>= 0;
     # see INSERT_SEARCH_NOTE)
     insert_guard_clear_m: float = 0.02  # refined "insert": the guarded descent starts this much above the hover
     # [m] (>= 0): a peg slips up to ~1.5 cm lower in the weak grip while carried, and a contact before the
@@ -88,18 +88,19 @@ class PickPlaceParams(SkillParams):
         super().__post_init__()
 
 
-INSERT_SEARCH_NOTE = """Why the refined insertion searches 3 cm: the lifted endpoint is where the answer's last trace
+INSERT_SEARCH_NOTE = """Why the refined insertion searches 4.5 cm: the lifted endpoint is where the answer's last trace
 pixel's ray meets the release plane, so its xy error is the answer's pixel error seen from the camera:
 at the suite's camera (1.45 m from the board, ~41 deg down, f = 492 px at 640 px) one pixel is ~2.8 mm
 on the table across the view and ~3.8 mm along it (the oblique view stretches it). Gaussian noise of
 10 px per axis thus puts the release a mean 4.2 cm (90th percentile 7.2 cm) from the slot. The search
-is bounded by the horizon before it is by that error: probes execute.contact.SEARCH_STEP_M (7 mm) apart
-take ~0.46 s each, and the ~17 s a 30 s horizon leaves after the ~8 s pick and carry (less the 5 s
-SEARCH_RESERVE_S) hold ~37 of them, out to ~2.5 cm; a 3 cm spiral (55 probes) is what can be used up
-when a probe goes faster, and the search stops anyway while SEARCH_RESERVE_S is left.
-Measured on dev seeds (3000:3010, 7000:7020, 10 px): 2 cm at 5 mm 6-7/30, 3-5 cm at 10 mm 8-12/30,
+is bounded by the horizon before it is by that error: a probe (lift, shift, guarded descent) takes ~0.42 s,
+and the ~17 s a 30 s horizon leaves after the ~8 s pick and carry (less the 5 s SEARCH_RESERVE_S) hold
+~40 of them: spaced as execute.contact.SEARCH_PATTERN (7 mm in the first centimetre, 13 mm beyond; see
+SEARCH_PATTERN_NOTE) they reach 4.5 cm (40 probes), uniformly 7 mm apart only ~2.5 cm.
+Measured on dev seeds (3000:3010, 7000:7020, 10 px), uniform spacing: 2 cm at 5 mm 6-7/30, 3-5 cm at 10 mm 8-12/30,
 4 cm at 7 mm 9/30; at 0 px 10 mm missed a tilted peg's narrow window (16/20 on 7000:7020), 7 mm 19/20 (seed 7017
-fails in the earlier refined mode too: the peg falls over)."""
+fails in the earlier refined mode too: the peg falls over); the dense centre keeps 7 mm there (0 px: 10/10 on
+3000:3010, 19/20 on 7000:7020)."""
 
 
 @dataclass(frozen=True)
