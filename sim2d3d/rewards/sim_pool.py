@@ -59,11 +59,11 @@ class GroupQueue:
         """The next job to submit (IndexError when none is left)."""
         if not self.groups:
             raise IndexError("no job left")
-        group = self.groups.get(after) if after is not None else None
-        if not group:
-            group = max(self.groups.values(), key=len)
+        key = after if after in self.groups else max(self.groups, key=lambda k: len(self.groups[k]))
+        group = self.groups[key]
         job = group.pop(0)
-        self.groups = {k: g for k, g in self.groups.items() if g}
+        if not group:  # only groups with jobs left are kept
+            del self.groups[key]
         return job
 
 

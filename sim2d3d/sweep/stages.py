@@ -17,6 +17,7 @@ failure there is a record flag.
 
 from __future__ import annotations
 
+import copy
 import tempfile
 import time
 import traceback
@@ -111,8 +112,6 @@ _CONFIGS_KEPT = 32
 def _load(spec: EpisodeSpec):
     """The run config of `spec` and its dict for the record. The config is read-only and shared by the
     episodes of the same overrides (a reward's completions of one prompt load it once); the dict is a copy."""
-    import copy
-
     key = tuple(spec.overrides)
     hit = _CONFIGS.pop(key, None)
     if hit is None:
