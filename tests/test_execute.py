@@ -22,6 +22,7 @@ from sim2d3d.execute import (
     top_down_quat,
     wrap_yaw,
 )
+from sim2d3d.execute.ik_cache import IKS
 from sim2d3d.robot import attach_robot, load_robot, set_home
 
 import mujoco  # noqa: E402
@@ -425,6 +426,7 @@ def test_ik_fallback_is_flagged(scene, monkeypatch):
         raise ValueError("mesh file missing")
 
     monkeypatch.setattr(ik_module, "_robot_model", broken)
+    IKS.clear()  # the executor builds its IK afresh (an IK kept from an earlier test has no fallback)
     ik = TcpIK(m, info)
     assert ik.on_scene_model and "did not build" in ik.fallback and "mesh file missing" in ik.fallback
     p = d.site(info.tcp_site).xpos.copy()

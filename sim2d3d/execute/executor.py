@@ -36,6 +36,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.execute.ik import TcpIK
+from sim2d3d.execute.ik_cache import IKS
 from sim2d3d.execute.interpolate import Pose, plan_segment
 from sim2d3d.execute.contact import HandForce, guarded_move, spiral_search
 from sim2d3d.execute.monitor import Hold, ReachMonitor
@@ -241,12 +242,20 @@ def _waypoints(servo: Servo, plan: Sequence[Waypoint], cfg: ExecConfig, info: Ro
         wp_err[i] = _dwell(servo, i, goal, float(wp.settle))
 
 
+def _ik_weights(cfg: ExecConfig) -> dict:
+    return {"orientation_cost": float(cfg.orientation_cost), "posture_cost": float(cfg.posture_cost),
+            "lm_damping": float(cfg.lm_damping)}
+
+
 def make_ik(model: mujoco.MjModel, info: RobotInfo, cfg: ExecConfig) -> TcpIK:
     """The executor's IK with the weights of `cfg`."""
-    return TcpIK(
-        model, info, orientation_cost=cfg.orientation_cost, posture_cost=cfg.posture_cost,
-        lm_damping=cfg.lm_damping,
-    )
+    return TcpIK(model, info, **_ik_weights(cfg))
+
+
+def _kept_ik(model: mujoco.MjModel, info: RobotInfo, cfg: ExecConfig) -> TcpIK:
+    """An IK an earlier plan on this robot with these weights used (`ik_cache.IKS`), else a new one."""
+    w = _ik_weights(cfg)
+    return IKS.get(model, info, tuple(sorted(w.items())), lambda: TcpIK(model, info, **w))
 
 
 def execute(
@@ -261,7 +270,8 @@ def execute(
 ) -> ExecResult:
     """Run `plan` from the current state of `data`; IK / reach / stability problems come back as
     `ExecResult.status`, code bugs (e.g. names of `info` not in `model`) raise. Pass a prebuilt
-    `ik` (TcpIK on `model`) to reuse it across calls."""
+    `ik` (TcpIK on `model`) to reuse it across calls; without one, an IK kept from an earlier plan
+    on the same robot is reset and used (`ik_cache`)."""
     cfg = cfg or ExecConfig()
     run = _Run(float(data.time), time.perf_counter(), substeps(model, cfg.control_dt), np.full(len(plan), np.nan), ())
     require_names(model, info)
@@ -269,7 +279,7 @@ def execute(
         why = _valid_waypoint(wp)
         if why is not None:
             return _result(data, ServoLog(), run, Failure.IK_FAILURE, i, f"waypoint {i}: {why}")
-    ik = ik or make_ik(model, info, cfg)
+    ik = ik or _kept_ik(model, info, cfg)
     ik.reset(data)
     run = run._replace(flags=(IK_FALLBACK_FLAG,) if ik.fallback is not None else ())
     mujoco.mj_kinematics(model, data)

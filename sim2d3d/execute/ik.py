@@ -69,6 +69,12 @@ def _same_tcp(scene: mujoco.MjModel, small: mujoco.MjModel, info: RobotInfo, tol
     return True
 
 
+def _finite(x: np.ndarray) -> bool:
+    """`np.isfinite(x).all()` for a float vector: a finite sum of squares settles it at once (only a
+    non-finite entry, or one beyond ~1e154, makes it non-finite; the exact test decides those)."""
+    return math.isfinite(x.dot(x)) or bool(np.isfinite(x).all())
+
+
 def _rot_angle(R1: np.ndarray, R2: np.ndarray) -> float:
     c = ((R1.T @ R2).trace() - 1.0) * 0.5
     return float(np.arccos(min(1.0, max(-1.0, c))))
@@ -184,6 +190,10 @@ class TcpIK:
         self.limits, self.constraints = self._limits(limit_gain, vmax)
         self._qp = self._make_qp()
         self._q = model.qpos0.copy()
+        self._R9 = np.zeros(9)  # solve's buffers: the target rotation, pose and the last good configuration
+        self._R = self._R9.reshape(3, 3)
+        self._target = mink.SE3(wxyz_xyz=np.zeros(7))
+        self._q_prev = np.empty(model.nq)
         self.n_solves = 0
         self._set_posture(np.asarray(info.home_arm_qpos, dtype=float))
 
@@ -260,7 +270,7 @@ class TcpIK:
             v = self._qp.velocity(cfg, h)
         else:
             v = mink.solve_ik(cfg, self.tasks, h, self.solver, limits=self.limits, constraints=self.constraints)
-        if not np.isfinite(v).all():
+        if not _finite(v):
             raise FloatingPointError("IK velocity is not finite")
         cfg.integrate_inplace(v, h)
 
@@ -281,19 +291,20 @@ class TcpIK:
         pos = np.asarray(pos, dtype=float)
         quat = np.asarray(quat, dtype=float)
         norm = math.sqrt(quat.dot(quat)) if quat.shape == (4,) else 0.0  # = np.linalg.norm
-        if pos.shape != (3,) or not (np.isfinite(pos).all() and np.isfinite(quat).all() and norm > 1e-9):
+        if pos.shape != (3,) or not (_finite(pos) and _finite(quat) and norm > 1e-9):
             return IKResult(self.q_arm, np.inf, np.inf, False, 0, f"invalid target pos={pos} quat={quat}")
         quat = quat / norm
-        R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, quat)
-        R = R.reshape(3, 3)
-        self.frame_task.set_target(mink.SE3(wxyz_xyz=np.concatenate([quat, pos])))
+        R, target = self._R, self._target  # this call's buffers
+        mujoco.mju_quat2Mat(self._R9, quat)
+        target.wxyz_xyz[:4], target.wxyz_xyz[4:] = quat, pos
+        self.frame_task.set_target(target)  # (copied by the task)
         h = dt / max(1, max_iters)
         n = 0
         err: str | None = None
         pe, oe = self.errors(pos, R)
+        qpos, q_prev = self.configuration.data.qpos, self._q_prev
         while n < max_iters and (pe > pos_tol or oe > ori_tol):
-            q_prev = self.configuration.data.qpos.copy()
+            np.copyto(q_prev, qpos)
             n += 1
             try:
                 self._step(h)

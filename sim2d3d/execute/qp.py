@@ -70,6 +70,9 @@ class TcpQP:
             Pv = blocks.velocity_limit.projection_matrix
             rows += [Pv, -Pv]
         self._n_pos = 2 * P.shape[0]  # joint-limit rows (upper, then lower)
+        idx = np.asarray(blocks.position_limit.indices)
+        contiguous = len(idx) > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + len(idx)))
+        self._limited = slice(int(idx[0]), int(idx[0]) + len(idx)) if contiguous else idx  # DOFs with limits
         self._n_ineq = sum(r.shape[0] for r in rows)
         if blocks.freezing is not None:
             rows.append(blocks.freezing.compute_jacobian(configuration))
@@ -101,11 +104,11 @@ class TcpQP:
         self._dt = dt
 
     def _set_position_bounds(self, q: np.ndarray) -> None:
-        lim, n = self.blocks.position_limit, self._n_pos // 2
+        lim, n, idx = self.blocks.position_limit, self._n_pos // 2, self._limited
         mujoco.mj_differentiatePos(self.model, self._dq_max, 1.0, q, lim.upper)
         mujoco.mj_differentiatePos(self.model, self._dq_min, 1.0, lim.lower, q)
-        self._upper[:n] = lim.gain * self._dq_max[lim.indices]
-        self._upper[n : self._n_pos] = lim.gain * self._dq_min[lim.indices]
+        np.multiply(lim.gain, self._dq_max[idx], out=self._upper[:n])
+        np.multiply(lim.gain, self._dq_min[idx], out=self._upper[n : self._n_pos])
 
     def _posture_residual(self, q: np.ndarray) -> float:
         """Posture rows of (W, e) as mink's `PostureTask.compute_qp_residual` makes them (its
@@ -136,7 +139,7 @@ class TcpQP:
         mu_total = 0.0
         mu_total += mu_frame
         mu_total += mu_posture
-        H.flat[:: self.model.nv + 1] += self.damping + mu_total
+        H.reshape(-1)[:: self.model.nv + 1] += self.damping + mu_total  # the diagonal (H is a fresh C array)
         return H, c
 
     def velocity(self, configuration: mink.Configuration, dt: float) -> np.ndarray:

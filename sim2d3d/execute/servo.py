@@ -15,6 +15,7 @@ A step that cannot go on raises `Stop` (timeout, IK failure, instability) with t
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Callable, NamedTuple
 
@@ -27,6 +28,8 @@ from sim2d3d.results import Failure
 from sim2d3d.robot.loader import RobotInfo
 
 ControlCallback = Callable[[mujoco.MjModel, mujoco.MjData, float], None]
+_clip = getattr(getattr(np, "_core", None), "umath", np).clip
+"""numpy's clip ufunc itself (`np.clip` is a Python wrapper around it: the same result, 1 us more per call)."""
 
 
 def substeps(model: mujoco.MjModel, control_dt: float) -> int:
@@ -111,6 +114,11 @@ class Servo:
         # views into `data` read every step (the arrays live as long as `data`)
         self._tcp_pos, self._tcp_mat = data.site_xpos[self.site], data.site_xmat[self.site].reshape(3, 3)
         self._warnings, self._qpos, self._qvel = data.warning.number, data.qpos, data.qvel
+        self._warn_total = int(self.warn0.sum())
+        self._qd = np.empty(len(self.act.arm))  # the arm command, computed in place
+        arm = self.act.arm
+        contiguous = len(arm) > 0 and np.array_equal(arm, np.arange(arm[0], arm[0] + len(arm)))
+        self._ctrl_arm = data.ctrl[arm[0]: arm[0] + len(arm)] if contiguous else None
 
     def tcp_pose(self) -> Pose:
         """The physical TCP pose now."""
@@ -142,12 +150,24 @@ class Servo:
 
     def _command(self, q_arm: np.ndarray) -> None:
         """Arm ctrl = IK position + velocity feed-forward, clipped to the ctrl range."""
-        qd = ((q_arm - self.q_prev) / self.dt).clip(self._vmin, self.vmax)
+        qd, a = self._qd, self.act
+        np.subtract(q_arm, self.q_prev, out=qd)
+        np.divide(qd, self.dt, out=qd)
+        _clip(qd, self._vmin, self.vmax, out=qd)
         self.q_prev = q_arm
-        a = self.act
-        self.data.ctrl[a.arm] = (q_arm + a.ff * qd).clip(a.lo, a.hi)
+        np.multiply(a.ff, qd, out=qd)
+        np.add(q_arm, qd, out=qd)
+        if self._ctrl_arm is not None:  # the arm's ctrl entries are contiguous: written in place
+            _clip(qd, a.lo, a.hi, out=self._ctrl_arm)
+        else:
+            self.data.ctrl[a.arm] = qd.clip(a.lo, a.hi)
 
     def _check_stable(self, i: int) -> None:
+        # quick test first: warning counts only grow, and a sum of squares is finite only when every
+        # entry is; the exact test below decides whenever the quick one has any doubt
+        q, v = self._qpos, self._qvel
+        if self._warnings.sum() <= self._warn_total and math.isfinite(q.dot(q) + v.dot(v)):
+            return
         new = self._warnings > self.warn0
         if new.any() or not (np.isfinite(self._qpos).all() and np.isfinite(self._qvel).all()):
             names = [mujoco.mjtWarning(k).name for k in np.nonzero(new)[0]]

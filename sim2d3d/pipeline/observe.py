@@ -69,14 +69,19 @@ def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: b
     return Prepared(task, ep, renderer, frames, K, T_world_cam, gt, preset, tuple(prompts), expert)
 
 
-def prepare(cfg, timer: StageTimer | None = None) -> Prepared:
-    """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export)."""
+def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None) -> Prepared:
+    """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export).
+
+    msaa: the renderer's multisampling (None: the model's). 0 draws the prompt image without
+    anti-aliasing, in about half the time under llvmpipe; depth and segmentation, hence the lift and
+    the ground truth, are the same (tests/test_render.py): for a reward worker, whose prompt image
+    no one sees."""
     timer = timer or StageTimer()
     W, H = int(cfg.render.width), int(cfg.render.height)
     task = make_task_for(cfg)
     with timer("build"):
         ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
-        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows))
+        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows), msaa=msaa)
     try:
         prep = observe(cfg, task, ep, renderer, timer)
         if prep.ground_truth is None:

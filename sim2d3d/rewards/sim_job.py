@@ -8,7 +8,8 @@ preset's other call (box or trace) is answered by the oracle, i.e. the ground tr
 measures what this completion does. With `reuse_scene`, a worker renders each (scene, seed,
 settings) once (:class:`SceneCache`): later completions of that prompt get a fresh build of the
 episode and the first one's renders, prompts and ground truth, which the run only reads (records
-identical to a fresh prepare: checked by the tests); those builds copy the model the scene compiled
+identical to a fresh prepare: checked by the tests; its prompt image is drawn without anti-aliasing,
+which leaves depth and segmentation as they are); those builds copy the model the scene compiled
 (`tasks.compiled.ModelCache`) instead of compiling it again. Importing this module registers the job with
 the sweep's workers (it is in the pool's `imports`).
 """
@@ -79,7 +80,7 @@ class SceneCache:
 
         pristine = self.items.pop(key, None)
         if pristine is None:
-            pristine = fresh = prepare(cfg)
+            pristine = fresh = prepare(cfg, msaa=0)  # depth and segmentation as with anti-aliasing
             pristine.renderer.close()  # no pictures are drawn after the prompt's
         else:
             task = make_task_for(cfg)

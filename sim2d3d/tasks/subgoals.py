@@ -17,6 +17,7 @@ when the step may carry any of several objects).
 
 from __future__ import annotations
 
+import math
 import weakref
 from typing import Any, Callable, Hashable, NamedTuple, Sequence
 
@@ -101,7 +102,11 @@ def tcp_position(episode) -> np.ndarray:
 def tcp_near_geoms(episode, geom_ids: Sequence[int], margin_m: float = REACH_MARGIN_M) -> bool:
     """The TCP within `margin_m` of the bounding sphere of any of `geom_ids`."""
     m, d, tcp = episode.model, episode.data, tcp_position(episode)
-    return any(np.linalg.norm(tcp - d.geom_xpos[g]) <= m.geom_rbound[g] + margin_m for g in geom_ids)
+    for g in geom_ids:
+        dp = tcp - d.geom_xpos[g]
+        if math.sqrt(dp.dot(dp)) <= m.geom_rbound[g] + margin_m:  # np.linalg.norm, bitwise
+            return True
+    return False
 
 
 def body_geoms(episode, body: str | int) -> tuple[int, ...]:
@@ -122,11 +127,14 @@ def tcp_near_body(episode, body: str | int, margin_m: float = REACH_MARGIN_M) ->
 def _contact_bodies(episode, geom_ids: Sequence[int]) -> set[int]:
     """Bodies in contact with any of `geom_ids` now."""
     m, d, ids = episode.model, episode.data, set(geom_ids)
-    out = set()
-    for k in range(d.ncon):
-        g1, g2 = d.contact[k].geom1, d.contact[k].geom2
+    out: set[int] = set()
+    n = d.ncon
+    if n == 0:
+        return out
+    body = m.geom_bodyid
+    for g1, g2 in zip(d.contact.geom1[:n].tolist(), d.contact.geom2[:n].tolist()):
         if g1 in ids or g2 in ids:
-            out.add(int(m.geom_bodyid[g2 if g1 in ids else g1]))
+            out.add(int(body[g2 if g1 in ids else g1]))
     return out
 
 
