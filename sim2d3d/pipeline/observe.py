@@ -50,14 +50,15 @@ def make_task_for(cfg):
 
 
 def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: bool = False,
-            history: Sequence[str | None] | None = None) -> Prepared:
+            history: Sequence[str | None] | None = None, *, colour: bool = True) -> Prepared:
     """The scene as it is now: renders, camera, the expert's plan from this state (`replan`: from the
     poses the objects have now, a later round) with its ground truth, and the prompts (`history`: the
     previous round's answers, for `policy.history=true`). `ground_truth` is None when the affordance
-    object is not visible."""
+    object is not visible. `colour=False`: no colour pass (`frames.rgb` is None) and the prompts carry
+    an all-black image of the size, for a caller whose answers do not look at it."""
     W, H = int(cfg.render.width), int(cfg.render.height)
     with timer("render"):
-        frames = renderer.render_all(ep.data, ep.camera)
+        frames = renderer.render_all(ep.data, ep.camera, rgb=colour)
         K = camera_intrinsics(ep.model, ep.camera, W, H)
         T_world_cam = camera_pose(ep.model, ep.data, ep.camera)
     with timer("other"):
@@ -65,17 +66,18 @@ def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: b
         gt = ground_truth(frames.seg, task.affordance_for(ep), expert.trace_world, K, T_world_cam, (W, H),
                           distractor_geom_ids(ep))
         preset = get_preset(cfg.policy.preset)
-        prompts = preset.build(ep.instruction, frames.rgb, history)
+        image = frames.rgb if colour else np.zeros((H, W, 3), np.uint8)
+        prompts = preset.build(ep.instruction, image, history)
     return Prepared(task, ep, renderer, frames, K, T_world_cam, gt, preset, tuple(prompts), expert)
 
 
-def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None) -> Prepared:
+def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, colour: bool = True) -> Prepared:
     """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export).
 
-    msaa: the renderer's multisampling (None: the model's). 0 draws the prompt image without
-    anti-aliasing, in about half the time under llvmpipe; depth and segmentation, hence the lift and
-    the ground truth, are the same (tests/test_render.py): for a reward worker, whose prompt image
-    no one sees."""
+    msaa: the renderer's multisampling (None: the model's). 0 renders in about half the time under
+    llvmpipe with the same depth and segmentation, hence the same lift and ground truth
+    (tests/test_render.py). colour=False: no prompt image is drawn (see `observe`). Both are for a
+    reward worker, whose answers come with the job: no one looks at its prompt image."""
     timer = timer or StageTimer()
     W, H = int(cfg.render.width), int(cfg.render.height)
     task = make_task_for(cfg)
@@ -83,7 +85,7 @@ def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None) ->
         ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
         renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows), msaa=msaa)
     try:
-        prep = observe(cfg, task, ep, renderer, timer)
+        prep = observe(cfg, task, ep, renderer, timer, colour=colour)
         if prep.ground_truth is None:
             raise RuntimeError(f"{cfg.scene} seed {cfg.seed}: the affordance object is not visible")
     except BaseException:

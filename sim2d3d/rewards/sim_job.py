@@ -8,8 +8,9 @@ preset's other call (box or trace) is answered by the oracle, i.e. the ground tr
 measures what this completion does. With `reuse_scene`, a worker renders each (scene, seed,
 settings) once (:class:`SceneCache`): later completions of that prompt get a fresh build of the
 episode and the first one's renders, prompts and ground truth, which the run only reads (records
-identical to a fresh prepare: checked by the tests; its prompt image is drawn without anti-aliasing,
-which leaves depth and segmentation as they are); those builds copy the model the scene compiled
+identical to a fresh prepare: checked by the tests; only depth and segmentation are rendered, without
+anti-aliasing, which leaves them as they are: the completion is the answer, no one looks at the prompt
+image, an all-black one); those builds copy the model the scene compiled
 (`tasks.compiled.ModelCache`) instead of compiling it again. Importing this module registers the job with
 the sweep's workers (it is in the pool's `imports`).
 """
@@ -80,7 +81,7 @@ class SceneCache:
 
         pristine = self.items.pop(key, None)
         if pristine is None:
-            pristine = fresh = prepare(cfg, msaa=0)  # depth and segmentation as with anti-aliasing
+            pristine = fresh = prepare(cfg, msaa=0, colour=False)  # depth and segmentation, no prompt image
             pristine.renderer.close()  # no pictures are drawn after the prompt's
         else:
             task = make_task_for(cfg)
