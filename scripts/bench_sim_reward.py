@@ -48,8 +48,10 @@ def answers(scene: str, seed: int, n: int, noise_px: float, preset: str = "defau
     return out
 
 
-def stage_means(log_dir: str) -> dict:
-    recs = [r for r in iter_records(os.path.join(log_dir, "episodes.jsonl")) if not r.run.get("cached")]
+def stage_means(log_dir: str, skip: int = 0) -> dict:
+    """Means over the episodes the log got after its first `skip` records (cache hits left out)."""
+    recs = [r for i, r in enumerate(iter_records(os.path.join(log_dir, "episodes.jsonl")))
+            if i >= skip and not r.run.get("cached")]
     ran = [r for r in recs if r.timings_s]
     keys = sorted({k for r in ran for k in r.timings_s})
     means = {k: float(np.mean([r.timings_s.get(k, 0.0) for r in ran])) for k in keys}
@@ -59,47 +61,76 @@ def stage_means(log_dir: str) -> dict:
     return means
 
 
-def main(argv: list[str]) -> None:
-    args = dict(a.split("=", 1) for a in argv)
-    scenes = list(scene_names()) if args.pop("scenes", "all") == "all" else args["scenes"].split(",")
-    seed, gens = int(args.pop("seed", 0)), int(args.pop("generations", 8))
-    workers, noise = int(args.pop("workers", 2)), float(args.pop("noise_px", 3.0))
-    reuse = args.pop("reuse_scenes", "true").lower() in ("1", "true", "yes")
-    overrides = [f"{k}={v}" for k, v in args.items()]
+def batch(scenes: list[str], seed: int, gens: int, noise: float) -> tuple[list[str], dict]:
+    """A GRPO-like batch: per scene one prompt (`seed`) and `gens` different oracle-length answers."""
     comps, cols = [], {"scene": [], "seed": []}
     for s in scenes:
         texts = answers(s, seed, gens, noise)
         comps += texts
         cols["scene"] += [s] * len(texts)
         cols["seed"] += [seed] * len(texts)
-    n = len(comps)
-    print(f"{n} completions ({len(scenes)} scenes x {gens} generations, {np.mean([len(c) for c in comps]):.0f} chars "
-          f"on average), workers={workers}, reuse_scenes={reuse}, load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
+    return comps, cols
+
+
+def _log_len(log_dir: str) -> int:
+    path = os.path.join(log_dir, "episodes.jsonl")
+    return sum(1 for _ in open(path)) if os.path.exists(path) else 0
+
+
+def report(label: str, n: int, wall: float, means: dict, workers: int, rewards) -> float:
+    """Prints one call's figures; returns its completions/s."""
+    rate = n / wall
+    share = means.get("physics", 0.0) / max(means["worker_s"], 1e-9)  # of the worker's wall time
+    phys = share * means["cpu_s"]  # its CPU seconds, as the load slows every part alike
+    print(f"{label}: {wall:.2f} s -> {rate:.2f} completions/s; CPU per episode {1000 * means['cpu_s']:.0f} ms "
+          f"(about {workers / max(means['cpu_s'], 1e-9):.1f}/s on {workers} free cores), of it mj_step "
+          f"{1000 * phys:.0f} ms ({100 * share:.0f} %, the floor: {workers / max(phys, 1e-9):.1f}/s); "
+          f"episode / mj_step {means['cpu_s'] / max(phys, 1e-9):.2f}; mean reward {np.mean(rewards):.3f}, "
+          f"success {means['success']:.2f}; load average {os.getloadavg()[0]:.2f}")
+    return rate
+
+
+def main(argv: list[str]) -> None:
+    args = dict(a.split("=", 1) for a in argv)
+    which = args.pop("scenes", "all")
+    scenes = list(scene_names()) if which == "all" else which.split(",")
+    seed, gens = int(args.pop("seed", 0)), int(args.pop("generations", 8))
+    workers, noise = int(args.pop("workers", 2)), float(args.pop("noise_px", 3.0))
+    calls = max(1, int(args.pop("calls", 3)))
+    reuse = args.pop("reuse_scenes", "true").lower() in ("1", "true", "yes")
+    overrides = [f"{k}={v}" for k, v in args.items()]
+    batches = [batch(scenes, seed + k, gens, noise) for k in range(calls)]
+    n = len(batches[0][0])
+    print(f"{calls} calls of {n} completions ({len(scenes)} scenes x {gens} generations, a new prompt seed per call, "
+          f"{np.mean([len(c) for c in batches[0][0]]):.0f} chars on average), workers={workers}, reuse_scenes={reuse}, "
+          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs; target >= 10 completions/s")
+    rates = []
     with tempfile.TemporaryDirectory(prefix="bench-sim-reward-") as log_dir:
         t0 = time.perf_counter()
         reward = SimReward(workers=workers, overrides=tuple(overrides), log_dir=log_dir, reuse_scenes=reuse)
         print(f"start-up: {time.perf_counter() - t0:.2f} s ({workers} workers, GL contexts made)")
         with reward:
-            t0 = time.perf_counter()
-            rewards = reward(completions=comps, preset="default", **cols)
-            wall = time.perf_counter() - t0
-            st = reward.stats
-            means = stage_means(log_dir)
+            for k, (comps, cols) in enumerate(batches):
+                before, w0 = _log_len(log_dir), reward.stats.sim_wait_s
+                t1 = time.perf_counter()
+                rewards = reward(completions=comps, preset="default", **cols)
+                wall = time.perf_counter() - t1
+                means = stage_means(log_dir, before)
+                rates.append(report(f"call {k + 1}" + (" (workers' first episodes)" if k == 0 else ""),
+                                    n, wall, means, workers, rewards))
+                if k == 0:
+                    wait = reward.stats.sim_wait_s - w0
+                    print(f"  waiting on the simulator: {wait:.2f} s of {wall:.2f} s ({100 * wait / wall:.1f} %); "
+                          f"worker utilisation {100 * means['worker_s'] * n / (wall * workers):.0f} %")
+                    print("  per episode [ms]: " + ", ".join(f"{k2} {1000 * v:.0f}" for k2, v in means.items()
+                                                            if k2 != "success"))
             t1 = time.perf_counter()
-            reward(completions=comps, preset="default", **cols)
+            reward(completions=batches[-1][0], preset="default", **batches[-1][1])
             cached = time.perf_counter() - t1
-    print(f"first call: {wall:.2f} s -> {n / wall:.2f} completions/s (target >= 10/s); mean reward "
-          f"{np.mean(rewards):.3f}, success {means['success']:.2f}")
-    print(f"waiting on the simulator: {st.sim_wait_s:.2f} s of {wall:.2f} s ({100 * st.sim_wait_s / wall:.1f} %); "
-          f"worker utilisation {100 * means['worker_s'] * n / (wall * workers):.0f} %")
-    print(f"CPU per episode {1000 * means['cpu_s']:.0f} ms -> on {workers} free cores about "
-          f"{workers / max(means['cpu_s'], 1e-9):.1f} completions/s (the wall figures are this shared machine's)")
-    print("per episode [ms]: " + ", ".join(f"{k} {1000 * v:.0f}" for k, v in means.items() if k not in ("success",)))
-    share = means.get("physics", 0.0) / max(means["worker_s"], 1e-9)  # of the worker's wall time
-    phys = share * means["cpu_s"]  # its CPU seconds, as the load slows every part alike
-    print(f"floor: mj_step is {100 * share:.0f} % of an episode, about {1000 * phys:.0f} ms CPU -> at most "
-          f"{workers / max(phys, 1e-9):.1f} completions/s on {workers} free cores with nothing else")
-    print(f"second call (cache hits): {cached * 1000:.1f} ms -> {n / cached:.0f} completions/s, "
+    later = rates[1:] or rates
+    print(f"completions/s: first call {rates[0]:.2f}, later calls median {float(np.median(later)):.2f} "
+          f"(min {min(later):.2f}, max {max(later):.2f}); target >= 10/s")
+    print(f"last batch again (cache hits): {cached * 1000:.1f} ms -> {n / cached:.0f} completions/s, "
           f"{reward.stats.episodes_run} episodes run in all")
 
 

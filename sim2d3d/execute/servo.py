@@ -114,7 +114,7 @@ class Servo:
         # views into `data` read every step (the arrays live as long as `data`)
         self._tcp_pos, self._tcp_mat = data.site_xpos[self.site], data.site_xmat[self.site].reshape(3, 3)
         self._warnings, self._qpos, self._qvel = data.warning.number, data.qpos, data.qvel
-        self._warn_total = int(self.warn0.sum())
+        self._warn_bytes = self.warn0.tobytes()
         self._qd = np.empty(len(self.act.arm))  # the arm command, computed in place
         arm = self.act.arm
         contiguous = len(arm) > 0 and np.array_equal(arm, np.arange(arm[0], arm[0] + len(arm)))
@@ -134,7 +134,7 @@ class Servo:
     def tcp_errors(self, tcp_pos: np.ndarray, goal_pos: np.ndarray, goal_R: np.ndarray) -> tuple[float, float]:
         """|tcp_pos - goal_pos| [m] and the angle between the physical TCP and goal_R [rad]."""
         Rp = self._tcp_mat
-        e_ori = float(np.arccos(np.clip((np.trace(Rp.T @ goal_R) - 1) * 0.5, -1.0, 1.0)))
+        e_ori = float(np.arccos(_clip((np.trace(Rp.T @ goal_R) - 1) * 0.5, -1.0, 1.0)))
         return float(np.linalg.norm(tcp_pos - goal_pos)), e_ori
 
     def _solve(self, i: int, target: Pose) -> IKResult:
@@ -163,10 +163,10 @@ class Servo:
             self.data.ctrl[a.arm] = qd.clip(a.lo, a.hi)
 
     def _check_stable(self, i: int) -> None:
-        # quick test first: warning counts only grow, and a sum of squares is finite only when every
+        # quick test first: no warning count changed, and a sum of squares is finite only when every
         # entry is; the exact test below decides whenever the quick one has any doubt
         q, v = self._qpos, self._qvel
-        if self._warnings.sum() <= self._warn_total and math.isfinite(q.dot(q) + v.dot(v)):
+        if self._warnings.tobytes() == self._warn_bytes and math.isfinite(q.dot(q) + v.dot(v)):
             return
         new = self._warnings > self.warn0
         if new.any() or not (np.isfinite(self._qpos).all() and np.isfinite(self._qvel).all()):
