@@ -1,17 +1,19 @@
 """Benchmark: SimReward throughput (completions/s) on a GRPO-like batch, and where the time goes.
 
-    python3 scripts/bench_sim_reward.py [scenes=all] [seed=0] [generations=8] [workers=2] [noise_px=3]
+    python3 scripts/bench_sim_reward.py [scenes=all] [seed=0] [generations=8] [workers=2] [noise_px=3] [calls=3]
                                         [reuse_scenes=true] [any RunConfig key=value, passed as the reward's overrides]
 
 The batch: per scene one prompt (its seed) and `generations` oracle-length answers (the ground truth
 in the preset's format with seeded pixel noise, so each text differs and each runs its episode).
-Reported: the worker start-up, the first call (every completion an episode: completions/s, the share
-of the call spent waiting on the simulator, worker utilisation), the per-episode stage means from
-the records (build, render, ik, physics, ...), and a second call on the same batch (cache hits).
-The issue's target is >= 10 completions/s with 2 workers. The machine may be shared: the load
-average is printed beside the figures, and the CPU seconds per episode (what the workers used,
-whatever the load) give the rate on `workers` free cores; the physics alone (`mj_step`, which no
-speed-up may change) bounds it. Prints figures; asserts nothing.
+`calls` batches go through one SimReward, each with the next prompt seed (seed, seed + 1, ...), so
+every call runs all its episodes as a GRPO step would. Reported: the worker start-up; per call its
+completions/s, CPU per episode and its `mj_step` part (the physics floor, which no speed-up may
+change) with their ratio (stable across machine load, unlike the wall figures); for the first call
+(the workers' first episodes: first renders, imports) the share spent waiting on the simulator and
+the per-episode stage means from the records; the median of the later calls (the steady state of a
+training run); and the last batch again (cache hits). The issue's target is >= 10 completions/s with
+2 workers. The machine may be shared: the load average is printed beside the figures. Prints
+figures; asserts nothing.
 """
 
 from __future__ import annotations

@@ -499,3 +499,12 @@ def test_a_listed_backend_that_passes_its_probe_is_confirmed(fresh_gl):
         assert gl.select_gl_backend(force=True, quick=True) == "osmesa"
     assert gl.select_gl_backend() == "osmesa"
     assert gl.backend_info() == gl.GLBackendInfo("osmesa", "probed", "OSMesa (fake)")
+
+
+def test_first_draw_draws_and_leaves_nothing_open():
+    from sim2d3d.render.context import _LIVE
+    from sim2d3d.render.warm import first_draw
+
+    before = len(_LIVE)
+    assert first_draw() > 0.0
+    assert len(_LIVE) == before  # its renderer is closed again

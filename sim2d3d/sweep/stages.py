@@ -42,12 +42,20 @@ def import_plugins(modules: Sequence[str]) -> None:
 
 
 def warm_up() -> None:
-    """Imports the pipeline and creates this process's GL context (once)."""
+    """Gets a worker ready for its first episode: imports the pipeline and the scenes, creates this
+    process's GL context (once) and draws once (`render.warm.first_draw`)."""
     import sim2d3d.pipeline  # noqa: F401
     from sim2d3d.render.renderer import get_gl_context
+    from sim2d3d.render.warm import first_draw
+    from sim2d3d.tasks.registry import scene_names
 
     try:
+        scene_names()
+    except Exception:  # noqa: BLE001 - a broken scene: each of its episodes says so in its record
+        pass
+    try:
         get_gl_context()
+        first_draw()
     except Exception:  # noqa: BLE001 - reported by the first episode as a categorised error
         pass
 
