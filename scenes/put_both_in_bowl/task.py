@@ -28,7 +28,7 @@ from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Plac
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_block, add_bowl, add_decoy_blocks, draw_block_half, touches_robot
 from sim2d3d.tasks.steps import block_grasp, pick_place_expert
-from sim2d3d.tasks.subgoals import carry_subgoals
+from sim2d3d.tasks.subgoals import body_id, carry_subgoals
 
 HERE = Path(__file__).resolve().parent
 BLOCKS = ("block_a", "block_b")  # body (and geom) names, in the instruction's order
@@ -113,7 +113,7 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
 
     def _to_bowl(self, episode: Episode, block: str) -> tuple[np.ndarray, float]:
         """A block's position [m] and its xy distance to the bowl's centre [m] now."""
-        pos = episode.data.xpos[episode.model.body(block).id]
+        pos = episode.data.xpos[body_id(episode, block)]
         return pos, float(np.hypot(*(pos[:2] - episode.state.bowl_xy)))
 
     def _inside(self, episode: Episode, block: str) -> bool:

@@ -67,6 +67,7 @@ class StainTracker:
         self.cell_ids = np.asarray(ids)
         self.cell_xy = model.geom_pos[self.cell_ids, :2].copy()  # cells hang off the world body
         self.wiped = np.zeros(len(ids), dtype=bool)
+        self._n_wiped = 0  # cells wiped: np.count_nonzero(self.wiped)
         self.wiper_geom = wiper_geom
         self.table_geom = table_geom
         self.half_xy = model.geom_size[wiper_geom, :2] + margin
@@ -77,10 +78,8 @@ class StainTracker:
         n = data.ncon
         if n == 0:
             return False
-        g1 = data.contact.geom1[:n]
-        g2 = data.contact.geom2[:n]
-        a, b = self.wiper_geom, self.table_geom
-        return bool(np.any(((g1 == a) & (g2 == b)) | ((g1 == b) & (g2 == a))))
+        pair = {self.wiper_geom, self.table_geom}
+        return any({g1, g2} == pair for g1, g2 in zip(data.contact.geom1[:n].tolist(), data.contact.geom2[:n].tolist()))
 
     def update(self, data: mujoco.MjData) -> None:
         """Marks and hides the cells under the wiper footprint when it is in contact."""
@@ -88,12 +87,13 @@ class StainTracker:
             return
         R = data.geom_xmat[self.wiper_geom].reshape(3, 3)
         local = (self.cell_xy - data.geom_xpos[self.wiper_geom, :2]) @ R[:2, :2]
-        under = np.all(np.abs(local) <= self.half_xy, axis=1) & ~self.wiped
+        under = np.logical_and.reduce(np.abs(local) <= self.half_xy, axis=1) & ~self.wiped
         if under.any():
             self.wiped |= under
+            self._n_wiped += int(np.count_nonzero(under))
             self._rgba[self.cell_ids[under], 3] = 0.0
 
     @property
     def fraction(self) -> float:
-        """Fraction of the stain wiped, in [0, 1]."""
-        return float(self.wiped.mean())
+        """Fraction of the stain wiped, in [0, 1] (= `wiped.mean()`, kept as a count: it is read every step)."""
+        return self._n_wiped / self.wiped.size
