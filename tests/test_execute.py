@@ -492,3 +492,39 @@ def test_ik_generic_path_gives_the_same_solves(scene):
         b = generic.solve(target, top_down_quat(0.02 * k), 0.02)
         assert a.q_arm.tobytes() == b.q_arm.tobytes() and a.n_solves == b.n_solves and a.error is None
     assert fast.n_solves == generic.n_solves > 25
+
+
+def test_solve_reports_the_errors_of_the_configuration_it_leaves(scene, monkeypatch):
+    """Whatever the iteration count, tolerance or a failing QP: pos_err / ori_err are `errors` at the
+    configuration `solve` leaves, and `converged` says whether both are within tolerance."""
+    import mink
+
+    m, d, info = fresh(scene)
+    ik = TcpIK(m, info)
+    ik.reset(d)
+    p0, R0 = ik.tcp_pose()
+    q0 = np.zeros(4)
+    mujoco.mju_mat2Quat(q0, R0.ravel())
+    step, calls = TcpIK._step, [0]
+
+    def flaky(self, h):
+        calls[0] += 1
+        if calls[0] % 5 == 0:
+            raise mink.NoSolutionFound("daqp")
+        return step(self, h)
+
+    monkeypatch.setattr(TcpIK, "_step", flaky)
+    rng = np.random.default_rng(7)
+    failed = 0
+    for k in range(120):
+        scale = (0.002, 0.02, 0.2)[k % 3]
+        pos, quat = p0 + rng.normal(0, scale, 3), q0 + rng.normal(0, scale, 4)
+        pos_tol = (1e-4, 1e-3)[k % 2]
+        r = ik.solve(pos, quat, 0.02, max_iters=(1, 2, 3, 6)[k % 4], pos_tol=pos_tol, ori_tol=1e-3)
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, quat / np.linalg.norm(quat))  # the target rotation as solve makes it
+        R = R.reshape(3, 3)
+        assert (r.pos_err, r.ori_err) == ik.errors(pos, R)
+        assert r.converged == (r.error is None and r.pos_err <= pos_tol and r.ori_err <= 1e-3)
+        failed += r.error is not None
+    assert 0 < failed < 120

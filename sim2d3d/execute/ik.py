@@ -259,8 +259,11 @@ class TcpIK:
 
     def errors(self, pos: np.ndarray, R: np.ndarray) -> tuple[float, float]:
         """|p_tcp - pos| [m] and the rotation angle between R_tcp and R [rad] (IK configuration)."""
+        return self._pos_err(pos), _rot_angle(self._tcp_mat, R)
+
+    def _pos_err(self, pos: np.ndarray) -> float:
         dp = self._tcp_pos - pos
-        return math.sqrt(dp.dot(dp)), _rot_angle(self._tcp_mat, R)
+        return math.sqrt(dp.dot(dp))
 
     # -- solve --------------------------------------------------------------------------------
     def _step(self, h: float) -> None:
@@ -301,18 +304,26 @@ class TcpIK:
         h = dt / max(1, max_iters)
         n = 0
         err: str | None = None
-        pe, oe = self.errors(pos, R)
+        # iterate while n < max_iters and (pe > pos_tol or oe > ori_tol); the rotation error oe is only
+        # worked out when that test or the result needs it (it is exactly what `errors` gives there)
+        pe, oe = self._pos_err(pos), None
         qpos, q_prev = self.configuration.data.qpos, self._q_prev
-        while n < max_iters and (pe > pos_tol or oe > ori_tol):
+        while n < max_iters:
+            if pe <= pos_tol:
+                oe = _rot_angle(self._tcp_mat, R)
+                if oe <= ori_tol:
+                    break
             np.copyto(q_prev, qpos)
             n += 1
             try:
                 self._step(h)
             except (mink.NoSolutionFound, FloatingPointError) as exc:
-                self.configuration.update(q_prev)
+                self.configuration.update(q_prev)  # the last good configuration, its kinematics recomputed
                 err = f"{type(exc).__name__}: {exc}"
                 break
-            pe, oe = self.errors(pos, R)
+            pe, oe = self._pos_err(pos), None
+        if oe is None:
+            oe = _rot_angle(self._tcp_mat, R)
         self.n_solves += n
         return IKResult(self.q_arm, pe, oe, err is None and pe <= pos_tol and oe <= ori_tol, n, err)
 
