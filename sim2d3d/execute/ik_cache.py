@@ -53,25 +53,28 @@ class IKCache:
         self.size = size
         self.items: OrderedDict = OrderedDict()
         self.hits = self.misses = 0
+        self._lock = threading.Lock()  # the entries are per thread; the bookkeeping is shared
 
     def clear(self) -> None:
         """Forget every kept IK (the next plan builds its own)."""
-        self.items.clear()
+        with self._lock:
+            self.items.clear()
 
     def get(self, model: mujoco.MjModel, info: RobotInfo, settings: Hashable, make: Callable[[], TcpIK]) -> TcpIK:
         """A kept IK for this robot and `settings` (the IK weights `make` uses), else `make()`."""
         key = (threading.get_ident(), robot_key(model, info), settings)
-        ik = self.items.pop(key, None)
+        with self._lock:
+            ik = self.items.pop(key, None)
+            self.hits += ik is not None
+            self.misses += ik is None
         if ik is None:
-            self.misses += 1
             ik = make()
             if ik.on_scene_model:  # bound to this scene model: not for another episode
                 return ik
-        else:
-            self.hits += 1
-        self.items[key] = ik
-        while len(self.items) > self.size:
-            self.items.popitem(last=False)
+        with self._lock:
+            self.items[key] = ik
+            while len(self.items) > self.size:
+                self.items.popitem(last=False)
         return ik
 
 
