@@ -103,3 +103,19 @@ def test_summary_rates_per_scene_and_swept_value(tmp_path):
     table = list(csv.DictReader(open(paths["subgoals"])))
     assert [(t["policy.noise_px"], t["subgoal"], t["reached"]) for t in table][:3] == [
         ("0.0", "reached", "3"), ("0.0", "grasped", "2"), ("0.0", "lifted", "1")]
+
+
+def test_contact_geoms_are_the_contacts_one_by_one():
+    import mujoco
+
+    from sim2d3d.config import load_config
+    from sim2d3d.pipeline.observe import make_task_for
+    from sim2d3d.tasks.contacts import contact_geoms
+
+    ep = make_task_for(load_config(["scene=put_in_bowl"])).build(1)
+    m, d = ep.model, ep.data
+    d.ncon = 0
+    assert contact_geoms(d) == []
+    mujoco.mj_step(m, d, nstep=20)
+    want = [(int(d.contact[k].geom1), int(d.contact[k].geom2)) for k in range(d.ncon)]
+    assert len(want) > 2 and contact_geoms(d) == want

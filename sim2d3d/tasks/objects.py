@@ -7,6 +7,7 @@ import numpy as np
 
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Placed
+from sim2d3d.tasks.contacts import contact_geoms
 from sim2d3d.tasks.distractors import Keepout
 
 G = mujoco.mjtGeom
@@ -83,8 +84,8 @@ def support_z(episode, body: str | int, centre_above_support_m: float) -> float:
 def touches_robot(model, data, body_id: int, robot_root_body: str) -> bool:
     """Whether any geom of `body_id` touches a geom of the robot's kinematic tree."""
     root = model.body(robot_root_body).rootid[0]
-    for k in range(data.ncon):
-        b1, b2 = model.geom_bodyid[data.contact[k].geom1], model.geom_bodyid[data.contact[k].geom2]
+    for g1, g2 in contact_geoms(data):
+        b1, b2 = model.geom_bodyid[g1], model.geom_bodyid[g2]
         if body_id in (b1, b2) and model.body_rootid[b2 if b1 == body_id else b1] == root:
             return True
     return False

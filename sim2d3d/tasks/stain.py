@@ -11,6 +11,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from sim2d3d.tasks.contacts import contact_geoms
+
 CELL_PREFIX = "stain_cell_"
 
 
@@ -75,11 +77,8 @@ class StainTracker:
 
     def in_contact(self, data: mujoco.MjData) -> bool:
         """True when the wiper geom touches the table geom."""
-        n = data.ncon
-        if n == 0:
-            return False
         pair = {self.wiper_geom, self.table_geom}
-        return any({g1, g2} == pair for g1, g2 in zip(data.contact.geom1[:n].tolist(), data.contact.geom2[:n].tolist()))
+        return any({g1, g2} == pair for g1, g2 in contact_geoms(data))
 
     def update(self, data: mujoco.MjData) -> None:
         """Marks and hides the cells under the wiper footprint when it is in contact."""

@@ -23,6 +23,8 @@ from typing import Any, Callable, Hashable, NamedTuple, Sequence
 
 import numpy as np
 
+from sim2d3d.tasks.contacts import contact_geoms
+
 REACH_MARGIN_M = 0.02
 """`reached`: the TCP within the body's bounding sphere plus this margin [m]."""
 LIFT_M = 0.02
@@ -128,11 +130,8 @@ def _contact_bodies(episode, geom_ids: Sequence[int]) -> set[int]:
     """Bodies in contact with any of `geom_ids` now."""
     m, d, ids = episode.model, episode.data, set(geom_ids)
     out: set[int] = set()
-    n = d.ncon
-    if n == 0:
-        return out
     body = m.geom_bodyid
-    for g1, g2 in zip(d.contact.geom1[:n].tolist(), d.contact.geom2[:n].tolist()):
+    for g1, g2 in contact_geoms(d):
         if g1 in ids or g2 in ids:
             out.add(int(body[g2 if g1 in ids else g1]))
     return out
