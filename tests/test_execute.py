@@ -528,3 +528,14 @@ def test_solve_reports_the_errors_of_the_configuration_it_leaves(scene, monkeypa
         assert r.converged == (r.error is None and r.pos_err <= pos_tol and r.ori_err <= 1e-3)
         failed += r.error is not None
     assert 0 < failed < 120
+
+
+def test_index_slice_selects_what_the_indices_select():
+    from sim2d3d.execute.qp import index_slice
+
+    x = np.arange(20.0) * 1.5
+    for idx in ([3, 4, 5, 6], [0], list(range(20))):
+        sl = index_slice(idx)
+        assert sl is not None and np.array_equal(x[sl], x[idx]) and np.shares_memory(x[sl], x)
+    for idx in ([], [3, 5, 6], [4, 3], [2, 2]):
+        assert index_slice(idx) is None

@@ -45,6 +45,15 @@ class QPBlocks(NamedTuple):
     freezing: mink.DofFreezingTask | None
 
 
+def index_slice(idx) -> slice | None:
+    """`idx` (ascending, consecutive integers) as the slice that selects the same entries as a view,
+    else None (then only fancy indexing selects them)."""
+    idx = np.asarray(idx)
+    if len(idx) == 0 or not np.array_equal(idx, np.arange(idx[0], idx[0] + len(idx))):
+        return None
+    return slice(int(idx[0]), int(idx[0]) + len(idx))
+
+
 def has_limited_ball_joint(model: mujoco.MjModel) -> bool:
     """True when `model` has a limited ball joint (its limit rows depend on q: not cached here)."""
     ball = model.jnt_type == mujoco.mjtJoint.mjJNT_BALL
@@ -71,8 +80,8 @@ class TcpQP:
             rows += [Pv, -Pv]
         self._n_pos = 2 * P.shape[0]  # joint-limit rows (upper, then lower)
         idx = np.asarray(blocks.position_limit.indices)
-        contiguous = len(idx) > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + len(idx)))
-        self._limited = slice(int(idx[0]), int(idx[0]) + len(idx)) if contiguous else idx  # DOFs with limits
+        view = index_slice(idx)
+        self._limited = idx if view is None else view  # the DOFs with limits (a slice reads without a gather)
         self._n_ineq = sum(r.shape[0] for r in rows)
         if blocks.freezing is not None:
             rows.append(blocks.freezing.compute_jacobian(configuration))

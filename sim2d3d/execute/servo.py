@@ -24,6 +24,7 @@ import numpy as np
 
 from sim2d3d.execute.ik import IKResult, TcpIK
 from sim2d3d.execute.interpolate import Pose
+from sim2d3d.execute.qp import index_slice
 from sim2d3d.results import Failure
 from sim2d3d.robot.loader import RobotInfo
 
@@ -116,9 +117,8 @@ class Servo:
         self._warnings, self._qpos, self._qvel = data.warning.number, data.qpos, data.qvel
         self._warn_bytes = self.warn0.tobytes()
         self._qd = np.empty(len(self.act.arm))  # the arm command, computed in place
-        arm = self.act.arm
-        contiguous = len(arm) > 0 and np.array_equal(arm, np.arange(arm[0], arm[0] + len(arm)))
-        self._ctrl_arm = data.ctrl[arm[0]: arm[0] + len(arm)] if contiguous else None
+        arm = index_slice(self.act.arm)
+        self._ctrl_arm = data.ctrl[arm] if arm is not None else None  # the arm's ctrl entries, as a view
 
     def tcp_pose(self) -> Pose:
         """The physical TCP pose now."""
