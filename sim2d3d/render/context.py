@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import atexit
 import weakref
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from sim2d3d.render.gl import GLBackendError, select_gl_backend
 
@@ -20,16 +20,21 @@ except GLBackendError:
 
 import mujoco  # noqa: E402
 
-if TYPE_CHECKING:
-    from sim2d3d.render.renderer import SceneRenderer
-
 __all__ = ["GL_MAX_SIZE", "get_gl_context", "make_current_if_open"]
 
 GL_MAX_SIZE = (2048, 2048)
 """Size the process-wide GL context is created with (EGL ignores it; OSMesa / GLFW allocate it)."""
 
+
+
+class Closable(Protocol):
+    """What the context needs of a renderer (a ``SceneRenderer``): a way to free its GL objects."""
+
+    def close(self) -> None: ...
+
+
 _GL_CONTEXT: Any = None
-_LIVE: "weakref.WeakSet[SceneRenderer]" = weakref.WeakSet()
+_LIVE: "weakref.WeakSet[Closable]" = weakref.WeakSet()
 
 
 def _gl_context_class() -> type:
