@@ -1,9 +1,17 @@
-"""Loading a Qwen2.5-VL-style checkpoint for training, and writing the trained one with its log."""
+"""Loading a Qwen2.5-VL-style checkpoint for training (on the device torch sees), and writing the
+trained one with its log."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+
+
+def accelerator_present() -> bool:
+    """Whether torch sees a GPU (pinned host memory only helps copies to one)."""
+    import torch
+
+    return bool(torch.cuda.is_available())
 
 
 def load_model(model_dir: str, *, bf16: bool = False):

@@ -15,6 +15,9 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from sim2d3d.train.checkpoint import accelerator_present
+from sim2d3d.train.result import TrainResult, last_loss
+
 OPEN_LOOP = {"format": "format_reward", "path": "path_reward", "affordance": "affordance_reward",
              "endpoint": "endpoint_reward", "trajectory": "trajectory_reward"}
 """Weight keys of the open-loop rewards (sim2d3d.rewards.trl) and the functions they weight."""
@@ -80,13 +83,6 @@ def make_sim_reward(s: GRPOSettings, out: Path):
                      progress=float(s.sim_progress), timeout_s=float(s.sim_timeout_s), log_dir=str(out / "sim_log"))
 
 
-def accelerator_present() -> bool:
-    """Whether torch sees a GPU (pinned host memory only helps copies to one)."""
-    import torch
-
-    return bool(torch.cuda.is_available())
-
-
 def grpo_config(s: GRPOSettings, weights: list):
     from trl import GRPOConfig
 
@@ -135,7 +131,6 @@ def train_grpo(s: GRPOSettings):
     """Runs `s.steps` GRPO steps from `s.model` on `s.dataset`; writes the checkpoint and logs to `s.out`."""
     from sim2d3d.train.checkpoint import load_model, save_run
     from sim2d3d.train.data import load_rows
-    from sim2d3d.train.sft import TrainResult, last_loss
 
     if int(s.steps) < 1:
         raise ValueError(f"steps must be >= 1, got {s.steps}")

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass
-from typing import NamedTuple
+
+from sim2d3d.train.result import TrainResult, last_loss
 
 
 @dataclass
@@ -29,21 +30,9 @@ class SFTSettings:
     logging_steps: int = 10
 
 
-class TrainResult(NamedTuple):
-    out: str
-    steps: int
-    train_s: float  # wall time of trainer.train() [s]
-    final_loss: float | None  # the last logged training loss
-
-
-def last_loss(history: list) -> float | None:
-    losses = [e["loss"] for e in history if "loss" in e]
-    return float(losses[-1]) if losses else None
-
-
 def train_sft(s: SFTSettings) -> TrainResult:
     """Fine-tunes `s.model` on `s.dataset` for `s.steps` steps; writes the checkpoint to `s.out`."""
-    from sim2d3d.train.checkpoint import load_model, save_run
+    from sim2d3d.train.checkpoint import accelerator_present, load_model, save_run
     from sim2d3d.train.data import load_rows
 
     if int(s.steps) < 1:
@@ -51,8 +40,6 @@ def train_sft(s: SFTSettings) -> TrainResult:
     rows = load_rows(s.dataset, s.split, s.limit).select_columns(["prompt", "completion", "image"])
     model, processor = load_model(s.model, bf16=s.bf16)
     from trl import SFTConfig, SFTTrainer
-
-    from sim2d3d.train.grpo import accelerator_present
 
     args = SFTConfig(output_dir=str(s.out), max_steps=int(s.steps), per_device_train_batch_size=int(s.batch_size),
                      learning_rate=float(s.lr), lr_scheduler_type="constant", warmup_steps=0, seed=int(s.seed),
