@@ -18,7 +18,8 @@ from matplotlib.figure import Figure
 from sim2d3d.sweep.figure import save_figure
 from sim2d3d.metrics.registry import METRICS
 from sim2d3d.sweep.stats import point_biserial, spearman, wilson_interval
-from sim2d3d.sweep.summary import ALL, as_results, metric_names, metric_pairs
+from sim2d3d.sweep.correlation import metric_names, metric_pairs
+from sim2d3d.sweep.records import ALL, as_results
 
 
 def _rate_ci(records) -> tuple[float, float, float]:

@@ -25,10 +25,7 @@ Dict records (older callers, `episodes.jsonl` lines) are read once with `Episode
 
 from __future__ import annotations
 
-import csv
-import io
 import json
-import math
 from collections import Counter
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -39,29 +36,15 @@ from sim2d3d.metrics.aggregate import aggregate, result_score
 from sim2d3d.metrics.registry import BETTER, CANONICAL, RATIO, registered
 from sim2d3d.metrics.report import penalty_summary
 from sim2d3d.results import FAILURES, EpisodeResult
+from sim2d3d.sweep.correlation import correlations, metric_names, metric_pairs  # noqa: F401 (importable here)
+from sim2d3d.sweep.csv_file import fmt_cell, write_csv
+from sim2d3d.sweep.records import ALL, as_results, sort_key
 from sim2d3d.sweep.rounds_summary import write_rounds
-from sim2d3d.sweep.stats import point_biserial, spearman, wilson_interval
+from sim2d3d.sweep.stats import wilson_interval
 from sim2d3d.sweep.table import write_table
-
-ALL = "ALL"
-
-
-def as_results(records: Iterable) -> list[EpisodeResult]:
-    """`EpisodeResult`s as they are; dict records (older callers, files) read once with `from_dict`."""
-    return [r if isinstance(r, EpisodeResult) else EpisodeResult.from_dict(r) for r in records]
-
 
 def _sweep_values(r: EpisodeResult, swept_keys: Sequence[str]) -> tuple:
     return tuple(r.sweep.get(k) for k in swept_keys)
-
-
-def _sort_key(v):
-    return (0, v, "") if isinstance(v, (int, float)) and not isinstance(v, bool) else (1, 0, str(v))
-
-
-def metric_names() -> list[str]:
-    """The registered open-loop metrics, box ones first (the summary's metric columns)."""
-    return [m.name for needs in ("box", "trace") for m in registered(needs)]
 
 
 def group_row(records: list[EpisodeResult]) -> dict:
@@ -98,7 +81,7 @@ def summary_rows(records: Iterable, swept_keys: Sequence[str] = ()) -> list[dict
     for r in records:
         groups.setdefault((r.scene,) + _sweep_values(r, swept_keys), []).append(r)
     scenes = sorted({g[0] for g in groups})
-    combos = sorted({g[1:] for g in groups}, key=lambda c: [_sort_key(v) for v in c])
+    combos = sorted({g[1:] for g in groups}, key=lambda c: [sort_key(v) for v in c])
     rows = []
     for combo in combos:
         for scene in scenes:
@@ -118,37 +101,6 @@ def failure_columns(rows: list[dict]) -> list[str]:
     return [c for c in FAILURES if c in seen] + sorted(seen - set(FAILURES))
 
 
-def metric_pairs(records: Sequence[EpisodeResult], name: str) -> list[tuple[bool, float]]:
-    """(success, value) of the episodes whose record has a finite value of metric `name`."""
-    pairs = []
-    for r in records:
-        v = r.metrics.get(name)
-        if v is not None and math.isfinite(float(v)):
-            pairs.append((bool(r.success), float(v)))
-    return pairs
-
-
-def correlations(records: Iterable, by_scene: bool = True) -> list[dict]:
-    """Point-biserial and Spearman correlation of each metric with success (parsed answers only)."""
-    records = as_results(records)
-    scopes = [(ALL, records)]
-    if by_scene:
-        scenes = sorted({r.scene for r in records})
-        if len(scenes) > 1:
-            scopes += [(s, [r for r in records if r.scene == s]) for s in scenes]
-    out = []
-    for scope, rs in scopes:
-        for m in metric_names():
-            pairs = metric_pairs(rs, m)
-            succ = [p[0] for p in pairs]
-            vals = [p[1] for p in pairs]
-            pb = point_biserial(succ, vals)
-            sp = spearman(vals, succ)
-            out.append({"scope": scope, "metric": m, "n": len(pairs), "success_rate": (sum(succ) / len(succ)) if succ else None,
-                        "point_biserial_r": pb.r, "point_biserial_p": pb.p, "spearman_rho": sp.r, "spearman_p": sp.p})
-    return out
-
-
 def subgoal_rows(records: Iterable, swept_keys: Sequence[str] = ()) -> list[dict]:
     """Per (scene, swept values): episodes and, per subgoal in the scene's order, the fraction that reached it.
 
@@ -159,7 +111,7 @@ def subgoal_rows(records: Iterable, swept_keys: Sequence[str] = ()) -> list[dict
     for r in as_results(records):
         groups.setdefault((r.scene,) + _sweep_values(r, swept_keys), []).append(r)
     rows = []
-    for key in sorted(groups, key=lambda k: [_sort_key(v) for v in k]):
+    for key in sorted(groups, key=lambda k: [sort_key(v) for v in k]):
         rs = groups[key]
         names = list(dict.fromkeys(n for r in rs for n in r.subgoals))
         if names:
@@ -175,7 +127,7 @@ def _md_subgoals(rows: list[dict], swept_keys: Sequence[str]) -> list[str]:
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         chain = " → ".join(f"{n} {100 * v:.0f}%" for n, v in r["subgoals"].items())
-        lines.append("| " + " | ".join([r["scene"], *[_fmt(r.get(k)) for k in swept_keys], str(r["episodes"]), chain])
+        lines.append("| " + " | ".join([r["scene"], *[fmt_cell(r.get(k)) for k in swept_keys], str(r["episodes"]), chain])
                      + " |")
     return lines
 
@@ -188,16 +140,6 @@ def _subgoal_table(rows: list[dict], swept_keys: Sequence[str]) -> tuple[list[st
     return header, table
 
 
-def _fmt(v, digits=4) -> str:
-    if v is None:
-        return ""
-    if isinstance(v, bool):
-        return str(v)
-    if isinstance(v, float):
-        return "" if not math.isfinite(v) else f"{v:.{digits}g}" if abs(v) >= 1e4 else f"{round(v, digits)}"
-    return str(v)
-
-
 def _flat(rows: list[dict], swept_keys: Sequence[str]) -> tuple[list[str], list[list]]:
     fcols = failure_columns(rows)
     base = ["scene", *swept_keys, "episodes", "successes", "success_rate", "success_ci_low", "success_ci_high",
@@ -206,17 +148,6 @@ def _flat(rows: list[dict], swept_keys: Sequence[str]) -> tuple[list[str], list[
     header = base + [f"fail_{c}" for c in fcols]
     table = [[r.get(c) for c in base] + [r["failures"].get(c, 0) for c in fcols] for r in rows]
     return header, table
-
-
-def write_csv(path: Path, header: list[str], table: list[list]) -> None:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
-    for row in table:
-        w.writerow([_fmt(v) for v in row])
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(buf.getvalue())
-    tmp.replace(path)
 
 
 def _md_metrics() -> list[tuple[str, str, int]]:
@@ -240,9 +171,9 @@ def _md_rows(rows: list[dict], swept_keys: Sequence[str]) -> list[str]:
         ci = (f"{100 * r['success_rate']:.1f}% [{100 * r['success_ci_low']:.1f}, {100 * r['success_ci_high']:.1f}]"
               if r["episodes"] else "")
         fails = ", ".join(f"{c} {r['failures'][c]}" for c in fcols if c != "none" and r["failures"].get(c))
-        cells = [f"**{r['scene']}**" if r["scene"] == ALL else r["scene"], *[_fmt(r.get(k)) for k in swept_keys],
-                 str(r["episodes"]), ci, _fmt(r["progress_mean"], 3), _fmt(r["measure_mean"], 3),
-                 *(_fmt(r[k], d) for k, _, d in mcols),
+        cells = [f"**{r['scene']}**" if r["scene"] == ALL else r["scene"], *[fmt_cell(r.get(k)) for k in swept_keys],
+                 str(r["episodes"]), ci, fmt_cell(r["progress_mean"], 3), fmt_cell(r["measure_mean"], 3),
+                 *(fmt_cell(r[k], d) for k, _, d in mcols),
                  "" if r["ik_converged_rate"] is None else f"{100 * r['ik_converged_rate']:.1f}%", fails or "-"]
         lines.append("| " + " | ".join(cells) + " |")
     return lines

@@ -17,7 +17,9 @@ import math
 from typing import NamedTuple, Sequence
 
 from sim2d3d.metrics.registry import METRICS
-from sim2d3d.sweep.summary import _sort_key, as_results, correlations
+from sim2d3d.sweep.correlation import correlations
+from sim2d3d.sweep.csv_file import write_csv
+from sim2d3d.sweep.records import as_results, sort_key
 from sim2d3d.sweep.tolerance import OK, Tolerance, counts, describe, estimate, observed_bracket
 
 ERROR_PX, NOISE_PX, FAMILY = "policy.error_px", "policy.noise_px", "policy.error"
@@ -77,7 +79,7 @@ def groups(records, axis: Axis) -> list[Group]:
         g = out.setdefault(key, Group(*key, [], []))
         g.magnitudes.append(m)
         g.success.append(bool(r.success))
-    order = sorted(out, key=lambda k: (k[0], k[1], [_sort_key(v) for v in k[2]]))
+    order = sorted(out, key=lambda k: (k[0], k[1], [sort_key(v) for v in k[2]]))
     return [out[k] for k in order]
 
 
@@ -217,8 +219,6 @@ class TolerancePart(NamedTuple):
 def write_tolerance(out_dir, records, swept_keys: Sequence[str], plots: bool = True) -> TolerancePart:
     """Writes tolerance.csv (and tolerance.png) for a sweep with a magnitude key; nothing otherwise."""
     from pathlib import Path
-
-    from sim2d3d.sweep.summary import write_csv
 
     out, records, axis = Path(out_dir), as_results(records), axis_of(swept_keys)
     if axis is None or not records:
