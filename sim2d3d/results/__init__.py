@@ -1,4 +1,8 @@
-"""The episode result record and its vocabulary: failure categories and episode ids."""
+"""The episode result record and its vocabulary: failure categories and episode ids.
+
+`parts` (parse, geometry, execution) is below both `record` (`EpisodeResult`) and `round`
+(`RoundResult`); `record` holds `round`s, never the other way.
+"""
 
 from sim2d3d.results.episode_id import EpisodeId
 from sim2d3d.results.failure import FAILURES, Failure

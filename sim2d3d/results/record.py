@@ -14,43 +14,19 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any
 
 from sim2d3d.results.episode_id import EpisodeId
 from sim2d3d.results.failure import Failure
 from sim2d3d.results.jsonsafe import json_safe
-from sim2d3d.results.round import RoundResult, nested
+from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ParseInfo, nested
+from sim2d3d.results.round import RoundResult
 
 SCHEMA = 3  # 3: `progress` from the subgoals, `measure`; 2: `rounds` and `success_round` (older: one round)
 
 EXPERT_PLAN = "expert_plan"
 """Record flag: the episode executed the task's privileged 3D plan (`policy=expert`); no answer was
 asked for or parsed, so `parse`, `prediction` and the open-loop `metrics` are absent."""
-
-
-class ParseInfo(NamedTuple):
-    """What the parser made of the answer: its category, every problem it saw, the convention read."""
-
-    failure: str = "none"
-    failures: tuple[str, ...] = ()
-    convention: str = ""
-
-
-class Geometry2D(NamedTuple):
-    """A box (xyxy) and a trace ((N, 2) as lists) in `convention` (always `norm1000` in records)."""
-
-    box: list | None
-    trace: list | None
-    convention: str = "norm1000"
-
-
-class ExecutionInfo(NamedTuple):
-    """How the executed plan went: the controller's status and its step counts."""
-
-    status: str
-    sim_time_s: float = 0.0
-    n_ik_solves: int = 0
-    n_physics_steps: int = 0
 
 
 @dataclass(frozen=True)

@@ -11,18 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from sim2d3d.results.failure import Failure
-
-
-def nested(cls, value):
-    """`value` (None, a `cls`, a dict of its fields or a sequence) as a `cls` NamedTuple; unknown keys dropped."""
-    if value is None or isinstance(value, cls):
-        return value
-    if isinstance(value, dict):
-        known = {k: v for k, v in value.items() if k in cls._fields}
-        if "failures" in known:
-            known["failures"] = tuple(known["failures"] or ())
-        return cls(**known)
-    return cls(*value)
+from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ParseInfo, nested
 
 
 @dataclass(frozen=True)
@@ -55,8 +44,6 @@ class RoundResult:
     outcome: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        from sim2d3d.results.record import ExecutionInfo, Geometry2D, ParseInfo
-
         object.__setattr__(self, "index", int(self.index))
         object.__setattr__(self, "failure", Failure.parse(self.failure))
         for name in ("answers", "lift_flags", "skill_flags", "flags"):
