@@ -22,6 +22,7 @@ from omegaconf.errors import OmegaConfBaseException
 from sim2d3d.config import (GROUPS, TASK_SECTION, ConfigError, check_files, config_key, for_chosen_policy, load_config,
                             to_dict)
 from sim2d3d.config.load import check_values, error_key, int_at_least, literal_colons, one_of, positive
+from sim2d3d.sweep.plugins import import_plugins
 
 
 @dataclass
@@ -280,8 +281,6 @@ def _scene_specs(cfg, scene: str, seeds, combos) -> list[EpisodeSpec]:
 
 def make_plan(argv: Sequence[str]) -> SweepPlan:
     """Parses the command line and lists every episode of the sweep (in a fixed order)."""
-    from sim2d3d.sweep.stages import import_plugins
-
     sweep_items, run_items = _split_argv(argv)
     cfg = load_sweep_config(sweep_items)
     try:

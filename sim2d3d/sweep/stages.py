@@ -27,18 +27,9 @@ from typing import Any, Sequence
 from sim2d3d.results import EpisodeResult, Failure, Geometry2D
 from sim2d3d.sweep.config import VOLATILE_RUN_KEYS, EpisodeSpec
 from sim2d3d.sweep.jobs import AnswerJob, EpisodeDone, FullJob, Job, PromptJob, PromptsReady
+from sim2d3d.sweep.plugins import import_plugins  # noqa: F401 (workers call stages.import_plugins)
 
 _POLICIES: dict[str, Any] = {}
-_IMPORTED: set[str] = set()
-
-
-def import_plugins(modules: Sequence[str]) -> None:
-    import importlib
-
-    for m in modules:
-        if m not in _IMPORTED:
-            importlib.import_module(m)
-            _IMPORTED.add(m)
 
 
 def warm_up() -> None:
