@@ -127,10 +127,9 @@ def _import_all() -> None:
     """Imports every module of this package, so each skill registers itself."""
     import importlib
     import pkgutil
+    from pathlib import Path
 
-    import sim2d3d.skills as pkg
-
-    for info in pkgutil.iter_modules(pkg.__path__):
+    for info in pkgutil.iter_modules([str(Path(__file__).parent)]):  # this package's folder
         importlib.import_module(f"sim2d3d.skills.{info.name}")
 
 
