@@ -141,7 +141,7 @@ def a_cycle(graph: dict[str, set[str]], component: list[str]) -> list[str]:
                     path = [node]
                     while path[-1] != start:
                         path.append(prev[path[-1]])
-                    return [start, *reversed(path[:-1]), start] if node != start else [start, start]
+                    return [start, *reversed(path[:-1]), start]
                 if nxt not in prev:
                     prev[nxt] = node
                     nxt_frontier.append(nxt)
@@ -203,6 +203,9 @@ def test_checker_sees_relative_deferred_and_submodule_imports(tmp_path):
         ({"__init__.py": "", "a.py": "from pkg import b\n", "b.py": "import os\n"}, []),
         ({"__init__.py": "from .a import x\n", "a.py": "x = 1\n"}, []),  # re-export is no circle
         ({"__init__.py": "", "a.py": "from .b import x\n", "b.py": "from .a import y\n"}, [["pkg.a", "pkg.b"]]),
+        # through the package: b takes a name that pkg/__init__.py re-exports from a, which imports b
+        ({"__init__.py": "from .a import x\n", "a.py": "from . import b\nx = 1\n", "b.py": "from pkg import x\n"},
+         [["pkg", "pkg.a", "pkg.b"]]),
     ],
 )
 def test_checker_finds_exactly_the_circles(tmp_path, files, expected):
