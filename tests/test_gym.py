@@ -218,9 +218,10 @@ def test_make_arguments_are_checked_and_name_the_valid_choices():
     typed.close(), listed.close()
 
 
-def test_the_readme_agent_loop_runs_and_succeeds(capsys):
-    text = (ROOT / "README.md").read_text().split("## gymnasium: a model in the loop", 1)[1].split("\n## ", 1)[0]
+def test_the_documented_agent_loop_runs_and_succeeds(capsys):
+    doc = ROOT / "docs" / "models.md"
+    text = doc.read_text().split("## gymnasium: a model in the loop", 1)[1].split("\n## ", 1)[0]
     code = text.split("```python\n", 1)[1].split("```", 1)[0]
-    exec(compile(code, "README.md", "exec"), {})
+    exec(compile(code, str(doc), "exec"), {})
     out = capsys.readouterr().out.splitlines()
     assert out[0].startswith("round 1: none, progress 1.00, reward +1.00") and out[-1] == "success at round 1"

@@ -441,14 +441,14 @@ def test_full_width_punctuation_parses():
     assert p.raw.startswith("\uff3b")  # raw keeps the original text
 
 
-def test_readme_points_match_presets():
-    """The README's failure-category sentence names each preset's min_points-max_points."""
+def test_documented_points_match_presets():
+    """The failure-category sentence of docs/running.md names each preset's min_points-max_points."""
     import pathlib
     import re
 
     from sim2d3d.prompts.presets import PRESETS
 
-    readme = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    readme = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "running.md").read_text(encoding="utf-8")
     said = {}
     for lo, hi, names in re.findall(r"(\d+)–(\d+) for ((?:`\w+`(?:, | and )?)+)", readme):
         for name in re.findall(r"`(\w+)`", names):

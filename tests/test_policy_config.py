@@ -27,8 +27,9 @@ def _policy(*overrides):
 
 
 def _readme_commands(module: str) -> list[list[str]]:
-    """The arguments of every `python3 -m <module> ...` line of README.md (continuations joined)."""
-    text = (ROOT / "README.md").read_text().replace("\\\n", " ")
+    """The arguments of every `python3 -m <module> ...` line of README.md and docs/*.md (continuations joined)."""
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    text = "\n".join(p.read_text() for p in pages).replace("\\\n", " ")
     out = []
     for line in text.splitlines():
         m = re.search(rf"python3 -m {re.escape(module)} (.*)", line)
@@ -45,7 +46,7 @@ def test_every_readme_command_still_parses():
         load_config(args)
     for args in exports:
         load_config(args, schema=ExportConfig)
-    openai = [a for a in runs if "policy=openai" in a][0]
+    openai = [a for a in runs if "policy=openai" in a and "policy.api_key_env=MY_KEY" in a][0]  # docs/models.md
     p = _policy(*openai)
     assert (p["name"], p["base_url"], p["model"], p["api_key_env"], p["concurrency"]) == \
         ("openai", "http://127.0.0.1:8000/v1", "qwen", "MY_KEY", 8)

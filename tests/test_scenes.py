@@ -23,7 +23,7 @@ NEGATIVE_SEEDS = range(5)  # a do-nothing answer must fail: a few seeds show it 
 
 def _oracle_seeds(scene) -> tuple[range, int]:
     """Seeds and the wins required: 18 of 20; a multi-step scene (each episode several rounds) 9 of 10
-    here, its 50-seed figures are in the README."""
+    here."""
     return (range(10), 9) if task_class(scene).min_rounds > 1 else (SEEDS, 18)
 
 

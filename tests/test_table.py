@@ -87,7 +87,7 @@ def test_real_sweep_round_trip_and_columns_stable(real_sweeps):
         records = sorted(load_records(folder / "episodes.jsonl").values(), key=lambda r: r.key)
         _check_round_trip(records, folder / table.FILE)
         t, rows = _rows(folder / table.FILE)
-        for r, row in zip(records, rows):  # the columns the README names, read against the record itself
+        for r, row in zip(records, rows):  # the columns docs/sweeps.md names, read against the record itself
             assert (row["scene"], row["seed"], row["success"], row["failure"]) == \
                 (r.scene, r.seed, r.success, r.failure.value)
             assert row["metrics.iou"] == r.metrics["iou"] and row["parse.failure"] == r.parse.failure
@@ -129,14 +129,14 @@ def test_without_pyarrow_the_rest_is_written_and_it_says_once(tmp_path, monkeypa
     assert table.read_records(tmp_path) is None
 
 
-def test_the_readme_pandas_example_runs_on_a_real_sweep(real_sweeps, monkeypatch, capsys):
-    """The README's three lines, as written, on a sweep folder named `noise`; the means match the records."""
+def test_the_documented_pandas_example_runs_on_a_real_sweep(real_sweeps, monkeypatch, capsys):
+    """The three lines of docs/sweeps.md, as written, on a sweep folder named `noise`; the means match the records."""
     pytest.importorskip("pandas")
     from pathlib import Path
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = (Path(__file__).resolve().parents[1] / "docs" / "sweeps.md").read_text()
     snippet = readme.split("import pandas as pd", 1)[1].split("```", 1)[0]
-    (real_sweeps / "noise").mkdir(exist_ok=True)  # one folder with both noise levels, as the README's sweep
+    (real_sweeps / "noise").mkdir(exist_ok=True)  # one folder with both noise levels, as the sweep in docs/sweeps.md
     recs = [r for n in ("clean", "noisy") for r in load_records(real_sweeps / n / "episodes.jsonl").values()]
     table.write_table(real_sweeps / "noise", recs)
     monkeypatch.chdir(real_sweeps)
