@@ -8,8 +8,14 @@ subgoals, `tasks.subgoals.subgoal_progress`, so a subgoal reached stays counted 
 negative) or 1 for the round that finished the task (`reward="success"`); `terminated` when the
 task is done, `truncated` after round K (or when the object to act on is out of view, `info["end"]`).
 
-Observation: `{"image": (H, W, 3) uint8, "instruction": str}`. Action: the answer text (`AnyText`),
-or, for a preset that asks twice (a box call, then a trace call), one text per prompt.
+Observation: `{"image": (H, W, 3) uint8, "instruction": str}`; the instruction is at most
+`INSTRUCTION_MAX_CHARS` characters (a longer one, from a `scene.instruction=` override, is clipped;
+`info["instruction"]` of `reset` is the whole text), so the observation is always in
+`observation_space`. Action: the answer text (`AnyText`: a `str`), or, for a preset that asks twice
+(a box call, then a trace call), a tuple or list of one text per prompt; None (or a `ModelError`) is
+"no answer". Any other type (bytes included: decode them first) is a TypeError from `step`, as is
+the wrong number of answers a ValueError; every str is a valid answer, the round classifies what it
+cannot read.
 `info` of `reset`: the round's prompts (chat messages; an `{"type": "image"}` part is the image),
 ground truth and the task's progress (from its subgoals); of `step`: the round's record (`RoundResult`, strict JSON)
 with the next round's prompts and ground truth under `"next"`. Scenes share the process-wide GL
@@ -18,7 +24,7 @@ context.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any
 
 import gymnasium
 import numpy as np
@@ -38,7 +44,7 @@ REWARDS = ("progress", "success")
 """`reward=`: task progress gained this round, or 1 for the round that finished the task."""
 
 INSTRUCTION_MAX_CHARS = 4096
-"""Longest instruction the observation space holds [characters] (the scenes' are under 100)."""
+"""Longest instruction the observation holds [characters] (the scenes' are under 100; a longer one is clipped)."""
 
 ENDS = ("success", "rounds", "affordance_not_visible")
 """`info["end"]` of an episode's last step: the task is done (terminated), round K was played, or the
@@ -86,7 +92,7 @@ class Sim2D3DEnv(gymnasium.Env):
         H, W = int(cfg.render.height), int(cfg.render.width)
         self.observation_space = spaces.Dict({
             "image": spaces.Box(0, 255, (H, W, 3), np.uint8),
-            "instruction": AnyText(INSTRUCTION_MAX_CHARS, min_length=1),
+            "instruction": AnyText(INSTRUCTION_MAX_CHARS),  # "" too: `scene.instruction=` may set it
         })
         self._session: EpisodeSession | None = None
         self._frame: np.ndarray | None = None
@@ -155,7 +161,8 @@ class Sim2D3DEnv(gymnasium.Env):
 
     # ---- internals -------------------------------------------------------------------------------
     def _observation(self) -> dict:
-        return {"image": self._frame.copy(), "instruction": str(self._session.episode.instruction)}
+        instruction = str(self._session.episode.instruction)[:INSTRUCTION_MAX_CHARS]
+        return {"image": self._frame.copy(), "instruction": instruction}
 
     def _live_session(self) -> EpisodeSession:
         if self._session is None:
@@ -165,10 +172,14 @@ class Sim2D3DEnv(gymnasium.Env):
         return self._session
 
     def _answer_texts(self, action) -> list:
-        """The action as one answer per prompt: a str (or None, ModelError: no answer) for one prompt."""
+        """The action as one answer per prompt: a str (or None, ModelError: no answer) for one prompt,
+        a tuple or list of them for any preset (bytes are not a sequence of answers: an error)."""
         texts = [action] if isinstance(action, (str, ModelError)) or action is None else action
-        if not isinstance(texts, Sequence) or isinstance(texts, str):
-            raise TypeError(f"action: expected the answer text (str) or one per prompt, got {type(action).__name__}")
+        if not isinstance(texts, (tuple, list)):
+            hint = " (decode bytes first: action.decode('utf-8', 'replace'))" if isinstance(
+                action, (bytes, bytearray, memoryview)) else ""
+            raise TypeError(f"action: expected the answer text (str) or a tuple of one per prompt, got "
+                            f"{type(action).__name__}{hint}")
         texts = list(texts)
         if len(texts) != self.calls:
             raise ValueError(f"action: preset asks {self.calls} prompt(s) ({', '.join(self.asks)}); "
