@@ -96,6 +96,19 @@ def test_chat_messages_and_name(local, batch):
     assert [f for f, k in zip(fmt_r, batch["kinds"]) if k == "garbage"] == [0.0, 0.0]
 
 
+def test_a_cut_escape_in_a_completion_runs_like_the_clean_one(local, batch):
+    """A lone surrogate (what a cut "\\ud83d" escape decodes to) in the reasoning: the episode runs in its
+    worker and scores as the clean answer; the batch, its cache key and its log line are fine."""
+    reward, first, log_dir = local
+    i = batch["kinds"].index("truth")
+    cut = batch["completions"][i].replace("ground truth", "ground truth \ud83d")
+    assert cut != batch["completions"][i]
+    got = reward(completions=[cut, GARBAGE + "\udc80"], scene=batch["scene"][i], seed=0, preset="default")
+    assert got == [first[i], reward.config.invalid_reward]
+    last = [r for r in iter_records(log_dir / "episodes.jsonl") if r.run["reward_call"] == reward.stats.calls]
+    assert sorted(r.run["reward"] for r in last) == sorted(got)
+
+
 def test_episode_log_readable_by_sweep_tools(local, batch):
     from sim2d3d.compare.load import load_run
 

@@ -19,6 +19,7 @@ import atexit
 import hashlib
 import logging
 import math
+import numbers
 import time
 from dataclasses import dataclass
 
@@ -28,7 +29,7 @@ from sim2d3d.rewards.sim_cache import RecordCache, cache_key
 from sim2d3d.rewards.sim_config import SimRewardConfig
 from sim2d3d.rewards.sim_job import RewardJob
 from sim2d3d.rewards.sim_log import EpisodeLog
-from sim2d3d.rewards.sim_pool import EpisodeRunner, JobOutcome
+from sim2d3d.rewards.sim_pool import EpisodeRunner, JobOutcome, first_line
 from sim2d3d.rewards.sim_rows import Row, Settings, parse_failure, rows
 from sim2d3d.rewards.trl import completion_text
 from sim2d3d.sweep.config import EpisodeSpec, episode_key
@@ -112,7 +113,16 @@ class SimReward:
         st = self._settings.get(row.scene, row.preset, row.overrides)
         text = row.text if isinstance(row.text, str) else ""
         item = _Item(row, st, cache_key(row.scene, row.seed, row.preset, row.asks, text, st.settings_hash))
-        why = parse_failure(row.text, row.preset, row.asks, st)
+        try:
+            why = parse_failure(row.text, row.preset, row.asks, st)
+        except Exception as e:  # noqa: BLE001 - the parser raised on this text: this row's error, not the batch's
+            self.stats.errors += 1
+            log.warning("SimReward: the parser raised on a completion for %s/%d (asks=%s): %s: %s; it gets the error "
+                        "reward", row.scene, row.seed, row.asks, type(e).__name__, first_line(e))
+            item.record = EpisodeResult(row.scene, row.seed, failure=Failure.ERROR, answers=(row.text,),
+                                        failure_detail=f"parse raised {type(e).__name__}: {first_line(e)}",
+                                        key=item.spec().key, config_hash=st.settings_hash)
+            return item
         if why is not None:
             self.stats.invalid += 1
             item.record = EpisodeResult(row.scene, row.seed, failure=Failure.INVALID_OUTPUT, failure_detail=why,
@@ -125,7 +135,8 @@ class SimReward:
         waiting = [it for it in items if it.record is None]
         for it in waiting:
             hit = self._cache.get(it.key) if self._cache is not None else None
-            if hit is not None:
+            if hit is not None and (hit.scene, hit.seed, hit.config_hash) == (it.row.scene, it.row.seed,
+                                                                             it.settings.settings_hash):
                 it.record, it.cached = hit, True
                 self.stats.cache_hits += 1
             else:
@@ -151,7 +162,7 @@ class SimReward:
                 return
             self.stats.errors += 1  # the stage raised: not cached (tried again), error_reward
             log.warning("SimReward: episode %s/%d (asks=%s) raised: %s; it gets the error reward", it.row.scene,
-                        it.row.seed, it.row.asks, (out.record.failure_detail or "").splitlines()[0][:500])
+                        it.row.seed, it.row.asks, first_line(out.record.failure_detail))
             return
         self.stats.errors += 1
         lost = "hung" if out.kind == "timeout" else "died"
@@ -167,7 +178,8 @@ class SimReward:
             return cfg.error_reward
         if unparsed(record):
             return cfg.invalid_reward
-        progress = float(record.progress) if math.isfinite(float(record.progress)) else 0.0
+        progress = float(record.progress) if isinstance(record.progress, numbers.Real) else math.nan
+        progress = progress if math.isfinite(progress) else 0.0
         reached = list(record.subgoals.values())
         fraction = sum(bool(v) for v in reached) / len(reached) if reached else 0.0
         return cfg.mix(bool(record.success), min(max(progress, 0.0), 1.0), fraction)

@@ -28,6 +28,12 @@ WORKER_IMPORTS = ("sim2d3d.rewards.sim_job",)
 """What every worker imports: registers the reward's job with the sweep's stages."""
 
 
+def first_line(text, limit: int = 500) -> str:
+    """The first line of `text` (any value; "" when it has none), at most `limit` characters, for a log line."""
+    lines = str(text if text is not None else "").splitlines()
+    return lines[0][:limit] if lines else ""
+
+
 class JobOutcome(NamedTuple):
     """What became of one job: its record, or None with why (`kind`: ok, timeout, error, died)."""
 
@@ -130,7 +136,7 @@ class EpisodeRunner:
             return JobOutcome(ev.value.record, kind.value, "", ev.worker)
         job = ev.job
         log.warning("SimReward: episode %s/%d (asks=%s) on %s: %s: %s; it gets the error reward", job.spec.scene,
-                    job.spec.seed, job.asks, ev.worker, kind.value, str(ev.value).splitlines()[0] if ev.value else "")
+                    job.spec.seed, job.asks, ev.worker, kind.value, first_line(ev.value))
         return JobOutcome(None, kind.value, str(ev.value), ev.worker)
 
     def _drop_backend(self) -> None:

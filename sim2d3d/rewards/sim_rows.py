@@ -6,6 +6,10 @@ completion answers: "box" / "trace"; default "both", the whole answer); ``overri
 items for that row: a list of ``key=value`` or a dict). :class:`Settings` loads and checks the run
 config of each distinct (scene, preset, overrides) once: its hash is the cache's "sim settings", its
 image size and answer limit are what the parser needs to reject garbage without running physics.
+Every text (the completion, scene, preset, asks, each override) goes through
+:func:`~sim2d3d.rewards.text.as_text` first: a lone surrogate or bytes never reach a hash, a log or a
+file. A completion of any shape is a row (no text: `no_answer`); a column that cannot be read (a
+wrong length, an unknown scene or preset, a bad seed) is one ValueError naming it.
 """
 
 from __future__ import annotations
@@ -13,9 +17,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import numbers
+from collections.abc import Mapping
 from typing import NamedTuple, Sequence
 
 from sim2d3d.prompts import get_preset
+from sim2d3d.rewards.text import as_text
 
 REQUIRED = ("scene", "seed", "preset")
 OPTIONAL = ("asks", "overrides")
@@ -54,26 +60,46 @@ def _is_items(value) -> bool:
     return all(isinstance(v, str) for v in value) and any("=" in v for v in value)
 
 
+def _text(name: str, value) -> str:
+    """A text column's value (str or bytes, UTF-8-safe); anything else is an error naming the column."""
+    text = as_text(value)
+    if text is None:
+        raise ValueError(f"SimReward: column {name!r} must hold text, got {type(value).__name__} {value!r:.80}")
+    return text
+
+
+def _value(value) -> str:
+    """An override's value as text: itself when text, else its JSON (or str when it has none)."""
+    text = as_text(value)
+    if text is not None:
+        return text
+    try:
+        return json.dumps(value, default=str)
+    except (TypeError, ValueError):  # keys JSON cannot hold, a circular structure
+        return as_text(str(value))
+
+
 def _overrides(value) -> tuple:
     if value is None:
         return ()
-    if isinstance(value, dict):
-        return tuple(f"{k}={v if isinstance(v, str) else json.dumps(v)}" for k, v in sorted(value.items()))
-    if isinstance(value, (list, tuple)) and all(isinstance(v, str) and "=" in v for v in value):
-        return tuple(value)
-    raise ValueError(f"SimReward: column 'overrides' must hold a list of key=value items or a dict, got {value!r}")
+    if isinstance(value, Mapping):
+        items = sorted(((_value(k), v) for k, v in value.items()), key=lambda kv: kv[0])
+        return tuple(f"{k}={_value(v)}" for k, v in items)
+    if isinstance(value, (list, tuple)) and all(isinstance(as_text(v), str) and "=" in as_text(v) for v in value):
+        return tuple(as_text(v) for v in value)
+    raise ValueError(f"SimReward: column 'overrides' must hold a list of key=value items or a dict, got {value!r:.200}")
 
 
 def _seed(value) -> int:
-    if isinstance(value, str) and value.strip().isdigit():
+    if isinstance(value, str) and value.strip().isascii() and value.strip().isdigit():
         return int(value)
     if isinstance(value, numbers.Integral) and not isinstance(value, bool) and value >= 0:
         return int(value)
-    raise ValueError(f"SimReward: column 'seed' must hold integers >= 0, got {value!r}")
+    raise ValueError(f"SimReward: column 'seed' must hold integers >= 0, got {value!r:.80}")
 
 
 def _asks(value, preset: str) -> str:
-    asks = "both" if value is None else str(value)
+    asks = "both" if value is None else _text("asks", value)
     valid = ("both",) + tuple(a for a in get_preset(preset).asks if a != "both")
     if asks not in valid:
         raise ValueError(f"SimReward: column 'asks' is {asks!r} for preset {preset!r}; valid: {', '.join(valid)}")
@@ -82,6 +108,9 @@ def _asks(value, preset: str) -> str:
 
 def rows(completions: Sequence, kwargs: dict, text_of) -> list[Row]:
     """The completions with their columns; a missing column is an error naming it."""
+    if isinstance(completions, (str, bytes, bytearray, Mapping)) or not isinstance(completions, Sequence):
+        raise TypeError(f"SimReward: completions must be a list (one completion per sample), got "
+                        f"{type(completions).__name__}")
     missing = [c for c in REQUIRED if c not in kwargs or kwargs[c] is None]
     if missing:
         have = sorted(k for k in kwargs if not k.startswith("_"))
@@ -92,9 +121,9 @@ def rows(completions: Sequence, kwargs: dict, text_of) -> list[Row]:
     cols.update({c: _column(kwargs, c, n) if c in kwargs else [None] * n for c in OPTIONAL})
     out = []
     for i, comp in enumerate(completions):
-        preset = str(cols["preset"][i])
+        preset = _text("preset", cols["preset"][i])
         get_preset(preset)  # names the valid presets
-        out.append(Row(text_of(comp), str(cols["scene"][i]), _seed(cols["seed"][i]), preset,
+        out.append(Row(text_of(comp), _text("scene", cols["scene"][i]), _seed(cols["seed"][i]), preset,
                        _asks(cols["asks"][i], preset), _overrides(cols["overrides"][i])))
     return out
 

@@ -22,24 +22,7 @@ from typing import Callable
 
 from . import rlvr
 from .rlvr import RewardConfig
-
-
-def completion_text(completion) -> str | None:
-    """Plain text of a completion given as a string or as chat messages (content str or parts)."""
-    if isinstance(completion, str):
-        return completion
-    if isinstance(completion, dict):
-        completion = [completion]
-    if isinstance(completion, (list, tuple)):
-        texts = []
-        for msg in completion:
-            content = msg.get("content", "") if isinstance(msg, dict) else msg
-            if isinstance(content, str):
-                texts.append(content)
-            elif isinstance(content, (list, tuple)):
-                texts.extend(p.get("text", "") for p in content if isinstance(p, dict) and p.get("type") == "text")
-        return "".join(texts)
-    return None
+from .text import completion_text
 
 
 def _column(kwargs: dict, name: str, n: int) -> list:
