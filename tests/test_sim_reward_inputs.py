@@ -8,7 +8,7 @@ import logging
 import pytest
 
 from sim2d3d.results import EpisodeResult, Failure
-from sim2d3d.rewards import SimReward
+from sim2d3d.rewards import SimReward, SimRewardConfig
 from sim2d3d.rewards.sim_pool import EpisodeRunner, JobOutcome
 from sim2d3d.rewards.text import completion_text, utf8_safe
 from sim2d3d.sweep.pool import EventKind
@@ -143,3 +143,16 @@ def test_a_log_dir_or_cache_path_of_the_wrong_kind_is_a_clear_error(tmp_path):
     with pytest.raises(ValueError, match="is not a file"):
         SimReward(start=False, cache_path=str(tmp_path))
     assert (tmp_path / "file").read_text() == "x"
+
+
+@pytest.mark.parametrize("setting", [{"cache_path": 123}, {"cache_path": ""}, {"log_dir": ["x"]}, {"log_dir": "a\0b"},
+                                     {"ray_num_cpus": "2"}, {"ray_address": 3}, {"workers": 10**9}, {"workers": 1.5}],
+                         ids=lambda s: next(iter(s)))
+def test_every_setting_is_type_checked_and_named(setting):
+    name = next(iter(setting))
+    with pytest.raises(ValueError, match=f"SimRewardConfig.{name} must be"):
+        SimRewardConfig(**setting)
+
+
+def test_a_path_setting_may_be_a_path_object(tmp_path):
+    assert SimRewardConfig(log_dir=tmp_path, cache_path=tmp_path / "c.jsonl").log_dir == str(tmp_path)

@@ -12,10 +12,13 @@ raised) gets `error_reward` (None: TRL's "not applicable", left out of its sum).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, fields
 
 BACKENDS = ("local", "ray")
 START_METHODS = ("spawn", "forkserver")
+MAX_WORKERS = 1024
+"""Most simulation workers (local processes, each with a GL context, or Ray tasks in flight)."""
 
 
 def _finite(name: str, value, *, at_least: float | None = None) -> None:
@@ -23,6 +26,23 @@ def _finite(name: str, value, *, at_least: float | None = None) -> None:
         raise ValueError(f"SimRewardConfig.{name} must be a finite number, got {value!r}")
     if at_least is not None and value < at_least:
         raise ValueError(f"SimRewardConfig.{name} must be >= {at_least}, got {value!r}")
+
+
+def _count(name: str, value, most: int | None = None) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1 or (most is not None and value > most):
+        bound = f" and <= {most}" if most is not None else ""
+        raise ValueError(f"SimRewardConfig.{name} must be an integer >= 1{bound}, got {value!r}")
+
+
+def _path(name: str, value) -> str | None:
+    """None, or a non-empty path (str or os.PathLike) as a str."""
+    if value is None:
+        return None
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if not isinstance(value, str) or not value or "\0" in value:
+        raise ValueError(f"SimRewardConfig.{name} must be a path (str) or None, got {value!r}")
+    return value
 
 
 def _choice(name: str, value, choices) -> None:
@@ -61,8 +81,13 @@ class SimRewardConfig:
         _finite("invalid_reward", self.invalid_reward)
         if self.error_reward is not None:
             _finite("error_reward", self.error_reward)
-        if isinstance(self.workers, bool) or not isinstance(self.workers, int) or self.workers < 1:
-            raise ValueError(f"SimRewardConfig.workers must be an integer >= 1, got {self.workers!r}")
+        _count("workers", self.workers, MAX_WORKERS)
+        if self.ray_num_cpus is not None:
+            _count("ray_num_cpus", self.ray_num_cpus)
+        if self.ray_address is not None and not isinstance(self.ray_address, str):
+            raise ValueError(f"SimRewardConfig.ray_address must be an address (str) or None, got {self.ray_address!r}")
+        for k in ("cache_path", "log_dir"):
+            object.__setattr__(self, k, _path(k, getattr(self, k)))
         _finite("timeout_s", self.timeout_s)
         if self.timeout_s <= 0:
             raise ValueError(f"SimRewardConfig.timeout_s must be > 0 [s], got {self.timeout_s!r}")
