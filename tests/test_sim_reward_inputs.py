@@ -156,3 +156,16 @@ def test_every_setting_is_type_checked_and_named(setting):
 
 def test_a_path_setting_may_be_a_path_object(tmp_path):
     assert SimRewardConfig(log_dir=tmp_path, cache_path=tmp_path / "c.jsonl").log_dir == str(tmp_path)
+
+
+def test_an_empty_cell_in_an_optional_column_is_not_given():
+    """A table's empty cell (NaN, as pandas gives it) or None in `asks` / `overrides` is the default; in a
+    required column it is an error naming the column."""
+    reward, stub = stubbed()
+    with reward:
+        text = ANSWER.format("")
+        got = reward(completions=[text, text, text], **COLS, asks=[float("nan"), None, "both"],
+                     overrides=[float("nan"), None, []])
+        assert got == [reward.config.mix(False, 0.5, 0.0)] * 3 and len(stub.jobs) == 1  # one episode: the same
+        with pytest.raises(ValueError, match="'scene' must hold text"):
+            reward(completions=[text], **{**COLS, "scene": float("nan")})

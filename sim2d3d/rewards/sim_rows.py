@@ -3,7 +3,8 @@
 Columns (TRL passes every dataset column as a keyword list, one value per completion; a scalar is
 broadcast): ``scene``, ``seed``, ``preset`` (required); ``asks`` (which call of a two-call preset the
 completion answers: "box" / "trace"; default "both", the whole answer); ``overrides`` (run config
-items for that row: a list of ``key=value`` or a dict). :class:`Settings` loads and checks the run
+items for that row: a list of ``key=value`` or a dict); None or NaN (a table's empty cell) in an
+optional column is "not given". :class:`Settings` loads and checks the run
 config of each distinct (scene, preset, overrides) once: its hash is the cache's "sim settings", its
 image size and answer limit are what the parser needs to reject garbage without running physics.
 Every text (the completion, scene, preset, asks, each override) goes through
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import numbers
 from collections.abc import Mapping
 from typing import NamedTuple, Sequence
@@ -79,8 +81,13 @@ def _value(value) -> str:
         return as_text(str(value))
 
 
+def missing(value) -> bool:
+    """An optional column's "not given": None, or NaN (a table's empty cell)."""
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
 def _overrides(value) -> tuple:
-    if value is None:
+    if missing(value):
         return ()
     if isinstance(value, Mapping):
         items = sorted(((_value(k), v) for k, v in value.items()), key=lambda kv: kv[0])
@@ -99,7 +106,7 @@ def _seed(value) -> int:
 
 
 def _asks(value, preset: str) -> str:
-    asks = "both" if value is None else _text("asks", value)
+    asks = "both" if missing(value) else _text("asks", value)
     valid = ("both",) + tuple(a for a in get_preset(preset).asks if a != "both")
     if asks not in valid:
         raise ValueError(f"SimReward: column 'asks' is {asks!r} for preset {preset!r}; valid: {', '.join(valid)}")
