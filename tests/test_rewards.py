@@ -296,3 +296,18 @@ def test_group_relative_advantages():
     np.testing.assert_allclose(group_relative_advantages([3.0], 1), [0.0])
     with pytest.raises(ValueError):
         group_relative_advantages(r, 3)
+
+
+def test_advantages_leave_out_rewards_that_are_not_applicable():
+    """None / NaN / inf (SimReward's error_reward=None) get advantage 0; the group's others are ranked among
+    themselves as if it were not there; bad arguments are one error naming them."""
+    a = group_relative_advantages([1.0, None, 3.0, float("nan"), 2.0, 2.0, float("inf"), None], 4)
+    np.testing.assert_allclose(a[:4], np.r_[group_relative_advantages([1.0, 3.0], 2)[0], 0.0,
+                                            group_relative_advantages([1.0, 3.0], 2)[1], 0.0])
+    np.testing.assert_allclose(a[4:], 0.0)
+    assert np.isfinite(group_relative_advantages([None, None], 2)).all()
+    np.testing.assert_allclose(group_relative_advantages([5.0, None], 2), [0.0, 0.0])  # one known: no spread
+    for bad in ({"group_size": 2.5}, {"group_size": True}, {"group_size": 0}, {"eps": 0.0}, {"eps": float("nan")},
+                {"ddof": 2}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            group_relative_advantages([1.0, 2.0], **{"group_size": 2, **bad})
