@@ -48,6 +48,8 @@ def test_a_damaged_file_keeps_every_whole_entry_and_counts_the_rest(tmp_path):
     again = RecordCache(path)
     assert set(again.records) == {KEYS[0], KEYS[3], KEYS[4]} and again.skipped == cache.skipped
     assert again.get(KEYS[4]).instruction == "emoji \ud83d"
+    with SimReward(start=False, cache_path=str(path)) as reward:
+        assert reward.stats.cache_skipped == cache.skipped and len(reward._cache) == 3
     path.read_bytes()[len(b"".join(lines)):].decode("ascii")  # the new line is ASCII
 
 

@@ -10,7 +10,9 @@ checks it in this process (garbage gets `invalid_reward`, no physics); the cache
 before; the rest run in parallel on a persistent pool of simulation workers
 (:mod:`sim2d3d.rewards.sim_pool`), each the pipeline's episode with the completion as the answer.
 Same inputs, same rewards, whatever the worker count or backend. ``close()`` (or ``with``, or exit)
-stops the workers.
+stops the workers. A completion of any shape or text (:mod:`sim2d3d.rewards.text`: a lone surrogate
+is scored as U+FFFD) is one row with a reward; only a column that cannot be read fails the call; a
+parser that raises on a completion costs that row `error_reward`, like an episode that raises.
 """
 
 from __future__ import annotations
@@ -45,6 +47,7 @@ class SimRewardStats:
     completions: int = 0
     episodes_run: int = 0  # physics calls: episodes handed to a worker
     cache_hits: int = 0
+    cache_skipped: int = 0  # lines of the disk cache that were not a usable entry (read at start)
     invalid: int = 0  # rejected by the parser, no physics
     errors: int = 0  # crashed / hung / raising episodes (error_reward)
     sim_wait_s: float = 0.0  # wall time the caller waited on the simulator [s]
@@ -85,6 +88,7 @@ class SimReward:
         self.stats = SimRewardStats()
         self._settings = Settings(self.config.overrides)
         self._cache = RecordCache(self.config.cache_path) if self.config.cache else None
+        self.stats.cache_skipped = self._cache.skipped if self._cache is not None else 0
         self._log = EpisodeLog(self.config.log_dir) if self.config.log_dir else None
         self._runner = EpisodeRunner(self.config)
         self._closed = False
