@@ -13,9 +13,9 @@ Observation: `{"image": (H, W, 3) uint8, "instruction": str}`; the instruction i
 `info["instruction"]` of `reset` is the whole text), so the observation is always in
 `observation_space`. Action: the answer text (`AnyText`: a `str`), or, for a preset that asks twice
 (a box call, then a trace call), a tuple or list of one text per prompt; None (or a `ModelError`) is
-"no answer". Any other type (bytes included: decode them first) is a TypeError from `step`, as is
-the wrong number of answers a ValueError; every str is a valid answer, the round classifies what it
-cannot read.
+"no answer". Any other type (bytes included: decode them first) is a TypeError from `step` (the
+wrong number of answers: a ValueError), and no round is played; every str is a valid answer, the
+round classifies what it cannot read.
 `info` of `reset`: the round's prompts (chat messages; an `{"type": "image"}` part is the image),
 ground truth and the task's progress (from its subgoals); of `step`: the round's record (`RoundResult`, strict JSON)
 with the next round's prompts and ground truth under `"next"`. Scenes share the process-wide GL
