@@ -81,13 +81,13 @@ def _value(value) -> str:
         return as_text(str(value))
 
 
-def missing(value) -> bool:
+def not_given(value) -> bool:
     """An optional column's "not given": None, or NaN (a table's empty cell)."""
     return value is None or (isinstance(value, float) and math.isnan(value))
 
 
 def _overrides(value) -> tuple:
-    if missing(value):
+    if not_given(value):
         return ()
     if isinstance(value, Mapping):
         items = sorted(((_value(k), v) for k, v in value.items()), key=lambda kv: kv[0])
@@ -106,7 +106,7 @@ def _seed(value) -> int:
 
 
 def _asks(value, preset: str) -> str:
-    asks = "both" if missing(value) else _text("asks", value)
+    asks = "both" if not_given(value) else _text("asks", value)
     valid = ("both",) + tuple(a for a in get_preset(preset).asks if a != "both")
     if asks not in valid:
         raise ValueError(f"SimReward: column 'asks' is {asks!r} for preset {preset!r}; valid: {', '.join(valid)}")
