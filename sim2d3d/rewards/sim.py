@@ -10,7 +10,9 @@ checks it in this process (garbage gets `invalid_reward`, no physics); the cache
 before; the rest run in parallel on a persistent pool of simulation workers
 (:mod:`sim2d3d.rewards.sim_pool`), each the pipeline's episode with the completion as the answer.
 Same inputs, same rewards, whatever the worker count or backend. ``close()`` (or ``with``, or exit)
-stops the workers.
+stops the workers. A completion of any shape or text (:mod:`sim2d3d.rewards.text`: a lone surrogate
+is scored as U+FFFD) is one row with a reward; only a column that cannot be read fails the call; a
+parser that raises on a completion costs that row `error_reward`, like an episode that raises.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import atexit
 import hashlib
 import logging
 import math
+import numbers
 import time
 from dataclasses import dataclass
 
@@ -28,7 +31,7 @@ from sim2d3d.rewards.sim_cache import RecordCache, cache_key
 from sim2d3d.rewards.sim_config import SimRewardConfig
 from sim2d3d.rewards.sim_job import RewardJob
 from sim2d3d.rewards.sim_log import EpisodeLog
-from sim2d3d.rewards.sim_pool import EpisodeRunner, JobOutcome
+from sim2d3d.rewards.sim_pool import EpisodeRunner, JobOutcome, first_line
 from sim2d3d.rewards.sim_rows import Row, Settings, parse_failure, rows
 from sim2d3d.rewards.trl import completion_text
 from sim2d3d.sweep.config import EpisodeSpec, episode_key
@@ -44,6 +47,7 @@ class SimRewardStats:
     completions: int = 0
     episodes_run: int = 0  # physics calls: episodes handed to a worker
     cache_hits: int = 0
+    cache_skipped: int = 0  # lines of the disk cache that were not a usable entry (read at start)
     invalid: int = 0  # rejected by the parser, no physics
     errors: int = 0  # crashed / hung / raising episodes (error_reward)
     sim_wait_s: float = 0.0  # wall time the caller waited on the simulator [s]
@@ -84,6 +88,7 @@ class SimReward:
         self.stats = SimRewardStats()
         self._settings = Settings(self.config.overrides)
         self._cache = RecordCache(self.config.cache_path) if self.config.cache else None
+        self.stats.cache_skipped = self._cache.skipped if self._cache is not None else 0
         self._log = EpisodeLog(self.config.log_dir) if self.config.log_dir else None
         self._runner = EpisodeRunner(self.config)
         self._closed = False
@@ -112,7 +117,16 @@ class SimReward:
         st = self._settings.get(row.scene, row.preset, row.overrides)
         text = row.text if isinstance(row.text, str) else ""
         item = _Item(row, st, cache_key(row.scene, row.seed, row.preset, row.asks, text, st.settings_hash))
-        why = parse_failure(row.text, row.preset, row.asks, st)
+        try:
+            why = parse_failure(row.text, row.preset, row.asks, st)
+        except Exception as e:  # noqa: BLE001 - the parser raised on this text: this row's error, not the batch's
+            self.stats.errors += 1
+            log.warning("SimReward: the parser raised on a completion for %s/%d (asks=%s): %s: %s; it gets the error "
+                        "reward", row.scene, row.seed, row.asks, type(e).__name__, first_line(e))
+            item.record = EpisodeResult(row.scene, row.seed, failure=Failure.ERROR, answers=(row.text,),
+                                        failure_detail=f"parse raised {type(e).__name__}: {first_line(e)}",
+                                        key=item.spec().key, config_hash=st.settings_hash)
+            return item
         if why is not None:
             self.stats.invalid += 1
             item.record = EpisodeResult(row.scene, row.seed, failure=Failure.INVALID_OUTPUT, failure_detail=why,
@@ -125,7 +139,8 @@ class SimReward:
         waiting = [it for it in items if it.record is None]
         for it in waiting:
             hit = self._cache.get(it.key) if self._cache is not None else None
-            if hit is not None:
+            if hit is not None and (hit.scene, hit.seed, hit.config_hash) == (it.row.scene, it.row.seed,
+                                                                             it.settings.settings_hash):
                 it.record, it.cached = hit, True
                 self.stats.cache_hits += 1
             else:
@@ -151,7 +166,7 @@ class SimReward:
                 return
             self.stats.errors += 1  # the stage raised: not cached (tried again), error_reward
             log.warning("SimReward: episode %s/%d (asks=%s) raised: %s; it gets the error reward", it.row.scene,
-                        it.row.seed, it.row.asks, (out.record.failure_detail or "").splitlines()[0][:500])
+                        it.row.seed, it.row.asks, first_line(out.record.failure_detail))
             return
         self.stats.errors += 1
         lost = "hung" if out.kind == "timeout" else "died"
@@ -167,7 +182,8 @@ class SimReward:
             return cfg.error_reward
         if unparsed(record):
             return cfg.invalid_reward
-        progress = float(record.progress) if math.isfinite(float(record.progress)) else 0.0
+        progress = float(record.progress) if isinstance(record.progress, numbers.Real) else math.nan
+        progress = progress if math.isfinite(progress) else 0.0
         reached = list(record.subgoals.values())
         fraction = sum(bool(v) for v in reached) / len(reached) if reached else 0.0
         return cfg.mix(bool(record.success), min(max(progress, 0.0), 1.0), fraction)
