@@ -12,59 +12,43 @@ skipped; accuracy at IoU >= 0.5 / 0.75 / 0.9. A row where the peer's code would 
 uncaught exception: a zero union, ...) is reported as crashed and left out.
 
 Sources and every edge rule: docs/protocols.md. Answer text is never executed: where the peer
-calls ``eval`` we evaluate plain literal arithmetic only (`literal_arithmetic`).
+calls ``eval`` we evaluate literal arithmetic only, within bounds (`arith.evaluate`); an answer
+past them (longer than `LIMITS.chars`, or whose arithmetic would grow past a bound) is a failed
+answer, noted: no points for a trajectory, skipped for an affordance.
 """
 
 from __future__ import annotations
 
 import ast
 import json
-import operator
 import re
 
 import numpy as np
 
 from ...metrics.trajectory import dfd, hausdorff, rmse
 from ..files import BOX_KEYS, TRACE_KEYS, first, image_size, xywh_to_xyxy
+from .arith import LIMITS, OverLimit, evaluate
 from .base import AFFORDANCE, CRASHED, FAILED, OK, SKIPPED, TRAJECTORY, Protocol, answer_for, counts, result
+from .scan import first_list
 
 THRESHOLDS = (0.5, 0.75, 0.9)
 DASHES = str.maketrans({"\u2013": "-", "\u2212": "-"})  # en dash and minus sign, before the regex reads
-_BRACKETED = r"\[[^\]]+\]"
-FIRST_LIST = re.compile(rf"\[\s*{_BRACKETED}(?:\s*,\s*{_BRACKETED})*\s*\]")
-_NUMBER = r"[-+]?\d*\.?\d+"
+_NUMBER = r"[-+]?(?:\d+(?:\.\d+)?|\.\d+)"  # the peer's [-+]?\d*\.?\d+, without its quadratic backtracking
 LINE_POINT = re.compile(rf"\[({_NUMBER})\s*,\s*({_NUMBER})\]")
 PEER_CAUGHT = (ValueError, KeyError, SyntaxError, TypeError)
 """What the peer's affordance loop catches (and skips the row for); anything else stops it."""
 RECURSION_POINTS = 950
 """len(P) + len(Q) from which the peer's recursive DFD nears Python's default recursion limit."""
-MAX_EXPONENT = 4096
-
-_BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
-           ast.FloorDiv: operator.floordiv, ast.Mod: operator.mod, ast.Pow: operator.pow}
-_UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
-
-
-def _arith(node):
-    if isinstance(node, ast.Constant):
-        return node.value
-    if isinstance(node, (ast.List, ast.Tuple)):
-        items = [_arith(e) for e in node.elts]
-        return items if isinstance(node, ast.List) else tuple(items)
-    if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
-        return _UNARY[type(node.op)](_arith(node.operand))
-    if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
-        left, right = _arith(node.left), _arith(node.right)
-        if isinstance(node.op, ast.Pow) and isinstance(right, (int, float)) and abs(right) > MAX_EXPONENT:
-            raise ValueError("exponent too large")
-        return _BINARY[type(node.op)](left, right)
-    raise ValueError(f"not literal arithmetic: {type(node).__name__}")
+MAX_PAIRS = 250_000
+"""len(P) * len(Q) above which a row is skipped, not scored (the DFD is O(len(P) len(Q))): such
+rows have len(P) + len(Q) >= 2 sqrt(MAX_PAIRS) = 1000 points, so the peer's DFD fails on them
+with a RecursionError and the peer skips them too."""
 
 
-def literal_arithmetic(text: str):
-    """The value of `text` when it is literals, lists / tuples and + - * / // % ** of numbers
-    (what the peer's ``eval`` gives for such text); anything else raises ValueError."""
-    return _arith(ast.parse(text, mode="eval").body)
+def _over_limit(text) -> None:
+    """OverLimit when `text` is text longer than the evaluator reads."""
+    if isinstance(text, str) and len(text) > LIMITS.chars:
+        raise OverLimit(f"text of more than {LIMITS.chars} characters")
 
 
 def _scaled(items, width: float, height: float) -> list:
@@ -88,16 +72,20 @@ def _line_points(text: str, width: float, height: float) -> list:
 
 
 def extract_points(text, width: float, height: float) -> list:
-    """The peer's point reading of `text` (raises, as the peer does, when `text` is not text)."""
+    """The peer's point reading of `text` (raises, as the peer does, when `text` is not text;
+    `OverLimit` when it is past the evaluator's bounds, where the peer's ``eval`` might not end)."""
+    _over_limit(text)
     try:
         return _scaled(ast.literal_eval(text), width, height)
     except Exception:
         pass
     text = text.translate(DASHES)
-    found = FIRST_LIST.search(text)
+    found = first_list(text)
     if found:
         try:
-            return _scaled(literal_arithmetic(found.group(0)), width, height)
+            return _scaled(evaluate(found), width, height)
+        except OverLimit:
+            raise
         except Exception:
             pass
     return _line_points(text, width, height)
@@ -110,6 +98,8 @@ def _as_text(value):
 
 def peer_iou(pred, gt) -> float:
     """IoU of two ``[x1, y1, x2, y2]`` (text is read as a Python literal), corners as given."""
+    _over_limit(pred)
+    _over_limit(gt)
     a = ast.literal_eval(pred) if isinstance(pred, str) else pred
     b = ast.literal_eval(gt) if isinstance(gt, str) else gt
     if len(a) != 4 or len(b) != 4:
@@ -138,16 +128,22 @@ class FlagEvalShareRobot(Protocol):
         size = image_size(record)
         if size is None:
             return result(where, record, TRAJECTORY, CRASHED, note="no width/height: the peer stops (KeyError)")
+        over = ""
         try:
-            pred = extract_points(answer_for(record, TRAJECTORY), *size)
+            try:
+                pred = extract_points(answer_for(record, TRAJECTORY), *size)
+            except OverLimit as exc:
+                pred, over = [], f"answer past the evaluator's bounds ({exc}): "
             gt = np.array(extract_points(_as_text(first(record, TRACE_KEYS)), *size), dtype=float)
             p = np.array(pred or [(0, 0)], dtype=float)
             if gt.ndim != 2 or len(gt) == 0:
                 raise ValueError("no ground-truth points")
+            if len(p) * len(gt) > MAX_PAIRS:
+                raise RecursionError(f"{len(p)} x {len(gt)} points: past the recursion limit of the peer's DFD")
             values = {"dfd": dfd(p, gt), "hd": hausdorff(p, gt), "rmse": rmse(p, gt, "truncate")}
         except Exception as exc:
             return result(where, record, TRAJECTORY, SKIPPED, note=f"the peer skips it: {type(exc).__name__}: {exc}")
-        note = "no points: scored as the point (0, 0)" if not pred else ""
+        note = over + "no points: scored as the point (0, 0)" if not pred else ""
         if len(p) + len(gt) >= RECURSION_POINTS:
             note = (note + "; " if note else "") + "long traces: the peer's recursive DFD may hit the recursion limit"
         return result(where, record, TRAJECTORY, OK if pred else FAILED, values, note)
@@ -156,6 +152,9 @@ class FlagEvalShareRobot(Protocol):
         gt = xywh_to_xyxy(first(record, BOX_KEYS))
         try:
             iou = peer_iou(answer_for(record, AFFORDANCE), gt)
+        except OverLimit as exc:
+            return result(where, record, AFFORDANCE, SKIPPED, note=f"past the evaluator's bounds ({exc}): skipped "
+                                                                   "as an answer that does not read")
         except PEER_CAUGHT as exc:
             return result(where, record, AFFORDANCE, SKIPPED, note=f"the peer skips it: {type(exc).__name__}: {exc}")
         except Exception as exc:

@@ -25,9 +25,9 @@ import numpy as np
 from ...metrics.trajectory import dfd, hausdorff
 from ..files import BOX_KEYS, TRACE_KEYS, first, xywh_to_xyxy
 from .base import AFFORDANCE, CRASHED, EXCLUDED, FAILED, OK, TRAJECTORY, Protocol, answer_for, counts, result
+from .scan import answer_block
 
-ANSWER_BLOCK = re.compile(r"<answer>(.*?)</answer>", re.DOTALL)
-_NUMBER = r"-?\d*\.?\d+(?:e[-+]?\d+)?"
+_NUMBER = r"-?(?:\d+(?:\.\d+)?|\.\d+)(?:e[-+]?\d+)?"  # the peer's -?\d*\.?\d+(e..)?, in linear time
 POINT = re.compile(rf"\[\s*({_NUMBER})\s*,\s*({_NUMBER})\s*\]")
 QUAD = re.compile(r"\[(\d+),\s*(\d+),\s*(\d+),\s*(\d+)\]")
 MIN_POINTS, MAX_POINTS = 3, 10
@@ -40,10 +40,10 @@ METRICS = ("dfd", "hd", "rmse")
 
 def extract_trace(text: str):
     """The (N, 2) points of the first answer block, None unless there are 3-10 of them."""
-    block = ANSWER_BLOCK.search(text)
-    if not block:
+    block = answer_block(text)
+    if block is None:
         return None
-    pairs = POINT.findall(block.group(1))
+    pairs = POINT.findall(block)
     if not MIN_POINTS <= len(pairs) <= MAX_POINTS:
         return None
     return np.array([[float(x), float(y)] for x, y in pairs])
@@ -52,10 +52,10 @@ def extract_trace(text: str):
 def extract_box(text: str):
     """The box of the first answer block: after its first '{', the last ``[a, b, c, d]`` of
     integers that a '}' still follows; None when there is none (or no block)."""
-    block = ANSWER_BLOCK.search(text)
-    if not block:
+    block = answer_block(text)
+    if block is None:
         return None
-    content = block.group(1).strip()
+    content = block.strip()
     opening, closing = content.find("{"), content.rfind("}")
     quads = [q for q in QUAD.finditer(content) if q.start() > opening >= 0 and q.end() <= closing]
     return [int(v) for v in quads[-1].groups()] if quads else None
