@@ -71,7 +71,7 @@ def test_join_reports_unpaired_ids(tmp_path):
     assert joined.rows[1].record["answer"].startswith("[[156.25")  # the prediction's answer
     assert joined.predictions.count == 2 and joined.predictions.first == ["ghost", "(#5: no id)"]
     assert joined.annotations.count == 1 and joined.annotations.first == ["never-answered"]
-    assert joined.duplicate_annotation_ids == ["aff-0"]
+    assert joined.duplicate_annotations == (1, ["aff-0"])
 
 
 def test_default_protocol_scores_sharerobot_files_with_gt(tmp_path):
@@ -108,7 +108,7 @@ def test_cli_reports_unpaired_and_writes_headline(tmp_path):
     assert saved["join"]["unpaired_annotations"] == {"count": 1, "first": ["never-answered"]}
     conflict = subprocess.run([sys.executable, "-m", "sim2d3d.score", pred, "--protocol", "maniplvm_r1",
                                "--preset", "robobrain2"], capture_output=True, text=True, timeout=120)
-    assert conflict.returncode == 2 and "--preset" in conflict.stderr
+    assert conflict.returncode == 2 and "preset=" in conflict.stderr
 
 
 # IoU@t at exact pixel ties: ground truth [64, 96, 184, 186] px (xywh 64, 96, 120, 90) on 640x480

@@ -1,50 +1,36 @@
-"""``python -m sim2d3d.score PREDICTIONS [--gt ANNOTATIONS] [--protocol P] [--json OUT]``.
+"""``python -m sim2d3d.score PREDICTIONS [gt=ANNOTATIONS] [protocol=P] [json=OUT] [key=value ...]``.
 
 Scores a predictions file (JSONL or a JSON array; ShareRobot's annotation layout is read as
-published) offline. ``--protocol default`` (the default) prints our paper-style table
+published) offline. ``protocol=default`` (the default) prints our paper-style table
 (`sim2d3d.score.default`); ``flageval_sharerobot`` and ``maniplvm_r1`` reproduce those peers'
-published evaluations (`sim2d3d.score.protocols`, rules in docs/protocols.md). ``--json OUT``
+published evaluations (`sim2d3d.score.protocols`, rules in docs/protocols.md). ``json=OUT``
 writes the numbers, with ``"headline"``: ``dfd``, ``hd``, ``rmse`` (trajectory rows), ``iou``,
-``iou@0.5`` (affordance rows), ``n``, ``n_failed`` and ``protocol``.
+``iou@0.5`` (affordance rows), ``n``, ``n_failed`` and ``protocol``. Options: `args` (``--key
+value`` works too). Exit status: 0 scored, 2 bad arguments, an unreadable file or nothing to
+score (one line on stderr).
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
 from ..metrics import format_table
-from ..parsing import coords
-from ..prompts import PRESETS
 from ..results.jsonsafe import json_safe
 from . import default
-from .files import load
-from .protocols import CHOICES, DEFAULT, STATUSES, get_protocol
-
-DEFAULT_ONLY = ("preset", "convention", "gt_convention", "rmse_mode", "rmse_n", "min_points", "max_points")
-"""Options of our own scoring; a peer protocol fixes all of them itself."""
+from .args import DEFAULT_ONLY, ArgError, parse, usage
+from .files import FileError, load
+from .protocols import DEFAULT, STATUSES, get_protocol
 
 
-def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m sim2d3d.score", description=__doc__.split("\n\n")[1])
-    ap.add_argument("file", help="predictions: JSONL or a JSON array (fields: see sim2d3d/score/default.py)")
-    ap.add_argument("--gt", help="annotations (JSONL or JSON array, e.g. ShareRobot's); rows join on id")
-    ap.add_argument("--protocol", default=DEFAULT, choices=CHOICES, help="whose evaluation rules (default: ours)")
-    ap.add_argument("--preset", choices=sorted(PRESETS), help="convention, point limits, suffix (default: default)")
-    ap.add_argument("--convention", choices=coords.ALL_CONVENTIONS, help="answer convention (default: the preset's)")
-    ap.add_argument("--gt-convention", choices=coords.CONVENTIONS, help="ground truth (default pixels)")
-    ap.add_argument("--rmse-mode", choices=("arclength", "truncate"), help="default arclength")
-    ap.add_argument("--rmse-n", type=int, help="arc-length resampling count (default 20)")
-    ap.add_argument("--min-points", type=int, help="trace minimum (default: the preset's)")
-    ap.add_argument("--max-points", type=int, help="trace maximum (default: the preset's)")
-    ap.add_argument("--json", dest="json_out", help="also write the numbers as JSON here")
-    return ap
-
-
-def _write_json(path: str, payload: dict) -> None:
-    with open(path, "w", encoding="utf-8") as fh:
-        json.dump(json_safe(payload), fh, indent=2)
+def _write_json(path: str, payload: dict) -> int:
+    try:
+        with open(path, "w", encoding="utf-8") as fh:
+            json.dump(json_safe(payload), fh, indent=2)
+    except OSError as exc:
+        print(f"error: cannot write json={path}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    return 0
 
 
 def _join_summary(loaded) -> dict | None:
@@ -52,7 +38,8 @@ def _join_summary(loaded) -> dict | None:
         return None
     j = loaded.join
     return {"paired": len(j.rows), "unpaired_predictions": j.predictions._asdict(),
-            "unpaired_annotations": j.annotations._asdict(), "duplicate_annotation_ids": j.duplicate_annotation_ids}
+            "unpaired_annotations": j.annotations._asdict(),
+            "duplicate_annotation_ids": j.duplicate_annotations._asdict()}
 
 
 def _run_default(args, loaded, skipped) -> int:
@@ -69,9 +56,10 @@ def _run_default(args, loaded, skipped) -> int:
     desc = f"arc-length resampled to {n_resample} points" if arc else "first min(len) points"
     print(f"{args.file}  (preset {args.preset or 'default'}, skipped {len(skipped)} {loaded.unit}s)")
     print(format_table(agg, rmse_desc=desc))
-    if args.json_out:
-        _write_json(args.json_out, {"headline": default.headline(agg), "table": agg, "skipped": skipped,
-                                    "join": _join_summary(loaded)})
+    if args.json:
+        return _write_json(args.json, {"headline": default.headline(agg), "table": agg, "skipped": skipped,
+                                       "join": _join_summary(loaded),
+                                       "duplicate_prediction_ids": loaded.duplicates._asdict()})
     return 0
 
 
@@ -102,24 +90,27 @@ def _run_protocol(args, loaded, skipped) -> int:
         print("error: no row with a ground-truth trajectory or affordance", file=sys.stderr)
         return 2
     _print_protocol(args, protocol, out)
-    if args.json_out:
-        _write_json(args.json_out, {"headline": out.headline, "notes": out.notes, "skipped": skipped,
-                                    "join": _join_summary(loaded), "rows": [r.to_dict() for r in out.rows]})
+    if args.json:
+        return _write_json(args.json, {"headline": out.headline, "notes": out.notes, "skipped": skipped,
+                                       "join": _join_summary(loaded),
+                                       "duplicate_prediction_ids": loaded.duplicates._asdict(),
+                                       "rows": [r.to_dict() for r in out.rows]})
     return 0
 
 
 def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
-    if args.protocol != DEFAULT:
-        given = [f"--{k.replace('_', '-')}" for k in DEFAULT_ONLY if getattr(args, k) is not None]
-        if given:
-            print(f"error: {', '.join(given)} apply to --protocol default only; {args.protocol} fixes its own rules",
-                  file=sys.stderr)
-            return 2
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if any(a in ("-h", "--help") for a in argv):
+        print(__doc__.split("\n\n")[1] + "\n\n" + usage())
+        return 0
     try:
+        args = parse(argv)
         loaded = load(args.file, args.gt)
-    except OSError as exc:
+    except (ArgError, FileError) as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     for line in loaded.notes:
         print(line, file=sys.stderr)

@@ -34,11 +34,13 @@ from ..prompts import get_preset
 from .files import ANSWER_KEYS, BOX_KEYS, TRACE_KEYS, first, image_size, load
 
 NAME = "default"
+UNSCORABLE = (ValueError, KeyError, TypeError, IndexError, ArithmeticError, RecursionError)
+"""What reading a malformed row can raise: the row is skipped and listed with it."""
 
 
 def score_record(rec: dict, *, preset, convention=None, gt_convention="pixels", min_points=None, max_points=None,
                  rmse_mode="arclength", rmse_n=20):
-    """``AnswerScore`` of one record (raises ValueError/KeyError/TypeError when it cannot be scored)."""
+    """``AnswerScore`` of one record (raises one of `UNSCORABLE` when it cannot be scored)."""
     size = image_size(rec)
     gconv = rec.get("gt_convention") or gt_convention
     gt_box = gt_to_canonical(first(rec, BOX_KEYS), "box", gconv, size)
@@ -79,7 +81,7 @@ def score_rows(rows, **opts):
     for row in rows:
         try:
             scores.append(score_record(row.record, preset=preset, **opts))
-        except (ValueError, KeyError, TypeError, IndexError) as exc:
+        except UNSCORABLE as exc:
             skipped.append((row.where, f"{type(exc).__name__}: {exc}"))
     return aggregate(scores), skipped
 

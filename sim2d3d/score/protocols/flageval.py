@@ -28,7 +28,7 @@ import numpy as np
 from ...metrics.trajectory import dfd, hausdorff, rmse
 from ..files import BOX_KEYS, TRACE_KEYS, first, image_size, xywh_to_xyxy
 from .arith import LIMITS, OverLimit, evaluate
-from .base import AFFORDANCE, CRASHED, FAILED, OK, SKIPPED, TRAJECTORY, Protocol, answer_for, counts, result
+from .base import AFFORDANCE, CRASHED, EXCLUDED, FAILED, OK, SKIPPED, TRAJECTORY, Protocol, answer_for, counts, result
 from .scan import first_list
 
 THRESHOLDS = (0.5, 0.75, 0.9)
@@ -125,7 +125,11 @@ class FlagEvalShareRobot(Protocol):
         return (self._trajectory if kind == TRAJECTORY else self._affordance)(where, record)
 
     def _trajectory(self, where, record):
-        size = image_size(record)
+        try:
+            size = image_size(record)
+        except ValueError as exc:
+            return result(where, record, TRAJECTORY, CRASHED, note=f"the image size does not read ({exc}): the peer "
+                                                                   "would stop")
         if size is None:
             return result(where, record, TRAJECTORY, CRASHED, note="no width/height: the peer stops (KeyError)")
         over = ""
@@ -149,7 +153,10 @@ class FlagEvalShareRobot(Protocol):
         return result(where, record, TRAJECTORY, OK if pred else FAILED, values, note)
 
     def _affordance(self, where, record):
-        gt = xywh_to_xyxy(first(record, BOX_KEYS))
+        try:
+            gt = xywh_to_xyxy(first(record, BOX_KEYS))
+        except ValueError as exc:
+            return result(where, record, AFFORDANCE, EXCLUDED, note=f"ground truth is not a box: {exc}")
         try:
             iou = peer_iou(answer_for(record, AFFORDANCE), gt)
         except OverLimit as exc:

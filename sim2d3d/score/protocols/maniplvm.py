@@ -97,7 +97,7 @@ def _ground_truth_trace(value):
     """The ground truth as an (N, 2) float array, None when it is not one."""
     try:
         gt = np.array(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return None
     return gt if gt.ndim == 2 and gt.shape[1] == 2 else None
 
@@ -133,7 +133,10 @@ class ManipLVMR1(Protocol):
 
     def _affordance(self, where, record, text):
         box = extract_box(text)
-        gt = xywh_to_xyxy(first(record, BOX_KEYS))
+        try:
+            gt = xywh_to_xyxy(first(record, BOX_KEYS))
+        except ValueError as exc:
+            return result(where, record, AFFORDANCE, EXCLUDED, note=f"ground truth is not a box: {exc}")
         try:
             iou = box_iou(box if box is not None else FAILURE_BOX, gt)
         except Exception as exc:
