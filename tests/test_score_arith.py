@@ -90,7 +90,8 @@ def _traj(rid, answer):
 
 
 def _aff(rid, answer):
-    return {"id": rid, "meta_data": META, "affordance": {"x": 64, "y": 96, "width": 120, "height": 90}, "answer": answer}
+    box = {"x": 64, "y": 96, "width": 120, "height": 90}
+    return {"id": rid, "meta_data": META, "affordance": box, "answer": answer}
 
 
 def test_flageval_hostile_answers_are_failed_answers_fast():
@@ -102,6 +103,8 @@ def test_flageval_hostile_answers_are_failed_answers_fast():
     assert [r.status for r in out.rows] == ["unparsed"] * len(answers)
     assert all("evaluator's bounds" in r.note and r.values["dfd"] is not None for r in out.rows)
     assert out.headline["trajectory"]["n"] == len(answers)  # averaged in as the point (0, 0)
+    long_gt = dict(_traj("gt", "[[0.1, 0.1]]"), trajectory=[[1, 1]] * 40_000)
+    assert "ground truth past" in get_protocol("flageval_sharerobot").evaluate([Row(1, long_gt)]).rows[0].note
     aff = get_protocol("flageval_sharerobot").evaluate(_rows("[64, 96, 184, 186]" + " " * 300_000, maker=_aff))
     assert aff.rows[0].status == "skipped" and "evaluator's bounds" in aff.rows[0].note
 

@@ -168,10 +168,8 @@ def _check_together(args: ScoreArgs, given: dict) -> None:
     low = preset.min_points if args.min_points is None else args.min_points
     high = preset.max_points if args.max_points is None else args.max_points
     if low > high:
-        def source(key):
-            return "" if key in given else f" (preset {preset.name}'s)"
-
-        raise ArgError(f"min_points={low}{source('min_points')} is more than max_points={high}{source('max_points')}")
+        low_from, high_from = ("" if k in given else f" (preset {preset.name}'s)" for k in ("min_points", "max_points"))
+        raise ArgError(f"min_points={low}{low_from} is more than max_points={high}{high_from}")
     if args.json is not None:
         for key in ("file", "gt"):
             if given.get(key) and _same_file(given[key], args.json):

@@ -145,6 +145,8 @@ class FlagEvalShareRobot(Protocol):
             if len(p) * len(gt) > MAX_PAIRS:
                 raise RecursionError(f"{len(p)} x {len(gt)} points: past the recursion limit of the peer's DFD")
             values = {"dfd": dfd(p, gt), "hd": hausdorff(p, gt), "rmse": rmse(p, gt, "truncate")}
+        except OverLimit as exc:  # the answer's own OverLimit is caught above: this is the ground truth's
+            return result(where, record, TRAJECTORY, SKIPPED, note=f"ground truth past the evaluator's bounds ({exc})")
         except Exception as exc:
             return result(where, record, TRAJECTORY, SKIPPED, note=f"the peer skips it: {type(exc).__name__}: {exc}")
         note = over + "no points: scored as the point (0, 0)" if not pred else ""
