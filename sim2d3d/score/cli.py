@@ -101,7 +101,7 @@ def _run_protocol(args, loaded, skipped) -> int:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if any(a in ("-h", "--help") for a in argv):
-        print(__doc__.split("\n\n")[1] + "\n\n" + usage())
+        print(__doc__.split("\n\n")[1].strip() + "\n\n" + usage())
         return 0
     try:
         args = parse(argv)
