@@ -64,7 +64,7 @@ def _csv(path):
 
 
 def test_three_runs_tables_match_independent_computations(three_runs, tmp_path):
-    w = run_compare([str(p) for p in three_runs], str(tmp_path / "out"), n_boot=500, seed=1)
+    w = run_compare([str(p) for p in three_runs], str(tmp_path / "out"), n_boot=500, bootstrap_seed=1)
     rows = _csv(w.files["compare_csv"])
     recs = {p.name: {(r.scene, r.seed): r for r in iter_records(p / "episodes.jsonl")} for p in three_runs}
     rate = {n: np.mean([r.success for r in v.values()]) for n, v in recs.items()}
@@ -88,7 +88,7 @@ def test_three_runs_tables_match_independent_computations(three_runs, tmp_path):
     assert not w.flags and not w.retest  # policies differ: not a retest, nothing flagged
     md = w.files["compare_md"].read_text()
     assert "n0 better than n40, p = " in md and "MMRV" in md and "`policy.noise_px`" in md
-    again = run_compare([str(p) for p in three_runs], str(tmp_path / "again"), n_boot=500, seed=1)
+    again = run_compare([str(p) for p in three_runs], str(tmp_path / "again"), n_boot=500, bootstrap_seed=1)
     assert again.files["compare_csv"].read_text() == w.files["compare_csv"].read_text()  # deterministic
 
 
@@ -174,7 +174,7 @@ def test_cli_bad_input_is_rc_2_with_one_line(tmp_path, capsys):
     assert "at least two" in _one_line_error(capsys, [str(a)])
     assert "unknown key" in _one_line_error(capsys, [str(a), str(b), "bootstraps=3"])
     assert "integer" in _one_line_error(capsys, [str(a), str(b), "bootstrap=many"])
-    assert ">= 1" in _one_line_error(capsys, [str(a), str(b), "bootstrap=0"])
+    assert "[1, 100000]" in _one_line_error(capsys, [str(a), str(b), "bootstrap=0"])
     assert "retest" in _one_line_error(capsys, [str(a), str(b), "retest=maybe"])
     assert "every run" in _one_line_error(capsys, [str(a), str(other), f"out={tmp_path / 'o'}"])
     assert "more than once" in _one_line_error(capsys, [str(a), str(a)])
@@ -197,7 +197,7 @@ def real_sweeps(tmp_path_factory):
 def test_end_to_end_cli_on_real_sweeps(real_sweeps, tmp_path):
     out = tmp_path / "cmp"
     proc = subprocess.run([sys.executable, "-m", "sim2d3d.compare", str(real_sweeps / "clean"),
-                           str(real_sweeps / "noisy"), f"out={out}", "bootstrap=300", "seed=3"],
+                           str(real_sweeps / "noisy"), f"out={out}", "bootstrap=300", "bootstrap_seed=3"],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "push_to_target:" in proc.stdout

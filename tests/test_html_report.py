@@ -82,7 +82,7 @@ def test_pictures_are_copied_and_thumbnailed(sweep):
 def _evil_folder(tmp_path):
     records = [EpisodeResult("s<b>", i, success=i % 2 == 0, failure="none" if i % 2 == 0 else "invalid_output",
                              failure_detail=EVIL, answers=(EVIL, None), instruction=EVIL, key=f"s<b>/seed={i}",
-                             extra={"subgoals": [{"name": EVIL, "done": True}]}) for i in range(3)]
+                             subgoals={EVIL: True, "placed": False}) for i in range(3)]
     store = EpisodeStore(tmp_path)
     for r in records:
         store.append(r)
@@ -98,7 +98,7 @@ def test_untrusted_answers_are_escaped(tmp_path):
     assert "<script>alert" not in page and "<img src=x" not in page and "<b>" not in page
     data = _blob(page)  # the text itself is kept, to be shown as text
     assert [e["answers"] for e in data["episodes"]] == [[EVIL, None]] * 3
-    assert data["episodes"][0]["subgoals"] == [{"name": EVIL, "done": True}]
+    assert data["episodes"][0]["subgoals"] == {EVIL: True, "placed": False}
     assert data["episodes"][0]["scene"] == "s<b>" and "<td>s&lt;b&gt;</td>" in page
 
 

@@ -14,13 +14,14 @@ from typing import NamedTuple, Sequence
 
 from sim2d3d.compare.load import Run
 from sim2d3d.compare.pair import Pairing
+from sim2d3d.results.read import problem_lines
 
 POLICY = "policy"
 RETEST_FREE = ("policy.sample_seed",)  # may differ between the repeats of a test-retest
 
 
 class Flag(NamedTuple):
-    kind: str  # versions | config | swept_keys | manifest | unpaired | duplicates | lost | rewritten
+    kind: str  # versions | config | swept_keys | manifest | unpaired | duplicates | lost | skipped | rewritten
     text: str
 
 
@@ -100,6 +101,7 @@ def pairing_flags(runs: Sequence[Run], pairing: Pairing) -> list[Flag]:
         if r.lost():
             flags.append(Flag("lost", f"{r.name}: {r.lost()} episode(s) lost their worker (died or hung) and count "
                                       "as failures; rerun that sweep's command to retry them"))
+        flags += [Flag("skipped", f"{r.name}: left out, not a record: {line}") for line in problem_lines(r.skipped)]
         if r.rewritten:
             flags.append(Flag("rewritten", f"{r.name}: {r.rewritten} episode(s) written more than once in "
                                            "episodes.jsonl (the last record is used, as the sweep does)"))

@@ -1,27 +1,32 @@
 """Reading the runs to compare: one sweep folder each (``episodes.jsonl`` + ``sweep.json``).
 
-Records are read with the store's own reader (:func:`sim2d3d.sweep.store.iter_records`, i.e.
-``EpisodeResult.from_dict``); a key written twice (a sweep killed before it compacted) keeps its
-last record, as every reader of the store does, and is counted in `Run.rewritten`.
+Records are read with the one validating reader (:func:`sim2d3d.results.read.read_jsonl`): a line
+that is not a record (a field of the wrong type, cut short) is left out and listed in `Run.skipped`
+(compare flags it), never read as something else. A key written twice (a sweep killed before it
+compacted) keeps its last record, as every reader of the store does, and is counted in `Run.rewritten`.
 """
 
 from __future__ import annotations
 
 import json
-from collections import Counter
 from pathlib import Path
 from typing import NamedTuple, Sequence
 
 from sim2d3d.results import EpisodeResult
-from sim2d3d.sweep.store import EPISODES, MANIFEST, iter_records
+from sim2d3d.results.fields import printable
+from sim2d3d.results.read import Skipped, last_by_key, read_jsonl
+from sim2d3d.sweep.store import EPISODES, MANIFEST
 from sim2d3d.sweep.table import read_records
+
+RUNS_FILE = "compare_runs.json"
+"""What a compare folder lists its runs in (written by `compare.write`, read by the report)."""
 
 RECORD_CONFIG_DROP = ("scene", "seed", "video", "task")
 """Keys of a record's `config` that differ per episode (used when a folder has no sweep.json)."""
 
 
 class LoadError(ValueError):
-    """A run folder that cannot be compared (missing, no episodes, a corrupt line): one line."""
+    """A run folder that cannot be compared (missing, no episodes, a corrupt manifest): one line."""
 
 
 class Run(NamedTuple):
@@ -34,6 +39,7 @@ class Run(NamedTuple):
     swept_keys: tuple[str, ...]
     from_manifest: bool
     rewritten: int  # keys with more than one line (the last one is used)
+    skipped: tuple[Skipped, ...] = ()  # lines of episodes.jsonl that are not records (left out)
 
     def versions(self) -> list[dict]:
         """The distinct `versions` dicts of the records (more than one: the folder mixes versions);
@@ -51,45 +57,68 @@ class Run(NamedTuple):
         return sum(1 for r in self.records if lost(r) is not None)
 
 
-def _records(path: Path) -> tuple[list[EpisodeResult], int]:
-    from_table = read_records(path.parent)  # episodes.parquet when it is there and up to date
+def _records(folder: Path) -> tuple[list[EpisodeResult], int, list[Skipped]]:
+    from_table = read_records(folder)  # episodes.parquet when it is there and up to date
     if from_table is not None:
-        return from_table, 0
+        return from_table, 0, []
     try:
-        lines = list(iter_records(path))
-    except ValueError as e:  # a JSON line that is not a record
-        raise LoadError(str(e)) from None
-    last = {r.key or f"{r.scene}/seed={r.seed}": r for r in lines}
-    counts = Counter(r.key or f"{r.scene}/seed={r.seed}" for r in lines)
-    return list(last.values()), sum(1 for c in counts.values() if c > 1)
+        read = read_jsonl(folder / EPISODES)
+    except OSError as e:
+        raise LoadError(f"{printable(str(folder / EPISODES))}: cannot read ({e.strerror or e})") from None
+    records, rewritten = last_by_key(read.records)
+    return records, rewritten, read.skipped
+
+
+def read_manifest(folder: Path) -> dict:
+    """`folder`/sweep.json ({} when there is none), its `base_config` an object and its
+    `swept_keys` a list of strings when present; `LoadError` names what is wrong."""
+    path = folder / MANIFEST
+    if not path.is_file():
+        return {}
+    where = printable(str(path))
+    try:
+        manifest = json.loads(path.read_bytes())
+    except RecursionError:
+        raise LoadError(f"{where}: not JSON (nested too deeply)") from None
+    except ValueError as e:
+        raise LoadError(f"{where}: not JSON ({printable(str(e), 120)})") from None
+    except OSError as e:
+        raise LoadError(f"{where}: cannot read ({e.strerror or e})") from None
+    if not isinstance(manifest, dict):
+        raise LoadError(f"{where}: not a sweep manifest (a JSON object), got {type(manifest).__name__}")
+    keys = manifest.get("swept_keys")
+    if keys is not None and not (isinstance(keys, list) and all(isinstance(k, str) for k in keys)):
+        raise LoadError(f"{where}: field 'swept_keys' must be a list of strings")
+    base = manifest.get("base_config")
+    if base is not None and not isinstance(base, dict):
+        raise LoadError(f"{where}: field 'base_config' must be an object")
+    return manifest
 
 
 def _record_base(record: EpisodeResult) -> dict:
     return {k: v for k, v in record.config.items() if k not in RECORD_CONFIG_DROP}
 
 
-def load_run(path: str | Path, name: str | None = None) -> Run:
-    """Reads the sweep folder `path` (or an episodes.jsonl file); `LoadError` names what is wrong."""
+def load_run(path: str | Path, name: str | None = None, allow_empty: bool = False) -> Run:
+    """Reads the sweep folder `path` (or an episodes.jsonl file); `LoadError` names what is wrong
+    (a folder without a record is one, unless `allow_empty`)."""
     p = Path(path)
     if p.is_file() and p.name == EPISODES:
         p = p.parent
+    shown = printable(str(path))
     if not p.is_dir():
-        raise LoadError(f"{path}: no such folder")
+        raise LoadError(f"{shown}: no such folder")
     if not (p / EPISODES).is_file():
-        raise LoadError(f"{path}: no {EPISODES} (not a sweep folder; make one with python -m sim2d3d.sweep)")
-    records, rewritten = _records(p / EPISODES)
-    if not records:
-        raise LoadError(f"{path}: {EPISODES} holds no episodes")
-    manifest = {}
-    if (p / MANIFEST).is_file():
-        try:
-            manifest = json.loads((p / MANIFEST).read_text())
-        except json.JSONDecodeError as e:
-            raise LoadError(f"{p / MANIFEST}: not JSON ({e})") from None
+        raise LoadError(f"{shown}: no {EPISODES} (not a sweep folder; make one with python -m sim2d3d.sweep)")
+    records, rewritten, skipped = _records(p)
+    if not records and not allow_empty:
+        why = f" ({len(skipped)} line(s) that are not records, e.g. {skipped[0]})" if skipped else ""
+        raise LoadError(f"{shown}: {EPISODES} holds no episodes{printable(why, 400)}")
+    manifest = read_manifest(p)
     from_manifest = isinstance(manifest.get("base_config"), dict)
-    base = manifest["base_config"] if from_manifest else _record_base(records[0])
+    base = manifest["base_config"] if from_manifest else (_record_base(records[0]) if records else {})
     swept = tuple(manifest.get("swept_keys") or sorted({k for r in records for k in r.sweep}))
-    return Run(name or p.name, p, tuple(records), base, swept, from_manifest, rewritten)
+    return Run(name or p.name, p, tuple(records), base, swept, from_manifest, rewritten, tuple(skipped))
 
 
 def run_names(paths: Sequence[str | Path]) -> list[str]:

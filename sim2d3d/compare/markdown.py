@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from typing import Sequence
 
 from sim2d3d.compare.analysis import ALPHA, Comparison, agreement_of
@@ -26,14 +27,26 @@ def _ci(v, lo, hi, sign="") -> str:
     return "–" if v is None or math.isnan(v) else f"{v:{sign}.3f} [{lo:{sign}.3f}, {hi:{sign}.3f}]"
 
 
+MD_SPECIAL = re.compile(r"([\\|`*<>])")
+
+
+def cell(text: str) -> str:
+    """`text` as one markdown table cell that shows it as it is: `|`, `\\`, backticks, `*`, `<`, `>`
+    backslash-escaped, line breaks as spaces (GFM: an escaped `|` is part of the cell)."""
+    return MD_SPECIAL.sub(r"\\\1", " ".join(str(text).splitlines()))
+
+
 def _table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
-    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)] + ["| " + " | ".join(r) + " |" for r in rows]
+    return (["| " + " | ".join(cell(h) for h in head) + " |", "|" + "---|" * len(head)]
+            + ["| " + " | ".join(cell(c) for c in r) + " |" for r in rows])
 
 
-def runs_section(runs: Sequence[Run], cmp: Comparison) -> list[str]:
+def runs_section(runs: Sequence[Run], cmp: Comparison, folders: Sequence[str] | None = None) -> list[str]:
+    """The runs table; `folders`: how each run's folder is written (default: its path as given)."""
     p = cmp.pairing
-    rows = [[r.name, f"`{r.path}`", str(len(r.records)), str(len(p.records[r.name])), str(len(p.unpaired[r.name])),
-             str(len(p.duplicates[r.name])), json.dumps(r.versions()[0], sort_keys=True)] for r in runs]
+    folders = [str(r.path) for r in runs] if folders is None else folders
+    rows = [[r.name, f, str(len(r.records)), str(len(p.records[r.name])), str(len(p.unpaired[r.name])),
+             str(len(p.duplicates[r.name])), json.dumps(r.versions()[0], sort_keys=True)] for r, f in zip(runs, folders)]
     head = ["run", "folder", "episodes", "matched", "unpaired", "duplicates", "versions"]
     lines = ["## Runs", ""] + _table(head, rows)
     keys = ", ".join(p.keys) or "none"
@@ -55,7 +68,7 @@ def flags_section(flags: Sequence[Flag]) -> list[str]:
 def verdicts_section(cmp: Comparison) -> list[str]:
     return (["## Verdicts", "", f"McNemar's exact test, significant at p < {ALPHA} (not adjusted for the number "
              "of comparisons); differences are paired-bootstrap 95% intervals "
-             f"({cmp.n_boot} resamples, seed {cmp.seed}).", ""] + [f"- {r.verdict()}" for r in cmp.pairs])
+             f"({cmp.n_boot} resamples, bootstrap seed {cmp.seed}).", ""] + [f"- {r.verdict()}" for r in cmp.pairs])
 
 
 def success_section(cmp: Comparison) -> list[str]:
@@ -134,8 +147,8 @@ def left_out_section(cmp: Comparison) -> list[str]:
 
 
 def markdown(runs: Sequence[Run], cmp: Comparison, flags: Sequence[Flag], retest: Sequence[RetestRow],
-             plots: Sequence[str]) -> str:
-    sections = [runs_section(runs, cmp), flags_section(flags), verdicts_section(cmp), success_section(cmp),
+             plots: Sequence[str], folders: Sequence[str] | None = None) -> str:
+    sections = [runs_section(runs, cmp, folders), flags_section(flags), verdicts_section(cmp), success_section(cmp),
                 pairs_section(cmp), metrics_section(cmp), ranks_section(cmp), retest_section(retest),
                 left_out_section(cmp), [f"![{p}]({p})" for p in plots]]
     lines = ["# Comparison: " + " vs ".join(cmp.pairing.runs), ""]

@@ -55,8 +55,9 @@ class Interval(NamedTuple):
 
 def group_seed(seed: int, label: str) -> np.random.SeedSequence:
     """The bootstrap seed of one comparison: the user's seed and the comparison's label, so adding a
-    scene or a run to a comparison leaves the other intervals as they were."""
-    return np.random.SeedSequence([int(seed), zlib.crc32(label.encode())])
+    scene or a run to a comparison leaves the other intervals as they were (a label holding a lone
+    surrogate, e.g. from a folder name that is not UTF-8, hashes its code units)."""
+    return np.random.SeedSequence([int(seed), zlib.crc32(label.encode("utf-8", "surrogatepass"))])
 
 
 def paired_bootstrap(diffs: Sequence[float], n_boot: int = 2000, seed=0, level: float = 0.95) -> Interval:

@@ -5,7 +5,14 @@ folder (python -m sim2d3d.sweep) or a compare folder (python -m sim2d3d.compare)
 a filterable, paged gallery of the episodes. Open it from disk in any browser; filters are in the
 URL hash, e.g. report.html#scene=wipe_table&success=false.
 
-Exit status: 0 written, 2 bad arguments or a folder that is neither (one line on stderr).
+  out=DIR       where report.html and its pictures go (default DIR/report; a folder, made when missing)
+  per_page=N    cards per page (default 50)
+
+What the report leaves out (lines of episodes.jsonl that are not records, run folders that are gone,
+links to outside a run folder, which are never copied) is listed on the page and printed, one line each.
+
+Exit status: 0 written, 2 bad arguments, an unusable out= or a folder that is neither, 1 a file that
+could not be written (one line on stderr).
 """
 
 from __future__ import annotations
@@ -22,6 +29,8 @@ def main(argv: list[str] | None = None) -> int:
         print(__doc__)
         return 0 if argv else 2
     from sim2d3d.html_report import ReportError, write_report
+    from sim2d3d.report.files import OutError
+    from sim2d3d.results.fields import printable
 
     is_dir = [("=" not in a or os.path.isdir(a)) for a in argv]  # a folder may have "=" in its name
     dirs = [a for a, d in zip(argv, is_dir) if d]
@@ -29,17 +38,22 @@ def main(argv: list[str] | None = None) -> int:
     try:
         bad = sorted(set(opts) - set(KEYS))
         if bad or len(dirs) != 1:
-            raise ReportError(f"unknown key(s) {bad}; keys: {', '.join(KEYS)}" if bad
+            raise ReportError(f"unknown key(s) {[printable(k) for k in bad]}; keys: {', '.join(KEYS)}" if bad
                               else f"give one sweep or compare folder, got {len(dirs)}")
         try:
             per_page = int(opts.get("per_page", 50))
         except ValueError:
-            raise ReportError(f"per_page= expects an integer, got {opts['per_page']!r}") from None
-        path = write_report(dirs[0], opts.get("out"), per_page)
-    except ReportError as e:
-        print(f"error: {e}", file=sys.stderr)
+            raise ReportError(f"per_page= expects an integer, got {printable(opts['per_page'])!r}") from None
+        path = write_report(dirs[0], opts.get("out"), per_page, log=lambda line: print(printable(line, 2000)))
+    except (ReportError, OutError) as e:
+        print(f"error: {printable(str(e), 2000)}", file=sys.stderr)
         return 2
-    print(f"wrote {path} (open it in a browser: file://{path.resolve()})")
+    except OSError as e:
+        where = printable(str(e.filename)) if e.filename else "the report"
+        print(f"error: cannot write {where}: {e.strerror or e}", file=sys.stderr)
+        return 1
+    shown = printable(str(path.resolve()))
+    print(f"wrote {printable(str(path))} (open it in a browser: file://{shown})")
     return 0
 
 

@@ -6,12 +6,14 @@ from __future__ import annotations
 import html
 import json
 import re
-import shutil
 from importlib import resources
 from pathlib import Path
+from typing import NamedTuple
 
 from sim2d3d.html_report.data import Source, Table
 from sim2d3d.html_report.episodes import gallery
+from sim2d3d.report.files import copy_file
+from sim2d3d.results import json_safe
 
 PER_PAGE = 50
 SLOT = re.compile(r"\{\{(\w+)\}\}")
@@ -24,8 +26,9 @@ def asset(name: str) -> str:
 
 
 def json_blob(obj) -> str:
-    """JSON safe inside <script type="application/json">: no `<`, `>`, `&` survive (they are \\u escapes)."""
-    text = json.dumps(obj, ensure_ascii=False, allow_nan=False, default=str)
+    """JSON safe inside <script type="application/json">: no `<`, `>`, `&` survive (they are \\u escapes);
+    a non-finite number is null (strict JSON, as in the records)."""
+    text = json.dumps(json_safe(obj), ensure_ascii=False, allow_nan=False)
     return text.replace("&", "\\u0026").replace("<", "\\u003c").replace(">", "\\u003e")
 
 
@@ -53,19 +56,34 @@ def _plots(src: Source, out: Path) -> str:
     (out / "plots").mkdir(parents=True, exist_ok=True)
     figs = []
     for p in src.plots:
-        shutil.copyfile(p, out / "plots" / p.name)
+        copy_file(p, out / "plots" / p.name)
         name = html.escape(p.name)
         figs.append(f'<figure><a href="plots/{name}"><img src="plots/{name}" alt="{name}"></a>'
                     f"<figcaption>{name}</figcaption></figure>")
     return "".join(figs) or "<p>No plots in this folder.</p>"
 
 
-def render(src: Source, out: Path, per_page: int = PER_PAGE) -> str:
-    """The report's HTML (writes the copied plots, pictures and thumbnails under `out` on the way)."""
-    episodes = gallery(src.runs, out)
+def problems_html(problems) -> str:
+    """What the report left out, and why (one item each)."""
+    if not problems:
+        return ""
+    items = "".join(f"<li>{html.escape(p)}</li>" for p in problems)
+    return f'<h3>Left out of this report</h3><ul class="problems">{items}</ul>'
+
+
+class Page(NamedTuple):
+    html: str
+    problems: tuple  # what was left out, and why: the source's, then the media not copied
+
+
+def render(src: Source, out: Path, per_page: int = PER_PAGE) -> Page:
+    """The report's HTML (writes the copied plots, pictures and thumbnails under `out` on the way);
+    what was left out is listed at the top of the page."""
+    problems = list(src.problems)
+    episodes = gallery(src.runs, out, problems)
     data = {"per_page": int(per_page), "swept_keys": sorted({k for r in src.runs for k in r.swept_keys}),
             "runs": [r.name for r in src.runs], "episodes": episodes}
-    notes = notes_html(src.notes) if src.notes else ""
+    notes = problems_html(problems) + (notes_html(src.notes) if src.notes else "")
     slots = {
         "title": html.escape(f"sim2d3d {src.kind} report: {src.folder.resolve().name}"),
         "folder": html.escape(str(src.folder.resolve())),
@@ -74,4 +92,5 @@ def render(src: Source, out: Path, per_page: int = PER_PAGE) -> str:
         "notes": notes, "plots": _plots(src, out), "data": json_blob(data),
         "n": str(len(episodes)),
     }
-    return SLOT.sub(lambda m: slots[m.group(1)], asset("template.html"))  # one pass: no slot inside a slot
+    page = SLOT.sub(lambda m: slots[m.group(1)], asset("template.html"))  # one pass: no slot inside a slot
+    return Page(page, tuple(problems))

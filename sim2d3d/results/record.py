@@ -20,6 +20,7 @@ from sim2d3d.results.episode_id import EpisodeId
 from sim2d3d.results.failure import Failure
 from sim2d3d.results.jsonsafe import json_safe
 from sim2d3d.results.round import RoundResult, nested
+from sim2d3d.results.schema import check_episode
 
 SCHEMA = 3  # 3: `progress` from the subgoals, `measure`; 2: `rounds` and `success_round` (older: one round)
 
@@ -162,16 +163,15 @@ class EpisodeResult:
 
     @classmethod
     def from_dict(cls, data: dict) -> "EpisodeResult":
-        """Reads a record written by any schema version; unknown keys go to `extra`."""
+        """Reads a record written by any schema version; unknown keys go to `extra`. Every field is
+        type-checked first (`results.schema`): a wrong one is a `FieldError` (a ValueError) naming it."""
+        data = check_episode(data)
         names = {f.name for f in dataclasses.fields(cls)} - {"extra"}
         known = {k: v for k, v in data.items() if k in names}
         extra = {k: v for k, v in data.items() if k not in names}
         known.setdefault("schema", 0)
         if known["schema"] < 3:
             known = _measure_was_progress(known)
-        for k in ("attributes", "metrics", "outcome", "subgoals", "versions", "config", "timings_s", "sweep", "run"):
-            if k in known and known[k] is None:
-                known[k] = {}
         return cls(**known, extra=extra)
 
     @classmethod

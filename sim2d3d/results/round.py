@@ -11,6 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from sim2d3d.results.failure import Failure
+from sim2d3d.results.schema import check_round
 
 
 def nested(cls, value):
@@ -75,12 +76,8 @@ class RoundResult:
 
     @classmethod
     def from_dict(cls, data: dict) -> "RoundResult":
-        names = {f.name for f in dataclasses.fields(cls)}
-        known = {k: v for k, v in data.items() if k in names}
-        for k in ("metrics", "subgoals", "outcome"):
-            if k in known and known[k] is None:
-                known[k] = {}
-        return cls(**known)
+        """One round as `as_raw` / a record file holds it, every field type-checked (`results.schema`)."""
+        return cls(**check_round(data))
 
 
 def first_success_round(rounds) -> int | None:

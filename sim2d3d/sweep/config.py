@@ -190,11 +190,6 @@ def episode_key(scene: str, seed: int, swept: Sequence[tuple[str, Any]]) -> str:
     return "/".join([scene, f"seed={int(seed)}"] + [f"{k}={_value_text(v)}" for k, v in swept])
 
 
-def key_dir(key: str) -> str:
-    """A folder name for a key (sample images)."""
-    return re.sub(r"[^A-Za-z0-9_.=+-]", "_", key.replace("/", "__"))
-
-
 def _sample_rank(key: str) -> str:
     return hashlib.sha1(key.encode()).hexdigest()
 

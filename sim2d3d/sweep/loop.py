@@ -18,9 +18,10 @@ from collections import deque
 
 from sim2d3d.results import EpisodeId, EpisodeResult, Failure
 from sim2d3d.sweep import attempts, stages
-from sim2d3d.sweep.config import SweepPlan, default_workers, key_dir
+from sim2d3d.sweep.config import SweepPlan, default_workers
 from sim2d3d.sweep.jobs import AnswerJob, EpisodeDone, FullJob, Job, PromptJob, PromptsReady
 from sim2d3d.sweep.pool import Event, EventKind
+from sim2d3d.sweep.sample_dir import key_dir
 from sim2d3d.sweep.store import EpisodeStore
 
 

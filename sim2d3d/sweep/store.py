@@ -22,35 +22,30 @@ from pathlib import Path
 from typing import Iterator
 
 from sim2d3d.results import EpisodeResult
+from sim2d3d.results.fields import printable
+from sim2d3d.results.read import lines, parse_line, record_of
 
 EPISODES = "episodes.jsonl"
 MANIFEST = "sweep.json"
 
 
 def iter_records(path: str | Path) -> Iterator[EpisodeResult]:
-    """Records of an episodes.jsonl, skipping lines that are not JSON (a truncated line).
+    """Records of an episodes.jsonl (read with :func:`sim2d3d.results.read.lines`), skipping lines that
+    are not JSON objects (a truncated line) or have no ``key``.
 
-    A JSON line that is not a record (e.g. a failure category no version knows) is an error naming
-    the line: corrupt data is never silently re-run.
+    A keyed line that is not a record (a field of the wrong type, a failure category no version
+    knows) is an error naming the file, line and field: corrupt data is never silently re-run.
     """
     p = Path(path)
     if not p.exists():
         return
-    with open(p, "rb") as f:
-        for i, line in enumerate(f, 1):
-            line = line.strip()
-            if not line:
-                continue
-            try:
-                data = json.loads(line)
-            except (json.JSONDecodeError, UnicodeDecodeError):
-                continue
-            if not (isinstance(data, dict) and "key" in data):
-                continue
-            try:
-                yield EpisodeResult.from_dict(data)
-            except (TypeError, ValueError) as e:
-                raise ValueError(f"{p}:{i}: not an episode record: {e}") from None
+    for i, data in lines(p):
+        if not (isinstance(data, dict) and "key" in data):
+            continue
+        got = record_of(data)
+        if not isinstance(got, EpisodeResult):
+            raise ValueError(f"{printable(str(p))}:{i}: not an episode record: {printable(got, 400)}")
+        yield got
 
 
 def load_records(path: str | Path) -> dict[str, EpisodeResult]:
@@ -59,11 +54,9 @@ def load_records(path: str | Path) -> dict[str, EpisodeResult]:
 
 
 def _line_key(line: bytes) -> str | None:
-    try:
-        data = json.loads(line)
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        return None
-    return data.get("key") if isinstance(data, dict) else None
+    data = parse_line(line)
+    key = data.get("key") if isinstance(data, dict) else None
+    return key if isinstance(key, str) else None
 
 
 def compact(path: str | Path) -> int:
