@@ -7,17 +7,27 @@ sim2d3d.export`` writes (its prompts.jsonl with an ``answer`` added, or the answ
 a line without one is round 1, as older files are). When a line has a ``prompt_hash`` it must equal the hash of
 the prompt built now (else :class:`ReplayMismatchError`: the scene, preset or render settings
 changed since the export). A missing line or answer is a ``model_error`` episode, not a crash.
+
+Every line's fields are type-checked (`LINE`, with the record's own checks, `results.fields`): a
+seed is a non-negative integer (``0.9`` and ``1e400`` are errors, not seed 0 or an overflow), a
+preset a string; a wrong one is an error naming the file, line and field.
 """
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Sequence
 
 from sim2d3d.policies.base import Answer, ModelError, Policy, PolicyRequest, register
+from sim2d3d.results.fields import json_value, nullable, printable, record, text
+from sim2d3d.results.read import lines
+from sim2d3d.results.schema import INDEX, SEED
 
 ANSWER_KEYS = ("answer", "response", "completion", "output")
+LINE = record({"scene": text, "seed": SEED, "round": INDEX, "asks": text, "preset": nullable(text),
+               "prompt_hash": nullable(text), "text_hash": nullable(text)}, required=("scene", "seed"), rest=json_value)
+"""A replay line's key and provenance fields; the others (the answer under one of `ANSWER_KEYS`, the
+exported prompt's messages) are any JSON (an answer that is not a string is a `missing_answer`)."""
 
 
 class ReplayMismatchError(ValueError):
@@ -40,18 +50,17 @@ class ReplayPolicy(Policy):
         self.check_hash = bool(cfg.replay_check_hash)
         self.entries: dict = {}
         self.presets: set = set()
-        with open(self.path, encoding="utf-8") as f:
-            for lineno, line in enumerate(f, 1):
-                if not line.strip():
-                    continue
-                try:
-                    rec = json.loads(line)
-                    k = (str(rec["scene"]), int(rec["seed"]), int(rec.get("round", 1)), str(rec.get("asks", "both")))
-                except (ValueError, KeyError, TypeError) as e:
-                    raise ValueError(f"{self.path}:{lineno}: not a replay line (needs JSON with scene, seed, asks; "
-                                     f"round an integer): {e}") from None
-                self.entries[k] = (rec, lineno)  # a later line for the same key wins
-                self.presets.add(rec.get("preset"))
+        for lineno, data in lines(self.path):
+            try:
+                if isinstance(data, str):
+                    raise ValueError(data)
+                rec = LINE(data, "")
+            except (ValueError, RecursionError) as e:
+                raise ValueError(f"{printable(str(self.path))}:{lineno}: not a replay line (JSON with scene, seed, "
+                                 f"asks and round): {printable(str(e), 300)}") from None
+            k = (rec["scene"], rec["seed"], rec.get("round", 1), rec.get("asks", "both"))
+            self.entries[k] = (rec, lineno)  # a later line for the same key wins
+            self.presets.add(rec.get("preset"))
 
     def respond(self, requests: Sequence[PolicyRequest]) -> list[Answer]:
         out: list[Answer] = []
