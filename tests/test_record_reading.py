@@ -31,7 +31,7 @@ BAD = [  # (the change, the field the error must name)
     ({"subgoals": {"reached": float("nan")}}, "subgoals.reached"),
     ({"subgoals": [{"name": "x"}]}, "subgoals"),
     ({"metrics": {"iou": "0.5"}}, "metrics.iou"),
-    ({"metrics": {"iou": float("inf")}}, "metrics.iou"),
+    ({"metrics": {"iou": True}}, "metrics.iou"),
     ({"progress": None}, "progress"),
     ({"failure": "bogus"}, "failure"),
     ({"answers": [1]}, "answers[0]"),
@@ -72,6 +72,8 @@ def test_what_to_dict_writes_reads_back_and_integral_floats_are_ints():
     r = EpisodeResult.from_dict(_with(seed=3.0, image_size=[640.0, 480], execution={"status": "done", "n_ik_solves": 4.0}))
     assert r.seed == 3 and type(r.seed) is int and r.image_size == (640, 480) and r.execution.n_ik_solves == 4
     assert EpisodeResult.from_dict(GOOD).to_dict() == GOOD
+    nan = EpisodeResult.from_dict(_with(metrics={"dfd": float("nan")}, tracking_error_max_m=float("inf")))
+    assert nan.to_dict()["metrics"] == {"dfd": None} and "non_finite:metrics.dfd" in nan.to_dict()["flags"]
     old = {"scene": "s", "seed": 0, "metrics": None, "subgoals": None, "progress": 0.5}  # an older writer's nulls
     assert EpisodeResult.from_dict(old).subgoals == {} and EpisodeResult.from_dict(old).measure == 0.5
 

@@ -9,6 +9,7 @@ listed as unpaired (missing in some run) or duplicate. Nothing is dropped silent
 
 from __future__ import annotations
 
+import json
 from collections import defaultdict
 from typing import NamedTuple, Sequence
 
@@ -50,8 +51,13 @@ class Pairing(NamedTuple):
         return [self.records[run][i] for i in idents]
 
 
+def _hashable(v):
+    """A swept value as an identity part: a list or object value as its JSON text."""
+    return json.dumps(v, sort_keys=True) if isinstance(v, (list, dict)) else v
+
+
 def identity(record: EpisodeResult, keys: Sequence[str]) -> tuple:
-    return (record.scene, int(record.seed), tuple((k, record.sweep.get(k)) for k in keys))
+    return (record.scene, int(record.seed), tuple((k, _hashable(record.sweep.get(k))) for k in keys))
 
 
 def shared_swept_keys(runs: Sequence[Run]) -> tuple[str, ...]:

@@ -5,7 +5,8 @@ A check is ``check(value, path) -> value``: it returns the value as Python holds
 ``3.0`` for an int field becomes ``3``; numpy scalars become Python ones) or raises. `bool` is a
 real JSON bool (``"false"`` and ``0`` are not), an int a finite integral number in its range
 (``0.9`` and ``1e400`` are not), a number a finite one (``null`` stands for a non-finite one, as
-:func:`~sim2d3d.results.jsonsafe.json_safe` writes it). Free-form JSON (:func:`json_value`) is
+:func:`~sim2d3d.results.jsonsafe.json_safe` writes it) except where the schema allows a measurement
+that could not be made (:func:`real`: NaN stays NaN, and is written as null again). Free-form JSON (:func:`json_value`) is
 walked without recursion, so a deeply nested line is an error, not a RecursionError.
 """
 
@@ -104,6 +105,14 @@ def number(value: Any, path: str) -> float | int:
     x = _number(value)
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         fail(path, "a finite number", value)
+    return x
+
+
+def real(value: Any, path: str) -> float | int:
+    """A number, non-finite allowed (a measurement that could not be made: NaN; written as null)."""
+    x = _number(value)
+    if x is None:
+        fail(path, "a number", value)
     return x
 
 

@@ -3,7 +3,10 @@
 another (``"success": "false"`` is not a success, ``"seed": 0.9`` not seed 0).
 
 The types are what `EpisodeResult.to_dict` writes: strict JSON, ``null`` where a number was not
-finite. Free-form sections (config, outcome, attributes, ...) may hold any JSON, finite numbers only.
+finite; a measurement (metrics, timings, tracking errors, `measure`, box and trace coordinates) may
+also be NaN / inf as a record in memory holds it (to_dict writes it as null, flagged). Everything
+else must be finite: progress, counts, seeds; free-form sections (config, outcome, attributes, ...)
+may hold any JSON with finite numbers.
 Fields a schema does not know (`extra`) are free-form too.
 """
 
@@ -11,14 +14,14 @@ from __future__ import annotations
 
 from sim2d3d.results.failure import FAILURES
 from sim2d3d.results.fields import (FieldError, boolean, dict_of, fields, integer, json_object, json_value, list_of,
-                                    nullable, number, one_of, record, text)
+                                    nullable, number, one_of, real, record, text)
 
 SEED = integer(0, 2 ** 63, "a non-negative integer (below 2**63)")  # what an int64 column (episodes.parquet) holds
 COUNT = integer(0, 2 ** 63, "a non-negative integer (below 2**63)")
 INDEX = integer(1, 2 ** 31, "an integer >= 1 (below 2**31)")
 
 strings = list_of(text, what="a list of strings")
-maybe_number = nullable(number)
+maybe_number = nullable(real)  # a measurement: null or NaN where it could not be made (to_dict writes null)
 numbers = dict_of(maybe_number)  # metrics, timings: name -> number (null: not computable / not finite)
 
 PARSE = record({"failure": text, "failures": strings, "convention": text})
