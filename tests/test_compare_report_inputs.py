@@ -8,7 +8,6 @@ import re
 
 import cv2
 import numpy as np
-import pytest
 
 from sim2d3d.compare.__main__ import main as compare_main
 from sim2d3d.compare.write import run_compare

@@ -6,8 +6,8 @@ A check is ``check(value, path) -> value``: it returns the value as Python holds
 real JSON bool (``"false"`` and ``0`` are not), an int a finite integral number in its range
 (``0.9`` and ``1e400`` are not), a number a finite one (``null`` stands for a non-finite one, as
 :func:`~sim2d3d.results.jsonsafe.json_safe` writes it) except where the schema allows a measurement
-that could not be made (:func:`real`: NaN stays NaN, and is written as null again). Free-form JSON (:func:`json_value`) is
-walked without recursion, so a deeply nested line is an error, not a RecursionError.
+that could not be made (:func:`real`: NaN stays NaN, and is written as null again). Free-form JSON
+(:func:`json_value`) is walked without recursion: a deeply nested line is an error, not a crash.
 """
 
 from __future__ import annotations
@@ -37,8 +37,8 @@ def got(value: Any) -> str:
     if isinstance(value, (bool, np.bool_)):
         return "bool"
     if isinstance(value, (int, np.integer)):
-        digits = str(int(value))
-        return f"int {digits}" if len(digits) <= 24 else f"int of {len(digits)} digits"
+        bits = int(value).bit_length()
+        return f"int {int(value)}" if bits <= 64 else f"int of {bits} bits"
     if isinstance(value, (float, np.floating)):
         return f"float {float(value)!r}"
     return type(value).__name__
