@@ -8,6 +8,7 @@ import re
 
 import cv2
 import numpy as np
+import pytest
 
 from sim2d3d.compare.__main__ import main as compare_main
 from sim2d3d.compare.write import run_compare
@@ -188,3 +189,17 @@ def test_report_out_errors_are_one_line(tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and want in err[0]
     assert (tmp_path / "file").read_text() == "x"
+
+
+def test_a_failed_write_leaves_neither_a_file_nor_a_temporary_one(tmp_path, monkeypatch):
+    from sim2d3d.report import files
+
+    def refuse(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(files.os, "replace", refuse)
+    with pytest.raises(OSError):
+        files.write_text(tmp_path / "a.md", "x\ud83d")
+    with pytest.raises(OSError):
+        files.copy_file(__file__, tmp_path / "b")
+    assert list(tmp_path.iterdir()) == []

@@ -50,7 +50,10 @@ def md_cells(line: str) -> list[str]:
 
 
 def _folder(written: str, places: list[Path]) -> Path | None:
-    p = Path(written).expanduser()
+    try:
+        p = Path(written).expanduser()
+    except RuntimeError:  # ~user of no known user
+        p = Path(written)
     candidates = [p] if p.is_absolute() else [base / p for base in places]
     return next((c for c in candidates if c.is_dir()), None)
 

@@ -181,11 +181,11 @@ class EpisodeStore:
         if not record.key:
             raise ValueError(f"record of {record.episode_id} has no sweep key")
         data = record.to_dict()  # strict JSON: NaN / inf already null (and flagged)
+        stored = EpisodeResult.from_dict(data)  # checked before it is written: the file holds only records
         line = json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
         self._f.write(line.encode())
         self._f.flush()
         os.fsync(self._f.fileno())
-        stored = EpisodeResult.from_dict(data)
         self._superseded += stored.key in self.records
         self.records[stored.key] = stored
         return stored
