@@ -118,14 +118,14 @@ def test_lone_surrogates_in_answers_and_names_are_written(tmp_path):
     a = _run(tmp_path / "a\udcff", [_rec("s\ud83d", k, True, answers=(cut,), instruction="\udc00") for k in range(3)])
     b = _run(tmp_path / "b", [_rec("s\ud83d", k, False, answers=(cut,)) for k in range(3)])
     page = write_report(a)
-    text = page.read_text(encoding="utf-8")
-    assert "<answer>\ufffd" in text.replace("\\u003c", "<").replace("\\u003e", ">")
+    page.read_text(encoding="utf-8")  # valid UTF-8
+    assert _blob(page)["episodes"][0]["answers"] == [cut]  # the data keeps the text exactly
     assert not [p for p in page.parent.rglob("*") if "tmp" in p.name]  # no temporary file left
     w = run_compare([str(a), str(b)], str(tmp_path / "cmp"), n_boot=20, plots=True)
     assert "s\ufffd" in w.files["compare_md"].read_text(encoding="utf-8")
     assert json.loads(w.files["compare_runs"].read_text())["runs"][0]["name"] == "a\udcff"  # kept exactly
     cmp_page = write_report(tmp_path / "cmp")
-    assert _blob(cmp_page)["runs"] == ["a\ufffd", "b"]
+    assert _blob(cmp_page)["runs"] == ["a\udcff", "b"]
 
 
 def test_nan_in_subgoals_is_a_skipped_line_and_the_report_is_written(tmp_path, capsys):

@@ -151,7 +151,7 @@ def markdown(runs: Sequence[Run], cmp: Comparison, flags: Sequence[Flag], retest
     sections = [runs_section(runs, cmp, folders), flags_section(flags), verdicts_section(cmp), success_section(cmp),
                 pairs_section(cmp), metrics_section(cmp), ranks_section(cmp), retest_section(retest),
                 left_out_section(cmp), [f"![{p}]({p})" for p in plots]]
-    lines = ["# Comparison: " + " vs ".join(cmp.pairing.runs), ""]
+    lines = ["# Comparison: " + " ".join(" vs ".join(cmp.pairing.runs).splitlines()), ""]
     for s in sections:
         if s:
             lines += s + [""]

@@ -17,6 +17,7 @@ from sim2d3d.results import json_safe
 
 PER_PAGE = 50
 SLOT = re.compile(r"\{\{(\w+)\}\}")
+SURROGATE = re.compile("[\ud800-\udfff]")
 NOTE_SECTIONS = ("Flags", "Verdicts")
 
 
@@ -27,8 +28,10 @@ def asset(name: str) -> str:
 
 def json_blob(obj) -> str:
     """JSON safe inside <script type="application/json">: no `<`, `>`, `&` survive (they are \\u escapes);
-    a non-finite number is null (strict JSON, as in the records)."""
+    a non-finite number is null (strict JSON, as in the records); a lone surrogate is a ``\\udXXX`` escape,
+    so the page's data holds every string exactly and the file is still UTF-8."""
     text = json.dumps(json_safe(obj), ensure_ascii=False, allow_nan=False)
+    text = SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", text)
     return text.replace("&", "\\u0026").replace("<", "\\u003c").replace(">", "\\u003e")
 
 
