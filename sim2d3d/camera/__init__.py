@@ -21,6 +21,7 @@ from sim2d3d.camera.mujoco_camera import (
     look_at_quat,
     quat_from_mat,
 )
+from sim2d3d.camera.views import CAMERA_VIEWS, CAMERAS, CameraView, camera_view
 from sim2d3d.camera.pinhole import (
     fovy_from_intrinsics,
     intersect_plane_z,
@@ -33,6 +34,10 @@ from sim2d3d.camera.pinhole import (
 )
 
 __all__ = [
+    "CAMERA_VIEWS",
+    "CAMERAS",
+    "CameraView",
+    "camera_view",
     "R_MJCAM_CVCAM",
     "CameraRef",
     "FreeCamera",

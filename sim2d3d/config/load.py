@@ -23,7 +23,9 @@ from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overri
 from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS, TASK_SECTION,
                                      ConfigError, PolicyConfig, RunConfig, policy_section)
 from sim2d3d.prompts.presets import PRESETS
+from sim2d3d.camera.views import CAMERAS
 from sim2d3d.robot.loader import ROBOT_KINDS, robot_xml_path
+from sim2d3d.robot.look import ROBOT_LOOKS
 
 
 _SEXAGESIMAL = re.compile(r"[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?")
@@ -190,6 +192,8 @@ VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
     ("policy.noise_px", non_negative, "a finite number >= 0 [px]"),
     ("policy.preset", one_of(PRESETS), f"one of {', '.join(PRESETS)}"),
     ("robot.kind", one_of(ROBOT_KINDS), f"one of {', '.join(ROBOT_KINDS)}"),
+    ("robot.look", one_of(ROBOT_LOOKS), f"one of {', '.join(ROBOT_LOOKS)}"),
+    ("camera", one_of(("",) + CAMERAS), f"one of {', '.join(CAMERAS)} (or '' for the scene's own)"),
     ("policy.error", one_of(ORACLE_ERRORS), f"one of {', '.join(ORACLE_ERRORS)}"),
     ("policy.error_px", non_negative, "a finite number >= 0 [px]"),
     ("policy.max_answer_chars", int_at_least(1), "an integer >= 1 [characters]"),
@@ -214,6 +218,8 @@ def validate(cfg: Any) -> None:
         raise ConfigError(f"lift.depth: 'model' needs a preset whose trace carries a depth ({with_depth}); "
                           f"policy.preset={preset} answers in 2D")
     robot = cfg.get("robot")
+    if robot is not None and robot.kind != "ours" and robot.get("look", "plain") != "plain":
+        raise ConfigError(f"robot.look: {robot.look!r} is for robot=ours; robot={robot.kind} is drawn with its own meshes")
     if robot is not None and robot.kind == "menagerie" and not robot.path:
         raise ConfigError("robot.path: robot=menagerie needs robot.path=DIR, the folder holding menagerie's "
                           "franka_emika_panda/panda.xml")

@@ -115,6 +115,7 @@ class RobotConfig:
 
     kind: str = "ours"
     path: str | None = None
+    look: str = "plain"  # ROBOT_LOOKS: how `ours` is drawn: "plain" primitives, "shells" smooth link shells
 
 
 MIN_IMAGE_PX = 64
@@ -167,6 +168,7 @@ class RunConfig:
     task: Any = None  # the scene.<field>=value overrides, typed by load_config (None: the scene's defaults)
     policy: PolicyConfig = field(default_factory=OracleConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
+    camera: str = ""  # CAMERAS: the named view rendered (front, near, side); "" = the scene's own (front)
     render: RenderConfig = field(default_factory=RenderConfig)
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
     lift: LiftConfig = field(default_factory=LiftConfig)

@@ -70,8 +70,8 @@ RULES = (
     ("start_method", one_of(("spawn", "forkserver")), "spawn or forkserver"),
 )
 RESERVED_RUN_KEYS = {"scene": "scenes=", "seed": "seeds=", "policy": "preset= (a dataset runs no policy)"}
-RUN_SECTIONS = ("render", "robot", "scene")
-"""RunConfig sections the observe stage reads: `render.*`, `robot=` / `robot.*`, `scene.<field>`."""
+RUN_SECTIONS = ("render", "robot", "scene", "camera")
+"""RunConfig sections the observe stage reads: `render.*`, `robot=` / `robot.*`, `scene.<field>`, `camera=`."""
 
 
 class Episode(NamedTuple):
@@ -120,7 +120,7 @@ def _run_item(item: str, key: str) -> str:
         raise ConfigError(f"{key}= is not a dataset key; use {RESERVED_RUN_KEYS[head]}")
     if head not in RUN_SECTIONS or (head == "scene" and "." not in key):
         raise ConfigError(f"{key}: not a dataset key; dataset keys: {', '.join(KEYS)}; and of the run config, what "
-                          "the observe stage reads: render.*, robot=NAME, robot.*, scene.<field> (python -m "
+                          "the observe stage reads: render.*, robot=NAME, robot.*, scene.<field>, camera= (python -m "
                           "sim2d3d.run --help lists them)")
     return item
 

@@ -49,6 +49,13 @@ def make_task_for(cfg):
     return make_task(cfg.scene, task_config(cfg))
 
 
+def build_for(task, cfg, *, models=None):
+    """`task`'s episode of `cfg`'s seed, robot (kind, path, look) and camera (`camera=`; "" = the task's)."""
+    robot = cfg.robot
+    return task.build(int(cfg.seed), robot.kind, robot.path, models=models, robot_look=robot.get("look", "plain"),
+                      camera=cfg.get("camera") or None)
+
+
 def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: bool = False,
             history: Sequence[str | None] | None = None, *, colour: bool = True) -> Prepared:
     """The scene as it is now: renders, camera, the expert's plan from this state (`replan`: from the
@@ -82,7 +89,7 @@ def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, co
     W, H = int(cfg.render.width), int(cfg.render.height)
     task = make_task_for(cfg)
     with timer("build"):
-        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
+        ep = build_for(task, cfg)
         renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows), msaa=msaa)
     try:
         prep = observe(cfg, task, ep, renderer, timer, colour=colour)

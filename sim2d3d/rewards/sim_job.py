@@ -77,7 +77,7 @@ class SceneCache:
     def prepared(self, key, cfg):
         """The observe stage of `cfg` with a fresh task and episode (the run changes those)."""
         from sim2d3d.pipeline import prepare
-        from sim2d3d.pipeline.observe import make_task_for
+        from sim2d3d.pipeline.observe import build_for, make_task_for
 
         pristine = self.items.pop(key, None)
         if pristine is None:
@@ -85,7 +85,7 @@ class SceneCache:
             pristine.renderer.close()  # no pictures are drawn after the prompt's
         else:
             task = make_task_for(cfg)
-            episode = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path, models=self.models)
+            episode = build_for(task, cfg, models=self.models)
             fresh = pristine._replace(task=task, episode=episode)
         self.items[key] = pristine
         while len(self.items) > self.size:

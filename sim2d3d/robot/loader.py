@@ -27,6 +27,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.paths import assets_dir
+from sim2d3d.robot.look import apply_look, check_look
 
 ROBOT_KINDS = ("ours", "menagerie")
 
@@ -134,13 +135,18 @@ def robot_xml_path(kind: str = "ours", path: str | Path | None = None) -> Path:
 
 
 def load_robot(
-    kind: str = "ours", path: str | Path | None = None, *, gravcomp: bool = True
+    kind: str = "ours", path: str | Path | None = None, *, gravcomp: bool = True, look: str = "plain"
 ) -> tuple[mujoco.MjSpec, RobotInfo]:
     """Load robot `kind` as a fresh `MjSpec` plus its (unprefixed) `RobotInfo`.
 
     gravcomp: set ``gravcomp=1`` on every robot body (gravity compensated as a passive force, as the
         real Franka controller does); the published PD gains alone sag by several mm under gravity.
+    look: how `ours` is drawn (`sim2d3d.robot.look.ROBOT_LOOKS`: "plain" primitives or "shells");
+        visual geoms only. Menagerie's robot has its own meshes: only "plain" applies to it.
     """
+    check_look(look)
+    if kind != "ours" and look != "plain":
+        raise ValueError(f"robot look {look!r} is for robot kind 'ours'; {kind!r} is drawn as it comes (plain)")
     xml = robot_xml_path(kind, path)
     spec = mujoco.MjSpec.from_file(str(xml))
     info = _base_info(kind, xml, home_qpos(spec, xml))
@@ -157,6 +163,7 @@ def load_robot(
     if spec.site(info.tcp_site) is None:
         raise ValueError(f"{xml}: no site {info.tcp_site!r}")
     _check_names(spec, info, xml)
+    apply_look(spec, look)
     if gravcomp:
         for body in _subtree(root):
             body.gravcomp = 1.0

@@ -46,14 +46,14 @@ def _target_pixel(record, width: int, height: int) -> tuple[float, float]:
 
 
 @lru_cache(maxsize=256)
-def _camera(scene: str, seed: int, task_items: tuple, width: int, height: int, robot: tuple):
+def _camera(scene: str, seed: int, task_items: tuple, width: int, height: int, robot: tuple, camera: str = ""):
     from omegaconf import OmegaConf
 
     from sim2d3d.config.scene import task_config
     from sim2d3d.tasks.registry import make_task
 
     cfg = OmegaConf.create({"scene": scene, "task": dict(task_items)})
-    ep = make_task(scene, task_config(cfg)).build(seed, robot[0], robot[1])
+    ep = make_task(scene, task_config(cfg)).build(seed, robot[0], robot[1], camera=camera or None)
     return camera_intrinsics(ep.model, ep.camera, width, height), camera_pose(ep.model, ep.data, ep.camera)
 
 
@@ -69,7 +69,8 @@ def record_mm_per_px(record) -> float:
     render, robot = cfg.get("render") or {}, cfg.get("robot") or {}
     W, H = int(render.get("width", 640)), int(render.get("height", 480))
     task_items = tuple(sorted((k, _frozen(v)) for k, v in (cfg.get("task") or {}).items()))
-    K, T = _camera(record.scene, int(record.seed), task_items, W, H, (robot.get("kind", "ours"), robot.get("path")))
+    K, T = _camera(record.scene, int(record.seed), task_items, W, H, (robot.get("kind", "ours"), robot.get("path")),
+                   str(cfg.get("camera") or ""))
     return mm_per_px_at(K, T, _target_pixel(record, W, H), TABLE_TOP_Z)
 
 

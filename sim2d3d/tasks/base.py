@@ -15,14 +15,12 @@ from typing import Any, ClassVar, Mapping, NamedTuple, Sequence
 import mujoco
 import numpy as np
 
+from sim2d3d.camera.views import CAMERAS  # noqa: F401  (the named views; a task renders one)
 from sim2d3d.execute.plan import Plan
 from sim2d3d.tasks.subgoals import Subgoal, advance, as_flags, check_subgoals, subgoal_progress
 
 TABLE_TOP_Z = 0.0
 """Height of the table surface in the world frame [m]; every scene shares it."""
-
-CAMERAS = ("front",)
-"""The cameras every scene has (the fixed views of assets/tabletop/tabletop.xml); a task renders one."""
 
 
 @dataclass(frozen=True)
@@ -162,6 +160,8 @@ class Task(abc.ABC):
     min_rounds: ClassVar[int] = 1
     """How many rounds (answer -> motion) the task needs at least: one trace per step (`rounds=`)."""
     _models: tuple | None = None  # (ModelCache, key) while `build` runs with one (see `compose`)
+    _look: str = "plain"  # while `build` runs: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`)
+    _view: str | None = None  # while `build` runs: the camera asked for (None: the task's `camera`)
 
     def __init_subclass__(cls, *, name: str | None = None, skill: str | None = None,
                           config: type[TaskConfig] | None = None, state: type[TaskState] | None = None,
@@ -184,38 +184,53 @@ class Task(abc.ABC):
         self.config = config
 
     def compose(self, spec: mujoco.MjSpec, rng: np.random.Generator, robot_kind: str, robot_path: str | None):
-        """Light jitter (and camera jitter when the config asks for it), then the robot.
+        """Light jitter, the camera viewed from (jittered when the config asks for it), then the robot.
 
         Returns (model, data, RobotInfo) at the home pose.
         """
-        from sim2d3d.tasks.scene import compose_with_robot, jitter_camera, jitter_lights
+        from sim2d3d.tasks.scene import add_view, compose_with_robot, jitter_camera, jitter_lights
 
         jitter_lights(spec, rng)
+        view = self.view_name
+        add_view(spec, view)
         if self.config.camera_jitter:
-            jitter_camera(spec, self.camera, rng)
+            jitter_camera(spec, view, rng)
+        look = self._look
         if self._models is not None:  # the same build as before: copies of what it composed
             cache, key = self._models
-            return cache.compose(key, lambda: compose_with_robot(spec, robot_kind, robot_path))
-        return compose_with_robot(spec, robot_kind, robot_path)
+            return cache.compose(key, lambda: compose_with_robot(spec, robot_kind, robot_path, look))
+        return compose_with_robot(spec, robot_kind, robot_path, look)
+
+    @property
+    def view_name(self) -> str:
+        """The camera this build renders: the one asked for, else the task's declared `camera`."""
+        return self._view or self.camera
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None, *,
-              models=None) -> Episode:
+              models=None, robot_look: str = "plain", camera: str | None = None) -> Episode:
         """Compile a seeded instance with the robot at home: `make_episode` with this seed's draws.
 
         models: a `sim2d3d.tasks.compiled.ModelCache`; a build of this task, seed and robot met before
-        copies the model it compiled instead of compiling again (the same episode, bitwise)."""
+        copies the model it compiled instead of compiling again (the same episode, bitwise).
+        robot_look: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`; visual geoms only).
+        camera: the named view to render (`sim2d3d.camera.CAMERAS`); None or "" is the task's `camera`."""
+        from sim2d3d.camera.views import camera_view
+        from sim2d3d.robot.look import check_look
+
+        self._look, self._view = check_look(robot_look), camera_view(camera).name if camera else None
         if models is not None:
-            self._models = (models, (self.name, repr(self.config), int(seed), robot_kind, robot_path))
+            self._models = (models, (self.name, repr(self.config), int(seed), robot_kind, robot_path,
+                                     self._look, self.view_name))
         try:
             return self.make_episode(Draw(rng_for(self.name, seed)), seed, robot_kind, robot_path)
         finally:
-            self._models = None
+            self._models, self._look, self._view = None, "plain", None
 
     def episode(self, seed: int, model: mujoco.MjModel, data: mujoco.MjData, robot, *, instruction: str,
                 affordance_geom_ids: tuple[int, ...], state: TaskState, attributes: dict | None = None) -> Episode:
         """An `Episode` of this task (its name and camera filled in) from what `make_episode` made."""
         return Episode(task_name=self.name, seed=seed, instruction=instruction, model=model, data=data, robot=robot,
-                       camera=self.camera, affordance_geom_ids=affordance_geom_ids, state=state,
+                       camera=self.view_name, affordance_geom_ids=affordance_geom_ids, state=state,
                        attributes={} if attributes is None else attributes)
 
     @abc.abstractmethod

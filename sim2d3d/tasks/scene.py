@@ -6,14 +6,16 @@ import mujoco
 import numpy as np
 
 from sim2d3d import robot as robot_lib
+from sim2d3d.camera.mujoco_camera import look_at_quat
+from sim2d3d.camera.views import camera_view
 
 ROBOT_BASE_POS = (0.0, 0.0, 0.0)
 """Where the robot base sits on the table [m] (world frame)."""
 
 
-def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None):
-    """Attaches the robot, compiles, and returns (model, data, RobotInfo) at the home pose."""
-    robot_spec, info = robot_lib.load_robot(kind, path)
+def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, look: str = "plain"):
+    """Attaches the robot (drawn with `look`), compiles, and returns (model, data, RobotInfo) at the home pose."""
+    robot_spec, info = robot_lib.load_robot(kind, path, look=look)
     info = robot_lib.attach_robot(spec, robot_spec, info, pos=ROBOT_BASE_POS)
     model = spec.compile()
     data = mujoco.MjData(model)
@@ -33,3 +35,13 @@ def jitter_camera(spec: mujoco.MjSpec, name: str, rng: np.random.Generator, pos_
     """Moves the named camera by up to `pos_m` per axis (a small viewpoint change)."""
     cam = spec.camera(name)
     cam.pos = np.asarray(cam.pos) + rng.uniform(-pos_m, pos_m, 3)
+
+
+def add_view(spec: mujoco.MjSpec, name: str) -> None:
+    """Adds the named camera of `sim2d3d.camera.views` to the scene's worldbody, unless the scene already
+    has a camera of that name (the tabletop's authored `front`). An unknown name: ValueError naming the valid ones."""
+    view = camera_view(name)
+    if spec.camera(name) is not None:
+        return
+    spec.worldbody.add_camera(name=name, pos=list(view.pos), quat=list(look_at_quat(view.pos, view.lookat)),
+                              fovy=view.fovy, mode=mujoco.mjtCamLight.mjCAMLIGHT_FIXED)

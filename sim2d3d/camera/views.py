@@ -1,0 +1,55 @@
+"""The named viewpoints a scene can be seen from (`camera=NAME`): one place, as data.
+
+Each view is a world-frame camera position, the point it looks at (world z up, no roll) and its
+vertical field of view. `front` is the tabletop's authored camera (assets/tabletop/tabletop.xml keeps
+it as written, so existing renders stay bit for bit; tests/test_camera_views.py checks the two agree);
+the others are added to a scene's spec by `sim2d3d.tasks.scene.add_view` when asked for.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from sim2d3d.camera.mujoco_camera import look_at
+
+
+class CameraView(NamedTuple):
+    """A fixed world camera: at `pos`, looking at `lookat` [m], vertical field of view `fovy` [deg]."""
+
+    name: str
+    pos: tuple[float, float, float]
+    lookat: tuple[float, float, float]
+    fovy: float
+    about: str
+
+    def xyaxes(self) -> np.ndarray:
+        """MJCF `xyaxes` (6,) of the view (camera x right, y up)."""
+        return look_at(self.pos, self.lookat)
+
+    def distance(self) -> float:
+        """How far the camera is from its look-at point [m]."""
+        return float(np.linalg.norm(np.subtract(self.lookat, self.pos)))
+
+
+CAMERA_VIEWS: dict[str, CameraView] = {v.name: v for v in (
+    CameraView("front", (1.45, 0.45, 1.0), (0.3282, -0.0089, 0.2045), 52.0,
+               "oblique third-person view across the table, facing the robot (the default)"),
+    CameraView("near", (1.08, 0.26, 0.62), (0.42, 0.0, 0.04), 52.0,
+               "closer third-person view, ~0.9 m from the objects, as in common robot datasets"),
+    CameraView("side", (0.42, -1.0, 0.68), (0.42, 0.0, 0.05), 52.0,
+               "side view across the table, the robot to the left"),
+)}
+"""Every named camera; `camera=NAME` picks one (the scene's own, `front`, when not given)."""
+
+CAMERAS = tuple(CAMERA_VIEWS)
+"""The valid camera names."""
+
+
+def camera_view(name: str) -> CameraView:
+    """The view called `name`, or a ValueError naming the valid ones."""
+    try:
+        return CAMERA_VIEWS[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"camera {name!r} not one of {', '.join(CAMERAS)}") from None

@@ -1,0 +1,173 @@
+"""How the project's own Panda is drawn: `plain` (the primitive visual geoms of assets/panda/panda.xml)
+or `shells` (smooth link shells made by `sim2d3d.robot.shells`: off-white, slightly glossy links, dark
+grey joint rings and caps, a hand with two fingers and their pads).
+
+Only visual geoms change (group 2, no contact, no mass): `apply_look` removes the MJCF's visual geoms
+and adds one mesh geom per link and material. Collision geoms, masses, inertias, joints, actuators and
+sites stay exactly as the MJCF has them, so the physics and every episode's outcome are the same.
+Each part is data: (material, generator, its arguments, where) in the link's own frame (the frames and
+joint axes of shared/reference/panda_kinematics.md).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import mujoco
+import numpy as np
+
+from sim2d3d.robot.shells import Mesh, frame_z, lathe, merged, placed, rounded_box, rounded_profile, tube
+
+ROBOT_LOOKS = ("plain", "shells")
+"""The valid `robot.look=` values (the `ours` robot only)."""
+
+VISUAL_GROUP = 2
+
+MATERIALS = {  # name: (rgba, specular, shininess)
+    "shell_white": ((0.92, 0.92, 0.9, 1.0), 0.55, 0.6),  # the arm's off-white, slightly glossy
+    "shell_dark": ((0.2, 0.2, 0.21, 1.0), 0.3, 0.35),  # joint rings, caps, flange, hand's dark parts
+    "shell_black": ((0.07, 0.07, 0.075, 1.0), 0.1, 0.15),  # finger pads (rubber)
+}
+
+W, D, B = "shell_white", "shell_dark", "shell_black"
+X, Y, Z = (1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0)
+NY, NZ = (0, -1.0, 0), (0, 0, -1.0)
+
+
+def drum(center, axis, radius, z0, z1, fillet0=0.0, fillet1=0.0, segments=48) -> Mesh:
+    """A closed cylinder about `axis` through `center`, from z0 to z1 along it, rims rounded."""
+    return placed(lathe(rounded_profile(radius, z0, z1, fillet0, fillet1), segments), center, frame_z(axis))
+
+
+def profile(center, axis, rz, segments=48) -> Mesh:
+    """A lathe of an explicit (r, z) profile about `axis` through `center`."""
+    return placed(lathe(rz, segments), center, frame_z(axis))
+
+
+def cap(center, axis, at, radius, depth=0.006) -> list:
+    """A joint cap at distance `at` along `axis`: a dark disc and a white inner disc standing out of it."""
+    return [(D, drum(center, axis, radius, at - 0.002, at + depth, 0.0, 0.002)),
+            (W, drum(center, axis, 0.62 * radius, at, at + depth + 0.0015, 0.0, 0.0015))]
+
+
+def seam(center, axis, at, radius) -> tuple:
+    """A thin dark ring where two links turn against each other (a joint's gap)."""
+    return (D, drum(center, axis, radius, at - 0.004, at + 0.004, 0.001, 0.001))
+
+
+def _link0():
+    base = [(0, 0.0), (0.092, 0.0), (0.092, 0.012), (0.088, 0.03), (0.079, 0.07), (0.07, 0.11), (0.066, 0.13),
+            (0.05, 0.1395), (0.0, 0.14)]
+    return [(W, profile((0, 0, 0), Z, base)),
+            (W, placed(rounded_box((0.062, 0.072, 0.052), 0.3), (-0.095, 0, 0.052))),
+            (D, drum((0, 0, 0), Z, 0.094, 0.0, 0.005)),
+            (D, placed(rounded_box((0.004, 0.045, 0.028), 0.3), (-0.156, 0, 0.055))),
+            seam((0, 0, 0), Z, 0.142, 0.062)]
+
+
+def _link1():
+    column = [(0, -0.19), (0.062, -0.19), (0.064, -0.186), (0.063, -0.12), (0.06, -0.06), (0.05, 0.0), (0, 0.01)]
+    return [(W, profile((0, 0, 0), Z, column)),
+            (W, drum((0, 0, 0), NY, 0.061, 0.0, 0.108, 0.0, 0.03)),
+            seam((0, 0, 0), NY, 0.09, 0.0505)]
+
+
+def _link2():
+    return [(W, drum((0, 0, 0), Z, 0.061, 0.0, 0.108, 0.0, 0.03)),
+            seam((0, 0, 0), Z, 0.09, 0.0505),
+            (W, tube([(0, 0, 0.0), (0, -0.05, 0.0), (0, -0.192, 0)], [0.06, 0.058, 0.057])),
+            (W, drum((0, 0, 0), NY, 0.057, 0.1, 0.192))]
+
+
+def _link3():
+    return [seam((0, 0, 0), Z, -0.117, 0.0575),
+            (W, drum((0, 0, 0), Z, 0.057, -0.113, -0.05)),
+            (W, tube([(0, 0, -0.07), (0, 0, -0.03), (0.04, 0, 0.0), (0.0825, 0, 0.0)], [0.057, 0.057, 0.056, 0.055])),
+            (W, drum((0.0825, 0, 0), Y, 0.055, 0.0, 0.1, 0.0, 0.012)),
+            *cap((0.0825, 0, 0), Y, 0.1, 0.047)]
+
+
+def _link4():
+    return [(W, drum((0, 0, 0), Z, 0.055, 0.0, 0.1, 0.0, 0.012)),
+            *cap((0, 0, 0), Z, 0.1, 0.047),
+            (W, tube([(0, 0, 0), (-0.045, 0.04, 0), (-0.0825, 0.085, 0)], [0.054, 0.053, 0.052])),
+            (W, drum((-0.0825, 0, 0), Y, 0.052, 0.07, 0.121))]
+
+
+def _link5():
+    return [seam((0, 0, 0), Z, -0.259, 0.0525),
+            (W, drum((0, 0, 0), Z, 0.05, -0.255, -0.11)),
+            (W, tube([(0, 0, -0.14), (0, 0.0, -0.08), (0, 0.03, -0.03), (0, 0.06, 0)], [0.05, 0.05, 0.05, 0.05])),
+            (W, drum((0, 0, 0), Y, 0.05, 0.02, 0.11, 0.0, 0.01)),
+            *cap((0, 0, 0), Y, 0.11, 0.043)]
+
+
+def _link6():
+    return [(W, drum((0, 0, 0), Z, 0.05, -0.044, 0.045, 0.0, 0.01)),
+            *cap((0, 0, 0), Z, 0.045, 0.043),
+            (W, tube([(0, 0.015, 0), (0.088, 0.015, 0)], 0.052)),
+            (W, drum((0.088, 0, 0), NY, 0.045, 0.0, 0.05))]
+
+
+def _link7():
+    return [(D, drum((0, 0, 0), Z, 0.045, 0.05, 0.088, 0.0, 0.004)),
+            (D, placed(rounded_box((0.022, 0.022, 0.02), 0.35), (0.042, 0.042, 0.075))),
+            (W, drum((0, 0, 0), Z, 0.036, 0.086, 0.107, 0.0, 0.002))]
+
+
+def _hand():
+    return [(W, placed(rounded_box((0.031, 0.104, 0.026), 0.3), (0, 0, 0.029))),
+            (D, drum((0, 0, 0), Z, 0.034, -0.004, 0.004)),
+            (D, placed(rounded_box((0.026, 0.09, 0.0045), 0.3), (0, 0, 0.0545)))]
+
+
+def _finger():
+    return [(D, placed(rounded_box((0.0105, 0.0078, 0.0135), 0.35), (0, 0.0168, 0.0135))),
+            (D, placed(rounded_box((0.0095, 0.0058, 0.0145), 0.4), (0, 0.0148, 0.04))),
+            (B, placed(rounded_box((0.0085, 0.0042, 0.0086), 0.35), (0, 0.0057, 0.0445)))]
+
+
+PARTS = {"link0": _link0, "link1": _link1, "link2": _link2, "link3": _link3, "link4": _link4, "link5": _link5,
+         "link6": _link6, "link7": _link7, "hand": _hand, "left_finger": _finger, "right_finger": _finger}
+"""Each body's shell parts [(material, Mesh)], in the body's frame."""
+
+
+@lru_cache(maxsize=1)
+def shell_meshes() -> tuple[tuple[str, str, Mesh], ...]:
+    """(body, material, mesh) of every shell, one mesh per body and material (built once per process)."""
+    out = []
+    for body, make in PARTS.items():
+        parts = make()
+        for mat in MATERIALS:
+            meshes = [m for mt, m in parts if mt == mat]
+            if meshes:
+                m = merged(meshes)
+                for a in m:
+                    a.setflags(write=False)
+                out.append((body, mat, m))
+    return tuple(out)
+
+
+def check_look(look: str) -> str:
+    """`look` if it is one of ROBOT_LOOKS, else a ValueError naming them."""
+    if look not in ROBOT_LOOKS:
+        raise ValueError(f"robot look {look!r} not one of {', '.join(ROBOT_LOOKS)}")
+    return look
+
+
+def apply_look(spec: mujoco.MjSpec, look: str) -> None:
+    """Draws the robot in `spec` (the unattached `ours` Panda) with `look`; `plain` leaves it as it is."""
+    if check_look(look) == "plain":
+        return
+    for geom in [g for g in spec.geoms if g.group == VISUAL_GROUP and g.contype == 0 and g.conaffinity == 0]:
+        spec.delete(geom)
+    for name, (rgba, specular, shininess) in MATERIALS.items():
+        spec.add_material(name=name, rgba=list(rgba), specular=specular, shininess=shininess)
+    for body, mat, mesh in shell_meshes():
+        mname = f"shell_{body}_{mat.removeprefix('shell_')}"
+        spec.add_mesh(name=mname, uservert=mesh.vertices.ravel().tolist(), userface=mesh.faces.ravel().tolist())
+        b = spec.body(body)
+        if b is None:
+            raise ValueError(f"robot has no body {body!r} for its shell")
+        b.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mname, material=mat, group=VISUAL_GROUP,
+                   contype=0, conaffinity=0, density=0.0)
