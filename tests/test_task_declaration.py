@@ -66,7 +66,7 @@ def test_unknown_skill_names_the_registered_ones():
 
 
 def test_unknown_camera_names_the_scene_cameras():
-    with pytest.raises(ValueError, match=r"camera 'top' not one of \('front',\)"):
+    with pytest.raises(ValueError, match=r"camera 'top' not one of \('front', 'near', 'side'\)"):
         _declare(name="x", skill="push", camera="top", config=_Config, state=_State)
 
 
@@ -113,6 +113,7 @@ def test_a_class_without_a_name_is_a_base_not_a_task():
         Base()
 
 
-def test_cameras_are_those_of_the_shared_tabletop():
+def test_the_tabletop_cameras_are_named_views():
+    """The tabletop's authored cameras are among the named views (the others are added when asked for)."""
     root = ET.parse(assets_dir() / "tabletop" / "tabletop.xml").getroot()
-    assert set(CAMERAS) == {c.get("name") for c in root.iter("camera")}
+    assert {c.get("name") for c in root.iter("camera")} <= set(CAMERAS)

@@ -38,8 +38,8 @@ CAMERA_VIEWS: dict[str, CameraView] = {v.name: v for v in (
                "oblique third-person view across the table, facing the robot (the default)"),
     CameraView("near", (1.08, 0.26, 0.62), (0.42, 0.0, 0.04), 52.0,
                "closer third-person view, ~0.9 m from the objects, as in common robot datasets"),
-    CameraView("side", (0.42, -1.0, 0.68), (0.42, 0.0, 0.05), 52.0,
-               "side view across the table, the robot to the left"),
+    CameraView("side", (0.55, 1.0, 0.7), (0.42, 0.0, 0.05), 52.0,
+               "side view from the robot's left (+y, where the cabinets face), the robot to the right"),
 )}
 """Every named camera; `camera=NAME` picks one (the scene's own, `front`, when not given)."""
 

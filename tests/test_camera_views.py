@@ -1,0 +1,89 @@
+"""Named cameras (`camera=NAME`): declared once as data, rendered as the camera model says, scenes in view."""
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+from sim2d3d.camera import CAMERA_VIEWS, CAMERAS, camera_intrinsics, camera_pose, project, unproject
+from sim2d3d.config import ConfigError, load_config
+from sim2d3d.paths import assets_dir
+from sim2d3d.pipeline import run_episode
+from sim2d3d.render import SceneRenderer
+from sim2d3d.tasks.registry import make_task, scene_names
+
+W, H = 640, 480
+
+
+def test_front_is_the_tabletop_camera_as_authored():
+    cam = next(c for c in ET.parse(assets_dir() / "tabletop" / "tabletop.xml").getroot().iter("camera")
+               if c.get("name") == "front")
+    view = CAMERA_VIEWS["front"]
+    assert np.allclose([float(x) for x in cam.get("pos").split()], view.pos)
+    assert float(cam.get("fovy")) == view.fovy
+    xy = np.array([float(x) for x in cam.get("xyaxes").split()]).reshape(2, 3)
+    assert np.allclose(xy, view.xyaxes().reshape(2, 3), atol=2e-4)  # same axes, to the xml's 4 decimals
+    assert {"front", "near", "side"} <= set(CAMERAS) and 0.8 <= CAMERA_VIEWS["near"].distance() <= 1.0
+
+
+@pytest.mark.parametrize("camera", CAMERAS)
+def test_the_camera_model_matches_what_mujoco_renders(camera):
+    """Table pixels lifted with the camera model lie on the table plane (z = 0), and project back."""
+    ep = make_task("put_in_bowl").build(1, camera=camera)
+    table = ep.model.geom("table_top").id
+    with SceneRenderer(ep.model, W, H) as r:
+        depth, seg = r.depth(ep.data, ep.camera), r.segmentation(ep.data, ep.camera)
+    K, T = camera_intrinsics(ep.model, ep.camera, W, H), camera_pose(ep.model, ep.data, ep.camera)
+    rows, cols = np.nonzero(seg == table)
+    pick = np.linspace(0, len(rows) - 1, 200).astype(int)
+    uv = np.stack([cols[pick] + 0.5, rows[pick] + 0.5], 1)
+    points = unproject(uv, depth[rows[pick], cols[pick]], K, T)
+    assert np.all((points[:, 2] > -0.041) & (points[:, 2] < 1e-4))  # on the table's box (top 0, 4 cm thick)
+    assert np.quantile(np.abs(points[:, 2]), 0.9) < 1e-4  # [m], most on its top face (a few on its edge)
+    back, z = project(points, K, T)
+    assert np.abs(back - uv).max() < 1e-6 and np.all(z > 0)
+    # and the other way: a known point on the table projects onto a table pixel at its depth
+    (px,), (d,) = project([[0.45, 0.12, 0.0]], K, T)
+    i, j = int(px[1]), int(px[0])
+    if seg[i, j] == table:
+        assert depth[i, j] == pytest.approx(d, abs=3e-3)
+
+
+@pytest.mark.parametrize("camera", CAMERAS)
+def test_every_scene_shows_its_task_objects_whole(camera):
+    for scene in scene_names():
+        task = make_task(scene)
+        for seed in (0, 5):
+            ep = task.build(seed, camera=camera)
+            assert ep.camera == camera
+            with SceneRenderer(ep.model, W, H) as r:
+                seg = r.segmentation(ep.data, ep.camera)
+            mask = np.isin(seg, task.affordance_for(ep))
+            edge = mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any()
+            assert mask.sum() > 50 and not edge, (scene, seed, int(mask.sum()))
+            K, T = camera_intrinsics(ep.model, ep.camera, W, H), camera_pose(ep.model, ep.data, ep.camera)
+            px, z = project(task.expert(ep).trace_world, K, T)  # where the task moves things: in view too
+            assert np.all(z > 0) and np.all((px >= 0) & (px < [W, H])), (scene, seed)
+
+
+@pytest.mark.parametrize("camera", ["near", "side"])
+def test_an_oracle_episode_succeeds_from_each_camera(camera):
+    for scene in ("put_in_bowl", "open_drawer"):
+        r = run_episode(load_config([f"scene={scene}", "seed=2", f"camera={camera}"])).result
+        assert r.success, (scene, camera, r.failure)
+
+
+def test_the_default_camera_is_the_scene_own():
+    a = run_episode(load_config(["seed=3"])).result.to_dict()
+    b = run_episode(load_config(["seed=3", "camera=front"])).result.to_dict()
+    for r in (a, b):
+        r.pop("timings_s")
+    assert a == b
+
+
+def test_unknown_cameras_are_one_error_naming_the_valid_ones():
+    with pytest.raises(ConfigError) as e:
+        load_config(["camera=top"])
+    assert "camera" in str(e.value) and all(c in str(e.value) for c in CAMERAS) and "\n" not in str(e.value)
+    with pytest.raises(ValueError, match="not one of front, near, side"):
+        make_task("put_in_bowl").build(0, camera="top")
