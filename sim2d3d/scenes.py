@@ -3,6 +3,7 @@
     python -m sim2d3d.scenes                          # name, skill, horizon, distractors, rounds, an instruction
     python -m sim2d3d.scenes sheet=scenes.png seeds=4 # one prompt image per scene, seeds side by side
     python -m sim2d3d.scenes sheet=bare.png scene.n_distractors=0   # scene fields, as in `run`
+    python -m sim2d3d.scenes sheet=near.png camera=near robot.look=shells   # a named camera, the shelled Panda
 """
 
 from __future__ import annotations
@@ -31,8 +32,10 @@ def describe(overrides=()) -> list[dict]:
     return rows
 
 
-def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=()) -> np.ndarray:
-    """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it."""
+def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=(), *,
+                  camera: str | None = None, look: str = "plain") -> np.ndarray:
+    """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it.
+    camera: a named view (None: each scene's own); look: how the robot is drawn (`robot.look`)."""
     import cv2
 
     from sim2d3d.render import SceneRenderer
@@ -44,7 +47,7 @@ def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, ov
         name = task.name
         tiles = []
         for seed in range(seeds):
-            ep = task.build(seed)
+            ep = task.build(seed, robot_look=look, camera=camera)
             with SceneRenderer(ep.model, width=640, height=480) as r:
                 img = r.rgb(ep.data, ep.camera)
             tile = cv2.resize(img, (thumb_w, thumb_h), interpolation=cv2.INTER_AREA)
@@ -71,9 +74,19 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: arguments are key=value, got {argv}\n{__doc__}", file=sys.stderr)
         return 2
     overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
-    unknown = set(args) - {"sheet", "seeds"}
+    unknown = set(args) - {"sheet", "seeds", "camera", "robot.look"}
     if unknown:
-        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds, {SCENE_PREFIX}<field>", file=sys.stderr)
+        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds, camera, robot.look, {SCENE_PREFIX}<field>",
+              file=sys.stderr)
+        return 2
+    from sim2d3d.camera import camera_view
+    from sim2d3d.robot.look import check_look
+
+    try:
+        camera = camera_view(args["camera"]).name if args.get("camera") else None
+        look = check_look(args.get("robot.look", "plain"))
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
     try:
         rows = describe(overrides)
@@ -85,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
               f"distractors={r['n_distractors']}  rounds={r['min_rounds']}  {r['instruction']!r}")
     if "sheet" in args:
-        contact_sheet(args["sheet"], seeds=int(args.get("seeds", 4)), overrides=overrides)
+        contact_sheet(args["sheet"], seeds=int(args.get("seeds", 4)), overrides=overrides, camera=camera, look=look)
         print(f"contact sheet: {args['sheet']}")
     return 0
 

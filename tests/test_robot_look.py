@@ -111,3 +111,14 @@ def test_bad_looks_are_one_clear_error():
     assert "\n" not in str(e.value)
     with pytest.raises(ConfigError, match="robot=ours"):
         load_config(["robot=menagerie", "robot.path=/x", "robot.look=shells"])
+
+
+def test_the_shells_rebuild_bit_for_bit():
+    first = shell_meshes()
+    shell_meshes.cache_clear()
+    again = shell_meshes()
+    assert first is not again and len(first) == len(again)
+    for (b1, m1, a), (b2, m2, b) in zip(first, again):
+        assert (b1, m1) == (b2, m2)
+        assert a.vertices.tobytes() == b.vertices.tobytes() and a.faces.tobytes() == b.faces.tobytes()
+        assert signed_volume(a) > 0

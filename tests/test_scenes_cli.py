@@ -37,3 +37,15 @@ def test_scene_fields_apply_to_every_listed_scene(capsys):
     assert len(out) == len(scene_names()) and all("distractors=0 " in ln and "horizon=9s" in ln for ln in out)
     assert main(["scene.towel_mass=1"]) == 2  # a field of wipe_table only
     assert "scene.towel_mass" in capsys.readouterr().err
+
+
+def test_a_sheet_from_a_named_camera_with_the_shelled_panda(tmp_path, capsys):
+    paths = [tmp_path / "front.png", tmp_path / "near.png"]
+    assert main([f"sheet={paths[0]}", "seeds=1"]) == 0
+    assert main([f"sheet={paths[1]}", "seeds=1", "camera=near", "robot.look=shells"]) == 0
+    a, b = (cv2.imread(str(p)) for p in paths)
+    assert a.shape == b.shape and not (a == b).all()
+    for bad, what in (("camera=top", "not one of front, near, side"), ("robot.look=shiny", "not one of plain, shells")):
+        assert main([bad]) == 2
+        err = capsys.readouterr().err
+        assert what in err and len(err.strip().splitlines()) == 1
