@@ -167,7 +167,9 @@ def apply_look(spec: mujoco.MjSpec, look: str) -> None:
         spec.add_material(name=name, rgba=list(rgba), specular=specular, shininess=shininess)
     for body, mat, mesh in shell_meshes():
         mname = f"shell_{body}_{mat.removeprefix('shell_')}"
-        spec.add_mesh(name=mname, uservert=mesh.vertices.ravel().tolist(), userface=mesh.faces.ravel().tolist())
+        spec.add_mesh(name=mname, uservert=mesh.vertices.ravel().tolist(), userface=mesh.faces.ravel().tolist(),
+                      inertia=mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL)  # massless: the cheapest of MuJoCo's
+        # mesh inertia computations (half the compile time of the default); the body's own <inertial> rules
         b = spec.body(body)
         if b is None:
             raise ValueError(f"robot has no body {body!r} for its shell")

@@ -131,8 +131,8 @@ def tube(points: Sequence[Sequence[float]], radii, segments: int = 32, per_segme
     return _ring_stack(rings, path[0] - t[0] * rad[0], path[-1] + t[-1] * rad[-1])
 
 
-def rounded_box(half_size: Sequence[float], roundness: float = 0.25, segments: int = 32,
-                rings: int = 24) -> Mesh:
+def rounded_box(half_size: Sequence[float], roundness: float = 0.25, segments: int = 28,
+                rings: int = 18) -> Mesh:
     """A box of `half_size` (3,) with rounded edges: a superellipsoid with exponent `roundness`
     (1: ellipsoid, towards 0: sharp box)."""
     a = np.asarray(half_size, dtype=np.float64).reshape(3)
