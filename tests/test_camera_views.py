@@ -87,3 +87,15 @@ def test_unknown_cameras_are_one_error_naming_the_valid_ones():
     assert "camera" in str(e.value) and all(c in str(e.value) for c in CAMERAS) and "\n" not in str(e.value)
     with pytest.raises(ValueError, match="not one of front, near, side"):
         make_task("put_in_bowl").build(0, camera="top")
+
+
+def test_camera_jitter_moves_the_chosen_camera():
+    from sim2d3d.config import task_config
+
+    cfg = task_config(load_config(["scene=put_in_bowl", "scene.camera_jitter=true"]))
+    for camera in ("near", "side"):
+        still = make_task("put_in_bowl").build(4, camera=camera)
+        moved = make_task("put_in_bowl", cfg).build(4, camera=camera)
+        a, b = (camera_pose(e.model, e.data, camera) for e in (still, moved))
+        assert np.allclose(a[:3, :3], b[:3, :3]) and 0 < np.abs(a[:3, 3] - b[:3, 3]).max() <= 0.02
+        assert np.allclose(a[:3, 3], CAMERA_VIEWS[camera].pos)

@@ -8,7 +8,7 @@ through the observe stage a run uses, and the oracle's answer text. Keys:
   preset=NAME (default)    split=train|val|test       format=hf|sharerobot     out=DIR
   workers=N (0: CPUs)      shard_size=N (episodes per parquet shard, 500)      progress=false
   start_method=spawn|forkserver
-  render.width=W render.height=H scene.<field>=V robot.*=V (RunConfig keys shared by every episode)
+  render.width=W render.height=H scene.<field>=V robot.*=V camera=NAME (RunConfig keys shared by every episode)
 
 Seeds: split=train maps index i to scene seed 1000000 + i, val to 2000000 + i, test to 3000000 + i;
 seeds below 1000000 (the tests', the examples', the baseline's) are in no split. Each row records its
