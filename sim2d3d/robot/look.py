@@ -111,9 +111,11 @@ def _link6():
 
 
 def _link7():
-    return [(D, drum((0, 0, 0), Z, 0.045, 0.05, 0.088, 0.0, 0.004)),
+    """The flange: a white joint-7 housing with its seam, the dark pilot block, a dark flange ring."""
+    return [seam((0, 0, 0), Z, 0.054, 0.0455),
+            (W, drum((0, 0, 0), Z, 0.045, 0.058, 0.09, 0.0, 0.006)),
             (D, placed(rounded_box((0.022, 0.022, 0.02), 0.35), (0.042, 0.042, 0.075))),
-            (W, drum((0, 0, 0), Z, 0.036, 0.086, 0.107, 0.0, 0.002))]
+            (D, drum((0, 0, 0), Z, 0.037, 0.088, 0.107, 0.0, 0.002))]
 
 
 def _hand():
