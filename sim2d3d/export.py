@@ -27,13 +27,16 @@ import json
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import cv2
 import numpy as np
 from omegaconf import OmegaConf
 
-from sim2d3d.config import ConfigError, RunConfig, config_help, load_config, schema_for
+from sim2d3d.config import SCENE_PREFIX, ConfigError, RunConfig, config_help, load_config, schema_for
+from sim2d3d.config.load import resolve_rounds
+from sim2d3d.config.paths import in_file, out_dir, out_file
+from sim2d3d.config.selection import parse_scenes, parse_seeds
 from sim2d3d.policies.base import ModelError, Policy, PolicyRequest
 from sim2d3d.prompts import ContentPart, Message, Prompt
 from sim2d3d.results import EpisodeId
@@ -41,10 +44,10 @@ from sim2d3d.results import EpisodeId
 
 @dataclass
 class ExportConfig(RunConfig):
-    """`scene`/`seed` are unused: `scenes` x `seeds` are exported."""
+    """`scene`/`seed` are not keys of an export: `scenes` x `seeds` are exported (read as the sweep reads them)."""
 
-    scenes: list[str] = field(default_factory=lambda: ["wipe_table"])
-    seeds: list[int] = field(default_factory=lambda: [0])
+    scenes: Any = field(default_factory=lambda: ["wipe_table"])  # all, NAME, [a,b] (config.selection)
+    seeds: Any = field(default_factory=lambda: [0])  # N, a:b, a:b:step, [s1,s2]
     out: str = "outputs/export"
     answer: str = ""  # a prompts.jsonl to answer with `policy` (instead of exporting)
     answers_out: str = ""  # default: answers.jsonl beside it
@@ -57,7 +60,8 @@ _PER_EPISODE = ("scene", "seed", "out")
 def episode_config(cfg, scene: str, seed: int):
     """The RunConfig of one episode of an export config (same policy / robot / render / ... settings)."""
     shared = {f.name: cfg[f.name] for f in dataclasses.fields(RunConfig) if f.name not in _PER_EPISODE}
-    return OmegaConf.merge(schema_for(cfg.policy.name), shared, {"scene": scene, "seed": int(seed), "out": "unused"})
+    merged = OmegaConf.merge(schema_for(cfg.policy.name), shared, {"scene": scene, "seed": int(seed), "out": "unused"})
+    return resolve_rounds(merged)  # rounds=auto: this scene's min_rounds
 
 
 def episode_prompts(cfg) -> list[PolicyRequest]:
@@ -118,9 +122,20 @@ def export_prompts(cfg) -> Path:
                 rel = f"images/{scene}_{int(seed)}{later}.png"
                 cv2.imwrite(str(out / rel), cv2.cvtColor(np.ascontiguousarray(reqs[0].prompt.image), cv2.COLOR_RGB2BGR))
                 for r in reqs:
-                    f.write(json.dumps(_record(r, rel), ensure_ascii=False) + "\n")
+                    f.write(json_line(_record(r, rel)))
     tmp.replace(path)
     return path
+
+
+def json_line(obj) -> str:
+    """One JSONL line of `obj`: UTF-8 text as is; a string holding a lone UTF-16 surrogate (a cut `\\ud83d`
+    escape in a model's answer), which UTF-8 cannot encode, is written escaped (the same JSON value)."""
+    text = json.dumps(obj, ensure_ascii=False)
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        text = json.dumps(obj, ensure_ascii=True)
+    return text + "\n"
 
 
 def prompt_from_record(rec: dict, root: Path) -> Prompt:
@@ -138,13 +153,17 @@ def prompt_from_record(rec: dict, root: Path) -> Prompt:
 
 
 def load_prompts(path: str | Path) -> list[tuple[dict, Prompt]]:
-    """(record, Prompt) for every line of an exported prompts.jsonl."""
+    """(record, Prompt) for every line of an exported prompts.jsonl; ValueError `path:line: why` for a line
+    that is not one (another JSONL, a field missing or of the wrong type, its image gone)."""
     path = Path(path)
     out = []
-    for line in path.read_text(encoding="utf-8").splitlines():
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         if line.strip():
-            rec = json.loads(line)
-            out.append((rec, prompt_from_record(rec, path.parent)))
+            try:
+                rec = json.loads(line)
+                out.append((rec, prompt_from_record(rec, path.parent)))
+            except (ValueError, KeyError, TypeError, AttributeError) as e:
+                raise ValueError(f"{path}:{n}: not a line of an exported prompts.jsonl ({type(e).__name__}: {e})") from None
     return out
 
 
@@ -162,23 +181,48 @@ def answer_prompts(prompts_path: str | Path, policy: Policy, out_path: str | Pat
                 rec["answer"], rec["error"] = None, ans.to_dict()
             else:
                 rec["answer"] = ans
-            f.write(json.dumps(rec, ensure_ascii=False) + "\n")
+            f.write(json_line(rec))
     return out_path
 
 
-def _check_episodes(cfg) -> None:
-    """An export of no episode (or of a seed / scene that cannot exist) is a bad command line, not 0 prompts."""
-    from sim2d3d.tasks.registry import scene_names
+NOT_EXPORT_KEYS = {"scene": "scenes", "seed": "seeds"}
+"""RunConfig keys an export takes in their plural form (it exports scenes x seeds)."""
 
+
+def _check_keys(argv: Sequence[str]) -> None:
+    """`scene=` / `seed=` are not export keys (ignoring them once exported the default episode instead)."""
+    for item in argv:
+        key, _, value = item.partition("=")
+        key = key.lstrip("+")
+        if key in NOT_EXPORT_KEYS:
+            plural = NOT_EXPORT_KEYS[key]
+            raise ConfigError(f"{key}: not a key of python -m sim2d3d.export; use {plural}={value} "
+                              f"(an export takes {plural}= as the sweep does)")
+
+
+def parse(argv: Sequence[str]):
+    """The ExportConfig of a command line with `scenes` / `seeds` as lists, checked; nothing is written.
+    A ConfigError says in one line what is wrong."""
+    argv = [a for a in argv if a not in ("-h", "--help")]
+    _check_keys(argv)
+    load = lambda items: load_config(items, schema=ExportConfig, tool="export", auto_rounds=False)  # noqa: E731
+    cfg = load([a for a in argv if not a.lstrip("+").startswith(SCENE_PREFIX)])
     if cfg.answer:
-        return
-    if not cfg.scenes or not cfg.seeds:
-        raise ConfigError(f"{'scenes' if not cfg.scenes else 'seeds'}: expected a non-empty list")
-    unknown = [s for s in cfg.scenes if s not in scene_names()]
-    if unknown:
-        raise ConfigError(f"scenes: unknown scene(s) {unknown}; registered: {scene_names()}")
-    if any(int(s) < 0 for s in cfg.seeds):
-        raise ConfigError(f"seeds: expected non-negative integers, got {list(cfg.seeds)}")
+        return load(argv)
+    scenes, seeds = parse_scenes(cfg.scenes), parse_seeds(cfg.seeds)
+    for scene in scenes:  # the scene.<field> overrides are checked against every exported scene
+        cfg = load(argv + [f"scene={scene}"])
+    cfg.scene, cfg.scenes, cfg.seeds = scenes[0], scenes, seeds
+    return cfg
+
+
+def _check_paths(cfg) -> None:
+    """The files an export reads and writes, checked before any prompt is rendered or answered."""
+    if cfg.answer:
+        src = in_file(cfg.answer, "answer")
+        out_file(cfg.answers_out or src.with_name("answers.jsonl"), "answers_out")
+    else:
+        out_dir(cfg.out)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -188,8 +232,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(config_help(argv, ExportConfig))
         return 0
     try:
-        cfg = load_config(argv, schema=ExportConfig)
-        _check_episodes(cfg)
+        cfg = parse(argv)
+        _check_paths(cfg)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -207,7 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 policy.close()
         else:
             path = export_prompts(cfg)
-    except ValueError as e:
+    except (ValueError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     n = sum(1 for line in open(path, encoding="utf-8") if line.strip())

@@ -7,10 +7,15 @@
 from __future__ import annotations
 
 import sys
-import tempfile
-from pathlib import Path
 
 from sim2d3d.config import ConfigError, check_files, config_help, load_config, to_dict
+from sim2d3d.config.paths import out_dir
+
+
+def parse(argv: list[str]):
+    """The RunConfig of a command line, checked (keys, values, the scene's fields), nothing run or written;
+    a ConfigError says what is wrong in one line. `main` runs what it returns."""
+    return load_config([a for a in argv if a not in ("-h", "--help")])
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -20,9 +25,9 @@ def main(argv: list[str] | None = None) -> int:
             print(__doc__)
             print(config_help(argv))
             return 0
-        cfg = load_config(argv)
+        cfg = parse(argv)
         check_files(cfg)
-        out = _output_dir(cfg.out)
+        out = out_dir(cfg.out)  # made and checked before the episode: a bad folder costs no episode
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -46,18 +51,6 @@ def main(argv: list[str] | None = None) -> int:
     if not cfg.quiet:
         print(summarize(output.result, str(cfg.out)))
     return 0
-
-
-def _output_dir(out: str) -> Path:
-    """`out`, made (and checked writable) before the episode runs, so that a bad folder costs no episode."""
-    path = Path(out).expanduser()
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=path):
-            pass
-    except OSError as e:
-        raise ConfigError(f"out={out}: cannot write there ({e.strerror or e})") from None
-    return path
 
 
 if __name__ == "__main__":

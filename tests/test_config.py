@@ -17,12 +17,18 @@ def test_group_shorthand_and_dotted_overrides():
     assert d["out"] == "outputs/wipe_table/seed3"
 
 
-@pytest.mark.parametrize("bad", [["sed=3"], ["seed=abc"], ["novalue"], ["policy.nois_px=1"]])
-def test_bad_overrides_name_the_valid_keys(bad):
+@pytest.mark.parametrize("bad, key, guess", [
+    (["sed=3"], "sed", "did you mean seed="), (["noise_px=3"], "noise_px", "did you mean policy.noise_px="),
+    (["rendr.width=3"], "rendr.width", "did you mean render.width="), (["seed=abc"], "seed", ""),
+    (["novalue"], "novalue", ""), (["policy.nois_px=1"], "policy.nois_px", "policy.noise_px"),
+    (["render=5"], "render", "render.width"), (["execution.dt=0.1"], "execution.dt", "execution.control_dt")])
+def test_a_bad_override_is_one_short_line_naming_the_key_and_the_nearest_ones(bad, key, guess):
+    """Not OmegaConf's message with every valid key (760 bytes): the key, and what it may have meant."""
     with pytest.raises(ConfigError) as e:
         load_config(bad)
-    if "=" in bad[0]:
-        assert "valid keys" in str(e.value) and "policy.noise_px" in str(e.value)
+    msg = str(e.value)
+    assert "\n" not in msg and key in msg.split(":", 1)[0] + msg and len(msg) < 300, msg
+    assert guess in msg, msg
 
 
 def test_base60_looking_values_stay_text():

@@ -19,6 +19,7 @@ import yaml
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from sim2d3d.config.keys import unknown_key
 from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
 from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS, TASK_SECTION,
                                      ConfigError, PolicyConfig, RunConfig, policy_section)
@@ -55,6 +56,15 @@ def error_key(e: OmegaConfBaseException) -> str:
     if not key:
         key = next((ln.split(":", 1)[1] for ln in str(e).splitlines() if ln.strip().startswith("full_key:")), "")
     return str(key).strip()
+
+
+def omegaconf_error(e: OmegaConfBaseException) -> ConfigError:
+    """The one-line ConfigError of an OmegaConf error (merging or typing a value), naming its key."""
+    key = cli_key(error_key(e))
+    if key and "Incompatible value 'None'" in str(e):  # `out=`: YAML reads nothing as null
+        return ConfigError(f"{key}= is empty; give a value")
+    where = f"{key}: " if key else ""
+    return ConfigError(f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}")
 
 
 def _valid_keys(node: Any, prefix: str = "") -> list[str]:
@@ -128,10 +138,40 @@ def _schema(policy_name: str, schema: type) -> Any:
     return cfg
 
 
-def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
+def run_keys(schema: type = RunConfig, policy_name: str | None = None) -> list[str]:
+    """Every `key=` of `schema` (dotted leaves, `group=` shorthands; the scene's fields are `scene.<field>`)."""
+    base = _schema(policy_name or schema().policy.name, schema)
+    return [k for k in _valid_keys(base) if k != TASK_SECTION] + list(GROUPS)
+
+
+def _given_keys(node: dict, prefix: str = "") -> list[str]:
+    """The dotted keys a command line sets (values unresolved: `out=o/${seed}` is text here)."""
+    keys = []
+    for k, v in node.items():
+        keys += _given_keys(v, f"{prefix}{k}.") if isinstance(v, dict) and v else [f"{prefix}{k}"]
+    return keys
+
+
+def _check_known(cli: Any, base: Any, tool: str) -> None:
+    """A key `base` does not have is one line naming the nearest ones (the scene's and the policy's own
+    fields have their own checks: scene_overrides, _check_policy_keys)."""
+    valid = [k for k in _valid_keys(base) if k != TASK_SECTION]
+    known = set(valid)
+    for key in _given_keys(OmegaConf.to_container(cli, resolve=False)):
+        head = key.split(".", 1)[0]
+        if key not in known and head not in (TASK_SECTION, "policy"):
+            scene = cli.get("scene", base.get("scene")) if TASK_SECTION in base else None
+            fields = [f.key for f in scene_fields(scene)] if isinstance(scene, str) else []
+            raise unknown_key(key, valid + list(GROUPS) + fields, tool)
+
+
+def load_config(overrides: Sequence[str] = (), schema: type = RunConfig, *, tool: str = "run",
+                auto_rounds: bool = True) -> Any:
     """Structured config of `schema` with `key=value` overrides applied and interpolations resolved.
 
     `policy=NAME` is read first: it decides the schema of the `policy` section (one per adapter).
+    `rounds=auto` (the default) becomes the scene's `min_rounds` unless `auto_rounds` is false (a
+    config of several scenes: each episode's config resolves it, see `resolve_rounds`).
     """
     try:
         cli = OmegaConf.from_dotlist(_expand_groups(overrides))
@@ -140,6 +180,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
     name = _chosen_policy(cli, schema)
     _check_policy_keys(cli, name)
     base = _schema(name, schema)  # read-only; the merge below makes the config's own copy of it
+    _check_known(cli, base, tool)
     try:
         if TASK_SECTION in base:
             cli[TASK_SECTION] = scene_overrides(cli.get("scene", base.scene), cli)
@@ -147,16 +188,25 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig) -> Any:
         OmegaConf.set_readonly(cfg, None)  # as schema_for's copy: writable, like any config a caller builds
         OmegaConf.resolve(cfg)
     except OmegaConfBaseException as e:
-        key = cli_key(error_key(e))
-        valid = [k for k in _valid_keys(base) if k != TASK_SECTION] + [f"{g}=<name>" for g in GROUPS]
-        if TASK_SECTION in base:
-            valid += [f.key for f in scene_fields(cli.get("scene", base.scene))]
-        where = f"{key}: " if key else ""
-        msg = f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}"
-        raise ConfigError(f"{msg}; valid keys: {', '.join(valid)}") from None  # one line
+        raise omegaconf_error(e) from None
     validate(cfg)
     if TASK_SECTION in cfg:
         task_config(cfg)  # the scene config's own checks
+    if auto_rounds:
+        resolve_rounds(cfg)
+    return cfg
+
+
+AUTO_ROUNDS = "auto"
+"""`rounds=auto`: as many rounds as the scene needs (its task's `min_rounds`)."""
+
+
+def resolve_rounds(cfg: Any) -> Any:
+    """`cfg` with `rounds=auto` replaced by its scene's `min_rounds` (what a record shows: the rounds used)."""
+    if OmegaConf.select(cfg, "rounds", default=None) == AUTO_ROUNDS:
+        from sim2d3d.tasks.registry import task_class
+
+        cfg.rounds = int(task_class(str(cfg.scene)).min_rounds)
     return cfg
 
 
@@ -178,7 +228,8 @@ def one_of(names: Sequence[str]):
 
 VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
     ("seed", int_at_least(0), "a non-negative integer"),
-    ("rounds", int_at_least(1), "an integer >= 1 (rounds of look, answer, act)"),
+    ("rounds", lambda v: v == AUTO_ROUNDS or int_at_least(1)(v),
+     "auto (the scene's min_rounds) or an integer >= 1 (rounds of look, answer, act)"),
     ("policy.history", lambda v: isinstance(v, bool), "true or false"),
     ("render.width", int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
     ("render.height", int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),

@@ -170,7 +170,8 @@ class RunConfig:
     render: RenderConfig = field(default_factory=RenderConfig)
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
     lift: LiftConfig = field(default_factory=LiftConfig)
-    rounds: int = 1  # >= 1: look, answer and act up to this many times, until the task is done
+    rounds: Any = "auto"  # >= 1: look, answer and act up to this many times, until the task is done; auto: the
+    # scene's min_rounds (1, or 2 for a two-step scene)
     video: bool = False
     video_fps: int = 25
     out: str = "outputs/${scene}/seed${seed}"

@@ -30,6 +30,14 @@ from __future__ import annotations
 import sys
 
 
+def parse(argv: list[str]):
+    """The DatasetPlan of a command line, checked, nothing rendered or written; a ConfigError says in
+    one line what is wrong (`main` builds what it returns)."""
+    from sim2d3d.dataset.config import make_plan
+
+    return make_plan([a for a in argv if a not in ("-h", "--help")])
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or any(a in ("-h", "--help") for a in argv):
@@ -37,10 +45,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0 if argv else 2
     from sim2d3d.config import ConfigError
     from sim2d3d.dataset.build import build
-    from sim2d3d.dataset.config import make_plan
 
     try:
-        plan = make_plan(argv)
+        plan = parse(argv)
         result = build(plan)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)

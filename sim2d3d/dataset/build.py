@@ -9,6 +9,7 @@ from collections import Counter, deque
 from pathlib import Path
 from typing import NamedTuple
 
+from sim2d3d.config.paths import out_dir
 from sim2d3d.dataset import staging as stg
 from sim2d3d.dataset.config import DatasetPlan, Episode
 from sim2d3d.dataset.rows import episode_record, png_bytes, skipped_record
@@ -115,11 +116,17 @@ def _summary(plan: DatasetPlan, staging: stg.Staging, files: list) -> dict:
 
 
 def build(plan: DatasetPlan) -> BuildResult:
-    """Renders (or resumes) the split of `plan` into its folder; returns what was done."""
+    """Renders (or resumes) the split of `plan` into its folder; returns what was done. Another run may
+    write another split into the same folder at the same time (not the same split: RuntimeError)."""
+    out = out_dir(plan.cfg.out)  # a file, or a folder that cannot be written: one ConfigError line
+    with stg.split_lock(out, str(plan.cfg.split)):
+        return _build(plan, out)
+
+
+def _build(plan: DatasetPlan, out: Path) -> BuildResult:
     from sim2d3d.sweep.config import default_workers
 
     t0 = time.perf_counter()
-    out = Path(plan.cfg.out)
     entry = stg.begin(out, plan.identity())
     if entry.get("complete"):
         return BuildResult(len(plan.episodes), len(plan.episodes), 0, entry["rows"], entry["skipped"], entry["files"],

@@ -18,7 +18,9 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError, check_files, load_config
-from sim2d3d.config.load import check_values, error_key, int_at_least, literal_colons, one_of
+from sim2d3d.config.keys import check_keys
+from sim2d3d.config.load import check_values, int_at_least, literal_colons, omegaconf_error, one_of, run_keys
+from sim2d3d.config.selection import parse_scenes, parse_seeds
 from sim2d3d.prompts import PRESETS
 
 SPLITS = ("train", "val", "test")
@@ -113,15 +115,20 @@ def _runs(values: Sequence[int]) -> list[str]:
     return runs
 
 
+def dataset_keys() -> list[str]:
+    """Every key a dataset takes: its own and the RunConfig ones the observe stage reads (RUN_SECTIONS)."""
+    run = [k for k in run_keys() if k.split(".", 1)[0] in RUN_SECTIONS and k not in RESERVED_RUN_KEYS]
+    return list(KEYS) + run + ["scene.<field>"]
+
+
 def _run_item(item: str, key: str) -> str:
     """A RunConfig override the dataset passes to every episode, or a ConfigError naming what is valid."""
     head = key.split(".", 1)[0]
     if key in RESERVED_RUN_KEYS or head == "policy":
         raise ConfigError(f"{key}= is not a dataset key; use {RESERVED_RUN_KEYS[head]}")
-    if head not in RUN_SECTIONS or (head == "scene" and "." not in key):
-        raise ConfigError(f"{key}: not a dataset key; dataset keys: {', '.join(KEYS)}; and of the run config, what "
-                          "the observe stage reads: render.*, robot=NAME, robot.*, scene.<field> (python -m "
-                          "sim2d3d.run --help lists them)")
+    if head == "scene" and "." in key:
+        return item  # the scene's own fields: checked per scene by load_config
+    check_keys([key], dataset_keys(), "dataset")
     return item
 
 
@@ -143,10 +150,10 @@ def load_dataset_config(items: Sequence[str]) -> Any:
     try:
         cfg = OmegaConf.merge(OmegaConf.structured(DatasetConfig), OmegaConf.from_dotlist(list(items)))
     except OmegaConfBaseException as e:
-        where = f"{error_key(e)}: " if error_key(e) else ""
-        raise ConfigError(f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}; dataset keys: "
-                          f"{', '.join(KEYS)} (and RunConfig keys: render.*, scene.*, robot.*)") from None
+        raise omegaconf_error(e) from None
     check_values(cfg, RULES)
+    if not str(cfg.out).strip():
+        raise ConfigError("out= is empty; give a folder")
     return cfg
 
 
@@ -156,14 +163,12 @@ def _check_run_overrides(run: list[str], scenes: Sequence[str], preset: str) -> 
         if item.split("=", 1)[1].strip().startswith("["):
             raise ConfigError(f"{item}: a dataset takes one value per key (lists sweep in python -m sim2d3d.sweep)")
     for scene in scenes:
-        cfg = load_config(run + [f"scene={scene}", f"policy.preset={preset}"])
+        cfg = load_config(run + [f"scene={scene}", f"policy.preset={preset}"], tool="dataset")
         check_files(cfg)
 
 
 def make_plan(argv: Sequence[str]) -> DatasetPlan:
     """Parses the command line and lists the episodes (scene-major, then index) with their seeds."""
-    from sim2d3d.sweep.config import parse_scenes, parse_seeds
-
     mine, run = _split_argv(argv)
     cfg = load_dataset_config(mine)
     scenes = parse_scenes(cfg.scenes)

@@ -29,35 +29,50 @@ from __future__ import annotations
 import sys
 
 
+def parse(argv: list[str]):
+    """A command line checked, nothing run: the SweepPlan of a sweep, or `("summarize", DIR)`; a
+    ConfigError says in one line what is wrong (`main` runs what it returns)."""
+    from sim2d3d.config import ConfigError
+
+    argv = [a for a in argv if a not in ("-h", "--help")]
+    if argv[:1] == ["summarize"]:
+        if len(argv) != 2:
+            raise ConfigError("usage: python -m sim2d3d.sweep summarize DIR")
+        return "summarize", argv[1]
+    from sim2d3d.sweep.config import make_plan
+
+    return make_plan(argv)
+
+
+def _summarize(folder: str) -> int:
+    from sim2d3d.config.paths import in_dir
+    from sim2d3d.sweep.store import EPISODES, load_records
+    from sim2d3d.sweep.summary import load_swept_keys, write_summaries
+
+    records = load_records(in_dir(folder, "summarize", holds=EPISODES, sep=" ") / EPISODES)  # ValueError: not a record
+    try:
+        paths = write_summaries(folder, records.values(), load_swept_keys(folder))
+    except OSError as e:
+        print(f"error: summarize {folder}: cannot write the summaries ({e.strerror or e})", file=sys.stderr)
+        return 1
+    print(paths["summary_md"].read_text())
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or any(a in ("-h", "--help") for a in argv):
         print(__doc__)
         return 0 if argv else 2
     from sim2d3d.config import ConfigError
-
-    if argv[0] == "summarize":
-        if len(argv) != 2:
-            print("usage: python -m sim2d3d.sweep summarize DIR", file=sys.stderr)
-            return 2
-        from sim2d3d.sweep.store import EPISODES, load_records
-        from sim2d3d.sweep.summary import load_swept_keys, write_summaries
-
-        try:
-            records = load_records(f"{argv[1]}/{EPISODES}")
-        except ValueError as e:  # a line that is not a record
-            print(f"error: {e}", file=sys.stderr)
-            return 2
-        paths = write_summaries(argv[1], records.values(), load_swept_keys(argv[1]))
-        print(paths["summary_md"].read_text())
-        return 0
-
-    from sim2d3d.sweep.config import make_plan
-    from sim2d3d.sweep.runner import run_sweep
     from sim2d3d.sweep.store import ManifestMismatch
 
     try:
-        plan = make_plan(argv)
+        plan = parse(argv)
+        if isinstance(plan, tuple):
+            return _summarize(plan[1])
+        from sim2d3d.sweep.runner import run_sweep
+
         result = run_sweep(plan)
     except (ConfigError, ManifestMismatch, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)

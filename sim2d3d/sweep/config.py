@@ -21,7 +21,9 @@ from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import (GROUPS, TASK_SECTION, ConfigError, check_files, config_key, for_chosen_policy, load_config,
                             to_dict)
-from sim2d3d.config.load import check_values, error_key, int_at_least, literal_colons, one_of, positive
+from sim2d3d.config.keys import check_keys
+from sim2d3d.config.load import check_values, int_at_least, literal_colons, omegaconf_error, one_of, positive, run_keys
+from sim2d3d.config.selection import parse_scenes, parse_seeds  # noqa: F401 (the sweep's scenes= / seeds=)
 
 
 @dataclass
@@ -83,6 +85,21 @@ class SweepPlan:
     argv: tuple = ()
 
 
+def sweep_keys() -> list[str]:
+    """Every key a sweep takes: its own (`ray.*` included) and the RunConfig ones it passes on."""
+    own = [k for k in SWEEP_KEYS if k != "ray"] + [f"ray.{k}" for k in RayConfig.__dataclass_fields__]
+    return own + [k for k in run_keys() if k not in RUN_RESERVED]
+
+
+def _check_key(key: str) -> None:
+    """`key` is a sweep key or a RunConfig key (a policy's or the scene's own fields are checked by load_config)."""
+    head = key.split(".", 1)[0]
+    if head == "policy" and "." in key or head == "scene" and "." in key:
+        return
+    check_keys([key], sweep_keys(), "sweep", "python -m sim2d3d.sweep --help lists its keys; "
+                                            "python -m sim2d3d.run --help the RunConfig ones")
+
+
 def _split_argv(argv: Sequence[str]) -> tuple[list[str], list[tuple[str, str]]]:
     sweep_items, run_items = [], []
     for item in argv:
@@ -90,13 +107,13 @@ def _split_argv(argv: Sequence[str]) -> tuple[list[str], list[tuple[str, str]]]:
             raise ConfigError(f"argument {item!r} is not key=value")
         key, value = item.split("=", 1)
         key = key.lstrip("+")
-        head = key.split(".", 1)[0]
-        if head in SWEEP_KEYS:
-            sweep_items.append(f"{key}={literal_colons(value)}")  # `seeds=5:2` stays text (not 302)
-            continue
-        if key in RUN_RESERVED:
+        if key in RUN_RESERVED and key not in SWEEP_KEYS:
             hint = RUN_RESERVED[key]
             raise ConfigError(f"{key}= is set by the sweep" + (f"; use {hint}=" if hint else ""))
+        _check_key(key)
+        if key.split(".", 1)[0] in SWEEP_KEYS:
+            sweep_items.append(f"{key}={literal_colons(value)}")  # `seeds=5:2` stays text (not 302)
+            continue
         if key in GROUPS:
             key = f"{key}.{GROUPS[key]}"
         run_items.append((key, value))
@@ -122,63 +139,11 @@ def load_sweep_config(items: Sequence[str]) -> Any:
     try:
         cfg = OmegaConf.merge(base, OmegaConf.from_dotlist(list(items)))
     except OmegaConfBaseException as e:
-        keys = ", ".join(sorted(SWEEP_KEYS))
-        where = f"{error_key(e)}: " if error_key(e) else ""
-        raise ConfigError(f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}; sweep keys: {keys}") from None
+        raise omegaconf_error(e) from None
     check_values(cfg, SWEEP_RULES)
+    if not str(cfg.out).strip():
+        raise ConfigError("out= is empty; give a folder")
     return cfg
-
-
-_SEEDS_FORMS = "'a:b' (a..b-1), 'a:b:step', a non-negative integer or a list of them"
-
-
-def _seed(value: Any, spec: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise ConfigError(f"seeds: expected {_SEEDS_FORMS}, got {spec!r}")
-    return value
-
-
-def parse_seeds(spec: Any) -> list[int]:
-    """`"0:50"` -> 0..49, `"0:50:5"`, an int, or a list of ints; sorted and unique. An empty range
-    (`5:2`, `3:3`), a step of 0 or a negative seed is an error naming `seeds`."""
-    if OmegaConf.is_config(spec):
-        spec = OmegaConf.to_container(spec)
-    if isinstance(spec, (list, tuple)):
-        seeds = [_seed(int(s) if isinstance(s, str) and re.fullmatch(r"\d+", s.strip()) else s, spec) for s in spec]
-    elif isinstance(spec, str):
-        text = spec.strip()
-        m = re.fullmatch(r"(\d+):(\d+)(?::(\d+))?", text)
-        if m:
-            if int(m[3] or 1) == 0:
-                raise ConfigError(f"seeds: the step of {text!r} must be >= 1")
-            seeds = list(range(int(m[1]), int(m[2]), int(m[3] or 1)))
-            if not seeds:
-                raise ConfigError(f"seeds: the range {text!r} is empty (a:b runs a..b-1, so b must be > a)")
-        else:
-            seeds = [_seed(int(text) if re.fullmatch(r"\d+", text) else spec, spec)]
-    else:
-        seeds = [_seed(spec, spec)]
-    if not seeds:
-        raise ConfigError(f"seeds: {spec!r} is empty")
-    return sorted(set(seeds))
-
-
-def parse_scenes(spec: Any) -> list[str]:
-    from sim2d3d.tasks.registry import scene_names
-
-    known = scene_names()
-    if OmegaConf.is_config(spec):
-        spec = OmegaConf.to_container(spec)
-    if isinstance(spec, str) or spec is None:
-        names = list(known) if spec in ("all", None) else [spec]
-    elif isinstance(spec, list) and spec and all(isinstance(s, str) for s in spec):
-        names = list(spec)
-    else:
-        raise ConfigError(f"scenes: expected all, a scene name or a non-empty list of them, got {spec!r}")
-    bad = [n for n in names if n not in known]
-    if bad:
-        raise ConfigError(f"scenes: unknown scene(s) {bad}; registered: {known}")
-    return list(dict.fromkeys(names))
 
 
 def _value_text(v: Any) -> str:
@@ -206,7 +171,7 @@ def stable_hash(obj: Any) -> str:
 def _base_config(fixed: list[str], scene: str, swept_keys: Sequence[str]) -> dict:
     """What every episode shares (a resumed sweep must match it): the run config of the fixed
     overrides without scene, seed, volatile and swept keys; of the scene config only the fields set."""
-    base = to_dict(load_config(fixed + [f"scene={scene}"]))
+    base = to_dict(load_config(fixed + [f"scene={scene}"], auto_rounds=False))  # rounds=auto: per scene
     for k in ("scene", "seed") + VOLATILE_RUN_KEYS + ("video",):
         base.pop(k, None)
     given = {config_key(o.split("=", 1)[0]) for o in fixed}
@@ -251,7 +216,7 @@ def _combos(fixed: list[str], swept_raw, swept_keys: Sequence[str], scenes: Sequ
     for values in itertools.product(*[vals for _, vals in swept_raw]):
         combo = applicable(fixed + list(values))  # each scene checks `scene.<field>` overrides; typed values
         checked = scenes if any(config_key(o).startswith(TASK_SECTION + ".") for o in combo) else scenes[:1]
-        cfg_combo = [load_config(combo + [f"scene={s}"]) for s in checked][0]
+        cfg_combo = [load_config(combo + [f"scene={s}"], auto_rounds=False) for s in checked][0]
         check_files(cfg_combo)  # e.g. robot.path: one error now, not one per episode
         swept = tuple((k, OmegaConf.select(cfg_combo, config_key(k), default=None)) for k in swept_keys)
         combos.append((combo, swept))

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 from sim2d3d.config import ConfigError
+from sim2d3d.config.paths import out_dir
 from sim2d3d.sweep import attempts, stages
 from sim2d3d.sweep.config import SweepPlan, make_plan
 from sim2d3d.sweep.loop import EventLoop
@@ -51,11 +52,11 @@ class SweepResult:
 
 
 def _combo(spec) -> tuple:
-    return tuple(o for o in spec.overrides if not o.startswith(("scene=", "seed=")))
+    return tuple(o for o in spec.overrides if not o.startswith("seed="))  # rounds=auto differs per scene
 
 
 def _run_configs(specs) -> dict:
-    """Each episode's RunConfig, loaded once per swept combination (the policy ignores scene and seed)."""
+    """Each episode's RunConfig, loaded once per scene and swept combination (the policy ignores the seed)."""
     from sim2d3d.config import load_config
 
     by_combo: dict = {}
@@ -140,7 +141,7 @@ def run_sweep(argv: Sequence[str] | SweepPlan, *, log=None) -> SweepResult:
         raise ConfigError(f"imports: {e}") from None
     t_start = time.monotonic()
     try:
-        store = EpisodeStore(cfg.out)
+        store = EpisodeStore(out_dir(cfg.out))  # a file or a folder that cannot be written: one line
     except OSError as e:
         raise ConfigError(f"out={cfg.out}: cannot write there ({e.strerror or e})") from None
     infer = InferenceQueue(make_policy, int(cfg.batch_size), int(cfg.concurrency))

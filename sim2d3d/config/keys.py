@@ -1,0 +1,38 @@
+"""Which keys a tool takes: a key it does not take is a one-line error with the nearest valid ones.
+
+Every `key=value` tool (run, sweep, export, dataset) declares its keys; `unknown_key` words the error
+the same way for all of them ("did you mean"), instead of listing every valid key.
+"""
+
+from __future__ import annotations
+
+import difflib
+from typing import Iterable
+
+from sim2d3d.config.sections import ConfigError
+
+
+def nearest(key: str, valid: Iterable[str], n: int = 3) -> list[str]:
+    """Up to `n` valid keys closest to `key` (difflib's ratio), best first; also those `key` is a part of."""
+    valid = list(dict.fromkeys(valid))
+    close = difflib.get_close_matches(key, valid, n=n, cutoff=0.6)
+    if len(close) < n:  # `noise_px` -> policy.noise_px: the key without its section
+        close += [v for v in valid if v.rsplit(".", 1)[-1] == key.rsplit(".", 1)[-1] and v not in close]
+    return close[:n]
+
+
+def unknown_key(key: str, valid: Iterable[str], tool: str, hint: str = "") -> ConfigError:
+    """The one-line error of `key=` that `python -m sim2d3d.<tool>` does not take."""
+    guess = nearest(key, valid)
+    mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
+    more = hint or f"python -m sim2d3d.{tool} --help lists its keys"
+    return ConfigError(f"{key}: not a key of python -m sim2d3d.{tool}{mean} ({more})")
+
+
+def check_keys(keys: Iterable[str], valid: Iterable[str], tool: str, hint: str = "") -> None:
+    """Raises `unknown_key` for the first of `keys` not in `valid`."""
+    valid = list(valid)
+    known = set(valid)
+    for key in keys:
+        if key not in known:
+            raise unknown_key(key, valid, tool, hint)

@@ -1,0 +1,73 @@
+"""The files and folders a command line names (`out=`, `answer=`, a sweep folder): checked before any
+work starts, each a one-line ConfigError naming the key, never a traceback after the first episode."""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from sim2d3d.config.sections import ConfigError
+
+
+def _given(value, key: str) -> Path:
+    text = "" if value is None else str(value)
+    if not text.strip():
+        raise ConfigError(f"{key}= is empty; give a path")
+    return Path(text).expanduser()
+
+
+def out_dir(value, key: str = "out") -> Path:
+    """The folder `value`, made (parents too) and checked writable."""
+    path = _given(value, key)
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"{key}={value}: is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as e:
+        raise ConfigError(f"{key}={value}: cannot write there ({e.strerror or e})") from None
+    return path
+
+
+def out_file(value, key: str) -> Path:
+    """The file `value` will be written to: not a folder, in a folder that is made and can be written."""
+    path = _given(value, key)
+    if path.is_dir():
+        raise ConfigError(f"{key}={value}: is a folder, not a file")
+    parent = path.parent
+    if parent.exists() and not parent.is_dir():
+        raise ConfigError(f"{key}={value}: {parent} is a file, not a folder")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as e:
+        raise ConfigError(f"{key}={value}: cannot write there ({e.strerror or e})") from None
+    return path
+
+
+def in_file(value, key: str) -> Path:
+    """The existing, readable file `value`."""
+    path = _given(value, key)
+    if path.is_dir():
+        raise ConfigError(f"{key}={value}: is a folder, not a file")
+    if not path.is_file():
+        raise ConfigError(f"{key}={value}: no such file")
+    try:
+        with open(path, "rb"):
+            pass
+    except OSError as e:
+        raise ConfigError(f"{key}={value}: cannot read it ({e.strerror or e})") from None
+    return path
+
+
+def in_dir(value, key: str, holds: str = "", sep: str = "=") -> Path:
+    """The existing folder `value` (holding the file `holds`, when given); `sep`: between key and value
+    in the message (`out=DIR`, `summarize DIR`)."""
+    path = _given(value, key)
+    if not path.is_dir():
+        raise ConfigError(f"{key}{sep}{value}: {'is a file, not a folder' if path.exists() else 'no such folder'}")
+    if holds and not (path / holds).is_file():
+        raise ConfigError(f"{key}{sep}{value}: holds no {holds}")
+    return path
