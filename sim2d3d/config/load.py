@@ -139,9 +139,16 @@ def _schema(policy_name: str, schema: type) -> Any:
 
 
 def run_keys(schema: type = RunConfig, policy_name: str | None = None) -> list[str]:
-    """Every `key=` of `schema` (dotted leaves, `group=` shorthands; the scene's fields are `scene.<field>`)."""
+    """Every `key=` of `schema`: dotted leaves, `group=` shorthands and every scene's `scene.<field>`."""
     base = _schema(policy_name or schema().policy.name, schema)
-    return [k for k in _valid_keys(base) if k != TASK_SECTION] + list(GROUPS)
+    return [k for k in _valid_keys(base) if k != TASK_SECTION] + list(GROUPS) + list(_all_scene_fields())
+
+
+@functools.lru_cache(maxsize=1)
+def _all_scene_fields() -> tuple[str, ...]:
+    from sim2d3d.tasks.registry import scene_names
+
+    return tuple(dict.fromkeys(f.key for n in scene_names() for f in scene_fields(n)))
 
 
 def _given_keys(node: dict, prefix: str = "") -> list[str]:

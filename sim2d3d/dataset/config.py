@@ -118,7 +118,7 @@ def _runs(values: Sequence[int]) -> list[str]:
 def dataset_keys() -> list[str]:
     """Every key a dataset takes: its own and the RunConfig ones the observe stage reads (RUN_SECTIONS)."""
     run = [k for k in run_keys() if k.split(".", 1)[0] in RUN_SECTIONS and k not in RESERVED_RUN_KEYS]
-    return list(KEYS) + run + ["scene.<field>"]
+    return list(KEYS) + run
 
 
 def _run_item(item: str, key: str) -> str:
