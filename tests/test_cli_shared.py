@@ -201,7 +201,7 @@ def exported(tmp_path_factory) -> Path:
     from sim2d3d.export import main as export_main
 
     out = tmp_path_factory.mktemp("export")
-    assert export_main(["scenes=wipe_table", "seeds=0", *SMALL, f"out={out}"]) == 0
+    assert export_main(["scenes=[wipe_table]", "seeds=[0]", *SMALL, f"out={out}"]) == 0
     return out / "prompts.jsonl"
 
 
