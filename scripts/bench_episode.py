@@ -89,10 +89,22 @@ def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: i
     return {"physics": physics, "render": render, "ik": ik}
 
 
-def main(argv: list[str]) -> None:
+def parse(argv: list[str]):
+    """(repeats, the episode's RunConfig) of a command line (`repeats=N` and RunConfig keys), checked; nothing runs."""
+    from sim2d3d.config import ConfigError
+
+    bad = [a for a in argv if "=" not in a]
+    if bad:
+        raise ConfigError(f"arguments are key=value, got {bad[0]!r}")
     args = dict(a.split("=", 1) for a in argv)
-    repeats = int(args.pop("repeats", 3))
-    cfg = load_config([f"{k}={v}" for k, v in args.items()] + ["quiet=true"])
+    repeats = args.pop("repeats", "3")
+    if not repeats.isdigit() or int(repeats) < 1:
+        raise ConfigError(f"repeats: expected an integer >= 1, got {repeats!r}")
+    return int(repeats), load_config([f"{k}={v}" for k, v in args.items()] + ["quiet=true"])
+
+
+def main(argv: list[str]) -> None:
+    repeats, cfg = parse(argv)
     run_episode(cfg)  # warm-up: imports, GL context, first compile
     runs = [run_episode(cfg).result for _ in range(repeats)]
     best = min(runs, key=lambda r: r.timings_s["total"])

@@ -51,10 +51,24 @@ def best_ms(text: str, repeats: int) -> float:
     return 1000 * min(times)
 
 
-def main(argv: list[str]) -> None:
+def parse(argv: list[str]) -> tuple[int, list[int]]:
+    """(repeats, sizes) of a command line (`repeats=N sizes=a,b,c`), checked; nothing runs."""
+    from sim2d3d.config import ConfigError
+    from sim2d3d.config.keys import check_keys
+
+    bad = [a for a in argv if "=" not in a]
+    if bad:
+        raise ConfigError(f"arguments are key=value, got {bad[0]!r}")
     args = dict(a.split("=", 1) for a in argv)
-    repeats = int(args.get("repeats", 3))
-    sizes = [int(s) for s in args.get("sizes", "1000,10000,100000").split(",")]
+    check_keys(args, ("repeats", "sizes"), "bench_parse", "keys: repeats=N, sizes=a,b,c")
+    repeats, sizes = args.get("repeats", "3"), args.get("sizes", "1000,10000,100000").split(",")
+    if not all(x.strip().isdigit() and int(x) >= 1 for x in [repeats, *sizes]):
+        raise ConfigError(f"repeats= and sizes= take integers >= 1, got repeats={repeats}, sizes={','.join(sizes)}")
+    return int(repeats), [int(s) for s in sizes]
+
+
+def main(argv: list[str]) -> None:
+    repeats, sizes = parse(argv)
     print(f"{'input':10s} " + " ".join(f"{s:>10d} B" for s in sizes) + "   [ms per parse; MB/s at the largest]")
     for kind in inputs(10):
         ms = [best_ms(inputs(s)[kind], repeats) for s in sizes]

@@ -32,7 +32,6 @@ from sim2d3d.pipeline import prepare
 from sim2d3d.prompts import get_preset
 from sim2d3d.rewards import SimReward
 from sim2d3d.sweep.store import iter_records
-from sim2d3d.tasks.registry import scene_names
 
 
 def answers(scene: str, seed: int, n: int, noise_px: float, preset: str = "default") -> list[str]:
@@ -92,15 +91,31 @@ def report(label: str, n: int, wall: float, means: dict, workers: int, rewards) 
     return rate
 
 
-def main(argv: list[str]) -> None:
+def parse(argv: list[str]) -> tuple:
+    """(scenes, seed, generations, workers, noise_px, calls, reuse_scenes, RunConfig overrides) of a command
+    line, checked (the overrides as a run checks them); nothing runs."""
+    from sim2d3d.config import ConfigError, load_config
+    from sim2d3d.config.selection import parse_scenes
+
+    bad = [a for a in argv if "=" not in a]
+    if bad:
+        raise ConfigError(f"arguments are key=value, got {bad[0]!r}")
     args = dict(a.split("=", 1) for a in argv)
-    which = args.pop("scenes", "all")
-    scenes = list(scene_names()) if which == "all" else which.split(",")
-    seed, gens = int(args.pop("seed", 0)), int(args.pop("generations", 8))
-    workers, noise = int(args.pop("workers", 2)), float(args.pop("noise_px", 3.0))
-    calls = max(1, int(args.pop("calls", 3)))
+    scenes = parse_scenes(args.pop("scenes", "all"))
+    try:
+        seed, gens = int(args.pop("seed", 0)), int(args.pop("generations", 8))
+        workers, noise = int(args.pop("workers", 2)), float(args.pop("noise_px", 3.0))
+        calls = max(1, int(args.pop("calls", 3)))
+    except ValueError as e:
+        raise ConfigError(f"seed=, generations=, workers=, calls= take integers, noise_px= a number ({e})") from None
     reuse = args.pop("reuse_scenes", "true").lower() in ("1", "true", "yes")
     overrides = [f"{k}={v}" for k, v in args.items()]
+    load_config(overrides)
+    return scenes, seed, gens, workers, noise, calls, reuse, overrides
+
+
+def main(argv: list[str]) -> None:
+    scenes, seed, gens, workers, noise, calls, reuse, overrides = parse(argv)
     batches = [batch(scenes, seed + k, gens, noise) for k in range(calls)]
     n = len(batches[0][0])
     print(f"{calls} calls of {n} completions ({len(scenes)} scenes x {gens} generations, a new prompt seed per call, "

@@ -37,18 +37,36 @@ def measure(args: list[str], workers: int) -> dict:
             "success": sum(bool(r.success) for r in recs) / max(n, 1), "episode_s": mean_ep}
 
 
-def main(argv: list[str]) -> int:
-    counts = [1, 2]
-    args = []
+def parse(argv: list[str]) -> tuple[list[int], list[str]]:
+    """(worker counts, the sweep's arguments) of a command line, checked as the sweep checks them; nothing runs."""
+    from sim2d3d.config import ConfigError
+    from sim2d3d.sweep.config import make_plan
+
+    counts, args = [1, 2], []
     for a in argv:
         if a.startswith("workers="):
-            counts = [int(x) for x in a.split("=", 1)[1].split(",")]
+            text = a.split("=", 1)[1]
+            if not all(x.strip().isdigit() and int(x) >= 1 for x in text.split(",")):
+                raise ConfigError(f"workers: expected worker counts >= 1 like 1,2, got {text!r}")
+            counts = [int(x) for x in text.split(",")]
         else:
             args.append(a)
     if not any(a.startswith("seeds=") for a in args):
         args.append("seeds=0:40")
     if not any(a.startswith("scenes=") for a in args):
         args.append("scenes=[wipe_table]")
+    make_plan(args)
+    return counts, args
+
+
+def main(argv: list[str]) -> int:
+    from sim2d3d.config import ConfigError
+
+    try:
+        counts, args = parse(argv)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     cpus = len(os.sched_getaffinity(0))
     print(f"oracle sweep benchmark: {' '.join(args)}; {cpus} CPUs, load average {os.getloadavg()[0]:.2f} at start")
     results = []

@@ -13,8 +13,16 @@ train_summary.json to out=. Needs the hf and train extras (vLLM for use_vllm=tru
 
 import sys
 
-from sim2d3d.train.cli import main
+from sim2d3d.train.cli import main, parse as parse_settings
 from sim2d3d.train.grpo import GRPOSettings, train_grpo
 
+REQUIRED = ("model", "dataset")
+
+
+def parse(argv):
+    """The GRPOSettings of a command line, checked, nothing loaded or trained (what main runs)."""
+    return parse_settings([a for a in argv if a not in ("-h", "--help")], GRPOSettings, REQUIRED)
+
+
 if __name__ == "__main__":
-    sys.exit(main(None, GRPOSettings, train_grpo, __doc__, ("model", "dataset")))
+    sys.exit(main(None, GRPOSettings, train_grpo, __doc__, REQUIRED))

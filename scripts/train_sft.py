@@ -9,8 +9,16 @@ train_summary.json. Needs the hf and train extras.
 
 import sys
 
-from sim2d3d.train.cli import main
+from sim2d3d.train.cli import main, parse as parse_settings
 from sim2d3d.train.sft import SFTSettings, train_sft
 
+REQUIRED = ("model", "dataset")
+
+
+def parse(argv):
+    """The SFTSettings of a command line, checked, nothing loaded or trained (what main runs)."""
+    return parse_settings([a for a in argv if a not in ("-h", "--help")], SFTSettings, REQUIRED)
+
+
 if __name__ == "__main__":
-    sys.exit(main(None, SFTSettings, train_sft, __doc__, ("model", "dataset")))
+    sys.exit(main(None, SFTSettings, train_sft, __doc__, REQUIRED))

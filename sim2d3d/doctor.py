@@ -249,11 +249,16 @@ def _as_json(report: DoctorReport) -> str:
     return json.dumps(d, indent=2)
 
 
-def main(argv: list[str] | None = None) -> int:
+def parse(argv: list[str] | None) -> argparse.Namespace:
+    """The command line's options, checked, nothing probed (what `main` runs); a bad one exits 2 (argparse)."""
     parser = argparse.ArgumentParser(prog="python -m sim2d3d.doctor", description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument("--probe", metavar="BACKEND", help=argparse.SUPPRESS)  # the per-backend child
-    args = parser.parse_args(argv)
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse(argv)
     if args.probe:
         print(json.dumps(probe_in_this_process(args.probe)._asdict()))
         return 0

@@ -58,22 +58,44 @@ def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, ov
     return sheet
 
 
+KEYS = ("sheet", "seeds")
+
+
+def parse(argv: list[str]) -> tuple[dict, list[str]]:
+    """({sheet, seeds}, the scene.<field> overrides) of a command line, checked against every scene,
+    nothing rendered; a ConfigError says in one line what is wrong (`main` runs what it returns)."""
+    from sim2d3d.config import SCENE_PREFIX, ConfigError, load_config
+    from sim2d3d.config.keys import check_keys
+    from sim2d3d.tasks.registry import scene_names
+
+    argv = [a for a in argv if a not in ("-h", "--help")]
+    bad = [a for a in argv if "=" not in a]
+    if bad:
+        raise ConfigError(f"arguments are key=value, got {bad[0]!r} (python -m sim2d3d.scenes --help)")
+    overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
+    args = dict(a.split("=", 1) for a in argv if not a.startswith(SCENE_PREFIX))
+    check_keys(args, KEYS, "scenes", f"valid: sheet=PATH, seeds=N, {SCENE_PREFIX}<field>=V")
+    seeds = args.get("seeds", "4")
+    if not seeds.isdigit() or int(seeds) < 1:
+        raise ConfigError(f"seeds: expected an integer >= 1 (columns of the contact sheet), got {seeds!r}")
+    if "sheet" in args and not args["sheet"].strip():
+        raise ConfigError("sheet= is empty; give a PNG path")
+    for name in scene_names():
+        load_config([f"scene={name}", *overrides], tool="scenes")
+    return {**args, "seeds": int(seeds)}, overrides
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
         return 0
-    from sim2d3d.config import SCENE_PREFIX, ConfigError
+    from sim2d3d.config import ConfigError
 
     try:
-        args = dict(a.split("=", 1) for a in argv if not a.startswith(SCENE_PREFIX))
-    except ValueError:
-        print(f"error: arguments are key=value, got {argv}\n{__doc__}", file=sys.stderr)
-        return 2
-    overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
-    unknown = set(args) - {"sheet", "seeds"}
-    if unknown:
-        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds, {SCENE_PREFIX}<field>", file=sys.stderr)
+        args, overrides = parse(argv)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
     try:
         rows = describe(overrides)
@@ -85,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
               f"distractors={r['n_distractors']}  rounds={r['min_rounds']}  {r['instruction']!r}")
     if "sheet" in args:
-        contact_sheet(args["sheet"], seeds=int(args.get("seeds", 4)), overrides=overrides)
+        contact_sheet(args["sheet"], seeds=args["seeds"], overrides=overrides)
         print(f"contact sheet: {args['sheet']}")
     return 0
 

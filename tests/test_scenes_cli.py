@@ -1,4 +1,5 @@
 import cv2
+import pytest
 
 from sim2d3d.scenes import main
 from sim2d3d.tasks.registry import scene_names
@@ -20,9 +21,16 @@ def test_contact_sheet_has_a_tile_per_scene_and_seed(tmp_path):
     assert img.std() > 10  # not a blank image
 
 
-def test_bad_arguments_are_rejected(capsys):
-    assert main(["shet=x"]) == 2
-    assert "valid: sheet, seeds" in capsys.readouterr().err
+@pytest.mark.parametrize("argv, says", [(["shet=x"], "did you mean sheet="), (["sheet=x.png", "seeds=abc"], "seeds"),
+                                        (["sheet=x.png", "seeds=0"], "seeds"), (["foo"], "key=value"),
+                                        (["sheet="], "sheet"), (["scene.n_distractors=-1"], "scene.n_distractors")])
+def test_bad_arguments_are_rejected_in_one_line(capsys, tmp_path, argv, says):
+    """`seeds=abc` listed the scenes, then a traceback; a word that is not key=value printed the whole doc."""
+    assert main(argv) == 2
+    got = capsys.readouterr()
+    err = got.err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ") and says in err[0], got.err
+    assert got.out == "" and not (tmp_path / "x.png").exists()
 
 
 def test_scene_fields_apply_to_every_listed_scene(capsys):

@@ -76,6 +76,11 @@ def parse_args(argv: list[str]) -> tuple[list[str], dict]:
     return dirs, opts
 
 
+def parse(argv: list[str]) -> tuple[list[str], dict]:
+    """The command line checked, nothing read or written (what `main` runs); ArgError says what is wrong."""
+    return parse_args([a for a in argv if a not in ("-h", "--help")])
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or any(a in ("-h", "--help") for a in argv):
@@ -85,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     from sim2d3d.compare.write import run_compare
 
     try:
-        dirs, opts = parse_args(argv)
+        dirs, opts = parse(argv)
         written = run_compare(dirs, **opts)
     except (ArgError, LoadError) as e:
         print(f"error: {e}", file=sys.stderr)

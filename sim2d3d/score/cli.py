@@ -108,8 +108,13 @@ def _run_protocol(args, loaded, skipped) -> int:
     return 0
 
 
+def parse(argv):
+    """The command line's options, checked, nothing read (what `main` runs); a bad one exits 2 (argparse)."""
+    return _parser().parse_args(argv)
+
+
 def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
+    args = parse(argv)
     if args.protocol != DEFAULT:
         given = [f"--{k.replace('_', '-')}" for k in DEFAULT_ONLY if getattr(args, k) is not None]
         if given:
