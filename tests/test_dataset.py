@@ -191,10 +191,12 @@ def test_split_seeds_never_meet_each_other_or_the_test_suite():
     (["workers=-1"], "workers: expected an integer >= 0"),
     (["seed=3"], "seed= is not a dataset key; use seeds="),
     (["policy.noise_px=3"], "use preset="),
-    (["colour=red"], "colour: not a dataset key; dataset keys: scenes, seeds"),
-    (["execution.assist=refined"], "execution.assist: not a dataset key"),
+    (["colour=red"], "colour: not a key of python -m sim2d3d.dataset (python -m sim2d3d.dataset --help"),
+    (["execution.assist=refined"], "execution.assist: not a key of python -m sim2d3d.dataset"),
+    (["render.widht=160"], "did you mean render.width="),
+    (["splt=val"], "did you mean split="),
     (["render.width=[160,320]"], "one value per key"),
-    (["scenes=[nowhere]"], "unknown scene(s) ['nowhere']"),
+    (["scenes=[nowhere]"], "unknown scene(s) nowhere; registered: all, "),
     (["out"], "'out' is not key=value"),
 ])
 def test_bad_keys_are_one_line_errors(args, message, capsys, tmp_path):

@@ -35,7 +35,7 @@ def _inside(box, p) -> bool:
 
 @pytest.mark.parametrize("scene", MULTI)
 def test_one_round_does_the_first_step_only_and_two_finish(scene):
-    one = run_episode(load_config([f"scene={scene}", "seed=1"]), pictures=False).result
+    one = run_episode(load_config([f"scene={scene}", "seed=1", "rounds=1"]), pictures=False).result
     first = {"put_both_in_bowl": 6, "drawer_then_place": 4}[scene]  # the first step's subgoals
     assert list(one.subgoals.values()) == [True] * first + [False] * (len(one.subgoals) - first), one.subgoals
     assert not one.success and one.progress == round(first / (len(one.subgoals) + 1), 6)  # success: the last stage

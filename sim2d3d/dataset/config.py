@@ -128,7 +128,8 @@ def _run_item(item: str, key: str) -> str:
         raise ConfigError(f"{key}= is not a dataset key; use {RESERVED_RUN_KEYS[head]}")
     if head == "scene" and "." in key:
         return item  # the scene's own fields: checked per scene by load_config
-    check_keys([key], dataset_keys(), "dataset")
+    check_keys([key], dataset_keys(), "dataset", "python -m sim2d3d.dataset --help lists its keys; of the run config "
+                                                 "it takes what the observe stage reads: render.*, robot.*, scene.<field>")
     return item
 
 
