@@ -185,6 +185,9 @@ def answer_prompts(prompts_path: str | Path, policy: Policy, out_path: str | Pat
     return out_path
 
 
+EXPORT_ONLY = {"scenes", "seeds", "out"}
+ANSWER_ONLY = {"answers_out"}
+"""Keys of one mode only: exporting (scenes x seeds into out) or answering (answer= into answers_out)."""
 NOT_EXPORT_KEYS = {"scene": "scenes", "seed": "seeds"}
 """RunConfig keys an export takes in their plural form (it exports scenes x seeds)."""
 
@@ -207,6 +210,12 @@ def parse(argv: Sequence[str]):
     _check_keys(argv)
     load = lambda items: load_config(items, schema=ExportConfig, tool="export", auto_rounds=False)  # noqa: E731
     cfg = load([a for a in argv if not a.lstrip("+").startswith(SCENE_PREFIX)])
+    given = {a.split("=", 1)[0].lstrip("+") for a in argv}
+    unused = sorted(given & (EXPORT_ONLY if cfg.answer else ANSWER_ONLY))
+    if unused:  # a key of the other mode would be ignored
+        raise ConfigError(f"{unused[0]}: not a key of an export with answer= (it answers that file's prompts; "
+                          "answers_out= says where)" if cfg.answer else
+                          f"{unused[0]}: only a key of an export with answer=PROMPTS (answering exported prompts)")
     if cfg.answer:
         return load(argv)
     scenes, seeds = parse_scenes(cfg.scenes), parse_seeds(cfg.seeds)

@@ -279,3 +279,22 @@ def test_an_oracle_sweep_of_a_multi_step_scene_succeeds_and_records_its_rounds(t
     (rec,) = res.records.values()
     assert rec.config["rounds"] == task_class(MULTI[0]).min_rounds and len(rec.rounds) >= 1
     assert rec.success, (rec.failure, rec.failure_detail)
+
+
+def test_sim_reward_keeps_one_round_per_completion():
+    """rounds=auto is the run's default; SimReward scores one completion as one round (as before)."""
+    from sim2d3d.rewards.sim_rows import Settings
+
+    st = Settings(()).get(MULTI[0], "default", ())
+    assert load_config(list(st.overrides) + ["seed=0"]).rounds == 1
+    assert load_config(list(Settings(("rounds=2",)).get(MULTI[0], "default", ()).overrides) + ["seed=0"]).rounds == 2
+
+
+@pytest.mark.parametrize("args, key", [(["answer=PROMPTS", "scenes=all"], "scenes"), (["answer=PROMPTS", "seeds=3"], "seeds"),
+                                       (["answer=PROMPTS", "out=o"], "out"), (["answers_out=a.jsonl"], "answers_out")])
+def test_a_key_of_the_other_export_mode_is_an_error_not_ignored(capsys, tmp_path, args, key):
+    prompts = tmp_path / "prompts.jsonl"
+    prompts.write_text("")
+    argv = [a.replace("PROMPTS", str(prompts)) for a in args] + ["policy=openai", "policy.model=m"]
+    line = _one_error_line(capsys, "export", argv)
+    assert line.startswith(f"error: {key}: ")

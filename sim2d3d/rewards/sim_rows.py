@@ -117,7 +117,9 @@ class Settings:
         from sim2d3d.config import load_config, to_dict
         from sim2d3d.sweep.config import VOLATILE_RUN_KEYS, stable_hash
 
-        items = ("policy=replay", f"policy.preset={preset}") + self.base + overrides + (f"scene={scene}",)
+        # rounds=1: one completion is one round's answer (the run's default, rounds=auto, would replay it in every
+        # round of a multi-step scene); an override may still ask for more
+        items = ("policy=replay", f"policy.preset={preset}", "rounds=1") + self.base + overrides + (f"scene={scene}",)
         cfg = load_config(list(items) + ["seed=0"])  # a ConfigError names the bad key and the valid ones
         cfg_dict = to_dict(cfg)
         for k in ("seed",) + VOLATILE_RUN_KEYS:
