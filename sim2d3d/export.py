@@ -46,8 +46,8 @@ from sim2d3d.results import EpisodeId
 class ExportConfig(RunConfig):
     """`scene`/`seed` are not keys of an export: `scenes` x `seeds` are exported (read as the sweep reads them)."""
 
-    scenes: Any = field(default_factory=lambda: ["wipe_table"])  # all, NAME, [a,b] (config.selection)
-    seeds: Any = field(default_factory=lambda: [0])  # N, a:b, a:b:step, [s1,s2]
+    scenes: Any = "wipe_table"  # all, NAME, [a,b] (config.selection)
+    seeds: Any = 0  # N, a:b, a:b:step, [s1,s2]
     out: str = "outputs/export"
     answer: str = ""  # a prompts.jsonl to answer with `policy` (instead of exporting)
     answers_out: str = ""  # default: answers.jsonl beside it
@@ -156,13 +156,17 @@ def load_prompts(path: str | Path) -> list[tuple[dict, Prompt]]:
     """(record, Prompt) for every line of an exported prompts.jsonl; ValueError `path:line: why` for a line
     that is not one (another JSONL, a field missing or of the wrong type, its image gone)."""
     path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not a prompts.jsonl (not UTF-8 text: {e.reason} at byte {e.start})") from None
     out = []
-    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+    for n, line in enumerate(text.splitlines(), 1):
         if line.strip():
             try:
                 rec = json.loads(line)
                 out.append((rec, prompt_from_record(rec, path.parent)))
-            except (ValueError, KeyError, TypeError, AttributeError) as e:
+            except (ValueError, KeyError, TypeError, AttributeError, RecursionError) as e:
                 raise ValueError(f"{path}:{n}: not a line of an exported prompts.jsonl ({type(e).__name__}: {e})") from None
     return out
 

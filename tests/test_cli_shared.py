@@ -298,3 +298,28 @@ def test_a_key_of_the_other_export_mode_is_an_error_not_ignored(capsys, tmp_path
     argv = [a.replace("PROMPTS", str(prompts)) for a in args] + ["policy=openai", "policy.model=m"]
     line = _one_error_line(capsys, "export", argv)
     assert line.startswith(f"error: {key}: ")
+
+
+HOSTILE = ["=5", "a..b=1", "seeds={a:1}", "scenes={a:1}", "scene.colors={a:1}", "render={a:1}", "scene.=1",
+           "render.width.x=1", "policy.=1"]
+
+
+@pytest.mark.parametrize("tool", TOOLS)
+@pytest.mark.parametrize("arg", HOSTILE)
+def test_a_key_or_value_of_another_shape_is_one_line(capsys, tmp_path, tool, arg):
+    """An empty key, a {mapping} for a list or a scalar field (OmegaConf's bare TypeError), a key below a leaf."""
+    if tool == "run" and arg.startswith(("seeds=", "scenes=")):
+        arg = arg.replace("seeds=", "seed=").replace("scenes=", "scene=")
+    _one_error_line(capsys, tool, _with(_base(tool, tmp_path / "o"), [arg]))
+
+
+def test_imports_of_another_shape_is_one_line(capsys, tmp_path):
+    assert "imports" in _one_error_line(capsys, "sweep", _with(_base("sweep", tmp_path / "o"), ["imports={a:1}"]))
+
+
+@pytest.mark.parametrize("content", ["[" * 100_000, "\x00\xff binary", '{"scene": "wipe_table", "messages": 5}'])
+def test_export_answer_of_a_file_that_is_no_export_is_one_line(capsys, tmp_path, content):
+    bad = tmp_path / "prompts.jsonl"
+    bad.write_bytes(content.encode("latin-1"))
+    line = _one_error_line(capsys, "export", [f"answer={bad}", "policy=openai", "policy.model=m"])
+    assert str(bad) in line

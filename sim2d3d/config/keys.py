@@ -26,7 +26,7 @@ def unknown_key(key: str, valid: Iterable[str], tool: str, hint: str = "") -> Co
     guess = nearest(key, valid)
     mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
     more = hint or f"python -m sim2d3d.{tool} --help lists its keys"
-    return ConfigError(f"{key}: not a key of python -m sim2d3d.{tool}{mean} ({more})")
+    return ConfigError(f"{key if key.strip() else repr(key)}: not a key of python -m sim2d3d.{tool}{mean} ({more})")
 
 
 def check_keys(keys: Iterable[str], valid: Iterable[str], tool: str, hint: str = "") -> None:

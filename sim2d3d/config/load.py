@@ -67,6 +67,21 @@ def omegaconf_error(e: OmegaConfBaseException) -> ConfigError:
     return ConfigError(f"{e.__class__.__name__}: {where}{str(e).splitlines()[0]}")
 
 
+def merge(base: Any, cli: Any) -> Any:
+    """`cli` merged onto `base`; a value of another kind than its field's (`{a: 1}` for a list field,
+    which OmegaConf reports as a bare TypeError) is a one-line ConfigError naming the key."""
+    try:
+        return OmegaConf.merge(base, cli)
+    except TypeError:
+        for key in cli:
+            try:
+                OmegaConf.merge(base, {key: cli[key]})
+            except TypeError:
+                raise ConfigError(f"{cli_key(str(key))}: a value of another kind than the key takes "
+                                  f"(a list, a mapping or one value), got {cli[key]!r}") from None
+        raise
+
+
 def _valid_keys(node: Any, prefix: str = "") -> list[str]:
     keys = []
     for k, v in node.items():
@@ -165,8 +180,9 @@ def _check_known(cli: Any, base: Any, tool: str) -> None:
     valid = [k for k in _valid_keys(base) if k != TASK_SECTION]
     known = set(valid)
     for key in _given_keys(OmegaConf.to_container(cli, resolve=False)):
-        head = key.split(".", 1)[0]
-        if key not in known and head not in (TASK_SECTION, "policy"):
+        parts = key.split(".")
+        of_a_leaf = any(".".join(parts[:i]) in known for i in range(1, len(parts)))  # `seeds={a:1}`: a bad value
+        if key not in known and not of_a_leaf and parts[0] not in (TASK_SECTION, "policy"):
             scene = cli.get("scene", base.get("scene")) if TASK_SECTION in base else None
             fields = [f.key for f in scene_fields(scene)] if isinstance(scene, str) else []
             raise unknown_key(key, valid + list(GROUPS) + fields, tool)
@@ -191,7 +207,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig, *, tool
     try:
         if TASK_SECTION in base:
             cli[TASK_SECTION] = scene_overrides(cli.get("scene", base.scene), cli)
-        cfg = OmegaConf.merge(base, cli)
+        cfg = merge(base, cli)
         OmegaConf.set_readonly(cfg, None)  # as schema_for's copy: writable, like any config a caller builds
         OmegaConf.resolve(cfg)
     except OmegaConfBaseException as e:

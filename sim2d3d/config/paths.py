@@ -53,7 +53,7 @@ def in_file(value, key: str) -> Path:
     if path.is_dir():
         raise ConfigError(f"{key}={value}: is a folder, not a file")
     if not path.is_file():
-        raise ConfigError(f"{key}={value}: no such file")
+        raise ConfigError(f"{key}={value}: {'not a regular file' if path.exists() else 'no such file'}")
     try:
         with open(path, "rb"):
             pass

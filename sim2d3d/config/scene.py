@@ -56,11 +56,11 @@ def scene_overrides(scene: str, cli: Any) -> dict:
         return {}
     try:
         typed = OmegaConf.to_container(OmegaConf.merge(tmpl, given))
-    except OmegaConfBaseException:
+    except (OmegaConfBaseException, TypeError):  # TypeError: a {mapping} for a list field
         for k in given:  # one key at a time, so that the error names it
             try:
                 OmegaConf.merge(tmpl, {k: given[k]})
-            except OmegaConfBaseException as e:
+            except (OmegaConfBaseException, TypeError) as e:
                 raise ConfigError(f"{SCENE_PREFIX}{k}={given[k]}: {str(e).splitlines()[0]}") from None
         raise
     for k in given:

@@ -22,7 +22,7 @@ from omegaconf.errors import OmegaConfBaseException
 from sim2d3d.config import (GROUPS, TASK_SECTION, ConfigError, check_files, config_key, for_chosen_policy, load_config,
                             to_dict)
 from sim2d3d.config.keys import check_keys
-from sim2d3d.config.load import check_values, int_at_least, literal_colons, omegaconf_error, one_of, positive, run_keys
+from sim2d3d.config.load import check_values, int_at_least, literal_colons, merge, omegaconf_error, one_of, positive, run_keys
 from sim2d3d.config.selection import parse_scenes, parse_seeds  # noqa: F401 (the sweep's scenes= / seeds=)
 
 
@@ -137,7 +137,7 @@ SWEEP_RULES = (
 def load_sweep_config(items: Sequence[str]) -> Any:
     base = OmegaConf.structured(SweepConfig)
     try:
-        cfg = OmegaConf.merge(base, OmegaConf.from_dotlist(list(items)))
+        cfg = merge(base, OmegaConf.from_dotlist(list(items)))
     except OmegaConfBaseException as e:
         raise omegaconf_error(e) from None
     check_values(cfg, SWEEP_RULES)
