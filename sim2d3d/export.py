@@ -1,7 +1,8 @@
 """Export prompts for running a model elsewhere, and answer an export with any policy.
 
 ``python -m sim2d3d.export scenes=[wipe_table] seeds=[0,1,2] policy.preset=default out=DIR``
-writes ``DIR/prompts.jsonl`` (one line per prompt: scene, seed, asks, preset, convention, messages
+(``scenes=all|NAME|[a,b]``, ``seeds=N|a:b|a:b:step|[s1,s2]``, read as the sweep reads them; ``scene=`` /
+``seed=`` are not export keys) writes ``DIR/prompts.jsonl`` (one line per prompt: scene, seed, asks, preset, convention, messages
 with ``{"type": "image"}`` placeholders, generation_suffix, image path and size, prompt_hash,
 text_hash, ``"answer": null``) and ``DIR/images/<scene>_<seed>.png`` (exactly the image of the
 prompt; PNG is lossless, so the hash holds). The prompts are built by the pipeline's own
@@ -13,7 +14,8 @@ Answer it on another machine, with any policy (or your own code filling in ``ans
 writes ``DIR/answers.jsonl``; then score here: ``python -m sim2d3d.run policy=replay
 policy.replay_path=DIR/answers.jsonl scene=... seed=...``.
 
-Rounds (``rounds=K``): every line has a ``round`` (1 for a plain export). A later round's image
+Rounds (``rounds=K``; the default ``rounds=auto`` is each scene's ``min_rounds``): every line has a
+``round`` (1 for a plain export). A later round's image
 exists only once the earlier rounds' answers were executed, so an export with ``rounds=K
 policy=replay policy.replay_path=ANSWERS`` plays each episode with the answers it has and writes the
 prompts of its first round without an answer (none when it is done); answer those, put the new
