@@ -23,6 +23,30 @@ import sys
 KEYS = ("out", "per_page")
 
 
+def parse(argv: list[str]) -> tuple[str, str | None, int]:
+    """(folder, out, per_page) of a command line, checked, nothing read or written; ReportError says what is wrong."""
+    from sim2d3d.config.keys import nearest
+    from sim2d3d.html_report import ReportError
+    from sim2d3d.results.fields import printable
+
+    argv = [a for a in argv if a not in ("-h", "--help")]
+    is_dir = [("=" not in a or os.path.isdir(a)) for a in argv]  # a folder may have "=" in its name
+    dirs = [a for a, d in zip(argv, is_dir) if d]
+    opts = dict(a.split("=", 1) for a, d in zip(argv, is_dir) if not d)
+    bad = sorted(set(opts) - set(KEYS))
+    if bad:
+        guess = nearest(bad[0], KEYS)
+        mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
+        raise ReportError(f"{printable(bad[0])}: not a key of python -m sim2d3d.report{mean} (keys: {', '.join(KEYS)})")
+    if len(dirs) != 1:
+        raise ReportError(f"give one sweep or compare folder, got {len(dirs)}")
+    try:
+        per_page = int(opts.get("per_page", 50))
+    except ValueError:
+        raise ReportError(f"per_page= expects an integer, got {printable(opts['per_page'])!r}") from None
+    return dirs[0], opts.get("out"), per_page
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or any(a in ("-h", "--help") for a in argv):
@@ -32,19 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     from sim2d3d.report.files import OutError
     from sim2d3d.results.fields import printable
 
-    is_dir = [("=" not in a or os.path.isdir(a)) for a in argv]  # a folder may have "=" in its name
-    dirs = [a for a, d in zip(argv, is_dir) if d]
-    opts = dict(a.split("=", 1) for a, d in zip(argv, is_dir) if not d)
     try:
-        bad = sorted(set(opts) - set(KEYS))
-        if bad or len(dirs) != 1:
-            raise ReportError(f"unknown key(s) {[printable(k) for k in bad]}; keys: {', '.join(KEYS)}" if bad
-                              else f"give one sweep or compare folder, got {len(dirs)}")
-        try:
-            per_page = int(opts.get("per_page", 50))
-        except ValueError:
-            raise ReportError(f"per_page= expects an integer, got {printable(opts['per_page'])!r}") from None
-        path = write_report(dirs[0], opts.get("out"), per_page, log=lambda line: print(printable(line, 2000)))
+        folder, out, per_page = parse(argv)
+        path = write_report(folder, out, per_page, log=lambda line: print(printable(line, 2000)))
     except (ReportError, OutError) as e:
         print(f"error: {printable(str(e), 2000)}", file=sys.stderr)
         return 2
