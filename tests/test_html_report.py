@@ -125,7 +125,7 @@ def test_cli_errors_are_one_line(tmp_path, capsys):
     assert main([str(tmp_path)]) == 2
     assert "no episodes.jsonl" in capsys.readouterr().err
     assert main([str(tmp_path), "colour=red"]) == 2
-    assert "unknown key" in capsys.readouterr().err
+    assert "not a key of python -m sim2d3d.report" in capsys.readouterr().err
     assert main([str(tmp_path), "per_page=0"]) == 2
     assert main([]) == 2 and main(["--help"]) == 0
     proc = subprocess.run([sys.executable, "-m", "sim2d3d.report", str(tmp_path / "nope")], capture_output=True,

@@ -147,7 +147,8 @@ def test_the_scripts_check_their_command_line(tmp_path):
     for script in ("train_grpo.py", "train_sft.py"):
         run = subprocess.run([sys.executable, str(ROOT / "scripts" / script), "model=x", "dataset=y", "stepz=2"],
                              capture_output=True, text=True, cwd=ROOT, env=_env())
-        assert run.returncode == 2 and "unknown key(s) ['stepz']" in run.stderr and "steps" in run.stderr, run.stderr
+        assert run.returncode == 2 and "'stepz': not a key" in run.stderr and "did you mean steps=?" in run.stderr, run.stderr
+        assert len(run.stderr.strip().splitlines()) == 1, run.stderr
     run = subprocess.run([sys.executable, str(ROOT / "scripts" / "train_grpo.py"), "model=x", f"dataset={tmp_path}", "steps=two"],
                          capture_output=True, text=True, cwd=ROOT, env=_env())
     assert run.returncode == 2 and "steps" in run.stderr, run.stderr

@@ -10,6 +10,7 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError
+from sim2d3d.config.keys import nearest
 
 
 def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
@@ -20,7 +21,9 @@ def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
         raise ConfigError(f"expected key=value items, got {bad}; keys: {', '.join(valid)}")
     unknown = [a.split("=", 1)[0] for a in argv if a.split("=", 1)[0] not in valid]
     if unknown:
-        raise ConfigError(f"unknown key(s) {unknown}; valid: {', '.join(valid)}")
+        guess = nearest(unknown[0], valid)
+        mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
+        raise ConfigError(f"{unknown[0]!r}: not a key of this script{mean} (--help lists its keys)")
     try:
         cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), OmegaConf.from_dotlist(list(argv))))
     except OmegaConfBaseException as e:
