@@ -323,3 +323,15 @@ def test_export_answer_of_a_file_that_is_no_export_is_one_line(capsys, tmp_path,
     bad.write_bytes(content.encode("latin-1"))
     line = _one_error_line(capsys, "export", [f"answer={bad}", "policy=openai", "policy.model=m"])
     assert str(bad) in line
+
+
+@pytest.mark.parametrize("manifest", [b"[1, 2]", b"\xff\xfe not utf-8", b"[" * 100_000, b'{"swept_keys": 3}',
+                                      b'{"swept_keys": [1]}', b"{"])
+def test_sweep_summarize_of_a_broken_manifest_is_one_line(capsys, tmp_path, manifest):
+    from sim2d3d.results import EpisodeResult
+
+    rec = EpisodeResult(scene="wipe_table", seed=0, success=True, progress=1.0)
+    (tmp_path / "episodes.jsonl").write_text(rec.to_json().replace("\n", "") + "\n")
+    (tmp_path / "sweep.json").write_bytes(manifest)
+    line = _one_error_line(capsys, "sweep", ["summarize", str(tmp_path)])
+    assert "sweep.json" in line, line

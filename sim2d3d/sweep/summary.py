@@ -265,7 +265,17 @@ def _tolerance(out: Path, records: list, swept_keys: Sequence[str], plots: bool,
 
 
 def load_swept_keys(out_dir) -> tuple:
+    """The swept keys `out_dir`/sweep.json names (() without one); ValueError, one line, when it is not a manifest."""
     p = Path(out_dir) / "sweep.json"
-    if p.exists():
-        return tuple(json.loads(p.read_text()).get("swept_keys", ()))
-    return ()
+    if not p.exists():
+        return ()
+    try:
+        manifest = json.loads(p.read_bytes())
+    except RecursionError:
+        raise ValueError(f"{p}: not JSON (nested too deeply)") from None
+    except ValueError as e:  # not UTF-8, not JSON
+        raise ValueError(f"{p}: not JSON ({str(e)[:120]})") from None
+    keys = manifest.get("swept_keys", ()) if isinstance(manifest, dict) else None
+    if not isinstance(keys, (list, tuple)) or not all(isinstance(k, str) for k in keys):
+        raise ValueError(f"{p}: not a sweep manifest (a JSON object whose 'swept_keys' is a list of strings)")
+    return tuple(keys)
