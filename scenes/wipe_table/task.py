@@ -14,7 +14,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from sim2d3d.skills.wipe import WipeGeometry, wipe_plan
+from sim2d3d.skills.wipe import WipeGeometry, stroke_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
@@ -104,8 +104,8 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
             object_height=float(s.towel_size[2]),
             support_z=TABLE_TOP_Z,
         )
-        path_xy = stroke_path(s.stain, s.towel_size, s.towel_yaw, s.towel_xy)
-        plan, trace_world = wipe_plan(geom, path_xy, retreat_world=episode.robot.retreat_position)
+        strokes = stroke_path(s.stain, s.towel_size, s.towel_yaw, s.towel_xy).reshape(-1, 2, 2)
+        plan, trace_world = stroke_plan(geom, strokes, retreat_world=episode.robot.retreat_position)
         return Expert(plan=plan, trace_world=trace_world)
 
     subgoals = (
@@ -130,7 +130,8 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
 
 
 def stroke_path(stain: StainShape, towel_size, yaw: float, start_xy) -> np.ndarray:
-    """Boustrophedon strokes along x that cover the stain's bounding box with the towel footprint."""
+    """Boustrophedon strokes along x that cover the stain's bounding box with the towel footprint:
+    (2K, 2) xy [m], each stroke's start then end (`skills.wipe.stroke_plan` wipes them)."""
     hx, hy = towel_size[0] / 2, towel_size[1] / 2
     hy_eff = hy * np.cos(yaw) - hx * abs(np.sin(yaw))  # footprint half-width along y when yawed
     cx, cy = stain.center_xy

@@ -70,6 +70,84 @@ def wipe_plan(geom: WipeGeometry, path_xy: np.ndarray, p: WipeParams = WipeParam
     return tuple(plan), trace
 
 
+@dataclass(frozen=True)
+class StrokeParams(SkillParams):
+    """How `stroke_plan` wipes known strokes with the weakly held wiper (distances [m], speeds [m/s])."""
+
+    carry_lift_m: float = 0.03  # the wiper above the table while carried to the first stroke
+    step_lift_m: float = 0.01  # ... and while stepping sideways to the next stroke
+    press_m: float = 0.002  # TCP below the grasp height at the first stroke's start
+    press_ramp_m: float = 0.004  # further descent spread over the strokes' length
+    floor_m: float = 0.0105  # lowest TCP over the support: the fingers reach 9 mm below it
+    carry_speed: float = 0.3  # moving over to a stroke's start, lifted
+    set_down_speed: float = 0.02  # the last centimetre down to a stroke's start
+    step_speed: float = 0.1  # lifting off a stroke's end
+
+    positive = ("carry_lift_m", "step_lift_m", "floor_m", "carry_speed", "set_down_speed", "step_speed")
+
+    def __post_init__(self):
+        super().__post_init__()
+        for k in ("press_m", "press_ramp_m"):
+            if not getattr(self, k) >= 0:
+                raise ValueError(f"StrokeParams.{k} must be >= 0, got {getattr(self, k)}")
+
+
+def stroke_heights(strokes: np.ndarray, z_start: float, z_end: float) -> np.ndarray:
+    """TCP z (K, 2) at each stroke's start and end: from `z_start` down to `z_end` linearly in the
+    length wiped so far (`strokes`: (K, 2, 2) start/end xy [m])."""
+    lengths = np.linalg.norm(strokes[:, 1] - strokes[:, 0], axis=1)
+    done = np.concatenate([[0.0], np.cumsum(lengths)])
+    share = done / max(float(done[-1]), 1e-9)
+    z = z_start + (z_end - z_start) * share
+    return np.column_stack([z[:-1], z[1:]])
+
+
+def stroke_plan(geom: WipeGeometry, strokes, p: WipeParams = WipeParams(), s: StrokeParams = StrokeParams(), *,
+                retreat_world) -> tuple[Plan, np.ndarray]:
+    """Plan for wiping known straight `strokes` (K, 2, 2) (start, end xy [m]) with the wiper at `geom`:
+    grasp, carry it lifted to the first stroke, set it down, wipe each stroke in contact, lifting it
+    for the step to the next, release, lift, retreat to `retreat_world` [m].
+
+    Why not `wipe_plan`'s one polyline at a fixed press: the gripper holds the wiper by friction
+    alone (~2 N), so a press held by position relaxes as soon as the wiper moves (the pads slip, the
+    wiper rides up in them and touches the table only part of the time), and a drag along the pads'
+    faces slides it along the grip by centimetres. Here the wiper is never dragged off the strokes or
+    between them, and the TCP descends steadily along the strokes (`press_ramp_m`, down to `floor_m`
+    over the support), so the pads keep sliding down the wiper and their friction keeps it on the
+    table. Returns the plan and the TCP polyline the trace shows: the same as `wipe_plan`'s for the
+    path of the strokes' ends (grasp + each start and end, at grasp height).
+    """
+    strokes = np.asarray(strokes, float).reshape(-1, 2, 2)
+    q = top_down_quat(geom.yaw)
+    z_grasp = geom.support_z + geom.object_height / 2
+    floor = geom.support_z + s.floor_m
+    z0 = max(z_grasp - s.press_m, floor)
+    heights = stroke_heights(strokes, z0, max(z0 - s.press_ramp_m, floor))
+    gx, gy = (float(v) for v in geom.grasp_xy)
+    carry = z_grasp + s.carry_lift_m
+    plan = [
+        Waypoint(np.array([gx, gy, geom.support_z + geom.object_height + p.approach_height]), q, OPEN, p.move_speed, 0.0),
+        Waypoint(np.array([gx, gy, z_grasp]), q, OPEN, p.descend_speed, 0.1),
+        Waypoint(np.array([gx, gy, z_grasp]), q, CLOSED, p.descend_speed, p.close_time),
+        Waypoint(np.array([gx, gy, carry]), q, CLOSED, p.descend_speed, 0.0),
+    ]
+    for k, ((a, b), (za, zb)) in enumerate(zip(strokes, heights)):
+        plan.append(Waypoint(np.array([*a, carry if k == 0 else za + s.step_lift_m]), q, CLOSED, s.carry_speed, 0.0))
+        if k == 0:  # down from the carry height to where the wiper touches
+            plan.append(Waypoint(np.array([*a, z_grasp]), q, CLOSED, p.descend_speed, 0.0))
+        plan.append(Waypoint(np.array([*a, za]), q, CLOSED, s.set_down_speed, 0.0))
+        plan.append(Waypoint(np.array([*b, zb]), q, CLOSED, p.wipe_speed, 0.0))
+        if k < len(strokes) - 1:
+            plan.append(Waypoint(np.array([*b, zb + s.step_lift_m]), q, CLOSED, s.step_speed, 0.0))
+    last = plan[-1].position
+    plan.append(Waypoint(last.copy(), q, OPEN, p.wipe_speed, p.release_time))
+    plan.append(Waypoint(last + np.array([0, 0, p.approach_height]), q, OPEN, p.move_speed, 0.0))
+    plan.append(retreat(retreat_world, q, OPEN, p.move_speed))
+    ends = strokes.reshape(-1, 2)
+    trace = np.vstack([[gx, gy, z_grasp], np.column_stack([ends, np.full(len(ends), z_grasp)])])
+    return tuple(plan), trace
+
+
 def wipe_geometry(obj: ObjectInBox) -> tuple[WipeGeometry | None, list[str]]:
     """Grasp centre, yaw (fingers across the footprint's long side) and height of the object in the box."""
     flags = list(obj.flags)
