@@ -16,6 +16,10 @@ import numpy as np
 from sim2d3d.lift.depth import LiftResult
 
 
+REFINED_TOP_FRACTION = 0.9  # refined grasps and pushes: the top face is the snapped region above 90 % of its
+# height (the literal 75 % takes in the upper side wall facing the camera, and with it the centre towards the camera)
+
+
 class ObjectInBox(NamedTuple):
     """What the depth inside the box says about the object (world frame, [m]).
 

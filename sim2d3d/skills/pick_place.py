@@ -33,15 +33,13 @@ import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, trace_points_world
-from sim2d3d.lift.object_estimate import ObjectInBox, estimate_object_in_box
+from sim2d3d.lift.object_estimate import REFINED_TOP_FRACTION, ObjectInBox, estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 from sim2d3d.results import Failure
 
 OPEN, CLOSED = 1.0, 0.0
 MODES = ("place", "insert")
 SQUARE_ASPECT = 1.25  # top faces closer to square than this are grasped at the yaw nearest home
-REFINED_TOP_FRACTION = 0.9  # refined: the top face is the snapped region above 90 % of its height (the
-# literal 75 % takes in the upper side wall facing the camera, and with it the centre towards the camera)
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, trace_points_world
-from sim2d3d.lift.object_estimate import estimate_object_in_box
+from sim2d3d.lift.object_estimate import REFINED_TOP_FRACTION, estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 from sim2d3d.results import Failure
 
@@ -108,8 +108,13 @@ class PushSkill(Skill):
     params_class = PushParams
     refine_box_min_height_m = 0.006  # the object above the table
 
-    def plan_with(self, lift: LiftResult, p: PushParams, robot) -> SkillPlan:
-        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m)
+    def plan_refined(self, lift: LiftResult, p: PushParams, robot) -> SkillPlan:
+        """`execution.assist=refined`: the box is already snapped (lift.refine); the centre and the face
+        pushed come from the top face alone, as a refined grasp's (not the upper side wall the camera sees)."""
+        return self.plan_with(lift, p, robot, top_fraction=REFINED_TOP_FRACTION)
+
+    def plan_with(self, lift: LiftResult, p: PushParams, robot, top_fraction: float = 0.75) -> SkillPlan:
+        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m, top_fraction=top_fraction)
         support = obj.support_z
         path = trace_points_world(lift, support + p.push_height_m)
         first, last = path[0, :2], path[-1, :2]
