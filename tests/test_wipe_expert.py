@@ -65,6 +65,8 @@ def test_the_press_ramp_stops_at_the_floor_over_the_support():
     short = WipeGeometry(GEOM.grasp_xy, 0.0, 0.022, 0.1)  # grasp 11 mm up: the floor (10.5 mm) limits it
     plan, _ = stroke_plan(short, STROKES, retreat_world=[0.3, 0.0, 0.5])
     assert min(w.position[2] for w in plan) >= 0.1 + StrokeParams().floor_m - 1e-12
+    none, trace = stroke_plan(GEOM, np.zeros((0, 2, 2)), retreat_world=[0.3, 0.0, 0.5])  # no strokes: grasp, let go
+    assert np.all(np.isfinite([w.position for w in none])) and none[-1].gripper == 1.0 and len(trace) == 1
     z = stroke_heights(STROKES, 0.02, 0.01)
     assert z.shape == (3, 2) and z[0, 0] == 0.02 and np.isclose(z[-1, 1], 0.01) and np.all(z[1:, 0] == z[:-1, 1])
 

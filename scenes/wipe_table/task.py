@@ -97,6 +97,8 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
         return dataclasses.replace(episode.state, towel_xy=xy, towel_yaw=yaw)
 
     def expert(self, episode: Episode) -> Expert:
+        """Boustrophedon strokes over the stain it knows (`stroke_path`), wiped stroke by stroke with the
+        towel held on the table (`skills.wipe.stroke_plan`); the trace is the strokes' ends at grasp height."""
         s = episode.state
         geom = WipeGeometry(
             grasp_xy=s.towel_xy,

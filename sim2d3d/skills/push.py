@@ -16,7 +16,8 @@ box, takes the push direction from that centre to the trace's last point, starts
 the last point. The fingers' wide side (closing axis) faces the object, so a yawed block turns
 flat against them instead of spinning away. With `execution.assist=refined` the box is first snapped
 to the block the depth shows (lift.refine), so the centre and the start behind it come from the
-block, not from the part of it a noisy box covers; the target (the trace's last point) stays the model's.
+block's top face (above 90 % of its height, as a refined grasp: not the upper side wall the camera
+sees), not from the part of it a noisy box covers; the target (the trace's last point) stays the model's.
 """
 
 from __future__ import annotations
