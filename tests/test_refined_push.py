@@ -98,3 +98,25 @@ def test_a_box_shifted_20_px_off_the_block_still_pushes_it_to_the_target_when_re
     refined = sum(_succeeded(s, "refined") for s in seeds)
     literal = sum(_succeeded(s, "literal") for s in seeds)
     assert refined >= 3 and literal <= 2, (refined, literal)
+
+
+def test_at_10_px_gaussian_error_the_refined_push_puts_the_block_where_the_answer_says():
+    """Success at 10 px is bounded by the answer's own target (its last point, ~3-4 cm off on the table
+    per 10 px); what refinement owns is the rest: the block ends where the plan, from the depth-found
+    block to the answer's target, sends it (TCP stop + the block's half size and the fingers' along the push)."""
+    from sim2d3d.pipeline.rounds import EpisodeSession
+
+    near = 0
+    seeds = range(5000, 5006)
+    for seed in seeds:
+        cfg = load_config(["scene=push_to_target", f"seed={seed}", "policy=oracle", "policy.error=gaussian",
+                           "policy.error_px=10", "execution.assist=refined"])
+        with EpisodeSession(cfg) as s:
+            while not s.done:
+                s.step()
+            path, st = s.played[0].steps.plan.path_world, s.episode.state
+            d = (path[-1, :2] - path[0, :2]) / np.linalg.norm(path[-1, :2] - path[0, :2])
+            sent = path[-1, :2] + d * (st.block_size[0] / 2 + P.finger_half_thickness_m)
+            near += np.linalg.norm(s.episode.data.xpos[st.block_body, :2] - sent) <= 0.015
+            s.finish(False)
+    assert near >= 5, near
