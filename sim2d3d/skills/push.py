@@ -16,7 +16,8 @@ box, takes the push direction from that centre to the trace's last point, starts
 the last point. The fingers' wide side (closing axis) faces the object, so a yawed block turns
 flat against them instead of spinning away. With `execution.assist=refined` the box is first snapped
 to the block the depth shows (lift.refine), so the centre and the start behind it come from the
-block, not from the part of it a noisy box covers; the target (the trace's last point) stays the model's.
+block's top face (above 90 % of its height, as a refined grasp: not the upper side wall the camera
+sees), not from the part of it a noisy box covers; the target (the trace's last point) stays the model's.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import numpy as np
 
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, trace_points_world
-from sim2d3d.lift.object_estimate import estimate_object_in_box
+from sim2d3d.lift.object_estimate import REFINED_TOP_FRACTION, estimate_object_in_box
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 from sim2d3d.results import Failure
 
@@ -108,8 +109,13 @@ class PushSkill(Skill):
     params_class = PushParams
     refine_box_min_height_m = 0.006  # the object above the table
 
-    def plan_with(self, lift: LiftResult, p: PushParams, robot) -> SkillPlan:
-        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m)
+    def plan_refined(self, lift: LiftResult, p: PushParams, robot) -> SkillPlan:
+        """`execution.assist=refined`: the box is already snapped (lift.refine); the centre and the face
+        pushed come from the top face alone, as a refined grasp's (not the upper side wall the camera sees)."""
+        return self.plan_with(lift, p, robot, top_fraction=REFINED_TOP_FRACTION)
+
+    def plan_with(self, lift: LiftResult, p: PushParams, robot, top_fraction: float = 0.75) -> SkillPlan:
+        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m, top_fraction=top_fraction)
         support = obj.support_z
         path = trace_points_world(lift, support + p.push_height_m)
         first, last = path[0, :2], path[-1, :2]
