@@ -81,6 +81,17 @@ def test_the_default_camera_is_the_scene_own():
     assert a == b
 
 
+def test_a_bad_view_declaration_is_refused():
+    from sim2d3d.camera.views import CameraView, checked
+
+    ok = CAMERA_VIEWS["near"]
+    for bad in (ok._replace(fovy=0.0), ok._replace(fovy=190.0), ok._replace(lookat=ok.pos),
+                ok._replace(lookat=(ok.pos[0], ok.pos[1], 0.0)), ok._replace(pos=(np.nan, 0, 1)), ok._replace(name="a b")):
+        with pytest.raises(ValueError):
+            checked(bad)
+    assert checked(CameraView("top2", (0.4, 0.0, 1.5), (0.41, 0.0, 0.0), 60.0, "")) is not None
+
+
 def test_unknown_cameras_are_one_error_naming_the_valid_ones():
     with pytest.raises(ConfigError) as e:
         load_config(["camera=top"])

@@ -33,7 +33,19 @@ class CameraView(NamedTuple):
         return float(np.linalg.norm(np.subtract(self.lookat, self.pos)))
 
 
-CAMERA_VIEWS: dict[str, CameraView] = {v.name: v for v in (
+def checked(view: CameraView) -> CameraView:
+    """`view` if it is a usable camera (finite pose, fovy in (0, 180), not looking straight up or down),
+    else a ValueError saying what is wrong."""
+    pos, at = np.asarray(view.pos, float), np.asarray(view.lookat, float)
+    if not (view.name.isidentifier() and pos.shape == at.shape == (3,) and np.all(np.isfinite([*pos, *at]))):
+        raise ValueError(f"camera view {view.name!r}: a name and finite 3D pos / lookat, got {view.pos}, {view.lookat}")
+    if not 0 < view.fovy < 180:
+        raise ValueError(f"camera view {view.name!r}: fovy must be in (0, 180) degrees, got {view.fovy}")
+    view.xyaxes()  # raises when pos == lookat or the view is vertical (no roll reference)
+    return view
+
+
+CAMERA_VIEWS: dict[str, CameraView] = {v.name: checked(v) for v in (
     CameraView("front", (1.45, 0.45, 1.0), (0.3282, -0.0089, 0.2045), 52.0,
                "oblique third-person view across the table, facing the robot (the default)"),
     CameraView("near", (1.08, 0.26, 0.62), (0.42, 0.0, 0.04), 52.0,
