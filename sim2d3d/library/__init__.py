@@ -1,0 +1,1 @@
+"""The project's own scene library: mesh generators, procedural textures and the object catalog."""

@@ -1,0 +1,59 @@
+"""`python -m sim2d3d.library`: list the object library; `sheet=PATH` writes its contact sheet.
+
+    python -m sim2d3d.library                       # name, category, base, nouns of every object
+    python -m sim2d3d.library sheet=objects.png     # one picture per object (tile=256 cols=6)
+"""
+
+from __future__ import annotations
+
+import sys
+
+KEYS = ("sheet", "tile", "cols")
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if any(a in ("-h", "--help") for a in argv):
+        print(__doc__)
+        return 0
+    if not all("=" in a for a in argv):
+        print(f"error: arguments are key=value ({', '.join(KEYS)}), got {argv}", file=sys.stderr)
+        return 2
+    args = dict(a.split("=", 1) for a in argv)
+    unknown = sorted(set(args) - set(KEYS))
+    if unknown:
+        print(f"error: unknown keys {unknown}; valid: {', '.join(KEYS)}", file=sys.stderr)
+        return 2
+    try:
+        tile, cols = int(args.get("tile", 256)), int(args.get("cols", 6))
+    except ValueError:
+        print("error: tile and cols must be integers", file=sys.stderr)
+        return 2
+    if not (32 <= tile <= 1024 and 1 <= cols <= 32):
+        print(f"error: tile must be in [32, 1024] px and cols in [1, 32], got {tile}, {cols}", file=sys.stderr)
+        return 2
+    from sim2d3d.library import catalog
+    from sim2d3d.library.schema import ObjectFileError
+
+    try:
+        rows = [(catalog.load(n)) for n in catalog.names()]
+    except ObjectFileError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    width = max(len(d.name) for d in rows)
+    for d in rows:
+        print(f"{d.name:<{width}}  {d.category:<8}  {d.base:<5}  {', '.join(d.nouns)}  ({', '.join(d.adjectives)})")
+    if args.get("sheet"):
+        from sim2d3d.library.sheet import render_sheet
+
+        try:
+            render_sheet(args["sheet"], tile=tile, cols=cols)
+        except OSError as e:
+            print(f"error: cannot write {args['sheet']}: {e}", file=sys.stderr)
+            return 2
+        print(f"contact sheet: {args['sheet']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

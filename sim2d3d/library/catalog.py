@@ -1,0 +1,242 @@
+"""The object library: list the objects in `assets/objects/` and build one into an `mujoco.MjSpec`.
+
+An object is data (`assets/objects/<name>/object.yaml`, read by `sim2d3d.library.schema`): meshes
+made by `sim2d3d.library.meshes`, materials (plain or a generated texture), colliders, mass, joints.
+`build` adds it at a pose on the table as one body, prefixed `<name>/` throughout:
+
+- the body `<name>` with a free joint `<name>/free` (base: free), or welded to the world (base: fixed,
+  furniture), its moving parts as child bodies `<name>/<part>` on slide or hinge joints;
+- visual geoms `<name>/visual<k>` in group 2 (contype = conaffinity = 0, no mass), drawn;
+- collision geoms `<name>/collision<k>` in group 3 (hidden), convex: MuJoCo collides a mesh as its
+  convex hull, so hollow things (bowls, baskets) collide as a floor and wall pieces.
+
+Contact bits: free objects 1/1; a fixed object's own geoms 2/1 and its moving parts 4/1, so drawers
+slide without rubbing their carcass while everything collides with the robot, the table and free objects.
+"""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from sim2d3d.library import meshes, schema
+from sim2d3d.paths import assets_dir
+
+G = mujoco.mjtGeom
+_PRIM = {"box": G.mjGEOM_BOX, "cylinder": G.mjGEOM_CYLINDER, "sphere": G.mjGEOM_SPHERE,
+         "capsule": G.mjGEOM_CAPSULE, "ellipsoid": G.mjGEOM_ELLIPSOID, "mesh": G.mjGEOM_MESH}
+VISUAL_GROUP, COLLISION_GROUP = 2, 3
+
+
+class BuiltPart(NamedTuple):
+    """A moving part as built: body, joint (name, type, range [m or rad]) and its geoms."""
+
+    name: str
+    category: str
+    body: str
+    joint: str
+    joint_type: str
+    range: tuple
+    visual_geoms: tuple
+    collision_geoms: tuple
+
+
+class GraspInfo(NamedTuple):
+    """Where to take it, in the world at build time: closing axis (unit, horizontal), width [m], point."""
+
+    axis: np.ndarray
+    width: float
+    point: np.ndarray
+
+
+class BuiltObject(NamedTuple):
+    """What `build` added: names by role, the object's extents and where it may be grasped or filled."""
+
+    name: str
+    object: str
+    category: str
+    nouns: tuple
+    adjectives: tuple
+    body: str
+    base: str
+    visual_geoms: tuple
+    collision_geoms: tuple
+    parts: tuple
+    size: np.ndarray  # (x, y, z) extents of the drawn object in its own frame [m]
+    top_z: float  # its highest point in the world at build time [m]
+    grasp: GraspInfo | None
+    container: np.ndarray | None  # a point on the inside floor (world) when it holds things
+
+    def geom_names(self) -> tuple:
+        """Every geom of the object, its parts' included (for segmentation)."""
+        return (*self.visual_geoms, *self.collision_geoms,
+                *(g for p in self.parts for g in (*p.visual_geoms, *p.collision_geoms)))
+
+    def geom_ids(self, model: mujoco.MjModel, role: str = "all") -> tuple:
+        """Geom ids in a compiled model: role "visual", "collision" or "all"."""
+        if role not in ("visual", "collision", "all"):
+            raise ValueError(f"role must be 'visual', 'collision' or 'all', got {role!r}")
+        names = {"visual": (*self.visual_geoms, *(g for p in self.parts for g in p.visual_geoms)),
+                 "collision": (*self.collision_geoms, *(g for p in self.parts for g in p.collision_geoms)),
+                 "all": self.geom_names()}[role]
+        return tuple(model.geom(n).id for n in names)
+
+
+def objects_dir() -> Path:
+    """The library's folder: one `<name>/object.yaml` per object."""
+    return assets_dir() / "objects"
+
+
+def names() -> tuple:
+    """Every library object's name, sorted."""
+    return tuple(sorted(p.parent.name for p in objects_dir().glob("*/object.yaml")))
+
+
+@functools.lru_cache(maxsize=None)
+def _load(path: str, mtime_ns: int) -> schema.ObjectDef:
+    return schema.load(Path(path))
+
+
+def load(name: str) -> schema.ObjectDef:
+    """The validated definition of library object `name` (ValueError naming the valid ones)."""
+    if not isinstance(name, str) or name not in names():
+        raise ValueError(f"unknown library object {name!r}; valid: {', '.join(names())}")
+    path = objects_dir() / name / "object.yaml"
+    return _load(str(path), path.stat().st_mtime_ns)
+
+
+def listing() -> list[tuple[str, str, tuple]]:
+    """(name, category, nouns) of every object, sorted by name."""
+    return [(d.name, d.category, d.nouns) for d in map(load, names())]
+
+
+def _quat(R: np.ndarray) -> list:
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, np.ascontiguousarray(R).ravel())
+    return q.tolist()
+
+
+def _volume(c: schema.Collision, hull_volume: float) -> float:
+    s = c.size
+    return {"box": lambda: 8 * s[0] * s[1] * s[2], "cylinder": lambda: 2 * np.pi * s[0] ** 2 * s[1],
+            "sphere": lambda: 4 / 3 * np.pi * s[0] ** 3, "ellipsoid": lambda: 4 / 3 * np.pi * s[0] * s[1] * s[2],
+            "capsule": lambda: 2 * np.pi * s[0] ** 2 * s[1] + 4 / 3 * np.pi * s[0] ** 3,
+            "mesh": lambda: hull_volume}[c.type]()
+
+
+def _corners(v: schema.Visual, mesh: meshes.Mesh | None) -> np.ndarray:
+    """The visual piece's points (mesh vertices or primitive bounding corners) in its body's frame."""
+    if mesh is not None:
+        pts = mesh.vertices
+    else:
+        s = np.resize(np.asarray(v.size), 3)
+        if v.primitive == "box" or v.primitive == "ellipsoid":
+            s = np.asarray(v.size)
+        elif v.primitive == "cylinder":
+            s = np.array([v.size[0], v.size[0], v.size[1]])
+        elif v.primitive == "capsule":
+            s = np.array([v.size[0], v.size[0], v.size[1] + v.size[0]])
+        pts = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * s
+    return pts @ meshes.rotation(v.euler).T + np.asarray(v.pos)
+
+
+def _add_geoms(spec, body, prefix: str, visual, collision, *, mass: float, friction, condim: int,
+               contype: int) -> tuple[tuple, tuple, np.ndarray]:
+    """Visual and collision geoms of one body; returns their names and the visual points (body frame)."""
+    vnames, cnames, pts, hulls = [], [], [], {}
+    for k, v in enumerate(visual):
+        name = f"{prefix}/visual{k}"
+        mesh = schema.mesh_of(v) if v.generator else None
+        kw = {"type": _PRIM[v.primitive]} if mesh is None else {
+            "type": G.mjGEOM_MESH, "meshname": meshes.add_mesh(spec, f"{prefix}/mesh{k}", mesh)}
+        if mesh is None:
+            kw["size"] = list(np.resize(np.asarray(v.size), 3))
+        if mesh is not None:
+            hulls[k] = _hull_volume(mesh)
+        g = body.add_geom(name=name, pos=list(v.pos), quat=_quat(meshes.rotation(v.euler)), group=VISUAL_GROUP, contype=0,
+                          conaffinity=0, density=0.0, **kw)
+        g.material = _material(spec, f"{prefix}/material{k}", v.material)
+        vnames.append(name)
+        pts.append(_corners(v, mesh))
+    vols = np.array([_volume(c, hulls.get(c.of, 0.0)) for c in collision])
+    for k, (c, vol) in enumerate(zip(collision, vols)):
+        name = f"{prefix}/collision{k}"
+        kw = {"meshname": f"{prefix}/mesh{c.of}"} if c.type == "mesh" else {"size": list(np.resize(np.asarray(c.size), 3))}
+        body.add_geom(name=name, type=_PRIM[c.type], pos=list(c.pos), quat=_quat(meshes.rotation(c.euler)),
+                      group=COLLISION_GROUP, contype=contype, conaffinity=1, mass=float(mass * vol / vols.sum()),
+                      friction=list(friction), condim=condim, rgba=[0.6, 0.3, 0.3, 0.5], **kw)
+        cnames.append(name)
+    return tuple(vnames), tuple(cnames), np.vstack(pts)
+
+
+def _hull_volume(mesh: meshes.Mesh) -> float:
+    from scipy.spatial import ConvexHull
+
+    return float(ConvexHull(mesh.vertices).volume)
+
+
+def _material(spec, name: str, m: schema.Material) -> str:
+    if m.texture is not None:
+        try:
+            from sim2d3d.library import textures
+        except ImportError:
+            textures = None  # textures not installed yet: the plain colour stands in
+        if textures is not None:
+            return textures.add_texture(spec, name, m.texture, seed=m.seed, size=m.size, rgba=list(m.rgba),
+                                        specular=m.specular, shininess=m.shininess, reflectance=m.reflectance,
+                                        texrepeat=list(m.texrepeat), **m.params)
+    spec.add_material(name=name, rgba=list(m.rgba), specular=m.specular, shininess=m.shininess,
+                      reflectance=m.reflectance)
+    return name
+
+
+def build(spec: mujoco.MjSpec, obj: str | schema.ObjectDef, name: str | None = None, pos=(0.4, 0.0, 0.0),
+          yaw: float = 0.0) -> BuiltObject:
+    """Add library object `obj` to `spec` with its bottom at `pos` (x, y, z [m]; the table top is z = 0)
+    turned by `yaw` [rad] about z; every name it adds starts with `name` (default: the object's name)."""
+    d = load(obj) if isinstance(obj, str) else obj
+    name = d.name if name is None else name
+    if not isinstance(name, str) or not name or "/" in name:
+        raise ValueError(f"name must be a non-empty string without '/', got {name!r}")
+    p = np.asarray(pos, dtype=np.float64)
+    if p.shape != (3,) or not np.isfinite(p).all() or not np.isfinite(yaw):
+        raise ValueError(f"pos must be 3 finite numbers and yaw finite, got {pos!r}, {yaw!r}")
+    if spec.body(name) is not None:
+        raise ValueError(f"the spec already has a body named {name!r}")
+    Rz = meshes.rotation((0.0, 0.0, np.degrees(yaw)))
+    body = spec.worldbody.add_body(name=name, pos=p.tolist(), quat=_quat(Rz))
+    if d.base == "free":
+        body.add_freejoint(name=f"{name}/free")
+    contype = 1 if d.base == "free" else 2
+    vis, col, pts = _add_geoms(spec, body, name, d.visual, d.collision, mass=d.mass, friction=d.friction,
+                               condim=d.condim, contype=contype)
+    parts = []
+    for part in d.parts:
+        pb = body.add_body(name=f"{name}/{part.name}", pos=list(part.pos))
+        j, jname = part.joint, f"{name}/{part.name}/{part.joint.type}"
+        rng = j.range if j.type == "slide" else tuple(np.radians(j.range))
+        pb.add_joint(name=jname, type=mujoco.mjtJoint.mjJNT_SLIDE if j.type == "slide" else mujoco.mjtJoint.mjJNT_HINGE,
+                     axis=list(j.axis), pos=list(j.pos), range=list(rng), limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                     damping=j.damping, stiffness=j.stiffness, frictionloss=j.frictionloss, armature=0.01)
+        pv, pc, ppts = _add_geoms(spec, pb, f"{name}/{part.name}", part.visual, part.collision, mass=part.mass,
+                                  friction=d.friction, condim=d.condim, contype=4)
+        pts = np.vstack([pts, ppts + np.asarray(part.pos)])
+        parts.append(BuiltPart(part.name, part.category, pb.name, jname, j.type, tuple(float(x) for x in rng), pv, pc))
+    lo, hi = pts.min(0), pts.max(0)
+    grasp = None
+    if d.grasp is not None:
+        a = Rz @ np.asarray(d.grasp.axis)
+        grasp = GraspInfo(a / np.linalg.norm(a), d.grasp.width, Rz @ np.asarray(d.grasp.point) + p)
+    cont = None if d.container is None else Rz @ np.asarray(d.container.floor) + p
+    return BuiltObject(name, d.name, d.category, d.nouns, d.adjectives, name, d.base, vis, col, tuple(parts),
+                       hi - lo, float(p[2] + hi[2]), grasp, cont)
+
+
+def object_meshes(obj: str | schema.ObjectDef) -> list[meshes.Mesh]:
+    """Every generated mesh of an object (root first, then its parts), as its generators make them."""
+    d = load(obj) if isinstance(obj, str) else obj
+    return [schema.mesh_of(v) for v in (*d.visual, *(v for p in d.parts for v in p.visual)) if v.generator]
