@@ -133,6 +133,10 @@ def revolve(profile_rz, segments: int = 48) -> Mesh:
     return _outward(m) if closed else m
 
 
+def _cross2(a, b) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
 def _triangulate(poly: np.ndarray) -> np.ndarray:
     """Ear-clipping triangulation of a simple counter-clockwise polygon: (K - 2, 3) indices."""
     idx = list(range(len(poly)))
@@ -141,10 +145,10 @@ def _triangulate(poly: np.ndarray) -> np.ndarray:
         for t in range(len(idx)):
             a, b, c = idx[t - 1], idx[t], idx[(t + 1) % len(idx)]
             pa, pb, pc = poly[a], poly[b], poly[c]
-            if np.cross(pb - pa, pc - pb) <= 1e-15:
+            if _cross2(pb - pa, pc - pb) <= 1e-15:
                 continue  # reflex or flat corner
             others = [poly[i] for i in idx if i not in (a, b, c)]
-            if any(np.cross(pb - pa, q - pa) >= 0 and np.cross(pc - pb, q - pb) >= 0 and np.cross(pa - pc, q - pc) >= 0
+            if any(_cross2(pb - pa, q - pa) >= 0 and _cross2(pc - pb, q - pb) >= 0 and _cross2(pa - pc, q - pc) >= 0
                    for q in others):
                 continue
             tris.append((a, b, c))
@@ -154,6 +158,23 @@ def _triangulate(poly: np.ndarray) -> np.ndarray:
             raise ValueError("polygon_xy must be a simple polygon (no self-intersections)")
     tris.append(tuple(idx))
     return np.array(tris, dtype=np.int32)
+
+
+def _simple(poly: np.ndarray) -> bool:
+    """No two edges of the closed polygon cross or touch, except neighbours at their shared corner."""
+    a, b = poly, np.roll(poly, -1, 0)
+    k = len(poly)
+    i, j = np.triu_indices(k, 2)
+    keep = ~((i == 0) & (j == k - 1))
+    i, j = i[keep], j[keep]
+
+    def orient(p, q, r):
+        return np.sign((q[:, 0] - p[:, 0]) * (r[:, 1] - p[:, 1]) - (q[:, 1] - p[:, 1]) * (r[:, 0] - p[:, 0]))
+
+    o1, o2 = orient(a[i], b[i], a[j]), orient(a[i], b[i], b[j])
+    o3, o4 = orient(a[j], b[j], a[i]), orient(a[j], b[j], b[i])
+    cross = (o1 != o2) & (o3 != o4)
+    return not cross.any()
 
 
 def _inset(poly: np.ndarray, d: float) -> np.ndarray:
@@ -168,6 +189,8 @@ def extrude(polygon_xy, height: float, bevel: float = 0.0, bevel_segments: int =
     """A prism: the simple polygon `polygon_xy` [m] from z = 0 to `height`, its top and bottom edges
     rounded with radius `bevel` in `bevel_segments` steps (0: sharp). Vertical corners stay sharp."""
     poly = _points("polygon_xy", polygon_xy, 2, 3)
+    if len(poly) > MAX_SEGMENTS:
+        raise ValueError(f"polygon_xy must have at most {MAX_SEGMENTS} points, got {len(poly)}")
     h, b = float(height), float(bevel)
     if not (np.isfinite(h) and 0 < h <= 10):
         raise ValueError(f"height must be in (0, 10] m, got {height!r}")
@@ -178,6 +201,8 @@ def extrude(polygon_xy, height: float, bevel: float = 0.0, bevel_segments: int =
         poly = poly[::-1]
     if (np.linalg.norm(np.roll(poly, -1, 0) - poly, axis=1) == 0).any():
         raise ValueError("polygon_xy: consecutive points must differ")
+    if not _simple(poly):
+        raise ValueError("polygon_xy must be a simple polygon (no self-intersections)")
     tris = _triangulate(poly)
     th = np.pi / 2 * np.arange(s + 1) / max(s, 1)
     low = [(b * (1 - np.sin(t)), b * (1 - np.cos(t))) for t in th] if s else [(0.0, 0.0)]
@@ -276,7 +301,9 @@ def rounded_box(size, radius: float, segments: int = 4) -> Mesh:
 
     def coords(i: int) -> np.ndarray:
         mid = [-inner[i], inner[i]] if inner[i] > 1e-12 else [0.0]
-        return np.concatenate([-inner[i] - tan[::-1], mid, inner[i] + tan]) if r > 0 else np.array([-half[i], half[i]])
+        c = np.concatenate([-inner[i] - tan[::-1], mid, inner[i] + tan]) if r > 0 else np.zeros(2)
+        c[0], c[-1] = -half[i], half[i]  # exact: the faces meeting at an edge compute the same points
+        return c
 
     verts, uvs, faces = [], [], []
     for axis in range(3):

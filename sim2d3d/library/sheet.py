@@ -13,7 +13,7 @@ import numpy as np
 
 from sim2d3d.library import catalog
 
-SPACING = 1.0  # [m] between objects: no neighbour in view
+SPACING = 2.0  # [m] between objects: no neighbour in view
 
 
 def _scene(names) -> tuple[mujoco.MjSpec, list]:

@@ -62,9 +62,19 @@ visual:
     specular: 0.1
     shininess: 0.1
 collision:
-- type: mesh
-  of: 0
+- type: capsule
+  size: [0.012, 0.034]
+  pos: [-0.0588, -0.0049, 0.012]
+  euler: [0, 90, -22.1]
+- type: capsule
+  size: [0.0161, 0.034]
+  pos: [0.0067, -0.0162, 0.0161]
+  euler: [0, 90, 2.46]
+- type: capsule
+  size: [0.0111, 0.0273]
+  pos: [0.0655, -0.0034, 0.0111]
+  euler: [0, 90, 24.56]
 grasp:
   axis: [0, 1, 0]
-  width: 0.06
+  width: 0.04
   point: [0, -0.015, 0.018]
