@@ -30,6 +30,9 @@ G = mujoco.mjtGeom
 _PRIM = {"box": G.mjGEOM_BOX, "cylinder": G.mjGEOM_CYLINDER, "sphere": G.mjGEOM_SPHERE,
          "capsule": G.mjGEOM_CAPSULE, "ellipsoid": G.mjGEOM_ELLIPSOID, "mesh": G.mjGEOM_MESH}
 VISUAL_GROUP, COLLISION_GROUP = 2, 3
+LIMIT_SOLREF = [0.005, 1.0]
+"""Joint limits of moving parts: stiffer than MuJoCo's default (0.02 s), so a light drawer or button
+pushed hard stops within a millimetre or so of its limit."""
 
 
 class BuiltPart(NamedTuple):
@@ -221,7 +224,8 @@ def build(spec: mujoco.MjSpec, obj: str | schema.ObjectDef, name: str | None = N
         rng = j.range if j.type == "slide" else tuple(np.radians(j.range))
         pb.add_joint(name=jname, type=mujoco.mjtJoint.mjJNT_SLIDE if j.type == "slide" else mujoco.mjtJoint.mjJNT_HINGE,
                      axis=list(j.axis), pos=list(j.pos), range=list(rng), limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                     damping=j.damping, stiffness=j.stiffness, frictionloss=j.frictionloss, armature=0.01)
+                     damping=j.damping, stiffness=j.stiffness, frictionloss=j.frictionloss, armature=j.armature,
+                     solref_limit=LIMIT_SOLREF)
         pv, pc, ppts = _add_geoms(spec, pb, f"{name}/{part.name}", part.visual, part.collision, mass=part.mass,
                                   friction=d.friction, condim=d.condim, contype=4)
         pts = np.vstack([pts, ppts + np.asarray(part.pos)])

@@ -39,7 +39,10 @@ def _count(name: str, n, lo: int) -> int:
 
 
 def _points(name: str, pts, dim: int, min_len: int) -> np.ndarray:
-    a = np.asarray(pts, dtype=np.float64)
+    try:
+        a = np.asarray(pts, dtype=np.float64)
+    except (TypeError, ValueError):
+        a = np.zeros((0,))
     if a.ndim != 2 or a.shape[1] != dim or not min_len <= len(a) <= 4096 or not np.isfinite(a).all():
         raise ValueError(f"{name} must be {min_len}..4096 finite points of {dim} numbers, got shape {a.shape}")
     return a

@@ -79,6 +79,7 @@ class Joint(NamedTuple):
     damping: float = 1.0
     stiffness: float = 0.0
     frictionloss: float = 0.0
+    armature: float = 0.01
 
 
 class Part(NamedTuple):
@@ -288,7 +289,7 @@ def _geoms(c: _Ctx, f: str, d: dict) -> tuple[tuple, tuple]:
 
 
 def _joint(c: _Ctx, f: str, d) -> Joint:
-    d = c.keys(f, d, ("type", "axis", "range"), ("pos", "damping", "stiffness", "frictionloss"))
+    d = c.keys(f, d, ("type", "axis", "range"), ("pos", "damping", "stiffness", "frictionloss", "armature"))
     t = c.choice(f"{f}.type", d["type"], JOINT_TYPES)
     axis = c.vec(f"{f}.axis", d["axis"], 3, -1.0, 1.0)
     if math.hypot(*axis) < 1e-6:
@@ -300,7 +301,8 @@ def _joint(c: _Ctx, f: str, d) -> Joint:
     return Joint(t, axis, rng, c.vec(f"{f}.pos", d.get("pos", [0, 0, 0]), 3, -2.0, 2.0),
                  c.num(f"{f}.damping", d.get("damping", 1.0), 0.0, 1e3),
                  c.num(f"{f}.stiffness", d.get("stiffness", 0.0), 0.0, 1e4),
-                 c.num(f"{f}.frictionloss", d.get("frictionloss", 0.0), 0.0, 1e2))
+                 c.num(f"{f}.frictionloss", d.get("frictionloss", 0.0), 0.0, 1e2),
+                 c.num(f"{f}.armature", d.get("armature", 0.01), 0.0, 10.0))
 
 
 def _part(c: _Ctx, f: str, d) -> Part:

@@ -83,7 +83,8 @@ parts:
     axis: [0, 0, 1]
     range: [-0.008, 0]
     stiffness: 300.0
-    damping: 0.5
+    damping: 8.0
+    armature: 0.5
   mass: 0.01
   visual:
   - mesh:
@@ -113,7 +114,8 @@ parts:
     axis: [0, 0, 1]
     range: [-0.008, 0]
     stiffness: 300.0
-    damping: 0.5
+    damping: 8.0
+    armature: 0.5
   mass: 0.01
   visual:
   - mesh:
@@ -143,7 +145,8 @@ parts:
     axis: [0, 0, 1]
     range: [-0.008, 0]
     stiffness: 300.0
-    damping: 0.5
+    damping: 8.0
+    armature: 0.5
   mass: 0.01
   visual:
   - mesh:
