@@ -20,19 +20,23 @@ def test_wheel_ships_the_data_and_a_scene_builds_from_the_installed_copy(tmp_pat
     names = set(zipfile.ZipFile(wheel).namelist())
     for needed in ("sim2d3d/_data/assets/panda/panda.xml", "sim2d3d/_data/assets/tabletop/tabletop.xml",
                    "sim2d3d/_data/scenes/wipe_table/scene.xml", "sim2d3d/_data/scenes/wipe_table/task.py",
-                   "sim2d3d/html_report/template.html", "sim2d3d/html_report/report.js"):
+                   "sim2d3d/html_report/template.html", "sim2d3d/html_report/report.js",
+                   "sim2d3d/_data/assets/objects/bowl_blue/object.yaml"):
         assert needed in names
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(wheel)],
                    check=True, capture_output=True)
     code = (
         "import sim2d3d, sim2d3d.paths as p; from sim2d3d.tasks.registry import make_task, scene_names;"
-        "print(p.scenes_dir()); ep = make_task('wipe_table').build(0); print(scene_names(), ep.model.nbody)"
+        "print(p.scenes_dir()); ep = make_task('wipe_table').build(0); print(scene_names(), ep.model.nbody);"
+        "import mujoco; from sim2d3d.library import catalog; s = mujoco.MjSpec(); catalog.build(s, 'mug_red');"
+        "print('library', len(catalog.names()), s.compile().ngeom)"
     )
     env = dict(os.environ, PYTHONPATH=str(target))
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, check=True, capture_output=True, text=True)
     assert str(target) in out.stdout.splitlines()[0]
     assert "wipe_table" in out.stdout
+    assert int(out.stdout.split("library ")[1].split()[0]) >= 25  # the object library ships and builds
 
 
 def _readme_quick_start() -> list[str]:
