@@ -1,1 +1,1 @@
-"""The project's own scene library: mesh generators, procedural textures and the object catalog."""
+"""The project's own asset library: procedural textures, generated meshes and the objects built from them."""
