@@ -158,3 +158,19 @@ def test_add_mesh_compiles_with_texture_coordinates():
     assert model.nmesh == 1 and model.mesh_texcoordnum[0] > 0
     # MuJoCo's mass from the mesh's volume: the mesh is closed and wound outwards
     assert model.body_mass[model.body("b").id] == pytest.approx(1000.0 * M.signed_volume(m), rel=1e-6)
+
+
+@pytest.mark.parametrize("make", [
+    lambda: M.revolve([[0, 0], [1e9, 0], [0, 1]], 8),
+    lambda: M.extrude([[0, 0], [1e300, 0], [0, 1]], 0.1),
+    lambda: M.loft([[0, 0, 0], [0, 0, 0.1], [0, 0, 0]], [0.01, 0.01, 0.01]),
+    lambda: M.loft([[0, 0, 0], [0, 0, 0.1], [0.1, 0, 0.1], [0.1, 0, 0.0]], [0.01, 0.01, 0.01, 0.01]),
+    lambda: M.loft([[0, 0, 0], [0, 0, 1]], [1e6, 0.0]),
+])
+def test_huge_or_degenerate_input_is_refused_without_warnings(make):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow or nan on the way to the error
+        with pytest.raises(ValueError):
+            make()

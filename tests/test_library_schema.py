@@ -128,3 +128,33 @@ def test_cli_writes_the_sheet(tmp_path):
                          capture_output=True, text=True, env=env, timeout=300)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "s.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _paths(node, prefix=()):
+    yield prefix
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(node, list) and len(node) <= 8:
+        for i, v in enumerate(node):
+            yield from _paths(v, prefix + (i,))
+
+
+HOSTILE = (None, 5, -1e308, float("nan"), float("inf"), True, "x", "", [], {}, [None], [[1, 2, 3]] * 3, {"a": 1},
+           [1e9, 1e9, 1e9], 2**70)
+
+
+@pytest.mark.parametrize("base", [GOOD, FURNITURE], ids=["mug_red", "cabinet_drawers"])
+def test_any_hostile_value_anywhere_is_an_object_file_error(base):
+    """Every field of a real file, replaced by each hostile value: valid, or one ObjectFileError line."""
+    count = 0
+    for path in _paths(base):
+        if not path:
+            continue
+        for value in HOSTILE:
+            try:
+                schema.parse(mutate(base, path, value), PATH)
+            except schema.ObjectFileError as e:
+                assert str(e).startswith("my_mug/object.yaml: ") and "\n" not in str(e), (path, value)
+            count += 1
+    assert count > 500

@@ -183,15 +183,21 @@ def _hull_volume(mesh: meshes.Mesh) -> float:
 
 
 def _material(spec, name: str, m: schema.Material) -> str:
+    """A material `name`: the generated texture of `m.texture` (its colour, unless the file gives one,
+    is the rgba's; the material's rgba keeps only the alpha), or the plain colour without textures."""
+    textures = None
     if m.texture is not None:
         try:
             from sim2d3d.library import textures
         except ImportError:
-            textures = None  # textures not installed yet: the plain colour stands in
-        if textures is not None:
-            return textures.add_texture(spec, name, m.texture, seed=m.seed, size=m.size, rgba=list(m.rgba),
-                                        specular=m.specular, shininess=m.shininess, reflectance=m.reflectance,
-                                        texrepeat=list(m.texrepeat), **m.params)
+            textures = None  # an install without textures: the plain colour stands in
+    if textures is not None:
+        params = dict(m.params)
+        if "color" in textures.PARAMS.get(m.texture, {}):
+            params.setdefault("color", list(m.rgba[:3]))
+        return textures.add_texture(spec, name, m.texture, seed=m.seed, size=m.size, rgba=[1.0, 1.0, 1.0, m.rgba[3]],
+                                    specular=m.specular, shininess=m.shininess, reflectance=m.reflectance,
+                                    texrepeat=list(m.texrepeat), **params)
     spec.add_material(name=name, rgba=list(m.rgba), specular=m.specular, shininess=m.shininess,
                       reflectance=m.reflectance)
     return name

@@ -15,6 +15,8 @@ import numpy as np
 
 MAX_SEGMENTS = 512
 """Upper bound on every segment / side count (keeps a mesh's size bounded)."""
+MAX_COORD = 100.0
+"""Largest coordinate or radius [m] a generator takes."""
 
 
 class Mesh(NamedTuple):
@@ -45,6 +47,8 @@ def _points(name: str, pts, dim: int, min_len: int) -> np.ndarray:
         a = np.zeros((0,))
     if a.ndim != 2 or a.shape[1] != dim or not min_len <= len(a) <= 4096 or not np.isfinite(a).all():
         raise ValueError(f"{name} must be {min_len}..4096 finite points of {dim} numbers, got shape {a.shape}")
+    if np.abs(a).max() > MAX_COORD:
+        raise ValueError(f"{name}: coordinates must be within +-{MAX_COORD:g} m")
     return a
 
 
@@ -235,14 +239,20 @@ def extrude(polygon_xy, height: float, bevel: float = 0.0, bevel_segments: int =
 def _frames(spine: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Parallel-transport normal and binormal along a polyline (no twist)."""
     t = np.gradient(spine, axis=0)
-    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    length = np.linalg.norm(t, axis=1, keepdims=True)
+    if not (length > 1e-12).all():
+        raise ValueError("spine must not turn straight back on itself")
+    t /= length
     ref = np.eye(3)[int(np.argmin(np.abs(t[0])))]
-    n = [np.cross(np.cross(t[0], ref), t[0])]
-    for i in range(1, len(t)):
+    n0 = np.cross(np.cross(t[0], ref), t[0])
+    n = [n0 / np.linalg.norm(n0)]
+    for i in range(1, len(t)):  # carry the normal along: project out the new tangent
         v = n[-1] - np.dot(n[-1], t[i]) * t[i]
-        n.append(v)
+        length = np.linalg.norm(v)
+        if not length > 1e-6:
+            raise ValueError("spine turns too sharply (a right angle or more between neighbouring points)")
+        n.append(v / length)
     n = np.array(n)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
     return n, np.cross(t, n)
 
 
@@ -256,8 +266,8 @@ def loft(spine, radii, sides: int = 16, aspect: float = 1.0, turn: float = 0.0) 
     sp = _points("spine", spine, 3, 2)
     r = np.asarray(radii, dtype=np.float64)
     n = _count("sides", sides, 3)
-    if r.shape != (len(sp),) or not np.isfinite(r).all() or (r < 0).any() or (r[1:-1] == 0).any():
-        raise ValueError("radii: one finite radius >= 0 per spine point, 0 only at the ends")
+    if r.shape != (len(sp),) or not np.isfinite(r).all() or (r < 0).any() or (r[1:-1] == 0).any() or (r > 10).any():
+        raise ValueError("radii: one finite radius in [0, 10] m per spine point, 0 only at the ends")
     if (np.linalg.norm(np.diff(sp, axis=0), axis=1) == 0).any():
         raise ValueError("spine: consecutive points must differ")
     a, tr = float(aspect), float(turn)

@@ -7,7 +7,9 @@ primitive sizes MuJoCo's half sizes.
 
 from __future__ import annotations
 
+import functools
 import inspect
+import json
 import math
 import re
 from pathlib import Path
@@ -174,7 +176,7 @@ class _Ctx:
         return tuple(self.word(f"{field}[{i}]", w) for i, w in enumerate(v))
 
     def choice(self, field: str, v, valid) -> str:
-        if v not in valid:
+        if isinstance(v, bool) or not isinstance(v, (str, int)) or v not in valid:
             self.fail(field, f"must be one of {list(valid)}, got {v!r}")
         return v
 
@@ -190,7 +192,10 @@ def _material(c: _Ctx, f: str, d) -> Material:
         out["seed"] = c.int_(f"{f}.seed", d.get("seed", 0), 0, 2**31 - 1)
         out["size"] = c.int_(f"{f}.size", d.get("size", 256), 16, 1024)
         out["texrepeat"] = c.vec(f"{f}.texrepeat", d.get("texrepeat", [1, 1]), 2, 1e-3, 1e3)
-        out["params"] = c.keys(f"{f}.params", d.get("params", {}), (), tuple(d.get("params", {})))
+        params = d.get("params", {})
+        if not isinstance(params, dict) or not all(isinstance(k, str) for k in params):
+            c.fail(f"{f}.params", f"must be a mapping of texture parameters, got {params!r:.80}")
+        out["params"] = dict(params)
         _check_texture(c, f, out["texture"], out["params"])
     elif any(k in d for k in ("seed", "size", "texrepeat", "params")):
         c.fail(f, "seed, size, texrepeat and params need a texture kind")
@@ -210,6 +215,9 @@ def _check_texture(c: _Ctx, f: str, kind: str, params: dict) -> None:
         from sim2d3d.library import textures
     except ImportError:
         return
+    params = dict(params)
+    if "color" in textures.PARAMS.get(kind, {}):
+        params.setdefault("color", (0.5, 0.5, 0.5))
     try:
         textures.texture_params(kind, **params)
     except (TypeError, ValueError) as e:
@@ -242,10 +250,27 @@ def _visual(c: _Ctx, f: str, d) -> Visual:
     required = tuple(p for p, v in inspect.signature(fn).parameters.items() if v.default is inspect.Parameter.empty)
     args = c.keys(f"{f}.mesh.{name}", args, required, params)
     try:
-        fn(**args)  # the generator validates its own arguments
-    except (TypeError, ValueError) as e:
-        c.fail(f"{f}.mesh.{name}", str(e))
+        key = json.dumps(args, sort_keys=True)  # plain YAML data; anything else is checked uncached
+    except (TypeError, ValueError):
+        key = None
+    problem = _generator_problem(name, key) if key is not None else _try_generator(name, args)
+    if problem:
+        c.fail(f"{f}.mesh.{name}", problem)
     return Visual(name, dict(args), None, (), pos, euler, material)
+
+
+def _try_generator(name: str, args: dict) -> str:
+    """The generator's own complaint about `args` ('' when they make a mesh)."""
+    try:
+        GENERATORS[name](**args)
+    except (TypeError, ValueError, OverflowError) as e:
+        return str(e)[:300]
+    return ""
+
+
+@functools.lru_cache(maxsize=4096)
+def _generator_problem(name: str, key: str) -> str:
+    return _try_generator(name, json.loads(key))
 
 
 def _collision(c: _Ctx, f: str, d, n_visual: int) -> list[Collision]:

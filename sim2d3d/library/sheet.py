@@ -21,6 +21,7 @@ def _scene(names) -> tuple[mujoco.MjSpec, list]:
     spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
     spec.visual.headlight.diffuse = [0.45, 0.45, 0.45]
     spec.visual.global_.offwidth, spec.visual.global_.offheight = 640, 480
+    spec.stat.extent, spec.visual.map.znear = 1.0, 0.01  # close-ups: near plane 1 cm, not a share of the grid
     spec.add_texture(name="floor", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                      rgb1=[0.62, 0.6, 0.57], rgb2=[0.56, 0.54, 0.51], width=64, height=64)
     mat = spec.add_material(name="floor", texrepeat=[40, 40])

@@ -41,9 +41,9 @@ visual:
     seed: 5
     params:
       color: [0.25, 0.6, 0.3]
-      dark: [0.175, 0.42, 0.21]
+      dark: [0.205, 0.492, 0.246]
       planks: 1
-      rings: 3.0
+      rings: 12.0
 collision:
 - type: box
   size: [0.009, 0.0175, 0.0175]

@@ -28,9 +28,9 @@ visual:
     seed: 2
     params:
       color: [0.15, 0.3, 0.72]
-      dark: [0.105, 0.21, 0.504]
+      dark: [0.123, 0.246, 0.5904]
       planks: 1
-      rings: 3.0
+      rings: 12.0
 collision:
 - type: box
   size: [0.035, 0.0175, 0.0175]

@@ -27,9 +27,9 @@ visual:
     seed: 3
     params:
       color: [0.85, 0.68, 0.45]
-      dark: [0.595, 0.476, 0.315]
+      dark: [0.697, 0.5576, 0.369]
       planks: 1
-      rings: 3.0
+      rings: 12.0
 collision:
 - type: box
   size: [0.0225, 0.0225, 0.0225]

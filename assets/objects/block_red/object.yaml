@@ -27,9 +27,9 @@ visual:
     seed: 1
     params:
       color: [0.8, 0.15, 0.12]
-      dark: [0.56, 0.105, 0.084]
+      dark: [0.656, 0.123, 0.0984]
       planks: 1
-      rings: 3.0
+      rings: 12.0
 collision:
 - type: box
   size: [0.02, 0.02, 0.02]

@@ -33,9 +33,9 @@ visual:
     seed: 4
     params:
       color: [0.95, 0.78, 0.15]
-      dark: [0.665, 0.546, 0.105]
+      dark: [0.779, 0.6396, 0.123]
       planks: 1
-      rings: 3.0
+      rings: 12.0
 collision:
 - type: box
   size: [0.0215, 0.0175, 0.0088]

@@ -26,8 +26,9 @@ visual:
     seed: 21
     params:
       color: [0.93, 0.9, 0.84]
-      dark: [0.8, 0.76, 0.7]
-      planks: 2
+      dark: [0.86, 0.83, 0.77]
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.012, 0.3, 0.38]
@@ -42,8 +43,9 @@ visual:
     seed: 21
     params:
       color: [0.93, 0.9, 0.84]
-      dark: [0.8, 0.76, 0.7]
-      planks: 2
+      dark: [0.86, 0.83, 0.77]
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.32, 0.3, 0.012]
@@ -58,8 +60,9 @@ visual:
     seed: 21
     params:
       color: [0.93, 0.9, 0.84]
-      dark: [0.8, 0.76, 0.7]
-      planks: 2
+      dark: [0.86, 0.83, 0.77]
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.296, 0.288, 0.03]
@@ -74,8 +77,9 @@ visual:
     seed: 21
     params:
       color: [0.93, 0.9, 0.84]
-      dark: [0.8, 0.76, 0.7]
-      planks: 2
+      dark: [0.86, 0.83, 0.77]
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.296, 0.012, 0.368]
@@ -90,8 +94,9 @@ visual:
     seed: 21
     params:
       color: [0.93, 0.9, 0.84]
-      dark: [0.8, 0.76, 0.7]
-      planks: 2
+      dark: [0.86, 0.83, 0.77]
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.296, 0.268, 0.01]
@@ -106,8 +111,9 @@ visual:
     seed: 21
     params:
       color: [0.93, 0.9, 0.84]
-      dark: [0.8, 0.76, 0.7]
-      planks: 2
+      dark: [0.86, 0.83, 0.77]
+      planks: 1
+      rings: 10.0
 collision:
 - type: box
   size: [0.006, 0.15, 0.19]

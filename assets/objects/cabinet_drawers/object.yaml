@@ -26,7 +26,8 @@ visual:
     texture: wood
     seed: 11
     params:
-      planks: 2
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.012, 0.3, 0.32]
@@ -40,7 +41,8 @@ visual:
     texture: wood
     seed: 11
     params:
-      planks: 2
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.38, 0.3, 0.012]
@@ -54,7 +56,8 @@ visual:
     texture: wood
     seed: 11
     params:
-      planks: 2
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.356, 0.288, 0.03]
@@ -68,7 +71,8 @@ visual:
     texture: wood
     seed: 11
     params:
-      planks: 2
+      planks: 1
+      rings: 10.0
 - mesh:
     rounded_box:
       size: [0.356, 0.012, 0.308]
@@ -82,7 +86,8 @@ visual:
     texture: wood
     seed: 11
     params:
-      planks: 2
+      planks: 1
+      rings: 10.0
 collision:
 - type: box
   size: [0.006, 0.15, 0.16]

@@ -34,8 +34,9 @@ visual:
     specular: 0.6
     shininess: 0.7
     texture: ceramic
+    texrepeat: [4, 2]
     params:
-      speckle: 0.3
+      speckle: 0.1
 - mesh:
     loft:
       spine:
@@ -60,8 +61,9 @@ visual:
     specular: 0.6
     shininess: 0.7
     texture: ceramic
+    texrepeat: [4, 2]
     params:
-      speckle: 0.3
+      speckle: 0.1
 collision:
 - type: cylinder
   size: [0.036, 0.045]
