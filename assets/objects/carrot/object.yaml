@@ -85,5 +85,5 @@ collision:
   of: 0
 grasp:
   axis: [0, 1, 0]
-  width: 0.029
-  point: [-0.045, 0, 0.014]
+  width: 0.0235
+  point: [-0.03, 0, 0.0117]
