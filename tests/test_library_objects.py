@@ -203,10 +203,15 @@ def test_listing_and_cli():
     env = {**os.environ, "PYTHONPATH": ROOT}
     out = subprocess.run([sys.executable, "-m", "sim2d3d.library"], capture_output=True, text=True, env=env, timeout=120)
     assert out.returncode == 0 and all(n in out.stdout for n in NAMES) and "bowl" in out.stdout
-    for bad in (["colour=red"], ["tile=abc"], ["tile=5"], ["sheet"]):
+    for bad in (["colour=red"], ["tile=abc"], ["tile=5"], ["sheet"], ["sheet="], ["sheet=/proc/nope/x.png"],
+                ["shet=a.png"], ["cols=0"]):
         out = subprocess.run([sys.executable, "-m", "sim2d3d.library", *bad], capture_output=True, text=True,
                              env=env, timeout=120)
-        assert out.returncode == 2 and out.stderr.count("\n") == 1 and out.stderr.startswith("error:"), bad
+        assert out.returncode == 2 and out.stderr.count("\n") == 1 and out.stderr.startswith("error:"), (bad, out.stderr)
+        assert "Traceback" not in out.stderr
+    out = subprocess.run([sys.executable, "-m", "sim2d3d.library", "shet=a.png"], capture_output=True, text=True,
+                         env=env, timeout=120)
+    assert "did you mean sheet=" in out.stderr
 
 
 def test_build_rejects_bad_arguments():

@@ -16,18 +16,26 @@ def main(argv: list[str] | None = None) -> int:
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
         return 0
-    if not all("=" in a for a in argv):
-        print(f"error: arguments are key=value ({', '.join(KEYS)}), got {argv}", file=sys.stderr)
+    from sim2d3d.config.keys import unknown_key
+    from sim2d3d.results.fields import printable
+
+    bare = [a for a in argv if "=" not in a]
+    if bare:
+        print(f"error: arguments are key=value ({', '.join(KEYS)}), got {printable(bare[0])!r}", file=sys.stderr)
         return 2
     args = dict(a.split("=", 1) for a in argv)
-    unknown = sorted(set(args) - set(KEYS))
+    unknown = [k for k in args if k not in KEYS]
     if unknown:
-        print(f"error: unknown keys {unknown}; valid: {', '.join(KEYS)}", file=sys.stderr)
+        print(f"error: {unknown_key(printable(unknown[0]), KEYS, 'library', 'keys: ' + ', '.join(KEYS))}",
+              file=sys.stderr)
+        return 2
+    if "sheet" in args and not args["sheet"]:
+        print("error: sheet= needs the path of the PNG to write", file=sys.stderr)
         return 2
     try:
         tile, cols = int(args.get("tile", 256)), int(args.get("cols", 6))
     except ValueError:
-        print("error: tile and cols must be integers", file=sys.stderr)
+        print("error: tile= and cols= expect integers", file=sys.stderr)
         return 2
     if not (32 <= tile <= 1024 and 1 <= cols <= 32):
         print(f"error: tile must be in [32, 1024] px and cols in [1, 32], got {tile}, {cols}", file=sys.stderr)
@@ -43,13 +51,13 @@ def main(argv: list[str] | None = None) -> int:
     width = max(len(d.name) for d in rows)
     for d in rows:
         print(f"{d.name:<{width}}  {d.category:<8}  {d.base:<5}  {', '.join(d.nouns)}  ({', '.join(d.adjectives)})")
-    if args.get("sheet"):
+    if "sheet" in args:
         from sim2d3d.library.sheet import render_sheet
 
         try:
             render_sheet(args["sheet"], tile=tile, cols=cols)
-        except OSError as e:
-            print(f"error: cannot write {args['sheet']}: {e}", file=sys.stderr)
+        except (OSError, ValueError) as e:
+            print(f"error: cannot write {printable(args['sheet'])}: {printable(str(e))}", file=sys.stderr)
             return 2
         print(f"contact sheet: {args['sheet']}")
     return 0

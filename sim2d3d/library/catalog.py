@@ -23,7 +23,7 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from sim2d3d.library import meshes, schema
+from sim2d3d.library import meshes, schema, textures
 from sim2d3d.paths import assets_dir
 
 G = mujoco.mjtGeom
@@ -184,14 +184,8 @@ def _hull_volume(mesh: meshes.Mesh) -> float:
 
 def _material(spec, name: str, m: schema.Material) -> str:
     """A material `name`: the generated texture of `m.texture` (its colour, unless the file gives one,
-    is the rgba's; the material's rgba keeps only the alpha), or the plain colour without textures."""
-    textures = None
+    is the rgba's; the material's rgba keeps only the alpha), or the plain colour."""
     if m.texture is not None:
-        try:
-            from sim2d3d.library import textures
-        except ImportError:
-            textures = None  # an install without textures: the plain colour stands in
-    if textures is not None:
         params = dict(m.params)
         if "color" in textures.PARAMS.get(m.texture, {}):
             params.setdefault("color", list(m.rgba[:3]))

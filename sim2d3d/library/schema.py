@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 
 import yaml
 
-from sim2d3d.library import meshes
+from sim2d3d.library import meshes, textures
 
 GENERATORS = {"revolve": meshes.revolve, "extrude": meshes.extrude, "loft": meshes.loft,
               "rounded_box": meshes.rounded_box}
@@ -26,8 +26,6 @@ PRIMITIVES = {"box": 3, "cylinder": 2, "sphere": 1, "capsule": 2, "ellipsoid": 3
 """Primitive geom types and how many (half) sizes each takes."""
 BASES = ("free", "fixed")
 JOINT_TYPES = ("slide", "hinge")
-TEXTURE_KINDS = ("wood", "plaster", "floor_tiles", "fabric", "ceramic", "brushed_metal", "cardboard")
-"""The agreed texture kinds (sim2d3d.library.textures), used when that module is not installed."""
 _NAME = re.compile(r"^[a-z][a-z0-9_]{0,47}$")
 
 
@@ -188,7 +186,7 @@ def _material(c: _Ctx, f: str, d) -> Material:
     for k in ("specular", "shininess", "reflectance"):
         out[k] = c.num(f"{f}.{k}", d.get(k, getattr(m, k)), 0.0, 1.0)
     if "texture" in d:
-        out["texture"] = c.choice(f"{f}.texture", d["texture"], _texture_kinds())
+        out["texture"] = c.choice(f"{f}.texture", d["texture"], textures.TEXTURE_KINDS)
         out["seed"] = c.int_(f"{f}.seed", d.get("seed", 0), 0, 2**31 - 1)
         out["size"] = c.int_(f"{f}.size", d.get("size", 256), 16, 1024)
         out["texrepeat"] = c.vec(f"{f}.texrepeat", d.get("texrepeat", [1, 1]), 2, 1e-3, 1e3)
@@ -202,22 +200,10 @@ def _material(c: _Ctx, f: str, d) -> Material:
     return m._replace(**out)
 
 
-def _texture_kinds() -> tuple:
-    try:
-        from sim2d3d.library import textures
-    except ImportError:
-        return TEXTURE_KINDS
-    return tuple(textures.TEXTURE_KINDS)
-
-
 def _check_texture(c: _Ctx, f: str, kind: str, params: dict) -> None:
-    try:
-        from sim2d3d.library import textures
-    except ImportError:
-        return
     params = dict(params)
-    if "color" in textures.PARAMS.get(kind, {}):
-        params.setdefault("color", (0.5, 0.5, 0.5))
+    if "color" in textures.PARAMS[kind]:
+        params.setdefault("color", (0.5, 0.5, 0.5))  # the material's rgba stands in for a missing colour
     try:
         textures.texture_params(kind, **params)
     except (TypeError, ValueError) as e:

@@ -38,8 +38,19 @@ visual:
     specular: 0.6
     shininess: 0.8
     texture: ceramic
-    params:
-      speckle: 0.4
+- mesh:
+    revolve:
+      profile_rz:
+      - [0.0763, 0.0161]
+      - [0.0799, 0.0174]
+      - [0.0798, 0.0179]
+      - [0.0762, 0.0166]
+      - [0.0763, 0.0161]
+      segments: 72
+  material:
+    rgba: [0.95, 0.95, 0.9, 1]
+    specular: 0.6
+    shininess: 0.8
 collision:
 - type: cylinder
   size: [0.0527, 0.0035]

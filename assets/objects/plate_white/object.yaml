@@ -1,4 +1,4 @@
-# plate_white: a white dinner plate with a raised rim
+# plate_white: a white dinner plate with a raised rim and a blue band on it
 category: plate
 nouns:
 - plate
@@ -37,6 +37,19 @@ visual:
     specular: 0.6
     shininess: 0.8
     texture: ceramic
+- mesh:
+    revolve:
+      profile_rz:
+      - [0.1013, 0.0201]
+      - [0.1049, 0.0214]
+      - [0.1048, 0.0219]
+      - [0.1012, 0.0206]
+      - [0.1013, 0.0201]
+      segments: 72
+  material:
+    rgba: [0.15, 0.3, 0.6, 1]
+    specular: 0.6
+    shininess: 0.8
 collision:
 - type: cylinder
   size: [0.0682, 0.0035]
