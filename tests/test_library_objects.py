@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim2d3d.library import catalog, meshes
+from sim2d3d.library import catalog, meshes, schema
 from sim2d3d.paths import assets_dir
 from tests.test_library_meshes import edge_check
 
@@ -98,8 +98,10 @@ def test_object_rests_stably_on_the_table(name):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_meshes_are_closed_outward_and_rebuild_bit_for_bit(name):
-    a, b = catalog.object_meshes(name), catalog.object_meshes(name)
-    assert [meshes.digest(m) for m in a] == [meshes.digest(m) for m in b]
+    d = catalog.load(name)
+    a = catalog.object_meshes(name)
+    b = [schema.mesh_of(v, cached=False) for v in (*d.visual, *(v for p in d.parts for v in p.visual)) if v.generator]
+    assert [meshes.digest(m) for m in a] == [meshes.digest(m) for m in b] and a  # made afresh: the same bytes
     for m in a:
         assert edge_check(m) == (True, True) and meshes.signed_volume(m) > 0
     m1, _, _ = on_table(name)

@@ -150,7 +150,8 @@ def _corners(v: schema.Visual, mesh: meshes.Mesh | None) -> np.ndarray:
 def _add_geoms(spec, body, prefix: str, visual, collision, *, mass: float, friction, condim: int,
                contype: int) -> tuple[tuple, tuple, np.ndarray]:
     """Visual and collision geoms of one body; returns their names and the visual points (body frame)."""
-    vnames, cnames, pts, hulls = [], [], [], {}
+    vnames, cnames, pts, hulls, materials = [], [], [], {}, {}
+    hulled = {c.of for c in collision if c.type == "mesh"}
     for k, v in enumerate(visual):
         name = f"{prefix}/visual{k}"
         mesh = schema.mesh_of(v) if v.generator else None
@@ -158,11 +159,13 @@ def _add_geoms(spec, body, prefix: str, visual, collision, *, mass: float, frict
             "type": G.mjGEOM_MESH, "meshname": meshes.add_mesh(spec, f"{prefix}/mesh{k}", mesh)}
         if mesh is None:
             kw["size"] = list(np.resize(np.asarray(v.size), 3))
-        if mesh is not None:
+        if k in hulled:
             hulls[k] = _hull_volume(mesh)
         g = body.add_geom(name=name, pos=list(v.pos), quat=_quat(meshes.rotation(v.euler)), group=VISUAL_GROUP, contype=0,
                           conaffinity=0, density=0.0, **kw)
-        g.material = _material(spec, f"{prefix}/material{k}", v.material)
+        if v.material not in materials:  # pieces that look the same share one material (and texture)
+            materials[v.material] = _material(spec, f"{prefix}/material{k}", v.material)
+        g.material = materials[v.material]
         vnames.append(name)
         pts.append(_corners(v, mesh))
     vols = np.array([_volume(c, hulls.get(c.of, 0.0)) for c in collision])
@@ -186,7 +189,7 @@ def _material(spec, name: str, m: schema.Material) -> str:
     """A material `name`: the generated texture of `m.texture` (its colour, unless the file gives one,
     is the rgba's; the material's rgba keeps only the alpha), or the plain colour."""
     if m.texture is not None:
-        params = dict(m.params)
+        params = {k: list(v) if isinstance(v, tuple) else v for k, v in m.params}
         if "color" in textures.PARAMS.get(m.texture, {}):
             params.setdefault("color", list(m.rgba[:3]))
         return textures.add_texture(spec, name, m.texture, seed=m.seed, size=m.size, rgba=[1.0, 1.0, 1.0, m.rgba[3]],

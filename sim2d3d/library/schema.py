@@ -44,7 +44,7 @@ class Material(NamedTuple):
     seed: int = 0
     size: int = 256
     texrepeat: tuple = (1.0, 1.0)
-    params: dict = {}
+    params: tuple = ()  # the texture's parameters, (name, value) pairs sorted by name (hashable)
 
 
 class Visual(NamedTuple):
@@ -193,14 +193,18 @@ def _material(c: _Ctx, f: str, d) -> Material:
         params = d.get("params", {})
         if not isinstance(params, dict) or not all(isinstance(k, str) for k in params):
             c.fail(f"{f}.params", f"must be a mapping of texture parameters, got {params!r:.80}")
-        out["params"] = dict(params)
+        out["params"] = tuple(sorted((k, _freeze(v)) for k, v in params.items()))
         _check_texture(c, f, out["texture"], out["params"])
     elif any(k in d for k in ("seed", "size", "texrepeat", "params")):
         c.fail(f, "seed, size, texrepeat and params need a texture kind")
     return m._replace(**out)
 
 
-def _check_texture(c: _Ctx, f: str, kind: str, params: dict) -> None:
+def _freeze(v):
+    return tuple(_freeze(x) for x in v) if isinstance(v, list) else v
+
+
+def _check_texture(c: _Ctx, f: str, kind: str, params: tuple) -> None:
     params = dict(params)
     if "color" in textures.PARAMS[kind]:
         params.setdefault("color", (0.5, 0.5, 0.5))  # the material's rgba stands in for a missing colour
@@ -382,6 +386,21 @@ def load(path: Path) -> ObjectDef:
     return parse(data, path)
 
 
-def mesh_of(v: Visual) -> meshes.Mesh:
-    """The mesh a visual piece's generator makes (validated at load)."""
-    return GENERATORS[v.generator](**v.args)
+def mesh_of(v: Visual, cached: bool = True) -> meshes.Mesh:
+    """The mesh a visual piece's generator makes (validated at load). `cached`: the one made earlier in
+    this process for the same arguments (read-only arrays, equal bit for bit); False: made afresh."""
+    if not cached:
+        return GENERATORS[v.generator](**v.args)
+    try:
+        key = json.dumps(v.args, sort_keys=True)
+    except (TypeError, ValueError):
+        return GENERATORS[v.generator](**v.args)
+    return _cached_mesh(v.generator, key)
+
+
+@functools.lru_cache(maxsize=1024)
+def _cached_mesh(generator: str, key: str) -> meshes.Mesh:
+    m = GENERATORS[generator](**json.loads(key))
+    for a in m:
+        a.flags.writeable = False
+    return m

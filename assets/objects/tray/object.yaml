@@ -24,7 +24,7 @@ visual:
     specular: 0.3
     shininess: 0.4
     texture: wood
-    seed: 1
+    seed: 7
     params:
       planks: 3
 - mesh:
@@ -38,7 +38,7 @@ visual:
     specular: 0.3
     shininess: 0.4
     texture: wood
-    seed: 2
+    seed: 7
     params:
       planks: 3
 - mesh:
@@ -52,7 +52,7 @@ visual:
     specular: 0.3
     shininess: 0.4
     texture: wood
-    seed: 3
+    seed: 7
     params:
       planks: 3
 - mesh:
@@ -66,7 +66,7 @@ visual:
     specular: 0.3
     shininess: 0.4
     texture: wood
-    seed: 4
+    seed: 7
     params:
       planks: 3
 - mesh:
@@ -80,7 +80,7 @@ visual:
     specular: 0.3
     shininess: 0.4
     texture: wood
-    seed: 5
+    seed: 7
     params:
       planks: 3
 collision:
