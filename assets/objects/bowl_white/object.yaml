@@ -58,8 +58,8 @@ visual:
       segments: 64
   material:
     rgba: [0.93, 0.92, 0.89, 1]
-    specular: 0.6
-    shininess: 0.7
+    specular: 0.3
+    shininess: 0.5
     texture: ceramic
 collision:
 - type: cylinder
