@@ -1,9 +1,11 @@
 """Graspable library objects can be picked up where their file says, by fingers like the project's Panda's.
 
 The hand here floats (three slide joints under position control, gravity compensated) so the test is
-about the object, not the arm's reach. Its fingers copy assets/panda/panda.xml: pad boxes with the
-pads' friction, condim and solref, slide joints of 0..0.04 m coupled by an equality, and the same
-weak tendon actuator (100 N/m towards the commanded opening, at most 100 N): about 1-2 N per finger.
+about the object, not the arm's reach. It copies assets/panda/panda.xml's hand, approaching from above:
+pad boxes with the pads' friction, condim and solref, the fingers' and the housing's collision boxes
+(so a tall object must be taken low enough for its top to clear the housing), slide joints of
+0..0.04 m coupled by an equality, and the same weak tendon actuator (100 N/m towards the commanded
+opening, at most 100 N): about 1-2 N per finger.
 """
 
 from __future__ import annotations
@@ -18,6 +20,10 @@ from sim2d3d.paths import assets_dir
 GRASPABLE = [n for n in catalog.names() if catalog.load(n).grasp is not None]
 PAD_HALF = (0.0085, 0.004, 0.0085)  # panda.xml's pad class
 PAD_FACE = 0.0015  # the pad's inner face, off the finger joint's origin at opening 0 [m]
+# The rest of panda.xml's hand collides too, pads pointing down: each finger's collision box and the
+# hand housing, whose underside is 0.1029 m above the pads' centre (finger at 0.0584, pad at 0.0445).
+FINGER_HALF, FINGER_POS = (0.0105, 0.007, 0.027), (0.0, 0.0165 - 0.0055 + PAD_FACE + PAD_HALF[1], 0.0445 - 0.027)
+HOUSING_HALF, HOUSING_Z = (0.03, 0.105, 0.029), 0.0584 + 0.0445 + 0.029
 
 
 def add_hand(spec: mujoco.MjSpec, point, axis) -> None:
@@ -34,10 +40,14 @@ def add_hand(spec: mujoco.MjSpec, point, axis) -> None:
         spec.add_actuator(name=f"move_{'xyz'[k]}", target=f"hand_{'xyz'[k]}", trntype=mujoco.mjtTrn.mjTRN_JOINT,
                           gainprm=[3000] + [0] * 9, biasprm=[0, -3000, -150] + [0] * 7,
                           biastype=mujoco.mjtBias.mjBIAS_AFFINE)
+    hand.add_geom(name="housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(HOUSING_HALF), pos=[0, 0, HOUSING_Z],
+                  mass=0.5)
     for name, quat in (("left", [1, 0, 0, 0]), ("right", [0, 0, 0, 1])):
         f = hand.add_body(name=f"{name}_finger", quat=quat, gravcomp=1.0)
         f.add_joint(name=f"{name}_joint", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 1, 0], range=[0, 0.04],
                     armature=0.1, damping=1.0)
+        f.add_geom(name=f"{name}_finger", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(FINGER_HALF), pos=list(FINGER_POS),
+                   mass=0.015)
         f.add_geom(name=f"{name}_pad", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(PAD_HALF),
                    pos=[0, PAD_FACE + PAD_HALF[1], 0], condim=4, friction=[1.5, 0.01, 0.0001], solref=[0.01, 1],
                    solimp=[0.95, 0.99, 0.001, 0.5, 2], mass=0.015)
@@ -54,7 +64,8 @@ def add_hand(spec: mujoco.MjSpec, point, axis) -> None:
 
 def lift(obj) -> tuple[float, float, bool]:
     """Close the fingers on `obj` (a name or ObjectDef) at its grasp point and raise the hand 6 cm:
-    (finger opening [m], how far the object rose [m], whether both pads still touch it)."""
+    (finger opening [m], how far the object rose [m], whether both pads still touch it, whether the
+    open hand started clear of it)."""
     spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
     b = catalog.build(spec, obj, name="obj", pos=(0.45, 0.0, 0.0), yaw=0.5)
     add_hand(spec, b.grasp.point, b.grasp.axis)
@@ -74,6 +85,10 @@ def lift(obj) -> tuple[float, float, bool]:
             data.ctrl[act["move_z"]] = z0 + lift * (k + 1) / steps
             mujoco.mj_step(model, data)
 
+    mujoco.mj_forward(model, data)
+    hand_geoms = {model.geom(n).id for n in ("housing", "left_finger", "right_finger", "left_pad", "right_pad")}
+    clear = not any({c.geom1, c.geom2} & hand_geoms and body in (model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2])
+                    for c in data.contact[:data.ncon])  # the open hand fits round it
     run(0.3)
     z_rest = data.xpos[body, 2]
     data.ctrl[act["grip"]] = 0  # close
@@ -84,12 +99,13 @@ def lift(obj) -> tuple[float, float, bool]:
     pads = {model.geom(n).id for n in ("left_pad", "right_pad")}
     touching = {g for c in data.contact[:data.ncon] for g in (c.geom1, c.geom2)
                 if model.geom_bodyid[c.geom1] == body or model.geom_bodyid[c.geom2] == body}
-    return float(opening), float(data.xpos[body, 2] - z_rest), pads <= touching
+    return float(opening), float(data.xpos[body, 2] - z_rest), pads <= touching, clear
 
 
 @pytest.mark.parametrize("name", GRASPABLE)
 def test_graspable_objects_lift_in_the_pandas_fingers(name):
-    opening, rise, held = lift(name)
+    opening, rise, held, clear = lift(name)
+    assert clear  # the open hand, housing included, fits round the object at its grasp point
     assert opening == pytest.approx(catalog.load(name).grasp.width, abs=0.008)  # the fingers stop on it
     assert rise > 0.05 and held  # lifted with the hand between both pads, not left behind
 
@@ -97,5 +113,7 @@ def test_graspable_objects_lift_in_the_pandas_fingers(name):
 def test_the_lift_check_can_fail():
     """A block ten times too heavy for the weak gripper slips out: the check above measures something."""
     d = catalog.load("block_red")
-    opening, rise, held = lift(d._replace(mass=3.0))
-    assert rise < 0.03
+    opening, rise, held, clear = lift(d._replace(mass=3.0))
+    assert rise < 0.03 and clear
+    high = d._replace(grasp=d.grasp._replace(point=(0.0, 0.0, -0.09)))  # a grasp point under the table
+    assert not lift(high)[3]

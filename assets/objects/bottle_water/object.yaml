@@ -57,7 +57,9 @@ visual:
 collision:
 - type: mesh
   of: 0
+- type: mesh
+  of: 1
 grasp:
   axis: [0, 1, 0]
   width: 0.064
-  point: [0, 0, 0.09]
+  point: [0, 0, 0.11]
