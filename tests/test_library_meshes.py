@@ -174,3 +174,15 @@ def test_huge_or_degenerate_input_is_refused_without_warnings(make):
         warnings.simplefilter("error")  # no overflow or nan on the way to the error
         with pytest.raises(ValueError):
             make()
+
+
+@pytest.mark.parametrize("make", [
+    lambda: M.revolve(np.column_stack([np.linspace(0.01, 0.02, 4000), np.linspace(0, 1, 4000)]), 512),
+    lambda: M.loft(np.column_stack([np.zeros(4000), np.zeros(4000), np.linspace(0, 1, 4000)]), np.full(4000, 0.01), 512),
+    lambda: M.rounded_box([0.1, 0.1, 0.1], 0.01, 512),
+    lambda: M.extrude([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 500, endpoint=False)], 1.0,
+                      bevel=0.1, bevel_segments=512),
+])
+def test_a_mesh_too_large_is_refused_before_it_is_made(make):
+    with pytest.raises(ValueError, match="more than"):
+        make()

@@ -15,6 +15,8 @@ import numpy as np
 
 MAX_SEGMENTS = 512
 """Upper bound on every segment / side count (keeps a mesh's size bounded)."""
+MAX_VERTICES = 250_000
+"""Largest mesh a generator makes (vertices): a bad argument fails fast instead of eating memory."""
 MAX_COORD = 100.0
 """Largest coordinate or radius [m] a generator takes."""
 
@@ -50,6 +52,11 @@ def _points(name: str, pts, dim: int, min_len: int) -> np.ndarray:
     if np.abs(a).max() > MAX_COORD:
         raise ValueError(f"{name}: coordinates must be within +-{MAX_COORD:g} m")
     return a
+
+
+def _check_size(n_vertices: int) -> None:
+    if n_vertices > MAX_VERTICES:
+        raise ValueError(f"the mesh would have {n_vertices} vertices, more than {MAX_VERTICES}: fewer points or segments")
 
 
 def _grid_faces(rows: int, cols: int, start: int = 0) -> np.ndarray:
@@ -127,6 +134,7 @@ def revolve(profile_rz, segments: int = 48) -> Mesh:
     ang = 2 * np.pi * np.arange(n) / n
     cos, sin = np.append(np.cos(ang), 1.0), np.append(np.sin(ang), 0.0)  # seam column repeats column 0
     k = len(p)
+    _check_size(k * (n + 1))
     verts = np.stack([p[:, :1] * cos, p[:, :1] * sin, np.repeat(p[:, 1:], n + 1, 1)], -1).reshape(-1, 3)
     uv = np.stack(np.broadcast_arrays(np.arange(n + 1)[None, :] / n, v_of[:, None]), -1).reshape(-1, 2)
     faces = _grid_faces(k, n + 1)[:, [0, 2, 1]]
@@ -214,6 +222,7 @@ def extrude(polygon_xy, height: float, bevel: float = 0.0, bevel_segments: int =
     th = np.pi / 2 * np.arange(s + 1) / max(s, 1)
     low = [(b * (1 - np.sin(t)), b * (1 - np.cos(t))) for t in th] if s else [(0.0, 0.0)]
     layers = low + [(d, h - z) for d, z in reversed(low)]
+    _check_size(len(poly) * (2 * len(layers) + 2))
     rings = [_inset(poly, d) if d > 0 else poly for d, _ in layers]
     if any(np.einsum("ij,ij->i", np.roll(r, -1, 0) - r, np.roll(poly, -1, 0) - poly).min() <= 0 for r in rings):
         raise ValueError("bevel too large for polygon_xy (an edge would vanish)")
@@ -277,6 +286,7 @@ def loft(spine, radii, sides: int = 16, aspect: float = 1.0, turn: float = 0.0) 
     phi = 2 * np.pi * (np.arange(n) / n + tr)
     c, s_ = np.append(np.cos(phi), np.cos(phi[0])), np.append(np.sin(phi), np.sin(phi[0]))
     k = len(sp)
+    _check_size(k * (n + 1) + 2 * n)
     verts = (sp[:, None, :] + r[:, None, None] * (a * c[None, :, None] * nrm[:, None, :]
                                                    + s_[None, :, None] * bi[:, None, :])).reshape(-1, 3)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(sp, axis=0), axis=1))])
@@ -309,6 +319,7 @@ def rounded_box(size, radius: float, segments: int = 4) -> Mesh:
     if not (np.isfinite(r) and 0 <= r <= half.min()):
         raise ValueError(f"radius must be in [0, min(size)/2], got {radius!r}")
     s = _count("segments", segments, 1)
+    _check_size(6 * (2 * s + 2) ** 2)
     inner = half - r
     tan = r * np.tan(np.pi / 4 * np.arange(1, s + 1) / s) if r > 0 else np.zeros(0)
 
