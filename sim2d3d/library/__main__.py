@@ -48,9 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     except ObjectFileError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    width = max(len(d.name) for d in rows)
+    width, cat = max(len(d.name) for d in rows), max(len(d.category) for d in rows)
     for d in rows:
-        print(f"{d.name:<{width}}  {d.category:<8}  {d.base:<5}  {', '.join(d.nouns)}  ({', '.join(d.adjectives)})")
+        print(f"{d.name:<{width}}  {d.category:<{cat}}  {d.base:<5}  {', '.join(d.nouns)}  ({', '.join(d.adjectives)})")
     if "sheet" in args:
         from sim2d3d.library.sheet import render_sheet
 
