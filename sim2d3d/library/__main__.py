@@ -7,8 +7,42 @@
 from __future__ import annotations
 
 import sys
+from typing import NamedTuple
 
 KEYS = ("sheet", "tile", "cols")
+
+
+class LibraryArgs(NamedTuple):
+    """A checked command line: the contact sheet's path (None: list only), tile size [px], columns."""
+
+    sheet: str | None
+    tile: int
+    cols: int
+
+
+def parse(argv: list[str]) -> LibraryArgs:
+    """The command line, checked, nothing read or written; ConfigError (one line) says what is wrong."""
+    from sim2d3d.config import ConfigError
+    from sim2d3d.config.keys import unknown_key
+    from sim2d3d.results.fields import printable
+
+    argv = [a for a in argv if a not in ("-h", "--help")]
+    bare = [a for a in argv if "=" not in a]
+    if bare:
+        raise ConfigError(f"arguments are key=value ({', '.join(KEYS)}), got {printable(bare[0])!r}")
+    args = dict(a.split("=", 1) for a in argv)
+    unknown = [k for k in args if k not in KEYS]
+    if unknown:
+        raise unknown_key(printable(unknown[0]), KEYS, "library", "keys: " + ", ".join(KEYS))
+    if "sheet" in args and not args["sheet"]:
+        raise ConfigError("sheet= needs the path of the PNG to write")
+    try:
+        tile, cols = int(args.get("tile", 256)), int(args.get("cols", 6))
+    except ValueError:
+        raise ConfigError("tile= and cols= expect integers") from None
+    if not (32 <= tile <= 1024 and 1 <= cols <= 32):
+        raise ConfigError(f"tile must be in [32, 1024] px and cols in [1, 32], got {tile}, {cols}")
+    return LibraryArgs(args.get("sheet"), tile, cols)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -16,30 +50,15 @@ def main(argv: list[str] | None = None) -> int:
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
         return 0
-    from sim2d3d.config.keys import unknown_key
+    from sim2d3d.config import ConfigError
     from sim2d3d.results.fields import printable
 
-    bare = [a for a in argv if "=" not in a]
-    if bare:
-        print(f"error: arguments are key=value ({', '.join(KEYS)}), got {printable(bare[0])!r}", file=sys.stderr)
-        return 2
-    args = dict(a.split("=", 1) for a in argv)
-    unknown = [k for k in args if k not in KEYS]
-    if unknown:
-        print(f"error: {unknown_key(printable(unknown[0]), KEYS, 'library', 'keys: ' + ', '.join(KEYS))}",
-              file=sys.stderr)
-        return 2
-    if "sheet" in args and not args["sheet"]:
-        print("error: sheet= needs the path of the PNG to write", file=sys.stderr)
-        return 2
     try:
-        tile, cols = int(args.get("tile", 256)), int(args.get("cols", 6))
-    except ValueError:
-        print("error: tile= and cols= expect integers", file=sys.stderr)
+        args = parse(argv)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
-    if not (32 <= tile <= 1024 and 1 <= cols <= 32):
-        print(f"error: tile must be in [32, 1024] px and cols in [1, 32], got {tile}, {cols}", file=sys.stderr)
-        return 2
+    tile, cols = args.tile, args.cols
     from sim2d3d.library import catalog
     from sim2d3d.library.schema import ObjectFileError
 
@@ -51,15 +70,15 @@ def main(argv: list[str] | None = None) -> int:
     width, cat = max(len(d.name) for d in rows), max(len(d.category) for d in rows)
     for d in rows:
         print(f"{d.name:<{width}}  {d.category:<{cat}}  {d.base:<5}  {', '.join(d.nouns)}  ({', '.join(d.adjectives)})")
-    if "sheet" in args:
+    if args.sheet is not None:
         from sim2d3d.library.sheet import render_sheet
 
         try:
-            render_sheet(args["sheet"], tile=tile, cols=cols)
+            render_sheet(args.sheet, tile=tile, cols=cols)
         except (OSError, ValueError) as e:
-            print(f"error: cannot write {printable(args['sheet'])}: {printable(str(e))}", file=sys.stderr)
+            print(f"error: cannot write {printable(args.sheet)}: {printable(str(e))}", file=sys.stderr)
             return 2
-        print(f"contact sheet: {args['sheet']}")
+        print(f"contact sheet: {args.sheet}")
     return 0
 
 
