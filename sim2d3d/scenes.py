@@ -3,6 +3,7 @@
     python -m sim2d3d.scenes                          # name, skill, horizon, distractors, rounds, an instruction
     python -m sim2d3d.scenes sheet=scenes.png seeds=4 # one prompt image per scene, seeds side by side
     python -m sim2d3d.scenes sheet=bare.png scene.n_distractors=0   # scene fields, as in `run`
+    python -m sim2d3d.scenes sheet=studio.png style=studio shadows=true  # the look (render.style / .shadows)
 """
 
 from __future__ import annotations
@@ -31,8 +32,14 @@ def describe(overrides=()) -> list[dict]:
     return rows
 
 
-def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=()) -> np.ndarray:
-    """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it."""
+MAX_SEEDS = 32
+"""Most seeds (columns) a contact sheet shows."""
+
+
+def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=(), style: str = "flat",
+                  shadows: bool = False) -> np.ndarray:
+    """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it.
+    style, shadows: as `render.style` / `render.shadows` of a run."""
     import cv2
 
     from sim2d3d.render import SceneRenderer
@@ -44,8 +51,8 @@ def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, ov
         name = task.name
         tiles = []
         for seed in range(seeds):
-            ep = task.build(seed)
-            with SceneRenderer(ep.model, width=640, height=480) as r:
+            ep = task.build(seed, style=style)
+            with SceneRenderer(ep.model, width=640, height=480, shadows=shadows) as r:
                 img = r.rgb(ep.data, ep.camera)
             tile = cv2.resize(img, (thumb_w, thumb_h), interpolation=cv2.INTER_AREA)
             cv2.rectangle(tile, (0, 0), (thumb_w, 34), (25, 25, 25), -1)
@@ -71,9 +78,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: arguments are key=value, got {argv}\n{__doc__}", file=sys.stderr)
         return 2
     overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
-    unknown = set(args) - {"sheet", "seeds"}
+    unknown = set(args) - {"sheet", "seeds", "style", "shadows"}
     if unknown:
-        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds, {SCENE_PREFIX}<field>", file=sys.stderr)
+        print(f"error: unknown keys {sorted(unknown)}; valid: sheet, seeds, style, shadows, {SCENE_PREFIX}<field>",
+              file=sys.stderr)
+        return 2
+    try:
+        sheet = _sheet_options(args)
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
     try:
         rows = describe(overrides)
@@ -85,9 +98,27 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
               f"distractors={r['n_distractors']}  rounds={r['min_rounds']}  {r['instruction']!r}")
     if "sheet" in args:
-        contact_sheet(args["sheet"], seeds=int(args.get("seeds", 4)), overrides=overrides)
+        contact_sheet(args["sheet"], overrides=overrides, **sheet)
         print(f"contact sheet: {args['sheet']}")
     return 0
+
+
+def _sheet_options(args: dict) -> dict:
+    """seeds, style and shadows of the sheet from `key=value` text; ValueError naming the valid values."""
+    from sim2d3d.config.sections import RENDER_STYLES
+
+    seeds = args.get("seeds", "4")
+    if not (seeds.isascii() and seeds.isdigit() and 1 <= int(seeds) <= MAX_SEEDS):
+        raise ValueError(f"seeds: expected an integer in [1, {MAX_SEEDS}], got {seeds[:40]!r}")
+    style = args.get("style", "flat")
+    if style not in RENDER_STYLES:
+        raise ValueError(f"style: expected one of {', '.join(RENDER_STYLES)}, got {style[:40]!r}")
+    shadows = args.get("shadows", "false").lower()
+    if shadows not in ("true", "false"):
+        raise ValueError(f"shadows: expected true or false, got {shadows[:40]!r}")
+    if "sheet" in args and not args["sheet"]:
+        raise ValueError("sheet: expected the PNG path to write")
+    return {"seeds": int(seeds), "style": style, "shadows": shadows == "true"}
 
 
 if __name__ == "__main__":

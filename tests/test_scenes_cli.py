@@ -1,4 +1,6 @@
 import cv2
+import numpy as np
+import pytest
 
 from sim2d3d.scenes import main
 from sim2d3d.tasks.registry import scene_names
@@ -22,7 +24,36 @@ def test_contact_sheet_has_a_tile_per_scene_and_seed(tmp_path):
 
 def test_bad_arguments_are_rejected(capsys):
     assert main(["shet=x"]) == 2
-    assert "valid: sheet, seeds" in capsys.readouterr().err
+    assert "valid: sheet, seeds, style, shadows" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("arg, message", [
+    ("seeds=0", "seeds: expected an integer in [1, 32]"), ("seeds=x", "seeds: expected an integer"),
+    ("seeds=-1", "seeds: expected"), ("seeds=\u00b2", "seeds: expected"), ("seeds=99999999999", "seeds: expected"),
+    ("style=photo", "style: expected one of flat, studio"), ("shadows=maybe", "shadows: expected true or false"),
+    ("sheet=", "sheet: expected the PNG path"),
+])
+def test_bad_sheet_options_are_one_line(tmp_path, capsys, arg, message):
+    arg = arg.encode().decode("unicode_escape")
+    assert main([f"sheet={tmp_path / 's.png'}", arg] if not arg.startswith("sheet=") else [arg]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not (tmp_path / "s.png").exists()
+
+
+def test_studio_contact_sheet_renders_every_scene(tmp_path):
+    """`style=studio shadows=true`: one tile per scene, dressed (more colour variety than flat's grey)."""
+    path = tmp_path / "studio.png"
+    assert main([f"sheet={path}", "seeds=1", "style=studio", "shadows=true"]) == 0
+    img = cv2.imread(str(path))
+    assert img.shape == (240 * len(scene_names()), 320, 3)
+    flat_path = tmp_path / "flat.png"
+    assert main([f"sheet={flat_path}", "seeds=1"]) == 0
+    flat = cv2.imread(str(flat_path))
+    assert not np.array_equal(img, flat)
+    for row in range(len(scene_names())):  # each tile re-dressed: walls, floor, table differ from flat's
+        tile, tile_flat = img[240 * row + 34: 240 * (row + 1)], flat[240 * row + 34: 240 * (row + 1)]
+        assert (np.abs(tile.astype(int) - tile_flat).max(axis=2) > 25).mean() > 0.3
 
 
 def test_scene_fields_apply_to_every_listed_scene(capsys):

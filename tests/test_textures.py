@@ -80,6 +80,7 @@ def test_bad_arguments(args, message):
         ("wood", {"grain": 2}, r"valid: \('color'"),
         ("wood", {"planks": 0}, "wood.planks must be in"),
         ("wood", {"planks": 2.5}, "wood.planks must be an int"),
+        ("wood", {"joints": 1}, "wood.joints must be true or false"),
         ("wood", {"rings": float("nan")}, "wood.rings must be in"),
         ("wood", {"rings": "7"}, "wood.rings must be a number"),
         ("wood", {"color": (1, 0)}, r"wood.color must be 3 numbers"),
@@ -113,6 +114,16 @@ def test_wood_grain_runs_along_x_with_plank_seams():
     assert all(rows[s] < np.median(rows) - 25 for s in seams)  # a dark seam line where boards meet
     r, gr, b = img.reshape(-1, 3).mean(axis=0)
     assert r > gr > b  # brown
+
+
+def test_wood_joints_switch_the_butt_joints():
+    """joints=False: full-length boards, no dark line across one."""
+    size = 256
+    inner = slice(8, 56)  # inside the first board
+    with_joints = _gray(make_texture("wood", seed=3, size=size, planks=4))[inner]
+    without = _gray(make_texture("wood", seed=3, size=size, planks=4, joints=False))[inner]
+    assert (with_joints.mean(axis=0) < 60).sum() >= 2  # two dark columns: the joints
+    assert (without.mean(axis=0) < 60).sum() == 0
 
 
 def test_wood_rings_follow_their_parameter():

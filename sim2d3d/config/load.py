@@ -20,8 +20,8 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
-from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS, TASK_SECTION,
-                                     ConfigError, PolicyConfig, RunConfig, policy_section)
+from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS,
+                                     RENDER_STYLES, TASK_SECTION, ConfigError, PolicyConfig, RunConfig, policy_section)
 from sim2d3d.prompts.presets import PRESETS
 from sim2d3d.robot.loader import ROBOT_KINDS, robot_xml_path
 
@@ -182,6 +182,7 @@ VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
     ("policy.history", lambda v: isinstance(v, bool), "true or false"),
     ("render.width", int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
     ("render.height", int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
+    ("render.style", one_of(RENDER_STYLES), f"one of {', '.join(RENDER_STYLES)}"),
     ("execution.control_dt", positive, "a finite number > 0 [s] (rounded to a multiple of the physics timestep)"),
     ("execution.reach_tol_m", positive, "a finite number > 0 [m]"),
     ("execution.assist", one_of(ASSIST_MODES), f"one of {', '.join(ASSIST_MODES)}"),

@@ -129,6 +129,12 @@ class RenderConfig:
     width: int = 640
     height: int = 480
     shadows: bool = False
+    style: str = "flat"  # RENDER_STYLES: "flat" the plain tabletop, "studio" wood table, tiled floor, walls,
+    # three lights (the key one casts shadows with render.shadows=true); what is drawn only, never the physics
+
+
+RENDER_STYLES = ("flat", "studio")
+"""The valid `render.style=` looks (each built by sim2d3d.library.look.apply_style)."""
 
 
 @dataclass

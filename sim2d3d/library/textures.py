@@ -28,7 +28,7 @@ MAX_LABEL = 32
 
 
 class Param(NamedTuple):
-    """One texture parameter: its default and its type ("rgb", "int", "float", "str") with bounds."""
+    """One texture parameter: its default and its type ("rgb", "int", "float", "bool", "str") with bounds."""
 
     default: Any
     type: str
@@ -44,6 +44,7 @@ PARAMS: dict[str, dict[str, Param]] = {
         "planks": _P(4, "int", 1, 32),  # boards across the image
         "rings": _P(7.0, "float", 0.5, 64.0),  # growth rings across one board
         "distortion": _P(1.0, "float", 0.0, 4.0),  # how much noise bends the rings
+        "joints": _P(True, "bool"),  # butt joints along the boards (a floor); False: full-length boards
     },
     "plaster": {
         "color": _P((0.86, 0.84, 0.80), "rgb"),
@@ -100,6 +101,10 @@ def _check(kind: str, key: str, spec: Param, value: Any) -> Any:
         if not (math.isfinite(v) and spec.lo <= v <= spec.hi):
             raise ValueError(f"{name} must be in [{spec.lo}, {spec.hi}], got {v}")
         return v
+    if spec.type == "bool":
+        if not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"{name} must be true or false, got {type(value).__name__}")
+        return bool(value)
     if spec.type == "str":
         if not isinstance(value, str):
             raise ValueError(f"{name} must be a string, got {type(value).__name__}")
@@ -207,7 +212,7 @@ def _mix(a: tuple, b: tuple, t: np.ndarray) -> np.ndarray:
     return a3 + (b3 - a3) * t[..., None]
 
 
-def _wood(rng, s, color, dark, planks, rings, distortion):
+def _wood(rng, s, color, dark, planks, rings, distortion, joints):
     y = (np.arange(s, dtype=np.float64) + 0.5)[:, None] * planks / s
     x = (np.arange(s, dtype=np.float64) + 0.5)[None, :] / s  # [0, 1) along the grain
     plank = np.floor(y).astype(np.int64) % planks
@@ -217,7 +222,7 @@ def _wood(rng, s, color, dark, planks, rings, distortion):
     j1 = (j0 + 0.35 + 0.3 * rng.random(planks)) % 1.0  # boards at least 0.35 of the tile long
     j0, j1 = j0[plank], j1[plank]
     inside = np.where(j0 < j1, (x >= j0) & (x < j1), (x >= j0) | (x < j1))
-    board = np.where(inside, 0, 1) + 2 * plank
+    board = (np.where(inside, 0, 1) if joints else np.zeros_like(x, dtype=np.int64)) + 2 * plank
     phase = rng.random(2 * planks)[board]
     tone = (rng.random(2 * planks) - 0.5)[board] * 0.14
     arch = (0.08 + 0.3 * rng.random(2 * planks))[board]
@@ -232,7 +237,9 @@ def _wood(rng, s, color, dark, planks, rings, distortion):
     rgb = _mix(color, dark, t) * (1.0 + tone)[..., None]
     seam_px = max(1.0, s / 320.0)
     py = (np.arange(s, dtype=np.float64) + 0.5)[:, None] - np.round(np.floor(y) * s / planks)
-    seam = (py < seam_px) | (np.abs(x - j0) * s < seam_px * 0.5) | (np.abs(x - j1) * s < seam_px * 0.5)
+    seam = py < seam_px
+    if joints:
+        seam = seam | (np.abs(x - j0) * s < seam_px * 0.5) | (np.abs(x - j1) * s < seam_px * 0.5)
     rgb = np.where(seam[..., None], np.asarray(dark) * 0.55, rgb)
     return rgb
 

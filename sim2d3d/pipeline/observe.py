@@ -82,7 +82,7 @@ def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, co
     W, H = int(cfg.render.width), int(cfg.render.height)
     task = make_task_for(cfg)
     with timer("build"):
-        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path)
+        ep = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path, style=cfg.render.style)
         renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows), msaa=msaa)
     try:
         prep = observe(cfg, task, ep, renderer, timer, colour=colour)

@@ -85,7 +85,8 @@ class SceneCache:
             pristine.renderer.close()  # no pictures are drawn after the prompt's
         else:
             task = make_task_for(cfg)
-            episode = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path, models=self.models)
+            episode = task.build(int(cfg.seed), cfg.robot.kind, cfg.robot.path, models=self.models,
+                                 style=cfg.render.style)
             fresh = pristine._replace(task=task, episode=episode)
         self.items[key] = pristine
         while len(self.items) > self.size:

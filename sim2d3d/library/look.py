@@ -1,0 +1,151 @@
+"""The look of the shared tabletop (`render.style=`): `flat` as authored, or `studio` — a wood table with
+legs and an apron, a tiled floor, plaster walls with a baseboard behind the table, three lights (the key
+one casting shadows).
+
+`apply_style(spec, style)` is a spec transformation applied by every scene after the robot is attached
+and before compiling (`sim2d3d.tasks.scene.compose_with_robot`). It changes only what is drawn: the
+materials of the floor and the table top, the shape of the table's visual legs, lights, the headlight and
+the shadow map, and it adds visual geoms (group 1, contype = conaffinity = 0, no mass) in one body
+appended last, so every existing body, geom, joint and light id, every collision geom and every mass stay
+as they are: the physics and the segmentation of task objects are those of `flat`.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from sim2d3d.library.textures import add_texture
+
+STYLES = ("flat", "studio")
+"""The valid `render.style=` values (sim2d3d.config.sections.RENDER_STYLES is the same tuple)."""
+
+SHADOW_SIZE = 2048
+"""Studio shadow-map side [px]: on llvmpipe at 640x480 a frame costs ~+10 ms over no shadows at 1024-2048
+(measured, see tests/test_look.py and the report), while 1024 shows blocky shadow edges on the blocks."""
+
+BODY = "studio"
+"""The body holding the studio's added visual geoms (the last body of the model)."""
+
+
+class Wall(NamedTuple):
+    """A backdrop panel as a thin box: centre [m], half sizes [m] (its thickness last: MuJoCo maps a 2D
+    texture onto a box along its local z), the world direction its face looks [unit], material."""
+
+    pos: tuple[float, float, float]
+    size: tuple[float, float, float]
+    normal: tuple[float, float, float]
+    material: str
+
+
+FLOOR_Z = -0.75  # the tabletop's floor plane [m]
+WALL_HEIGHT = 2.2  # [m] above the floor
+BACK_WALL_X = -0.95  # behind the robot, as the front camera looks (towards -x, -y) [m]
+SIDE_WALL_Y = -1.45  # [m]
+LEG_HALF = 0.035  # the studio table's legs: 7 cm square [m]
+
+
+def apply_style(spec: mujoco.MjSpec, style: str) -> None:
+    """Dress `spec` (a scene with the tabletop, robot attached) in `style` (STYLES); ValueError otherwise."""
+    if not isinstance(style, str) or style not in STYLES:
+        raise ValueError(f"render style {style!r} not one of {STYLES}")
+    if style == "studio":
+        _studio(spec)
+
+
+def _studio(spec: mujoco.MjSpec) -> None:
+    _materials(spec)
+    table, top = spec.body("table"), spec.geom("table_top")
+    if top is not None:
+        top.material = "studio_table_wood"
+    floor = spec.geom("floor")
+    if floor is not None:
+        floor.material = "studio_floor"
+    body = spec.worldbody.add_body(name=BODY)
+    if table is not None and top is not None:
+        _table(body, np.asarray(table.pos, float), np.asarray(top.size, float), table)
+    for i, wall in enumerate(_walls()):
+        _visual_box(body, f"studio_wall{i}", wall.pos, wall.size, wall.material, _facing(wall.normal))
+    _lights(spec, body)
+
+
+def _materials(spec: mujoco.MjSpec) -> None:
+    add_texture(spec, "studio_table_wood", "wood", seed=7, size=512, planks=8, rings=5.0, joints=False,
+                color=(0.64, 0.44, 0.27), dark=(0.47, 0.30, 0.16),
+                texuniform=True, texrepeat=(1.0, 1.0), specular=0.25, shininess=0.35, reflectance=0.04)
+    add_texture(spec, "studio_leg_wood", "wood", seed=8, size=256, planks=2, rings=5.0,
+                color=(0.48, 0.31, 0.17), dark=(0.30, 0.17, 0.08),
+                texuniform=True, texrepeat=(2.0, 2.0), specular=0.2, shininess=0.3)
+    add_texture(spec, "studio_floor", "floor_tiles", seed=3, size=512, tiles=4, grout_width=0.03,
+                color=(0.62, 0.60, 0.57), grout=(0.36, 0.35, 0.33), variation=0.05,
+                texuniform=True, texrepeat=(0.8, 0.8), specular=0.35, shininess=0.5, reflectance=0.03)
+    add_texture(spec, "studio_wall", "plaster", seed=5, size=512, color=(0.84, 0.82, 0.77), roughness=0.45,
+                texuniform=True, texrepeat=(0.6, 0.6), specular=0.05, shininess=0.05)
+    base = spec.add_material(name="studio_baseboard")
+    base.rgba = [0.93, 0.92, 0.89, 1.0]
+    base.specular, base.shininess = 0.3, 0.4
+
+
+def _table(body, table_pos: np.ndarray, top_half: np.ndarray, table) -> None:
+    """Thicker wooden legs around the tabletop's own (left untouched: they weigh in the table's inertia)
+    and an apron under the top's edges."""
+    hx, hy, hz = top_half
+    top_bottom = table_pos[2] - 2 * hz
+    for geom in table.geoms:
+        if geom.contype == 0 and geom.conaffinity == 0 and geom.type == mujoco.mjtGeom.mjGEOM_BOX:
+            pos = table_pos + np.asarray(geom.pos, float)
+            half = np.maximum(np.asarray(geom.size, float), [LEG_HALF, LEG_HALF, 0.0])
+            _visual_box(body, None, pos, half, "studio_leg_wood")
+    apron_h, inset, t = 0.045, 0.06, 0.012
+    for sx in (-1.0, 1.0):
+        pos = table_pos + [sx * (hx - inset), 0.0, 0.0]
+        _visual_box(body, None, (pos[0], pos[1], top_bottom - apron_h), (t, hy - inset, apron_h), "studio_leg_wood")
+    for sy in (-1.0, 1.0):
+        pos = table_pos + [0.0, sy * (hy - inset), 0.0]
+        _visual_box(body, None, (pos[0], pos[1], top_bottom - apron_h), (hx - inset, t, apron_h), "studio_leg_wood")
+
+
+def _walls() -> tuple[Wall, ...]:
+    """Back and side walls meeting in the corner the front camera looks towards, each with a baseboard."""
+    h, z = WALL_HEIGHT / 2, FLOOR_Z + WALL_HEIGHT / 2
+    t, bh, bt = 0.02, 0.05, 0.012  # wall, baseboard height, baseboard thickness [m]
+    bx, by = BACK_WALL_X, SIDE_WALL_Y
+    span_y, span_x = 2.6, 2.6
+    return (
+        Wall((bx - t, by + span_y, z), (h, span_y, t), (1.0, 0.0, 0.0), "studio_wall"),
+        Wall((bx + span_x, by - t, z), (span_x, h, t), (0.0, 1.0, 0.0), "studio_wall"),
+        Wall((bx + bt, by + span_y, FLOOR_Z + bh), (bh, span_y, bt), (1.0, 0.0, 0.0), "studio_baseboard"),
+        Wall((bx + span_x, by + bt, FLOOR_Z + bh), (span_x, bh, bt), (0.0, 1.0, 0.0), "studio_baseboard"),
+    )
+
+
+def _facing(normal) -> list[float]:
+    """Quaternion (w x y z) turning local z onto world `normal` (+x or +y) and local x upright."""
+    if normal == (1.0, 0.0, 0.0):  # about y by +90 deg: z -> +x, x -> -z
+        return [float(np.sqrt(0.5)), 0.0, float(np.sqrt(0.5)), 0.0]
+    return [float(np.sqrt(0.5)), -float(np.sqrt(0.5)), 0.0, 0.0]  # about x by -90 deg: z -> +y
+
+
+def _visual_box(body, name, pos, size, material, quat=(1.0, 0.0, 0.0, 0.0)) -> None:
+    g = body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=list(pos), size=list(size), quat=list(quat),
+                      material=material, group=1, contype=0, conaffinity=0, mass=0.0, density=0.0)
+    if name:
+        g.name = name
+
+
+def _lights(spec: mujoco.MjSpec, body) -> None:
+    """The key light casts shadows; a warm fill and a cool rim light from behind; a dimmer headlight."""
+    key = spec.light("key")
+    if key is not None:
+        key.castshadow = True
+        key.type = mujoco.mjtLightType.mjLIGHT_SPOT
+        key.cutoff = 55.0
+        key.exponent = 2.0
+        key.diffuse = np.clip(np.asarray(key.diffuse) * 1.15, 0.0, 1.0)
+    rim = body.add_light(name="studio_rim", pos=[-0.5, 0.9, 1.9], dir=[0.5, -0.5, -1.0])
+    rim.diffuse, rim.specular, rim.castshadow = [0.22, 0.23, 0.26], [0.1, 0.1, 0.1], False
+    spec.visual.headlight.ambient = [0.28, 0.28, 0.28]
+    spec.visual.headlight.diffuse = [0.32, 0.32, 0.31]
+    spec.visual.quality.shadowsize = SHADOW_SIZE
