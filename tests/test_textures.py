@@ -126,6 +126,15 @@ def test_wood_joints_switch_the_butt_joints():
     assert (without.mean(axis=0) < 60).sum() == 0
 
 
+def test_wood_seam_darkness_follows_its_parameter():
+    size, planks = 256, 4
+    rows = [round(k * size / planks) for k in range(planks)]
+    faint = _gray(make_texture("wood", seed=3, size=size, planks=planks, seam=0.0))[rows].mean()
+    dark = _gray(make_texture("wood", seed=3, size=size, planks=planks, seam=0.8))[rows].mean()
+    default_dark = _gray(np.array([[PARAMS["wood"]["dark"].default]]) * 255)[0, 0]
+    assert abs(faint - default_dark) < 1.0 and dark < 0.3 * faint
+
+
 def test_wood_rings_follow_their_parameter():
     """More rings per board: faster variation across the grain."""
     few = _gray(make_texture("wood", seed=3, size=256, rings=2.0, distortion=0.0))

@@ -22,9 +22,9 @@ from sim2d3d.library.textures import add_texture
 STYLES = ("flat", "studio")
 """The valid `render.style=` values (sim2d3d.config.sections.RENDER_STYLES is the same tuple)."""
 
-SHADOW_SIZE = 2048
-"""Studio shadow-map side [px]: on llvmpipe at 640x480 a frame costs ~+10 ms over no shadows at 1024-2048
-(measured, see tests/test_look.py and the report), while 1024 shows blocky shadow edges on the blocks."""
+SHADOW_SIZE = 1024
+"""Studio shadow-map side [px]. On llvmpipe (640x480) shadows cost about one more colour pass whatever the
+size up to 1024 (512 is no faster), 2048 costs ~40% more again and its edges look much the same."""
 
 BODY = "studio"
 """The body holding the studio's added visual geoms (the last body of the model)."""
@@ -44,6 +44,8 @@ FLOOR_Z = -0.75  # the tabletop's floor plane [m]
 WALL_HEIGHT = 2.2  # [m] above the floor
 BACK_WALL_X = -0.95  # behind the robot, as the front camera looks (towards -x, -y) [m]
 SIDE_WALL_Y = -1.45  # [m]
+KEY_RAISE = np.array([0.7, 0.0, 0.6])  # the key light's move from the tabletop's (jittered) place [m]
+TABLE_CENTRE = np.array([0.35, 0.0, 0.0])  # where it points [m]
 LEG_HALF = 0.035  # the studio table's legs: 7 cm square [m]
 
 
@@ -72,8 +74,8 @@ def _studio(spec: mujoco.MjSpec) -> None:
 
 
 def _materials(spec: mujoco.MjSpec) -> None:
-    add_texture(spec, "studio_table_wood", "wood", seed=7, size=512, planks=8, rings=5.0, joints=False,
-                color=(0.64, 0.44, 0.27), dark=(0.47, 0.30, 0.16),
+    add_texture(spec, "studio_table_wood", "wood", seed=7, size=512, planks=3, rings=10.0, joints=False,
+                seam=0.2, distortion=1.5, color=(0.63, 0.44, 0.27), dark=(0.53, 0.35, 0.20),
                 texuniform=True, texrepeat=(1.0, 1.0), specular=0.25, shininess=0.35, reflectance=0.04)
     add_texture(spec, "studio_leg_wood", "wood", seed=8, size=256, planks=2, rings=5.0,
                 color=(0.48, 0.31, 0.17), dark=(0.30, 0.17, 0.08),
@@ -136,16 +138,21 @@ def _visual_box(body, name, pos, size, material, quat=(1.0, 0.0, 0.0, 0.0)) -> N
 
 
 def _lights(spec: mujoco.MjSpec, body) -> None:
-    """The key light casts shadows; a warm fill and a cool rim light from behind; a dimmer headlight."""
+    """The key light, moved up in front of the table (a ceiling lamp: shadows fall away from the camera)
+    casts shadows; the fill,
+    a cool rim light from behind and the headlight keep shadowed parts readable."""
     key = spec.light("key")
     if key is not None:
+        pos = np.asarray(key.pos, float) + KEY_RAISE  # keeps the seeded jitter
+        key.pos = pos
+        key.dir = (TABLE_CENTRE - pos) / np.linalg.norm(TABLE_CENTRE - pos)
         key.castshadow = True
         key.type = mujoco.mjtLightType.mjLIGHT_SPOT
-        key.cutoff = 55.0
+        key.cutoff = 65.0  # the cone's edge well outside the view (a narrower one speckles the near table)
         key.exponent = 2.0
-        key.diffuse = np.clip(np.asarray(key.diffuse) * 1.15, 0.0, 1.0)
+        key.diffuse = np.clip(np.asarray(key.diffuse) * 0.95, 0.0, 1.0)
     rim = body.add_light(name="studio_rim", pos=[-0.5, 0.9, 1.9], dir=[0.5, -0.5, -1.0])
     rim.diffuse, rim.specular, rim.castshadow = [0.22, 0.23, 0.26], [0.1, 0.1, 0.1], False
-    spec.visual.headlight.ambient = [0.28, 0.28, 0.28]
-    spec.visual.headlight.diffuse = [0.32, 0.32, 0.31]
+    spec.visual.headlight.ambient = [0.30, 0.30, 0.30]
+    spec.visual.headlight.diffuse = [0.38, 0.38, 0.37]
     spec.visual.quality.shadowsize = SHADOW_SIZE

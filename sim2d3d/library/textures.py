@@ -45,6 +45,7 @@ PARAMS: dict[str, dict[str, Param]] = {
         "rings": _P(7.0, "float", 0.5, 64.0),  # growth rings across one board
         "distortion": _P(1.0, "float", 0.0, 4.0),  # how much noise bends the rings
         "joints": _P(True, "bool"),  # butt joints along the boards (a floor); False: full-length boards
+        "seam": _P(0.45, "float", 0.0, 1.0),  # how much darker than `dark` the seams are (0: as dark)
     },
     "plaster": {
         "color": _P((0.86, 0.84, 0.80), "rgb"),
@@ -212,7 +213,7 @@ def _mix(a: tuple, b: tuple, t: np.ndarray) -> np.ndarray:
     return a3 + (b3 - a3) * t[..., None]
 
 
-def _wood(rng, s, color, dark, planks, rings, distortion, joints):
+def _wood(rng, s, color, dark, planks, rings, distortion, joints, seam):
     y = (np.arange(s, dtype=np.float64) + 0.5)[:, None] * planks / s
     x = (np.arange(s, dtype=np.float64) + 0.5)[None, :] / s  # [0, 1) along the grain
     plank = np.floor(y).astype(np.int64) % planks
@@ -237,10 +238,10 @@ def _wood(rng, s, color, dark, planks, rings, distortion, joints):
     rgb = _mix(color, dark, t) * (1.0 + tone)[..., None]
     seam_px = max(1.0, s / 320.0)
     py = (np.arange(s, dtype=np.float64) + 0.5)[:, None] - np.round(np.floor(y) * s / planks)
-    seam = py < seam_px
+    line = py < seam_px
     if joints:
-        seam = seam | (np.abs(x - j0) * s < seam_px * 0.5) | (np.abs(x - j1) * s < seam_px * 0.5)
-    rgb = np.where(seam[..., None], np.asarray(dark) * 0.55, rgb)
+        line = line | (np.abs(x - j0) * s < seam_px * 0.5) | (np.abs(x - j1) * s < seam_px * 0.5)
+    rgb = np.where(line[..., None], np.asarray(dark) * (1.0 - seam), rgb)
     return rgb
 
 
