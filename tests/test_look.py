@@ -15,6 +15,8 @@ from sim2d3d.render import SceneRenderer
 from sim2d3d.tasks.compiled import ModelCache
 from sim2d3d.tasks.registry import make_task, scene_names
 
+from shared_paths import MENAGERIE_DIR, needs_menagerie
+
 SCENES = scene_names()
 
 # model arrays that define the physics (sized by the flat model's counts: studio adds only at the end)
@@ -76,6 +78,18 @@ def test_studio_keeps_the_physics(name):
         for _ in range(100):
             mujoco.mj_step(model, data)
     assert np.array_equal(flat.data.qpos, studio.data.qpos) and np.array_equal(flat.data.qvel, studio.data.qvel)
+
+
+@needs_menagerie
+def test_studio_keeps_the_physics_of_the_menagerie_panda():
+    task = make_task("put_in_bowl")
+    flat = task.build(2, "menagerie", str(MENAGERIE_DIR))
+    studio = task.build(2, "menagerie", str(MENAGERIE_DIR), style="studio")
+    a, b = flat.model, studio.model
+    assert b.nbody == a.nbody + 1
+    for count, fields in PHYSICS.items():
+        for f in fields:
+            assert np.array_equal(getattr(a, f)[: getattr(a, count)], getattr(b, f)[: getattr(a, count)]), f
 
 
 @pytest.mark.parametrize("name", SCENES)
