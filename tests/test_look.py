@@ -94,24 +94,36 @@ def test_studio_keeps_the_physics_of_the_menagerie_panda():
 
 @pytest.mark.parametrize("name", SCENES)
 def test_studio_hides_no_task_object(name):
-    """Every geom but the floor and the table's legs (which the studio re-draws) covers the same
-    pixels in the front camera's segmentation as in flat: walls stand behind everything."""
+    """From every camera of the scene, every geom but the floor and the table's legs (which the studio
+    re-draws) covers the same pixels in the segmentation as in flat: the walls stand behind everything."""
     flat, studio = _pair(name, seed=2)
-    with SceneRenderer(flat.model, 320, 240) as r:
-        seg_a = r.segmentation(flat.data, flat.camera)
-    with SceneRenderer(studio.model, 320, 240) as r:
-        seg_b = r.segmentation(studio.data, studio.camera)
-        rgb = r.rgb(studio.data, studio.camera)
     table = flat.model.body("table").id
     floor = flat.model.geom("floor").id
     redrawn = {floor} | {g for g in range(flat.model.ngeom)
                          if flat.model.geom_bodyid[g] == table and flat.model.geom_contype[g] == 0}
-    for g in set(np.unique(seg_a)) - redrawn - {-1}:
-        assert np.array_equal(seg_a == g, seg_b == g), (name, flat.model.geom(int(g)).name)
-    walls = seg_b >= flat.model.ngeom
-    assert walls.mean() > 0.05  # the backdrop is in view
-    assert np.all(np.isin(seg_a[walls], [-1, floor, *redrawn]))  # only over the background and floor
+    assert flat.model.ncam == studio.model.ncam >= 1
+    with SceneRenderer(flat.model, 320, 240) as ra, SceneRenderer(studio.model, 320, 240) as rb:
+        for cam in range(flat.model.ncam):
+            seg_a, seg_b = ra.segmentation(flat.data, cam), rb.segmentation(studio.data, cam)
+            for g in set(np.unique(seg_a)) - redrawn - {-1}:
+                assert np.array_equal(seg_a == g, seg_b == g), (name, cam, flat.model.geom(int(g)).name)
+            walls = seg_b >= flat.model.ngeom
+            assert np.all(np.isin(seg_a[walls], [-1, *redrawn]))  # only over the background and the floor
+        seg = rb.segmentation(studio.data, studio.camera)
+        rgb = rb.rgb(studio.data, studio.camera)
+    assert (seg >= flat.model.ngeom).mean() > 0.05  # the backdrop is in view
     assert rgb.std() > 20
+
+
+def test_every_camera_is_inside_the_room():
+    """The walls close the room off towards -x and -y: a camera behind one would see only the wall."""
+    for name in SCENES:
+        m = make_task(name).build(0, style="studio").model
+        data = mujoco.MjData(m)
+        mujoco.mj_forward(m, data)
+        for cam in range(m.ncam):
+            x, y, _ = data.cam_xpos[cam]
+            assert x > look.BACK_WALL_X + 0.1 and y > look.SIDE_WALL_Y + 0.1, (name, m.camera(cam).name)
 
 
 def test_studio_is_dressed():

@@ -4,10 +4,10 @@ one casting shadows).
 
 `apply_style(spec, style)` is a spec transformation applied by every scene after the robot is attached
 and before compiling (`sim2d3d.tasks.scene.compose_with_robot`). It changes only what is drawn: the
-materials of the floor and the table top, the shape of the table's visual legs, lights, the headlight and
-the shadow map, and it adds visual geoms (group 1, contype = conaffinity = 0, no mass) in one body
+materials of the floor and the table top, lights, the headlight and the shadow map, and it adds visual geoms (group 1, contype = conaffinity = 0, no mass) in one body
 appended last, so every existing body, geom, joint and light id, every collision geom and every mass stay
-as they are: the physics and the segmentation of task objects are those of `flat`.
+as they are: the physics and the segmentation of task objects are those of `flat`. Every camera must
+stand inside the room the walls close off (x > BACK_WALL_X, y > SIDE_WALL_Y; tests/test_look.py checks).
 """
 
 from __future__ import annotations
@@ -45,7 +45,6 @@ WALL_HEIGHT = 2.2  # [m] above the floor
 BACK_WALL_X = -0.95  # behind the robot, as the front camera looks (towards -x, -y) [m]
 SIDE_WALL_Y = -1.45  # [m]
 KEY_RAISE = np.array([0.7, 0.0, 0.6])  # the key light's move from the tabletop's (jittered) place [m]
-TABLE_CENTRE = np.array([0.35, 0.0, 0.0])  # where it points [m]
 LEG_HALF = 0.035  # the studio table's legs: 7 cm square [m]
 
 
@@ -70,7 +69,7 @@ def _studio(spec: mujoco.MjSpec) -> None:
         _table(body, np.asarray(table.pos, float), np.asarray(top.size, float), table)
     for i, wall in enumerate(_walls()):
         _visual_box(body, f"studio_wall{i}", wall.pos, wall.size, wall.material, _facing(wall.normal))
-    _lights(spec, body)
+    _lights(spec, body, np.asarray(table.pos, float) if table is not None else np.zeros(3))
 
 
 def _materials(spec: mujoco.MjSpec) -> None:
@@ -137,15 +136,15 @@ def _visual_box(body, name, pos, size, material, quat=(1.0, 0.0, 0.0, 0.0)) -> N
         g.name = name
 
 
-def _lights(spec: mujoco.MjSpec, body) -> None:
-    """The key light, moved up in front of the table (a ceiling lamp: shadows fall away from the camera)
-    casts shadows; the fill,
-    a cool rim light from behind and the headlight keep shadowed parts readable."""
+def _lights(spec: mujoco.MjSpec, body, target: np.ndarray) -> None:
+    """The key light, raised behind the front camera and aimed at `target` (the table), casts shadows (they
+    fall away from the camera); the fill, a cool rim light from behind and the headlight keep shadowed
+    parts readable."""
     key = spec.light("key")
     if key is not None:
         pos = np.asarray(key.pos, float) + KEY_RAISE  # keeps the seeded jitter
         key.pos = pos
-        key.dir = (TABLE_CENTRE - pos) / np.linalg.norm(TABLE_CENTRE - pos)
+        key.dir = (target - pos) / np.linalg.norm(target - pos)
         key.castshadow = True
         key.type = mujoco.mjtLightType.mjLIGHT_SPOT
         key.cutoff = 65.0  # the cone's edge well outside the view (a narrower one speckles the near table)
