@@ -140,6 +140,28 @@ def test_studio_is_dressed():
     assert flat.model.nmat < m.nmat and flat.model.light_castshadow.sum() == 0  # flat is as it was
 
 
+def test_studio_look_varies_per_seed_only():
+    """Wood, wall and floor colours are drawn per seed (all of them over a few seeds), the same for the
+    same seed, from their own generator: the scene's draws (instruction, poses) do not change."""
+    looks = {look.studio_look(s) for s in range(60)}
+    assert {lk.wood for lk in looks} == set(look.WOODS) and {lk.wall for lk in looks} == set(look.WALLS)
+    assert {lk.floor for lk in looks} == set(look.FLOORS)
+    assert look.studio_look(11) == look.studio_look(11)
+    b = 0
+    a = next(s for s in range(1, 60) if look.studio_look(s).wood != look.studio_look(b).wood)
+    task = make_task("put_in_bowl")
+    ep_a = task.build(a, style="studio")
+    assert np.array_equal(ep_a.model.tex_data, task.build(a, style="studio").model.tex_data)
+
+    def wood(ep):
+        start = ep.model.tex_adr[ep.model.texture("studio_table_wood").id]
+        return ep.model.tex_data[start : start + 3000]
+
+    assert not np.array_equal(wood(ep_a), wood(task.build(b, style="studio")))
+    assert ep_a.instruction == task.build(a).instruction
+    assert np.array_equal(ep_a.data.qpos, task.build(a).data.qpos)
+
+
 def test_studio_shadows_darken_the_table():
     ep = make_task("put_in_bowl").build(0, style="studio")
     with SceneRenderer(ep.model, 320, 240, shadows=True) as r:

@@ -2,11 +2,13 @@
 legs and an apron, a tiled floor, plaster walls with a baseboard behind the table, three lights (the key
 one casting shadows).
 
-`apply_style(spec, style)` is a spec transformation applied by every scene after the robot is attached
-and before compiling (`sim2d3d.tasks.scene.compose_with_robot`). It changes only what is drawn: the
-materials of the floor and the table top, lights, the headlight and the shadow map, and it adds visual geoms (group 1, contype = conaffinity = 0, no mass) in one body
-appended last, so every existing body, geom, joint and light id, every collision geom and every mass stay
-as they are: the physics and the segmentation of task objects are those of `flat`. Every camera must
+`apply_style(spec, style, seed)` is a spec transformation applied by every scene after the robot is
+attached and before compiling (`sim2d3d.tasks.scene.compose_with_robot`). It changes only what is drawn:
+the materials of the floor and the table top, lights, the headlight and the shadow map, and it adds
+visual geoms (group 1, contype = conaffinity = 0, no mass) in one body appended last, so every existing
+body, geom, joint and light id, every collision geom and every mass stay as they are: the physics and
+the segmentation of task objects are those of `flat`. The wood, wall and floor colours vary per episode
+seed (`studio_look`), from a generator of their own: the scene's draws are untouched. Every camera must
 stand inside the room the walls close off (x > BACK_WALL_X, y > SIDE_WALL_Y; tests/test_look.py checks).
 """
 
@@ -48,16 +50,50 @@ KEY_RAISE = np.array([0.7, 0.0, 0.6])  # the key light's move from the tabletop'
 LEG_HALF = 0.035  # the studio table's legs: 7 cm square [m]
 
 
-def apply_style(spec: mujoco.MjSpec, style: str) -> None:
-    """Dress `spec` (a scene with the tabletop, robot attached) in `style` (STYLES); ValueError otherwise."""
+WOODS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
+    "oak": ((0.63, 0.44, 0.27), (0.53, 0.35, 0.20)),
+    "walnut": ((0.47, 0.31, 0.19), (0.37, 0.23, 0.13)),
+    "birch": ((0.78, 0.63, 0.45), (0.68, 0.53, 0.36)),
+}
+"""Table-top woods: (earlywood, latewood) colours."""
+WALLS: dict[str, tuple[float, float, float]] = {
+    "warm white": (0.84, 0.82, 0.77),
+    "pale grey": (0.76, 0.77, 0.78),
+    "sage": (0.72, 0.76, 0.67),
+}
+FLOORS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
+    "grey tiles": ((0.62, 0.60, 0.57), (0.36, 0.35, 0.33)),
+    "beige tiles": ((0.74, 0.68, 0.58), (0.47, 0.43, 0.38)),
+}
+"""Floors: (tile, grout) colours."""
+
+
+class StudioLook(NamedTuple):
+    """The seeded choices of one studio episode: names in WOODS, WALLS, FLOORS."""
+
+    wood: str
+    wall: str
+    floor: str
+
+
+def studio_look(seed: int) -> StudioLook:
+    """The wood, wall and floor of episode `seed`, from a generator of their own (not the scene's)."""
+    rng = np.random.default_rng(np.random.SeedSequence([int(seed), 0x5700D10]))
+    choices = (tuple(WOODS), tuple(WALLS), tuple(FLOORS))
+    return StudioLook(*(names[int(rng.integers(len(names)))] for names in choices))
+
+
+def apply_style(spec: mujoco.MjSpec, style: str, seed: int = 0) -> None:
+    """Dress `spec` (a scene with the tabletop, robot attached) in `style` (STYLES) for episode `seed`;
+    ValueError otherwise."""
     if not isinstance(style, str) or style not in STYLES:
         raise ValueError(f"render style {style!r} not one of {STYLES}")
     if style == "studio":
-        _studio(spec)
+        _studio(spec, studio_look(seed))
 
 
-def _studio(spec: mujoco.MjSpec) -> None:
-    _materials(spec)
+def _studio(spec: mujoco.MjSpec, look: StudioLook) -> None:
+    _materials(spec, look)
     table, top = spec.body("table"), spec.geom("table_top")
     if top is not None:
         top.material = "studio_table_wood"
@@ -72,17 +108,18 @@ def _studio(spec: mujoco.MjSpec) -> None:
     _lights(spec, body, np.asarray(table.pos, float) if table is not None else np.zeros(3))
 
 
-def _materials(spec: mujoco.MjSpec) -> None:
+def _materials(spec: mujoco.MjSpec, look: StudioLook) -> None:
+    (wood, late), (tile, grout) = WOODS[look.wood], FLOORS[look.floor]
     add_texture(spec, "studio_table_wood", "wood", seed=7, size=512, planks=3, rings=10.0, joints=False,
-                seam=0.2, distortion=1.5, color=(0.63, 0.44, 0.27), dark=(0.53, 0.35, 0.20),
+                seam=0.2, distortion=1.5, color=wood, dark=late,
                 texuniform=True, texrepeat=(1.0, 1.0), specular=0.25, shininess=0.35, reflectance=0.04)
     add_texture(spec, "studio_leg_wood", "wood", seed=8, size=256, planks=2, rings=5.0,
                 color=(0.48, 0.31, 0.17), dark=(0.30, 0.17, 0.08),
                 texuniform=True, texrepeat=(2.0, 2.0), specular=0.2, shininess=0.3)
     add_texture(spec, "studio_floor", "floor_tiles", seed=3, size=512, tiles=4, grout_width=0.03,
-                color=(0.62, 0.60, 0.57), grout=(0.36, 0.35, 0.33), variation=0.05,
+                color=tile, grout=grout, variation=0.05,
                 texuniform=True, texrepeat=(0.8, 0.8), specular=0.35, shininess=0.5, reflectance=0.03)
-    add_texture(spec, "studio_wall", "plaster", seed=5, size=512, color=(0.84, 0.82, 0.77), roughness=0.45,
+    add_texture(spec, "studio_wall", "plaster", seed=5, size=512, color=WALLS[look.wall], roughness=0.45,
                 texuniform=True, texrepeat=(0.6, 0.6), specular=0.05, shininess=0.05)
     base = spec.add_material(name="studio_baseboard")
     base.rgba = [0.93, 0.92, 0.89, 1.0]

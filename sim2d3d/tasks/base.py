@@ -162,7 +162,7 @@ class Task(abc.ABC):
     min_rounds: ClassVar[int] = 1
     """How many rounds (answer -> motion) the task needs at least: one trace per step (`rounds=`)."""
     _models: tuple | None = None  # (ModelCache, key) while `build` runs with one (see `compose`)
-    _style: str = "flat"  # the render style while `build` runs (see `compose`)
+    _style: tuple = ("flat", 0)  # the render style and the seed while `build` runs (see `compose`)
 
     def __init_subclass__(cls, *, name: str | None = None, skill: str | None = None,
                           config: type[TaskConfig] | None = None, state: type[TaskState] | None = None,
@@ -194,11 +194,11 @@ class Task(abc.ABC):
         jitter_lights(spec, rng)
         if self.config.camera_jitter:
             jitter_camera(spec, self.camera, rng)
-        style = self._style
+        style, seed = self._style
         if self._models is not None:  # the same build as before: copies of what it composed
             cache, key = self._models
-            return cache.compose(key, lambda: compose_with_robot(spec, robot_kind, robot_path, style))
-        return compose_with_robot(spec, robot_kind, robot_path, style)
+            return cache.compose(key, lambda: compose_with_robot(spec, robot_kind, robot_path, style, seed))
+        return compose_with_robot(spec, robot_kind, robot_path, style, seed)
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None, *,
               models=None, style: str = "flat") -> Episode:
@@ -206,20 +206,20 @@ class Task(abc.ABC):
 
         models: a `sim2d3d.tasks.compiled.ModelCache`; a build of this task, seed and robot met before
         copies the model it compiled instead of compiling again (the same episode, bitwise).
-        style: the render style (`render.style`, sim2d3d.library.look.STYLES): what is drawn, never
-        the physics or a random draw."""
+        style: the render style (`render.style`, sim2d3d.library.look.STYLES): what is drawn (varied per
+        seed from its own generator), never the physics or a draw of the scene."""
         from sim2d3d.library.look import STYLES
 
         if style not in STYLES:
             raise ValueError(f"render style {style!r} not one of {STYLES}")
         if models is not None:
             self._models = (models, (self.name, repr(self.config), int(seed), robot_kind, robot_path, style))
-        self._style = style
+        self._style = (style, int(seed))
         try:
             return self.make_episode(Draw(rng_for(self.name, seed)), seed, robot_kind, robot_path)
         finally:
             self._models = None
-            self._style = "flat"
+            self._style = ("flat", 0)
 
     def episode(self, seed: int, model: mujoco.MjModel, data: mujoco.MjData, robot, *, instruction: str,
                 affordance_geom_ids: tuple[int, ...], state: TaskState, attributes: dict | None = None) -> Episode:

@@ -11,14 +11,15 @@ ROBOT_BASE_POS = (0.0, 0.0, 0.0)
 """Where the robot base sits on the table [m] (world frame)."""
 
 
-def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, style: str = "flat"):
-    """Attaches the robot, dresses the scene in render `style` (sim2d3d.library.look: visual only, added
-    last so no id moves), compiles, and returns (model, data, RobotInfo) at the home pose."""
+def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, style: str = "flat",
+                       seed: int = 0):
+    """Attaches the robot, dresses the scene in render `style` for `seed` (sim2d3d.library.look: visual
+    only, added last so no id moves), compiles, and returns (model, data, RobotInfo) at the home pose."""
     from sim2d3d.library.look import apply_style
 
     robot_spec, info = robot_lib.load_robot(kind, path)
     info = robot_lib.attach_robot(spec, robot_spec, info, pos=ROBOT_BASE_POS)
-    apply_style(spec, style)
+    apply_style(spec, style, seed)
     model = spec.compile()
     data = mujoco.MjData(model)
     robot_lib.set_home(model, data, info)
