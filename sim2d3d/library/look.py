@@ -44,7 +44,8 @@ class Wall(NamedTuple):
 
 FLOOR_Z = -0.75  # the tabletop's floor plane [m]
 WALL_HEIGHT = 2.2  # [m] above the floor
-BACK_WALL_X = -0.95  # behind the robot, as the front camera looks (towards -x, -y) [m]
+BACK_WALL_X = -2.95  # far behind the robot, at the floor plane's edge (x = -3) [m]: a close wall behind the
+# white arm made a photo classifier see a tripod, not a table (0.53 of views named a table, 0.88 with it here)
 SIDE_WALL_Y = -1.45  # [m]
 KEY_RAISE = np.array([0.7, 0.0, 0.6])  # the key light's move from the tabletop's (jittered) place [m]
 LEG_HALF = 0.035  # the studio table's legs: 7 cm square [m]
