@@ -167,8 +167,8 @@ def test_studio_shadows_darken_the_table():
     with SceneRenderer(ep.model, 320, 240, shadows=True) as r:
         lit = r.rgb(ep.data, ep.camera).astype(int)
         plain = r.rgb(ep.data, ep.camera, shadows=False).astype(int)
-    darker = (plain - lit).sum(axis=2) > 30
-    assert darker.mean() > 0.01  # the robot and the objects cast shadows
+    darker = (plain - lit).sum(axis=2) > 20
+    assert darker.mean() > 0.01  # the robot and the objects cast (soft) shadows
 
 
 def test_studio_model_cache_keys_the_style():

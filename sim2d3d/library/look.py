@@ -187,9 +187,9 @@ def _lights(spec: mujoco.MjSpec, body, target: np.ndarray) -> None:
         key.type = mujoco.mjtLightType.mjLIGHT_SPOT
         key.cutoff = 65.0  # the cone's edge well outside the view (a narrower one speckles the near table)
         key.exponent = 2.0
-        key.diffuse = np.clip(np.asarray(key.diffuse) * 0.95, 0.0, 1.0)
+        key.diffuse = np.clip(np.asarray(key.diffuse) * 0.57, 0.0, 1.0)  # soft shadows (see the headlight)
     rim = body.add_light(name="studio_rim", pos=[-0.5, 0.9, 1.9], dir=[0.5, -0.5, -1.0])
     rim.diffuse, rim.specular, rim.castshadow = [0.22, 0.23, 0.26], [0.1, 0.1, 0.1], False
     spec.visual.headlight.ambient = [0.30, 0.30, 0.30]
-    spec.visual.headlight.diffuse = [0.38, 0.38, 0.37]
+    spec.visual.headlight.diffuse = [0.63, 0.63, 0.62]  # with a dim key: shadows a photo classifier tolerates
     spec.visual.quality.shadowsize = SHADOW_SIZE
