@@ -4,6 +4,7 @@
     python -m sim2d3d.scenes sheet=scenes.png seeds=4 # one prompt image per scene, seeds side by side
     python -m sim2d3d.scenes sheet=bare.png scene.n_distractors=0   # scene fields, as in `run`
     python -m sim2d3d.scenes sheet=near.png camera=near robot.look=shells   # a named camera, the shelled Panda
+    python -m sim2d3d.scenes sheet=studio.png style=studio shadows=true  # the look (render.style / .shadows)
 """
 
 from __future__ import annotations
@@ -32,10 +33,16 @@ def describe(overrides=()) -> list[dict]:
     return rows
 
 
+MAX_SEEDS = 32
+"""Most seeds (columns) a contact sheet shows."""
+
+
 def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=(), *,
-                  camera: str | None = None, look: str = "plain") -> np.ndarray:
+                  camera: str | None = None, look: str = "plain", style: str = "flat",
+                  shadows: bool = False) -> np.ndarray:
     """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it.
-    camera: a named view (None: each scene's own); look: how the robot is drawn (`robot.look`)."""
+    camera: a named view (None: each scene's own); look: how the robot is drawn (`robot.look`);
+    style, shadows: as `render.style` / `render.shadows` of a run."""
     import cv2
 
     from sim2d3d.render import SceneRenderer
@@ -47,8 +54,8 @@ def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, ov
         name = task.name
         tiles = []
         for seed in range(seeds):
-            ep = task.build(seed, robot_look=look, camera=camera)
-            with SceneRenderer(ep.model, width=640, height=480) as r:
+            ep = task.build(seed, robot_look=look, camera=camera, style=style)
+            with SceneRenderer(ep.model, width=640, height=480, shadows=shadows) as r:
                 img = r.rgb(ep.data, ep.camera)
             tile = cv2.resize(img, (thumb_w, thumb_h), interpolation=cv2.INTER_AREA)
             cv2.rectangle(tile, (0, 0), (thumb_w, 34), (25, 25, 25), -1)
@@ -61,11 +68,11 @@ def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, ov
     return sheet
 
 
-KEYS = ("sheet", "seeds", "camera", "robot.look")
+KEYS = ("sheet", "seeds", "camera", "robot.look", "style", "shadows")
 
 
 def parse(argv: list[str]) -> tuple[dict, list[str]]:
-    """({sheet, seeds, camera, robot.look}, the scene.<field> overrides) of a command line, checked against every scene,
+    """({sheet, seeds, camera, robot.look, style, shadows}, the scene.<field> overrides) of a command line, checked against every scene,
     nothing rendered; a ConfigError says in one line what is wrong (`main` runs what it returns)."""
     from sim2d3d.config import SCENE_PREFIX, ConfigError, load_config
     from sim2d3d.config.keys import check_keys
@@ -77,10 +84,19 @@ def parse(argv: list[str]) -> tuple[dict, list[str]]:
         raise ConfigError(f"arguments are key=value, got {bad[0]!r} (python -m sim2d3d.scenes --help)")
     overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
     args = dict(a.split("=", 1) for a in argv if not a.startswith(SCENE_PREFIX))
-    check_keys(args, KEYS, "scenes", f"valid: sheet=PATH, seeds=N, camera=NAME, robot.look=LOOK, {SCENE_PREFIX}<field>=V")
+    check_keys(args, KEYS, "scenes", f"valid: sheet=PATH, seeds=N, camera=NAME, robot.look=LOOK, style=STYLE, "
+               f"shadows=BOOL, {SCENE_PREFIX}<field>=V")
     seeds = args.get("seeds", "4")
-    if not seeds.isdigit() or int(seeds) < 1:
-        raise ConfigError(f"seeds: expected an integer >= 1 (columns of the contact sheet), got {seeds!r}")
+    if not (seeds.isascii() and seeds.isdigit() and 1 <= int(seeds) <= MAX_SEEDS):
+        raise ConfigError(f"seeds: expected an integer in [1, {MAX_SEEDS}] (columns of the contact sheet), got {seeds[:40]!r}")
+    from sim2d3d.config.sections import RENDER_STYLES
+
+    style = args.get("style", "flat")
+    if style not in RENDER_STYLES:
+        raise ConfigError(f"style: expected one of {', '.join(RENDER_STYLES)}, got {style[:40]!r}")
+    shadows = args.get("shadows", "false").lower()
+    if shadows not in ("true", "false"):
+        raise ConfigError(f"shadows: expected true or false, got {shadows[:40]!r}")
     if "sheet" in args and not args["sheet"].strip():
         raise ConfigError("sheet= is empty; give a PNG path")
     from sim2d3d.camera import camera_view
@@ -95,7 +111,7 @@ def parse(argv: list[str]) -> tuple[dict, list[str]]:
             raise ConfigError(f"{key}: {e}") from None
     for name in scene_names():
         load_config([f"scene={name}", *overrides], tool="scenes")
-    return {**args, "seeds": int(seeds), **picked}, overrides
+    return {**args, "seeds": int(seeds), "style": style, "shadows": shadows == "true", **picked}, overrides
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -121,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
               f"distractors={r['n_distractors']}  rounds={r['min_rounds']}  {r['instruction']!r}")
     if "sheet" in args:
         contact_sheet(args["sheet"], seeds=args["seeds"], overrides=overrides, camera=args["camera"],
-                      look=args["robot.look"])
+                      look=args["robot.look"], style=args["style"], shadows=args["shadows"])
         print(f"contact sheet: {args['sheet']}")
     return 0
 

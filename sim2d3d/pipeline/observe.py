@@ -50,10 +50,10 @@ def make_task_for(cfg):
 
 
 def build_for(task, cfg, *, models=None):
-    """`task`'s episode of `cfg`'s seed, robot (kind, path, look) and camera (`camera=`; "" = the task's)."""
+    """`task`'s episode of `cfg`'s seed, robot (kind, path, look), camera (`camera=`; "" = the task's) and render style."""
     robot = cfg.robot
     return task.build(int(cfg.seed), robot.kind, robot.path, models=models, robot_look=robot.get("look", "plain"),
-                      camera=cfg.get("camera") or None)
+                      camera=cfg.get("camera") or None, style=cfg.render.get("style", "flat"))
 
 
 def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: bool = False,

@@ -162,6 +162,7 @@ class Task(abc.ABC):
     _models: tuple | None = None  # (ModelCache, key) while `build` runs with one (see `compose`)
     _look: str = "plain"  # while `build` runs: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`)
     _view: str | None = None  # while `build` runs: the camera asked for (None: the task's `camera`)
+    _style: tuple = ("flat", 0)  # the render style and the seed while `build` runs (see `compose`)
 
     def __init_subclass__(cls, *, name: str | None = None, skill: str | None = None,
                           config: type[TaskConfig] | None = None, state: type[TaskState] | None = None,
@@ -208,23 +209,30 @@ class Task(abc.ABC):
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None, *,
               models=None, robot_look: str = "plain", camera: str | None = None) -> Episode:
+    _style: tuple = ("flat", 0)  # the render style and the seed while `build` runs (see `compose`)
         """Compile a seeded instance with the robot at home: `make_episode` with this seed's draws.
 
         models: a `sim2d3d.tasks.compiled.ModelCache`; a build of this task, seed and robot met before
         copies the model it compiled instead of compiling again (the same episode, bitwise).
         robot_look: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`; visual geoms only).
-        camera: the named view to render (`sim2d3d.camera.CAMERAS`); None or "" is the task's `camera`."""
+        camera: the named view to render (`sim2d3d.camera.CAMERAS`); None or "" is the task's `camera`.
+        style: the render style (`render.style`, sim2d3d.library.look.STYLES): what is drawn (varied per
+        seed from its own generator), never the physics or a draw of the scene."""
         from sim2d3d.camera.views import camera_view
+        from sim2d3d.library.look import STYLES
         from sim2d3d.robot.look import check_look
 
+        if style not in STYLES:
+            raise ValueError(f"render style {style!r} not one of {STYLES}")
         self._look, self._view = check_look(robot_look), camera_view(camera).name if camera else None
+        self._style = (style, int(seed))
         if models is not None:
             self._models = (models, (self.name, repr(self.config), int(seed), robot_kind, robot_path,
-                                     self._look, self.view_name))
+                                     self._look, self.view_name, style))
         try:
             return self.make_episode(Draw(rng_for(self.name, seed)), seed, robot_kind, robot_path)
         finally:
-            self._models, self._look, self._view = None, "plain", None
+            self._models, self._look, self._view, self._style = None, "plain", None, ("flat", 0)
 
     def episode(self, seed: int, model: mujoco.MjModel, data: mujoco.MjData, robot, *, instruction: str,
                 affordance_geom_ids: tuple[int, ...], state: TaskState, attributes: dict | None = None) -> Episode:
