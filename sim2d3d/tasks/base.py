@@ -197,10 +197,11 @@ class Task(abc.ABC):
         if self.config.camera_jitter:
             jitter_camera(spec, view, rng)
         look = self._look
+        style, seed = self._style
         if self._models is not None:  # the same build as before: copies of what it composed
             cache, key = self._models
-            return cache.compose(key, lambda: compose_with_robot(spec, robot_kind, robot_path, look))
-        return compose_with_robot(spec, robot_kind, robot_path, look)
+            return cache.compose(key, lambda: compose_with_robot(spec, robot_kind, robot_path, look, style, seed))
+        return compose_with_robot(spec, robot_kind, robot_path, look, style, seed)
 
     @property
     def view_name(self) -> str:
@@ -208,8 +209,7 @@ class Task(abc.ABC):
         return self._view or self.camera
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None, *,
-              models=None, robot_look: str = "plain", camera: str | None = None) -> Episode:
-    _style: tuple = ("flat", 0)  # the render style and the seed while `build` runs (see `compose`)
+              models=None, robot_look: str = "plain", camera: str | None = None, style: str = "flat") -> Episode:
         """Compile a seeded instance with the robot at home: `make_episode` with this seed's draws.
 
         models: a `sim2d3d.tasks.compiled.ModelCache`; a build of this task, seed and robot met before
