@@ -36,7 +36,7 @@ def test_bad_arguments_are_rejected_in_one_line(capsys, tmp_path, argv, says):
 
 @pytest.mark.parametrize("arg, message", [
     ("seeds=0", "seeds: expected an integer in [1, 32]"), ("seeds=x", "seeds: expected an integer"),
-    ("seeds=-1", "seeds: expected"), ("seeds=\u00b2", "seeds: expected"), ("seeds=99999999999", "seeds: expected"),
+    ("seeds=-1", "seeds: expected"), ("seeds=\u00b2", "seeds: expected"), ("seeds=33", "seeds: expected"),
     ("style=photo", "style: expected one of flat, studio"), ("shadows=maybe", "shadows: expected true or false"),
     ])
 def test_bad_sheet_options_are_one_line(tmp_path, capsys, arg, message):

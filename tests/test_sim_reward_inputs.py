@@ -88,7 +88,7 @@ def test_columns_that_cannot_be_read_are_one_clear_error():
             reward(completions=["x", "y"], **{**COLS, "scene": ["wipe_table"] * 3})
         with pytest.raises(ValueError, match="not one of"):  # an unknown scene, its message UTF-8-safe
             reward(completions=["x"], **{**COLS, "scene": "wipe" + CUT})
-        with pytest.raises(ValueError, match="valid keys"):  # keys of mixed types: no sort error
+        with pytest.raises(ValueError, match="not a key"):  # keys of mixed types: no sort error
             reward(completions=["x"], **COLS, overrides=[{"a": float("nan"), 1: (1, 2)}])
         assert reward(completions=["x"], **{**COLS, "scene": b"wipe_table"}) == [reward.config.invalid_reward]
         assert reward(completions=[], **COLS) == []
