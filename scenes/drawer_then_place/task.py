@@ -31,6 +31,7 @@ from sim2d3d.tasks.cabinet import (CARCASS_RGBA, FRONT_RGBA, FRONT_T, PANEL_T, C
                                    add_carcass, add_drawer, draw_handle)
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_block, draw_block_half, touches_robot
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.steps import block_grasp, body_point, joint_position, pick_place_expert, to_body_frame
 from sim2d3d.tasks.subgoals import handle_subgoals, pick_place_subgoals
 
@@ -159,6 +160,14 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
         carcass front and the drawer front, on the drawer's centre line."""
         y = -0.5 * (self._opening(episode) + FRONT_T)  # drawer frame: its front at 0, the carcass at -opening
         return body_point(episode, DRAWER, [0.0, y, 0.0])[:2]
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model  # both steps' objects: the drawer (and its handle) first, then the block
+        return (scene_object(DRAWER, "drawer", "task_object", drawn_geoms(m, DRAWER)),
+                scene_object(f"{DRAWER}_handle", "handle", "task_object", episode.affordance_geom_ids),
+                scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
+                scene_object("cabinet", "cabinet", "furniture", drawn_geoms(m, "cabinet")))
 
     def expert(self, episode: Episode) -> Expert:
         if self._drawer_open(episode):

@@ -25,6 +25,7 @@ from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import pick_place_subgoals
 
 HERE = Path(__file__).resolve().parent
@@ -158,6 +159,13 @@ class InsertRoundPeg(Task, name="insert_round_peg", skill="pick_place",
         s = episode.state
         return dataclasses.replace(s, peg_xy=body_xy_yaw(episode, "peg")[0],
                                    support_z=support_z(episode, "peg", s.peg_height / 2))
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model
+        return (scene_object("peg", "peg", "task_object", drawn_geoms(m, "peg")),
+                scene_object("board", "board", "reference", drawn_geoms(m, "board")),
+                scene_object("decoy_square", "peg", "distractor", drawn_geoms(m, "decoy_square")))
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state

@@ -19,6 +19,7 @@ from sim2d3d.skills.pull import PullParams, pull_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.cabinet import CabinetSpec, HandleSpec, add_carcass, add_door
 from sim2d3d.tasks.distractors import Keepout, add_distractors
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import handle_subgoals
 
 HERE = Path(__file__).resolve().parent
@@ -119,6 +120,13 @@ class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, stat
                                 np.full(n, z)])
         normal = np.column_stack([-np.sin(ang), np.cos(ang), np.zeros(n)])  # the door's outward normal
         return path, normal
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model
+        return (scene_object("door", "door", "task_object", drawn_geoms(m, "door")),
+                scene_object("door_handle", "handle", "task_object", episode.affordance_geom_ids),
+                scene_object("cabinet", "cabinet", "furniture", drawn_geoms(m, "cabinet")))
 
     def expert(self, episode: Episode) -> Expert:
         p = PullParams.resolve(self.skill_params(episode))

@@ -23,6 +23,7 @@ from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig,
 from sim2d3d.tasks.cabinet import (CARCASS_RGBA, FRONT_RGBA, CabinetSpec, DrawerSlot, HandleSpec, add_carcass,
                                    add_drawer, draw_handle)
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import handle_subgoals
 
 HERE = Path(__file__).resolve().parent
@@ -130,6 +131,14 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
                                   joints=MappingProxyType({k: d["joint"] for k, d in drawers.items()}),
                                   distractors=distractors),
         )
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m, which = episode.model, episode.state.which
+        drawers = tuple(scene_object(f"drawer_{k}", "drawer", "task_object" if k == which else "distractor",
+                                     drawn_geoms(m, f"drawer_{k}")) for k in episode.state.joints)
+        return (*drawers, scene_object(f"drawer_{which}_handle", "handle", "task_object", episode.affordance_geom_ids),
+                scene_object("cabinet", "cabinet", "furniture", drawn_geoms(m, "cabinet")))
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config

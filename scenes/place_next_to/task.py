@@ -27,6 +27,7 @@ from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_bowl, body_xy_yaw, support_z, touches_robot
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import pick_place_subgoals
 
 HERE = Path(__file__).resolve().parent
@@ -210,6 +211,13 @@ class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNe
         xy, yaw = body_xy_yaw(episode, "object")
         s = episode.state
         return dataclasses.replace(s, object_xy=xy, object_yaw=yaw, support_z=support_z(episode, "object", s.height / 2))
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m, s = episode.model, episode.state
+        return (scene_object("object", s.kind, "task_object", drawn_geoms(m, "object")),
+                scene_object("target", s.target, "reference", drawn_geoms(m, "target")),
+                scene_object("decoy", s.decoy, "distractor", drawn_geoms(m, "decoy")))
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state

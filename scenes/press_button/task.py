@@ -19,6 +19,7 @@ from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, body_geoms, robot_touches_geoms, tcp_near_body
 
 HERE = Path(__file__).resolve().parent
@@ -119,6 +120,13 @@ class PressButton(Task, name="press_button", skill="press", config=PressButtonCo
                                    button_body_ids=tuple(model.body(f"button{k}").id for k in range(n)),
                                    button_qadr=qadr, max_travel=MaxTravel(qadr), distractors=distractors),
         )
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m, s = episode.model, episode.state
+        buttons = tuple(scene_object(f"button{k}", "button", "task_object" if k == s.target else "distractor",
+                                     drawn_geoms(m, f"button{k}")) for k in range(len(s.colors)))
+        return (*buttons, scene_object("panel", "panel", "furniture", drawn_geoms(m, "panel", subtree=False)))
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config

@@ -19,6 +19,7 @@ from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.scene_objects import drawn_geoms, named_geoms, placed_objects, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, body_geoms, robot_touches_geoms, tcp_near_body
 
 HERE = Path(__file__).resolve().parent
@@ -150,6 +151,13 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         xy = self._block_xy(episode)
         d = s.target_xy - xy
         return dataclasses.replace(s, block_xy0=xy, push_angle=float(np.arctan2(d[1], d[0])))
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model
+        return (scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
+                scene_object("mark_target", "mark", "reference", named_geoms(m, "mark_target")),
+                *placed_objects(m, episode.state.decoys))
 
     def expert(self, episode: Episode) -> Expert:
         s, p = episode.state, self.push

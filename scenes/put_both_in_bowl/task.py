@@ -27,6 +27,7 @@ from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import add_block, add_bowl, add_decoy_blocks, draw_block_half, touches_robot
+from sim2d3d.tasks.scene_objects import drawn_geoms, placed_objects, scene_object
 from sim2d3d.tasks.steps import block_grasp, pick_place_expert
 from sim2d3d.tasks.subgoals import body_id, carry_subgoals
 
@@ -146,6 +147,13 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
     def skill_params(self, episode: Episode) -> dict:
         c = self.config  # the rim height is a constant of the scene, not per-episode state
         return {"mode": "place", "place_height_m": c.bowl_height + c.release_above_rim_m, "grasp_height_frac": 0.4}
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model
+        blocks = tuple(scene_object(b, "block", "task_object", drawn_geoms(m, b)) for b in BLOCKS)
+        return (*blocks, scene_object("bowl", "bowl", "reference", drawn_geoms(m, "bowl")),
+                *placed_objects(m, episode.state.decoys))
 
     def expert(self, episode: Episode) -> Expert:
         block = self._next_block(episode)

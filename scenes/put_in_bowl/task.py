@@ -22,6 +22,7 @@ from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Plac
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
 from sim2d3d.tasks.objects import (add_block, add_bowl, add_decoy_blocks, body_xy_yaw, draw_block_half, support_z,
                                    touches_robot)
+from sim2d3d.tasks.scene_objects import drawn_geoms, placed_objects, scene_object
 from sim2d3d.tasks.subgoals import pick_place_subgoals
 
 HERE = Path(__file__).resolve().parent
@@ -97,6 +98,13 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
     def skill_params(self, episode: Episode) -> dict:
         c = self.config  # the rim height is a constant of the scene, not per-episode state
         return {"mode": "place", "place_height_m": c.bowl_height + c.release_above_rim_m, "grasp_height_frac": 0.4}
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model
+        return (scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
+                scene_object("bowl", "bowl", "reference", drawn_geoms(m, "bowl")),
+                *placed_objects(m, episode.state.decoys))
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state

@@ -18,9 +18,10 @@ from sim2d3d.skills.wipe import WipeGeometry, stroke_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.scene_objects import drawn_geoms, prefixed_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, fingers_hold, tcp_near_body
 from sim2d3d.tasks.objects import add_block, body_xy_yaw
-from sim2d3d.tasks.stain import StainShape, StainTracker, add_stain
+from sim2d3d.tasks.stain import CELL_PREFIX, StainShape, StainTracker, add_stain
 
 HERE = Path(__file__).resolve().parent
 
@@ -95,6 +96,12 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
         """The towel where it lies now (a later round grasps it there and wipes the whole stain again)."""
         xy, yaw = body_xy_yaw(episode, "towel")
         return dataclasses.replace(episode.state, towel_xy=xy, towel_yaw=yaw)
+
+
+    def own_objects(self, episode: Episode) -> tuple:
+        m = episode.model
+        return (scene_object("towel", "towel", "task_object", drawn_geoms(m, "towel")),
+                scene_object("stain", "stain", "reference", prefixed_geoms(m, CELL_PREFIX)))
 
     def expert(self, episode: Episode) -> Expert:
         """Boustrophedon strokes over the stain it knows (`stroke_path`), wiped stroke by stroke with the

@@ -15,7 +15,9 @@ from sim2d3d.parsing.coords import canonical_to_pixels
 from sim2d3d.pipeline.observe import Prepared
 from sim2d3d.pipeline.stages import Steps
 from sim2d3d.results import EXPERT_PLAN, EpisodeResult, ExecutionInfo, Failure, Geometry2D, ParseInfo, round_finite
+from sim2d3d.results.parts import ObjectInView
 from sim2d3d.results.round import RoundResult, first_success_round
+from sim2d3d.tasks.visible import objects_in_view
 from sim2d3d.timing import StageTimer
 
 
@@ -138,6 +140,13 @@ def round_result(played: Played, index: int) -> RoundResult:
         subgoals=dict(steps.outcome.subgoals), outcome=steps.outcome.details)
 
 
+def objects_record(prep: Prepared) -> tuple[ObjectInView, ...]:
+    """The task's scene objects that `prep`'s image shows, boxes from its segmentation (no extra render)."""
+    seen = objects_in_view(prep.frames.seg, prep.task.scene_objects(prep.episode), prep.image_size)
+    return tuple(ObjectInView(o.name, o.category, o.role, rounded_list(o.box), [int(v) for v in o.box_px], o.pixels)
+                 for o in seen)
+
+
 def _merged_flags(rounds: Sequence[RoundResult]) -> tuple:
     """Round 1's flags, then those of later rounds not already there."""
     out = list(rounds[0].flags)
@@ -166,7 +175,7 @@ def score_rounds(played: Sequence[Played], timer: StageTimer, config: dict | Non
         metrics=answer["metrics"], parse=answer["parse"], lift_flags=r0.lift_flags, skill_flags=r0.skill_flags,
         lift_depth=r0.lift_depth,
         flags=_merged_flags(rounds) + tuple(flags), answers=r0.answers, ground_truth=r0.ground_truth,
-        prediction=answer["prediction"], outcome=last.steps.outcome.details,
+        prediction=answer["prediction"], objects=objects_record(prep), outcome=last.steps.outcome.details,
         subgoals=dict(last.steps.outcome.subgoals), rounds=rounds, success_round=first_success_round(rounds),
         image_size=prep.image_size, versions=versions(), config=config or {},
         timings_s={k: round(v, 4) for k, v in timer.seconds.items()} | {"total": round(timer.total, 4)},

@@ -1,4 +1,4 @@
-"""The parts an episode's record and each of its rounds hold: parse, 2D geometry, execution.
+"""The parts an episode's record and each of its rounds hold: parse, 2D geometry, execution, objects in view.
 
 `EpisodeResult` (:mod:`sim2d3d.results.record`) and `RoundResult` (:mod:`sim2d3d.results.round`)
 both hold them and read them back from dicts with :func:`nested`.
@@ -32,6 +32,19 @@ class ExecutionInfo(NamedTuple):
     sim_time_s: float = 0.0
     n_ik_solves: int = 0
     n_physics_steps: int = 0
+
+
+class ObjectInView(NamedTuple):
+    """An object the prompt image shows: name, category noun, role (`tasks.scene_objects.ROLES`), its
+    visible box xyxy in canonical [0,1000) (`box`, like the ground truth's) and in pixels (`box_px`:
+    [x0, y0, x1 + 1, y1 + 1] of its extreme pixels), and how many pixels show it (`pixels`)."""
+
+    name: str
+    category: str
+    role: str
+    box: list
+    box_px: list
+    pixels: int
 
 
 def nested(cls, value):

@@ -19,11 +19,12 @@ from typing import Any
 from sim2d3d.results.episode_id import EpisodeId
 from sim2d3d.results.failure import Failure
 from sim2d3d.results.jsonsafe import json_safe
-from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ParseInfo, nested
+from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ObjectInView, ParseInfo, nested
 from sim2d3d.results.round import RoundResult
 from sim2d3d.results.schema import check_episode
 
-SCHEMA = 3  # 3: `progress` from the subgoals, `measure`; 2: `rounds` and `success_round` (older: one round)
+SCHEMA = 4  # 4: `objects` (in view, boxes from segmentation); 3: `progress` from the subgoals, `measure`;
+# 2: `rounds` and `success_round` (older: one round)
 
 EXPERT_PLAN = "expert_plan"
 """Record flag: the episode executed the task's privileged 3D plan (`policy=expert`); no answer was
@@ -40,6 +41,10 @@ class EpisodeResult:
     `success` / `progress` / `subgoals` / `outcome` the state after the last round played, `failure` and
     `execution` the last round's; `rounds` holds every round (one entry for K=1) and `success_round`
     the first round after which the task was done (None: never).
+
+    `objects` lists every scene object round 1's prompt image shows (`Task.scene_objects`; one fully
+    out of view is left out): name, category noun, role, visible box (canonical and pixels, from the
+    segmentation the ground truth's box comes from) and pixel count. Records before schema 4: empty.
 
     `progress` is `tasks.subgoals.subgoal_progress`: 1.0 when the task succeeded, else k / (n + 1) for
     k of the scene's n ordered subgoals reached (success is the stage after the last); `measure` is
@@ -71,6 +76,7 @@ class EpisodeResult:
     answers: tuple = ()  # raw model answer texts, one per prompt (None where no answer came)
     ground_truth: Geometry2D | None = None
     prediction: Geometry2D | None = None
+    objects: tuple[ObjectInView, ...] = ()  # the objects round 1's prompt image shows (older records: none)
     outcome: dict = field(default_factory=dict)  # the task's own success details
     subgoals: dict = field(default_factory=dict)  # the task's ordered stages {name: reached} (older records: {})
     execution: ExecutionInfo | None = None
@@ -97,6 +103,7 @@ class EpisodeResult:
         object.__setattr__(self, "ground_truth", nested(Geometry2D, self.ground_truth))
         object.__setattr__(self, "prediction", nested(Geometry2D, self.prediction))
         object.__setattr__(self, "execution", nested(ExecutionInfo, self.execution))
+        object.__setattr__(self, "objects", tuple(nested(ObjectInView, o) for o in self.objects or ()))
         object.__setattr__(self, "rounds", tuple(r if isinstance(r, RoundResult) else RoundResult.from_dict(r)
                                                  for r in self.rounds or ()))
         if self.success_round is None and not self.rounds and self.success:
@@ -126,6 +133,7 @@ class EpisodeResult:
             if raw[name] is not None:
                 raw[name] = raw[name]._asdict()
         raw["rounds"] = [r.as_raw() for r in self.rounds]
+        raw["objects"] = [o._asdict() for o in self.objects]
         bad: list[str] = []
         out = json_safe(raw, "", bad)
         out.update(json_safe(self.extra, "extra", bad))

@@ -31,6 +31,12 @@ GEOMETRY = record({"box": nullable(list_of(maybe_number, 4, "a box [x1, y1, x2, 
 EXECUTION = record({"status": text, "sim_time_s": number, "n_ik_solves": COUNT, "n_physics_steps": COUNT},
                    required=("status",))
 
+OBJECT = record({"name": text, "category": text, "role": text,
+                 "box": list_of(number, 4, "a box [x1, y1, x2, y2]"),
+                 "box_px": list_of(integer(0, 2 ** 31, "a pixel coordinate (an integer >= 0)"), 4,
+                                   "a pixel box [x1, y1, x2, y2]"), "pixels": COUNT},
+                required=("name", "category", "role", "box", "box_px", "pixels"), what="an object in view")
+
 ANSWER_FIELDS = {
     "failure": one_of(FAILURES),
     "failure_detail": text,
@@ -64,6 +70,7 @@ EPISODE = {
     "tracking_error_max_m": maybe_number,
     "ik_converged_fraction": maybe_number,
     "rounds": list_of(lambda v, p: check_round(v, p), what="a list of rounds"),
+    "objects": list_of(OBJECT, what="a list of objects in view"),
     "success_round": nullable(INDEX),
     "image_size": nullable(list_of(integer(1, 2 ** 31, "a positive integer"), 2, "an image size [width, height]")),
     "versions": json_object,

@@ -17,6 +17,7 @@ import numpy as np
 
 from sim2d3d.camera.views import CAMERAS  # noqa: F401  (the named views; a task renders one)
 from sim2d3d.execute.plan import Plan
+from sim2d3d.tasks.scene_objects import SceneObject, check_scene_objects, common_objects, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, advance, as_flags, check_subgoals, subgoal_progress
 
 TABLE_TOP_Z = 0.0
@@ -254,6 +255,16 @@ class Task(abc.ABC):
         Default: the state as drawn (the task's expert reads nothing that moves, or reads it live).
         """
         return episode.state
+
+    def scene_objects(self, episode: Episode) -> tuple[SceneObject, ...]:
+        """Every object the scene shows (`tasks.scene_objects`): the task's own (`own_objects`), then
+        the table and the distractors; checked (unique names, at least one task object)."""
+        return check_scene_objects((*self.own_objects(episode), *common_objects(episode)))
+
+    def own_objects(self, episode: Episode) -> tuple[SceneObject, ...]:
+        """The task's own objects (what it acts on, its references, look-alikes, furniture); default:
+        the affordance geoms as one task object. Read from the episode as built (static geoms)."""
+        return (scene_object("target", "object", "task_object", episode.affordance_geom_ids),)
 
     def skill_params(self, episode: Episode) -> dict:
         """Parameters the task's skill needs beyond the lifted answer (non-privileged); none by default."""

@@ -1,0 +1,108 @@
+"""The objects a scene shows, declared as data: name, category noun, role and the geoms drawing it.
+
+A task lists them in `Task.scene_objects(episode)`; the record's `objects` gives each one in view its
+visible box and pixel count (`sim2d3d.tasks.visible`), so a model's grounding can be scored and
+checked. Categories are plain nouns a person would use (`CATEGORIES`); roles say what the object is
+to the task (`ROLES`).
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, NamedTuple, Sequence
+
+import mujoco
+
+CATEGORIES = (
+    "block", "bowl", "plate", "mug", "cup", "towel", "stain", "cabinet", "drawer", "door", "handle", "button",
+    "panel", "peg", "board", "ball", "cylinder", "can", "box", "carrot", "corn", "banana", "toy", "mark", "table",
+    "object",
+)
+"""The category nouns a scene object may have ("object": a task that declares none of its own)."""
+
+ROLES = ("task_object", "reference", "distractor", "furniture")
+"""task_object: what the instruction acts on (every step's); reference: what it names as a place or a
+goal (the bowl, the target mark); distractor: clutter and look-alikes; furniture: what holds the rest."""
+
+SHAPE_CATEGORY = {"box": "block", "cylinder": "cylinder", "sphere": "ball", "disc": "mark"}
+"""The category of a `tasks.base.Placed` object by its shape."""
+
+
+class SceneObject(NamedTuple):
+    """One object of a scene: its name (unique in the scene), category noun, role and geom ids."""
+
+    name: str
+    category: str
+    role: str
+    geom_ids: tuple[int, ...]
+
+
+def scene_object(name: str, category: str, role: str, geom_ids: Iterable[int]) -> SceneObject:
+    """A checked `SceneObject`: category in `CATEGORIES`, role in `ROLES`, at least one geom (ids sorted, unique)."""
+    if not (isinstance(name, str) and name):
+        raise ValueError(f"scene object name must be a non-empty string, got {name!r}")
+    if category not in CATEGORIES:
+        raise ValueError(f"scene object {name!r}: category {category!r} not one of {CATEGORIES}")
+    if role not in ROLES:
+        raise ValueError(f"scene object {name!r}: role {role!r} not one of {ROLES}")
+    ids = tuple(sorted({int(g) for g in geom_ids}))
+    if not ids or ids[0] < 0:
+        raise ValueError(f"scene object {name!r}: needs geom ids >= 0, got {ids}")
+    return SceneObject(name, category, role, ids)
+
+
+def drawn_geoms(model: mujoco.MjModel, *bodies: str, subtree: bool = True) -> tuple[int, ...]:
+    """The geoms of the named bodies (with `subtree`, of their descendants too: a cabinet's drawers)."""
+    roots = {model.body(b).id for b in bodies}
+    keep = set(roots)
+    if subtree:
+        for b in range(model.nbody):  # parents come before children in MuJoCo's body order
+            if int(model.body_parentid[b]) in keep and b != 0:
+                keep.add(b)
+    return tuple(g for g in range(model.ngeom) if int(model.geom_bodyid[g]) in keep)
+
+
+def named_geoms(model: mujoco.MjModel, *names: str) -> tuple[int, ...]:
+    """The ids of the named geoms that exist (a name the build did not add is skipped)."""
+    ids = (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in names)
+    return tuple(int(i) for i in ids if i >= 0)
+
+
+def prefixed_geoms(model: mujoco.MjModel, prefix: str) -> tuple[int, ...]:
+    """The geoms whose name starts with `prefix` (e.g. the stain's cells)."""
+    return tuple(g for g in range(model.ngeom) if (model.geom(g).name or "").startswith(prefix))
+
+
+def placed_objects(model: mujoco.MjModel, placed: Sequence, role: str = "distractor") -> tuple[SceneObject, ...]:
+    """`tasks.base.Placed` objects (distractors, decoys) as scene objects: their body's geoms, else
+    the geom of their name; the category from their shape (`SHAPE_CATEGORY`)."""
+    out = []
+    for p in placed:
+        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, p.name) >= 0:
+            ids = drawn_geoms(model, p.name)
+        else:
+            ids = named_geoms(model, p.name)
+        if ids:
+            out.append(scene_object(p.name, SHAPE_CATEGORY.get(p.shape, "object"), role, ids))
+    return tuple(out)
+
+
+def check_scene_objects(objects: Sequence[SceneObject]) -> tuple[SceneObject, ...]:
+    """`objects` as a tuple, unless two share a name or none is a task object (ValueError)."""
+    objects = tuple(objects)
+    names = [o.name for o in objects]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"scene objects share names: {dup}")
+    if not any(o.role == "task_object" for o in objects):
+        raise ValueError(f"no task object among the scene objects {names}")
+    return objects
+
+
+def common_objects(episode) -> tuple[SceneObject, ...]:
+    """What every scene shows besides its own objects: the table (its body, when the scene has one)
+    and the episode's distractors (`episode.state.distractors`)."""
+    m = episode.model
+    table = ()
+    if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "table") >= 0:
+        table = (scene_object("table", "table", "furniture", drawn_geoms(m, "table")),)
+    return (*table, *placed_objects(m, episode.state.distractors))
