@@ -148,3 +148,22 @@ def test_a_missing_object_field_or_a_non_list_is_an_error():
                                                                                  if k != "pixels"}]})
     with pytest.raises(FieldError, match="'objects' must be a list"):
         EpisodeResult.from_dict(EpisodeResult("s", 1).to_dict() | {"objects": {"a": 1}})
+
+
+@pytest.mark.parametrize("scene,rounds", [("open_drawer", 1), ("drawer_then_place", 2)])
+def test_the_record_lists_round_ones_objects_and_the_ground_truth_is_a_task_objects_box(scene, rounds):
+    """Round 1's prompt image: the affordance's box in `objects` is the ground truth's, bit for bit."""
+    from sim2d3d.config import load_config
+    from sim2d3d.pipeline import run_episode
+
+    cfg = load_config([f"scene={scene}", "seed=2", "policy=expert", f"rounds={rounds}", f"render.width={W}",
+                       f"render.height={H}"])
+    rec = run_episode(cfg).result
+    _, ep, seg = _render(scene, 2)
+    task = make_task(scene)
+    want = objects_in_view(seg, task.scene_objects(ep), (W, H))
+    assert [(o.name, o.box_px, o.pixels) for o in rec.objects] == \
+        [(o.name, o.box_px.astype(int).tolist(), o.pixels) for o in want]
+    handles = [o for o in rec.objects if o.category == "handle"]
+    assert len(handles) == 1 and handles[0].role == "task_object" and handles[0].box == rec.ground_truth.box
+    assert EpisodeResult.from_json(rec.to_json()).objects == rec.objects
