@@ -13,10 +13,16 @@ ROBOT_BASE_POS = (0.0, 0.0, 0.0)
 """Where the robot base sits on the table [m] (world frame)."""
 
 
-def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, look: str = "plain"):
-    """Attaches the robot (drawn with `look`), compiles, and returns (model, data, RobotInfo) at the home pose."""
+def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, look: str = "plain",
+                       style: str = "flat", seed: int = 0):
+    """Attaches the robot (drawn with `look`), dresses the scene in render `style` for `seed`
+    (sim2d3d.library.look: visual only, added last so no id moves), compiles, and returns
+    (model, data, RobotInfo) at the home pose."""
+    from sim2d3d.library.look import apply_style
+
     robot_spec, info = robot_lib.load_robot(kind, path, look=look)
     info = robot_lib.attach_robot(spec, robot_spec, info, pos=ROBOT_BASE_POS)
+    apply_style(spec, style, seed)
     model = spec.compile()
     data = mujoco.MjData(model)
     robot_lib.set_home(model, data, info)
