@@ -17,9 +17,9 @@ W, H = 320, 240
 SEEDS = (3, 11)
 
 
-def _render(scene: str, seed: int, camera: str | None = None):
+def _render(scene: str, seed: int, camera: str | None = None, style: str = "flat"):
     task = make_task(scene)
-    ep = task.build(seed, camera=camera)
+    ep = task.build(seed, camera=camera, style=style)
     r = SceneRenderer(ep.model, width=W, height=H)
     try:
         seg = r.render_all(ep.data, ep.camera, rgb=False).seg
@@ -39,13 +39,15 @@ def _brute_force(seg: np.ndarray, geom_ids) -> tuple[list[int] | None, int]:
     return [x, y, x + w, y + h], int(mask.sum())
 
 
-CASES = [(s, seed, None) for s in scene_names() for seed in SEEDS] + \
-        [(s, 5, "near") for s in ("open_drawer", "place_next_to", "press_button")]
+CASES = [(s, seed, None, "flat") for s in scene_names() for seed in SEEDS] + \
+        [(s, 5, "near", "flat") for s in ("open_drawer", "place_next_to", "press_button")] + \
+        [(s, 6, None, "studio") for s in ("open_door", "wipe_table")]
 
 
-@pytest.mark.parametrize("scene,seed,camera", CASES, ids=[f"{s}-{k}-{c or 'default'}" for s, k, c in CASES])
-def test_every_box_in_view_is_the_segmentations_own(scene, seed, camera):
-    task, ep, seg = _render(scene, seed, camera)
+@pytest.mark.parametrize("scene,seed,camera,style", CASES,
+                         ids=[f"{s}-{k}-{c or 'default'}-{st}" for s, k, c, st in CASES])
+def test_every_box_in_view_is_the_segmentations_own(scene, seed, camera, style):
+    task, ep, seg = _render(scene, seed, camera, style)
     declared = task.scene_objects(ep)
     seen = {o.name: o for o in objects_in_view(seg, declared, (W, H))}
     assert [o.name for o in declared if o.name in seen] == list(seen)  # the declared order
@@ -72,6 +74,20 @@ def test_every_scene_declares_a_visible_task_object_and_plain_nouns(scene):
         assert {"table"} <= {o.name for o in seen}
         robot = set(drawn_geoms(ep.model, ep.robot.root_body))
         assert not any(robot & set(o.geom_ids) for o in declared), "a scene object holds robot geoms"
+
+
+def test_the_studio_tables_legs_and_apron_are_the_tables():
+    """render.style=studio draws the table's legs and apron outside its body: they are the table's too."""
+    task, ep, seg = _render("put_in_bowl", 3, style="studio")
+    m = ep.model
+    table = next(o for o in task.scene_objects(ep) if o.name == "table")
+    studio = [g for g in range(m.ngeom) if m.body(int(m.geom_bodyid[g])).name == "studio"
+              and not (m.geom(g).name or "").startswith("studio_wall")]
+    assert studio and set(studio) <= set(table.geom_ids)
+    assert np.isin(seg, studio).any()  # and they are in view
+    flat = next(o for o in make_task("put_in_bowl").scene_objects(make_task("put_in_bowl").build(3))
+                if o.name == "table")
+    assert len(flat.geom_ids) < len(table.geom_ids)
 
 
 def test_the_affordance_is_inside_a_task_object():

@@ -98,11 +98,23 @@ def check_scene_objects(objects: Sequence[SceneObject]) -> tuple[SceneObject, ..
     return objects
 
 
+TABLE_MATERIALS = ("studio_leg_wood",)
+"""Materials of the table's parts a render style adds outside the table body (`render.style=studio`:
+its legs and apron, `sim2d3d.library.look`)."""
+
+
+def material_geoms(model: mujoco.MjModel, *materials: str) -> tuple[int, ...]:
+    """The geoms drawn with one of the named materials (names the model lacks are skipped)."""
+    ids = {mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_MATERIAL, n) for n in materials} - {-1}
+    return tuple(g for g in range(model.ngeom) if int(model.geom_matid[g]) in ids)
+
+
 def common_objects(episode) -> tuple[SceneObject, ...]:
-    """What every scene shows besides its own objects: the table (its body, when the scene has one)
-    and the episode's distractors (`episode.state.distractors`)."""
+    """What every scene shows besides its own objects: the table (its body, when the scene has one, and
+    the parts a render style adds, `TABLE_MATERIALS`) and the episode's distractors."""
     m = episode.model
     table = ()
     if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "table") >= 0:
-        table = (scene_object("table", "table", "furniture", drawn_geoms(m, "table")),)
+        ids = drawn_geoms(m, "table") + material_geoms(m, *TABLE_MATERIALS)
+        table = (scene_object("table", "table", "furniture", ids),)
     return (*table, *placed_objects(m, episode.state.distractors))
