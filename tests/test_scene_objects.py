@@ -183,3 +183,12 @@ def test_the_record_lists_round_ones_objects_and_the_ground_truth_is_a_task_obje
     handles = [o for o in rec.objects if o.category == "handle"]
     assert len(handles) == 1 and handles[0].role == "task_object" and handles[0].box == rec.ground_truth.box
     assert EpisodeResult.from_json(rec.to_json()).objects == rec.objects
+
+
+def test_objects_survive_the_parquet_table(tmp_path):
+    table = pytest.importorskip("sim2d3d.sweep.table")
+    pytest.importorskip("pyarrow.parquet")
+    recs = [EpisodeResult("s", 1, key="s/seed=1", objects=(OBJ, OBJ | {"name": "b"})),
+            EpisodeResult("s", 2, key="s/seed=2")]
+    table.write_table(tmp_path, recs)
+    assert table.read_records(tmp_path) == recs

@@ -37,15 +37,11 @@ def objects_in_view(seg: np.ndarray, objects: Sequence, image_size: tuple[int, i
     top = max(int(seg.max(initial=-1)), int(ids[-1])) + 2
     lut = np.zeros(top, np.int64)
     lut[ids + 1] = np.arange(1, len(ids) + 1)
-    label = lut[seg.astype(np.int64) + 1]
-    ys, xs = np.nonzero(label)
-    lab = label[ys, xs]
-    n = len(ids) + 1
-    counts = np.bincount(lab, minlength=n)
-    rows = np.zeros((n, seg.shape[0]), bool)
-    cols = np.zeros((n, seg.shape[1]), bool)
-    rows[lab, ys] = True
-    cols[lab, xs] = True
+    label = lut[seg.astype(np.int64) + 1]  # (H, W): 0 for pixels of no listed geom
+    (h, w), n = seg.shape, len(ids) + 1
+    counts = np.bincount(label.ravel(), minlength=n)
+    rows = np.bincount((label * h + np.arange(h)[:, None]).ravel(), minlength=n * h).reshape(n, h) > 0
+    cols = np.bincount((label * w + np.arange(w)[None, :]).ravel(), minlength=n * w).reshape(n, w) > 0
     out = []
     for o in objects:
         k = np.searchsorted(ids, np.unique(np.asarray(o.geom_ids, np.int64))) + 1
