@@ -161,9 +161,9 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
         y = -0.5 * (self._opening(episode) + FRONT_T)  # drawer frame: its front at 0, the carcass at -opening
         return body_point(episode, DRAWER, [0.0, y, 0.0])[:2]
 
-
     def own_objects(self, episode: Episode) -> tuple:
-        m = episode.model  # both steps' objects: the drawer (and its handle) first, then the block
+        """Both steps' objects: the drawer and its handle (step 1), the block (step 2); the cabinet."""
+        m = episode.model
         return (scene_object(DRAWER, "drawer", "task_object", drawn_geoms(m, DRAWER)),
                 scene_object(f"{DRAWER}_handle", "handle", "task_object", episode.affordance_geom_ids),
                 scene_object("block", "block", "task_object", drawn_geoms(m, "block")),

@@ -160,8 +160,8 @@ class InsertRoundPeg(Task, name="insert_round_peg", skill="pick_place",
         return dataclasses.replace(s, peg_xy=body_xy_yaw(episode, "peg")[0],
                                    support_z=support_z(episode, "peg", s.peg_height / 2))
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The round peg, the board with the slots, the square decoy peg."""
         m = episode.model
         return (scene_object("peg", "peg", "task_object", drawn_geoms(m, "peg")),
                 scene_object("board", "board", "reference", drawn_geoms(m, "board")),

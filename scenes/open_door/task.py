@@ -121,8 +121,8 @@ class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, stat
         normal = np.column_stack([-np.sin(ang), np.cos(ang), np.zeros(n)])  # the door's outward normal
         return path, normal
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The door, its handle (the affordance), the cabinet."""
         m = episode.model
         return (scene_object("door", "door", "task_object", drawn_geoms(m, "door")),
                 scene_object("door_handle", "handle", "task_object", episode.affordance_geom_ids),

@@ -132,8 +132,8 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
                                   distractors=distractors),
         )
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The drawers (the named one the task object), the named drawer's handle, the cabinet."""
         m, which = episode.model, episode.state.which
         drawers = tuple(scene_object(f"drawer_{k}", "drawer", "task_object" if k == which else "distractor",
                                      drawn_geoms(m, f"drawer_{k}")) for k in episode.state.joints)

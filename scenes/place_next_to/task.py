@@ -212,8 +212,8 @@ class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNe
         s = episode.state
         return dataclasses.replace(s, object_xy=xy, object_yaw=yaw, support_z=support_z(episode, "object", s.height / 2))
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The item (its kind is its category), the target it goes next to, the decoy target."""
         m, s = episode.model, episode.state
         return (scene_object("object", s.kind, "task_object", drawn_geoms(m, "object")),
                 scene_object("target", s.target, "reference", drawn_geoms(m, "target")),

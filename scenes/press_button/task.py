@@ -121,8 +121,8 @@ class PressButton(Task, name="press_button", skill="press", config=PressButtonCo
                                    button_qadr=qadr, max_travel=MaxTravel(qadr), distractors=distractors),
         )
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The named button, the other buttons, the panel holding them."""
         m, s = episode.model, episode.state
         buttons = tuple(scene_object(f"button{k}", "button", "task_object" if k == s.target else "distractor",
                                      drawn_geoms(m, f"button{k}")) for k in range(len(s.colors)))

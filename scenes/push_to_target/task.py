@@ -152,8 +152,8 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         d = s.target_xy - xy
         return dataclasses.replace(s, block_xy0=xy, push_angle=float(np.arctan2(d[1], d[0])))
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The block, the target mark it is pushed onto, the decoy marks."""
         m = episode.model
         return (scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
                 scene_object("mark_target", "mark", "reference", named_geoms(m, "mark_target")),

@@ -148,8 +148,8 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
         c = self.config  # the rim height is a constant of the scene, not per-episode state
         return {"mode": "place", "place_height_m": c.bowl_height + c.release_above_rim_m, "grasp_height_frac": 0.4}
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """Both named blocks, the bowl they go in, the decoy blocks."""
         m = episode.model
         blocks = tuple(scene_object(b, "block", "task_object", drawn_geoms(m, b)) for b in BLOCKS)
         return (*blocks, scene_object("bowl", "bowl", "reference", drawn_geoms(m, "bowl")),

@@ -99,8 +99,8 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
         c = self.config  # the rim height is a constant of the scene, not per-episode state
         return {"mode": "place", "place_height_m": c.bowl_height + c.release_above_rim_m, "grasp_height_frac": 0.4}
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The named block, the bowl it goes in, the decoy blocks."""
         m = episode.model
         return (scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
                 scene_object("bowl", "bowl", "reference", drawn_geoms(m, "bowl")),

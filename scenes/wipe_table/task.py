@@ -97,8 +97,8 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
         xy, yaw = body_xy_yaw(episode, "towel")
         return dataclasses.replace(episode.state, towel_xy=xy, towel_yaw=yaw)
 
-
     def own_objects(self, episode: Episode) -> tuple:
+        """The towel and the stain it wipes."""
         m = episode.model
         return (scene_object("towel", "towel", "task_object", drawn_geoms(m, "towel")),
                 scene_object("stain", "stain", "reference", prefixed_geoms(m, CELL_PREFIX)))
