@@ -192,3 +192,13 @@ def test_objects_survive_the_parquet_table(tmp_path):
             EpisodeResult("s", 2, key="s/seed=2")]
     table.write_table(tmp_path, recs)
     assert table.read_records(tmp_path) == recs
+
+
+def test_a_scene_without_a_task_object_fails_before_anything_runs(monkeypatch):
+    from sim2d3d.config import load_config
+    from sim2d3d.pipeline.observe import prepare
+    from sim2d3d.tasks.registry import task_class
+
+    monkeypatch.setattr(task_class("wipe_table"), "own_objects", lambda self, ep: ())
+    with pytest.raises(ValueError, match="no task object among the scene objects"):
+        prepare(load_config(["scene=wipe_table", "seed=1", f"render.width={W}", f"render.height={H}"]))

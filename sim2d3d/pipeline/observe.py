@@ -13,6 +13,7 @@ from sim2d3d.prompts import get_preset
 from sim2d3d.render import SceneRenderer
 from sim2d3d.tasks.groundtruth import ground_truth
 from sim2d3d.tasks.registry import make_task
+from sim2d3d.tasks.visible import objects_in_view
 from sim2d3d.timing import StageTimer
 
 
@@ -32,6 +33,7 @@ class Prepared(NamedTuple):
     preset: Any  # sim2d3d.prompts Preset
     prompts: tuple
     expert: Any = None  # sim2d3d.tasks.Expert: the privileged plan whose path the ground-truth trace shows
+    objects: tuple = ()  # sim2d3d.tasks.visible.VisibleObject: the scene objects in view (round 1's, see prepare)
 
     @property
     def image_size(self) -> tuple[int, int]:
@@ -79,7 +81,8 @@ def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: b
 
 
 def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, colour: bool = True) -> Prepared:
-    """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export).
+    """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export),
+    and finds the scene objects in view (`Prepared.objects`, the record's `objects`).
 
     msaa: the renderer's multisampling (None: the model's). 0 renders in about half the time under
     llvmpipe with the same depth and segmentation, hence the same lift and ground truth
@@ -95,6 +98,8 @@ def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, co
         prep = observe(cfg, task, ep, renderer, timer, colour=colour)
         if prep.ground_truth is None:
             raise RuntimeError(f"{cfg.scene} seed {cfg.seed}: the affordance object is not visible")
+        with timer("other"):  # the record's `objects`: from this segmentation, before anything runs
+            prep = prep._replace(objects=objects_in_view(prep.frames.seg, task.scene_objects(ep), (W, H)))
     except BaseException:
         renderer.close()
         raise

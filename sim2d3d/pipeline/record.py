@@ -17,7 +17,6 @@ from sim2d3d.pipeline.stages import Steps
 from sim2d3d.results import EXPERT_PLAN, EpisodeResult, ExecutionInfo, Failure, Geometry2D, ParseInfo, round_finite
 from sim2d3d.results.parts import ObjectInView
 from sim2d3d.results.round import RoundResult, first_success_round
-from sim2d3d.tasks.visible import objects_in_view
 from sim2d3d.timing import StageTimer
 
 
@@ -141,10 +140,9 @@ def round_result(played: Played, index: int) -> RoundResult:
 
 
 def objects_record(prep: Prepared) -> tuple[ObjectInView, ...]:
-    """The task's scene objects that `prep`'s image shows, boxes from its segmentation (no extra render)."""
-    seen = objects_in_view(prep.frames.seg, prep.task.scene_objects(prep.episode), prep.image_size)
+    """What the record says of the scene objects `prep` found in view (`observe.prepare`: round 1's)."""
     return tuple(ObjectInView(o.name, o.category, o.role, rounded_list(o.box), [int(v) for v in o.box_px], o.pixels)
-                 for o in seen)
+                 for o in prep.objects)
 
 
 def _merged_flags(rounds: Sequence[RoundResult]) -> tuple:
