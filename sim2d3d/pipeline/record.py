@@ -14,8 +14,8 @@ from sim2d3d.metrics import episode_metrics
 from sim2d3d.parsing.coords import canonical_to_pixels
 from sim2d3d.pipeline.observe import Prepared
 from sim2d3d.pipeline.stages import Steps
-from sim2d3d.results import EXPERT_PLAN, EpisodeResult, ExecutionInfo, Failure, Geometry2D, ParseInfo, round_finite
-from sim2d3d.results.parts import ObjectInView
+from sim2d3d.results import (EXPERT_PLAN, EpisodeResult, ExecutionInfo, Failure, Geometry2D, ObjectInView, ParseInfo,
+                             round_finite)
 from sim2d3d.results.round import RoundResult, first_success_round
 from sim2d3d.timing import StageTimer
 
