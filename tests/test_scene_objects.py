@@ -202,3 +202,20 @@ def test_a_scene_without_a_task_object_fails_before_anything_runs(monkeypatch):
     monkeypatch.setattr(task_class("wipe_table"), "own_objects", lambda self, ep: ())
     with pytest.raises(ValueError, match="no task object among the scene objects"):
         prepare(load_config(["scene=wipe_table", "seed=1", f"render.width={W}", f"render.height={H}"]))
+
+
+def test_every_library_category_is_a_scene_category_and_a_built_object_declares_itself():
+    import mujoco
+
+    from sim2d3d.library import catalog
+    from sim2d3d.tasks.scene_objects import built_object
+
+    for name in catalog.names():
+        d = catalog.load(name)
+        assert {d.category, *(p.category for p in d.parts)} <= set(CATEGORIES), name
+    spec = mujoco.MjSpec()
+    built = catalog.build(spec, "cabinet_drawers", name="cab", pos=(0.5, 0.0, 0.0))
+    model = spec.compile()
+    o = built_object(model, built, "furniture")
+    assert (o.name, o.category, o.role) == ("cab", built.category, "furniture")
+    assert set(o.geom_ids) == set(built.geom_ids(model)) and len(o.geom_ids) > len(built.visual_geoms)

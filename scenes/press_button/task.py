@@ -126,7 +126,7 @@ class PressButton(Task, name="press_button", skill="press", config=PressButtonCo
         m, s = episode.model, episode.state
         buttons = tuple(scene_object(f"button{k}", "button", "task_object" if k == s.target else "distractor",
                                      drawn_geoms(m, f"button{k}")) for k in range(len(s.colors)))
-        return (*buttons, scene_object("panel", "panel", "furniture", drawn_geoms(m, "panel", subtree=False)))
+        return (*buttons, scene_object("panel", "button panel", "furniture", drawn_geoms(m, "panel", subtree=False)))
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config

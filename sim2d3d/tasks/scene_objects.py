@@ -14,10 +14,12 @@ import mujoco
 
 CATEGORIES = (
     "block", "bowl", "plate", "mug", "cup", "towel", "stain", "cabinet", "drawer", "door", "handle", "button",
-    "panel", "peg", "board", "ball", "cylinder", "can", "box", "carrot", "corn", "banana", "toy", "mark", "table",
-    "object",
+    "button panel", "peg", "board", "ball", "cylinder", "can", "box", "carrot", "corn", "banana", "apple", "lemon",
+    "orange", "bottle", "sponge", "basket", "tray", "toy", "mark", "table", "object",
 )
-"""The category nouns a scene object may have ("object": a task that declares none of its own)."""
+"""The category nouns a scene object may have: today's scenes' and every object library category
+(`sim2d3d.library`, its parts' included; a test keeps them in step). "object": a task that declares
+none of its own."""
 
 ROLES = ("task_object", "reference", "distractor", "furniture")
 """task_object: what the instruction acts on (every step's); reference: what it names as a place or a
@@ -84,6 +86,12 @@ def placed_objects(model: mujoco.MjModel, placed: Sequence, role: str = "distrac
         if ids:
             out.append(scene_object(p.name, SHAPE_CATEGORY.get(p.shape, "object"), role, ids))
     return tuple(out)
+
+
+def built_object(model: mujoco.MjModel, built, role: str, name: str | None = None) -> SceneObject:
+    """A library object a scene built (`sim2d3d.library.catalog.BuiltObject`) as a scene object: its
+    category and every geom of it (its parts' too); `name` defaults to its body's."""
+    return scene_object(name or built.name, built.category, role, built.geom_ids(model))
 
 
 def check_scene_objects(objects: Sequence[SceneObject]) -> tuple[SceneObject, ...]:
