@@ -57,7 +57,7 @@ def test_object_loads_with_named_grouped_geoms(name):
     prefixed = {i for i in range(model.ngeom) if model.geom(i).name.startswith(f"{name}/")}
     assert ids == prefixed and ids  # segmentation finds every geom of the object by its prefix
     for i in b.geom_ids(model, "visual"):
-        assert model.geom_group[i] == 2 and model.geom_contype[i] == 0 and model.geom_conaffinity[i] == 0
+        assert model.geom_group[i] == catalog.VISUAL_GROUP == 1 and model.geom_contype[i] == 0 and model.geom_conaffinity[i] == 0
     for i in b.geom_ids(model, "collision"):
         assert model.geom_group[i] == 3 and model.geom_conaffinity[i] == 1 and model.geom_contype[i] in (1, 2, 4)
     body = model.body(b.body).id

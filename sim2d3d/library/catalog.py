@@ -6,7 +6,8 @@ made by `sim2d3d.library.meshes`, materials (plain or a generated texture), coll
 
 - the body `<name>` with a free joint `<name>/free` (base: free), or welded to the world (base: fixed,
   furniture), its moving parts as child bodies `<name>/<part>` on slide or hinge joints;
-- visual geoms `<name>/visual<k>` in group 2 (contype = conaffinity = 0, no mass), drawn;
+- visual geoms `<name>/visual<k>` in group 1 (contype = conaffinity = 0, no mass), drawn in colour,
+  segmentation and depth (not group 2: the lift's depth pass hides the robot's visual group 2);
 - collision geoms `<name>/collision<k>` in group 3 (hidden), convex: MuJoCo collides a mesh as its
   convex hull, so hollow things (bowls, baskets) collide as a floor and wall pieces.
 
@@ -29,7 +30,7 @@ from sim2d3d.paths import assets_dir
 G = mujoco.mjtGeom
 _PRIM = {"box": G.mjGEOM_BOX, "cylinder": G.mjGEOM_CYLINDER, "sphere": G.mjGEOM_SPHERE,
          "capsule": G.mjGEOM_CAPSULE, "ellipsoid": G.mjGEOM_ELLIPSOID, "mesh": G.mjGEOM_MESH}
-VISUAL_GROUP, COLLISION_GROUP = 2, 3
+VISUAL_GROUP, COLLISION_GROUP = 1, 3
 LIMIT_SOLREF = [0.005, 1.0]
 """Joint limits of moving parts: stiffer than MuJoCo's default (0.02 s), so a light drawer or button
 pushed hard stops within a millimetre or so of its limit."""
@@ -200,11 +201,46 @@ def _material(spec, name: str, m: schema.Material) -> str:
     return name
 
 
+def check_rgba(rgba) -> tuple:
+    """`rgba` as 4 floats in [0, 1] (3 numbers: opaque), else a ValueError saying what is wrong."""
+    try:
+        v = np.asarray(rgba, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"rgba must be 3 or 4 numbers in [0, 1], got {rgba!r}") from None
+    if v.shape not in ((3,), (4,)) or not np.isfinite(v).all() or (v < 0).any() or (v > 1).any():
+        raise ValueError(f"rgba must be 3 or 4 numbers in [0, 1], got {rgba!r}")
+    return tuple(float(x) for x in (*v, 1.0)[:4]) if v.shape == (3,) else tuple(float(x) for x in v)
+
+
+def tinted(d: schema.ObjectDef, rgba) -> schema.ObjectDef:
+    """`d` with its main material (the first visual piece's, and every piece's that shares it) in colour
+    `rgba`: a texture with a `color` parameter takes its rgb, and its other colour parameters keep their
+    ratio to it (a wood's latewood stays as much darker), so a red toy block tints to a blue one."""
+    rgba = check_rgba(rgba)
+    main = d.visual[0].material
+    m = main._replace(rgba=rgba)
+    if main.texture is not None and "color" in textures.PARAMS.get(main.texture, {}):
+        spec = textures.PARAMS[main.texture]
+        params = dict(main.params)
+        old = np.maximum(np.asarray(params.get("color", main.rgba[:3]), float), 1e-3)
+        params["color"] = rgba[:3]
+        for key, p in spec.items():
+            if p.type == "rgb" and key != "color" and key in params:
+                ratio = float(np.mean(np.asarray(params[key], float) / old))
+                params[key] = tuple(float(x) for x in np.clip(np.asarray(rgba[:3]) * ratio, 0.0, 1.0))
+        m = m._replace(params=tuple(sorted(params.items())))
+    visual = tuple(v._replace(material=m) if v.material == main else v for v in d.visual)
+    return d._replace(visual=visual)
+
+
 def build(spec: mujoco.MjSpec, obj: str | schema.ObjectDef, name: str | None = None, pos=(0.4, 0.0, 0.0),
-          yaw: float = 0.0) -> BuiltObject:
+          yaw: float = 0.0, rgba=None) -> BuiltObject:
     """Add library object `obj` to `spec` with its bottom at `pos` (x, y, z [m]; the table top is z = 0)
-    turned by `yaw` [rad] about z; every name it adds starts with `name` (default: the object's name)."""
+    turned by `yaw` [rad] about z; every name it adds starts with `name` (default: the object's name).
+    `rgba` (3 or 4 numbers in [0, 1]) recolours its main material (`tinted`)."""
     d = load(obj) if isinstance(obj, str) else obj
+    if rgba is not None:
+        d = tinted(d, rgba)
     name = d.name if name is None else name
     if not isinstance(name, str) or not name or "/" in name:
         raise ValueError(f"name must be a non-empty string without '/', got {name!r}")
