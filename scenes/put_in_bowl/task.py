@@ -1,9 +1,12 @@
-"""put_in_bowl: "Put the {color} block in the bowl".
+"""put_in_bowl: "Put the {color} block in the {bowl}", e.g. "Put the red block in the blue ceramic bowl".
 
-One bowl (a floor disc and outward-tilted wall boxes: MuJoCo has no hollow solids) and several
-blocks of distinct palette colours; the instruction's colour picks the block. The skill lifts the
-block over the rim and releases it with its bottom `release_above_rim_m` above the rim.
-Success: the block's centre within the bowl's floor radius (xy), below the rim top, and released.
+Library objects throughout (`sim2d3d.library`): a bowl (which one, and its glaze, drawn per seed), the
+named wooden toy block and decoy blocks in distinct palette colours, and clutter (fruit, a mug, a
+sponge...). The instruction names the block by its colour and the bowl as a person would (its colour,
+material and noun from the library). The skill lifts the block over the rim and releases it with its
+bottom `release_above_rim_m` above the rim; the rim and inside come from the bowl's own profile.
+Success: the block's centre within the bowl's inner radius (xy, measured `INSIDE_AT_M` above its inside
+floor), below the rim top, and released. The bowl stands free: the tests read where it is now.
 Subgoals: reached, grasped, lifted, transported (over the bowl's rim radius), placed (inside), released.
 """
 
@@ -17,51 +20,77 @@ import mujoco
 import numpy as np
 
 import sim2d3d.skills.pick_place as pick_place
+from sim2d3d.library import catalog
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
-from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.objects import (add_block, add_bowl, add_decoy_blocks, body_xy_yaw, draw_block_half, support_z,
-                                   touches_robot)
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import add_object, bowl_shape, describe, drawn_geom_ids, scatter
+from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
 from sim2d3d.tasks.subgoals import pick_place_subgoals
 
 HERE = Path(__file__).resolve().parent
-G = mujoco.mjtGeom
+
+
+def _bowl_choice(entry: str) -> tuple[str, str]:
+    """("bowl_blue", "") or ("bowl_white", "green") of "bowl_blue" / "bowl_white:green"."""
+    obj, _, colour = entry.partition(":")
+    return obj, colour
 
 
 @dataclass(frozen=True)
 class PutInBowlConfig(TaskConfig):
-    """Randomization ranges (uniform, [m] / [rad]) and success thresholds of put_in_bowl."""
+    """Object choices (library names; a bowl "name:colour" is re-glazed in a palette colour),
+    randomization ranges (uniform, [m] / [rad]) and success thresholds of put_in_bowl."""
 
-    instruction: str = "Put the {color} block in the bowl"
+    instruction: str = "Put the {color} block in the {bowl}"
     colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink", "cyan")
-    bowl_rgba: tuple[tuple[float, float, float, float], ...] = (
-        (0.92, 0.92, 0.9, 1), (0.55, 0.42, 0.3, 1), (0.35, 0.38, 0.42, 1))  # white, wood, slate
-    block_half: tuple[float, float] = (0.02, 0.024)  # across the fingers
-    block_half_height: tuple[float, float] = (0.019, 0.023)
-    block_mass: float = 0.07
+    blocks: tuple[str, ...] = ("block_red", "block_natural")  # the named block: a cube (any yaw grasps it)
+    decoy_blocks: tuple[str, ...] = ("block_red", "block_natural", "block_blue", "block_arch", "block_triangle")
+    bowls: tuple[str, ...] = ("bowl_blue", "bowl_white", "bowl_wood", "bowl_blue:green", "bowl_white:yellow",
+                              "bowl_blue:red")
+    distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "carrot", "sponge",
+                                           "mug_red", "mug_white", "cup_green")
     block_x: tuple[float, float] = (0.38, 0.5)
     block_abs_y: tuple[float, float] = (0.15, 0.25)  # side (sign of y) drawn at random
     block_yaw: tuple[float, float] = (-0.6, 0.6)
     bowl_x: tuple[float, float] = (0.47, 0.6)
     bowl_y: tuple[float, float] = (0.0, 0.12)  # on the side opposite the block
-    bowl_radius: tuple[float, float] = (0.055, 0.062)  # rim radius
-    bowl_height: float = 0.04
     n_decoy_blocks: int = 2
     release_above_rim_m: float = 0.02
     n_distractors: int = 1
 
+    def __post_init__(self):
+        super().__post_init__()
+        known = catalog.names()
+        for field in ("blocks", "decoy_blocks", "distractor_objects"):
+            bad = [o for o in getattr(self, field) if o not in known]
+            if bad or not getattr(self, field):
+                raise ValueError(f"{field} must name library objects ({', '.join(known)}), got {getattr(self, field)}")
+        for entry in self.bowls:
+            obj, colour = _bowl_choice(entry)
+            if obj not in known or (colour and colour not in palette.COLORS):
+                raise ValueError(f"bowls: {entry!r} is not a library bowl[:palette colour]")
+            bowl_shape(obj)  # a revolved container, or a ValueError saying so
+        if not self.bowls:
+            raise ValueError("bowls must name at least one library bowl")
+        if len(self.colors) < 1 + self.n_decoy_blocks:
+            raise ValueError(f"colors needs 1 + n_decoy_blocks = {1 + self.n_decoy_blocks} names, got {self.colors}")
+
 
 @dataclass(frozen=True, kw_only=True)
 class PutInBowlState(TaskState):
-    """The block (half extents x, y, z [m], start xy, yaw), the bowl (xy, rim and floor radii [m])
-    and the decoy blocks."""
+    """The block (library object, half extents x, y, z [m], start xy, yaw; its body origin is its
+    bottom), the bowl (library object, xy, rim radius and height, inner radius [m]) and the decoys."""
 
+    block_object: str
     block_half: np.ndarray
     block_xy: np.ndarray
     block_yaw: float
+    bowl_object: str
     bowl_xy: np.ndarray
     bowl_radius: float
-    bowl_floor_radius: float
+    bowl_rim_height: float
+    bowl_floor_radius: float  # the inner radius that counts as inside (BowlShape.inner_radius)
     decoys: tuple[Placed, ...]
     support_z: float = TABLE_TOP_Z  # what the block rests on [m] (a later round: maybe not the table)
 
@@ -72,31 +101,37 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
         c = self.config
         colors = palette.pick(draw.rng, c.colors, k=1 + c.n_decoy_blocks)
         side = draw.sign()
-        half = draw_block_half(draw, c.block_half, c.block_half_height)
+        block_obj = draw.choice(c.blocks)
         block_xy = np.array([draw.uniform(c.block_x), side * draw.uniform(c.block_abs_y)])
         block_yaw = draw.uniform(c.block_yaw)
+        bowl_obj, bowl_colour = _bowl_choice(draw.choice(c.bowls))
+        bowl = bowl_shape(bowl_obj)
         bowl_xy = np.array([draw.uniform(c.bowl_x), -side * draw.uniform(c.bowl_y)])
-        bowl_r = draw.uniform(c.bowl_radius)
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        add_block(spec, "block", block_xy, block_yaw, half, palette.rgba(colors[0]), c.block_mass)
-        r_floor = add_bowl(spec, "bowl", bowl_xy, draw.choice(c.bowl_rgba),
-                           bowl_r, c.bowl_height)
-        keep = [Keepout(*block_xy, 0.09), Keepout(*bowl_xy, bowl_r + 0.06)]
+        block = add_object(spec, "block", block_obj, block_xy, block_yaw, colors[0])
+        add_object(spec, "bowl", bowl_obj, bowl_xy, draw.uniform((-np.pi, np.pi)), bowl_colour)
+        keep = [Keepout(*block_xy, 0.09), Keepout(*bowl_xy, bowl.rim_radius + 0.04)]
         keep += segment_keepouts(block_xy, bowl_xy, 0.07)
-        decoys = add_decoy_blocks(spec, draw, colors[1:], keep, c.block_half, c.block_half_height, c.block_mass)
-        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=tuple(colors))
+        decoys = scatter(spec, draw.rng, [(draw.choice(c.decoy_blocks), col) for col in colors[1:]],
+                         [f"decoy_block{k}" for k in range(len(colors) - 1)], keep)
+        clutter = [c.distractor_objects[i] for i in draw.rng.permutation(len(c.distractor_objects))[:c.n_distractors]]
+        distractors = scatter(spec, draw.rng, [(o, "") for o in clutter],
+                              [f"distractor{k}" for k in range(len(clutter))], keep, ((0.3, 0.72), (-0.35, 0.35)))
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction.format(color=colors[0]),
-            affordance_geom_ids=(model.geom("block").id,), attributes={"color": colors[0]},
-            state=PutInBowlState(block_half=half, block_xy=block_xy, block_yaw=block_yaw, bowl_xy=bowl_xy,
-                                 bowl_radius=bowl_r, bowl_floor_radius=r_floor, decoys=decoys,
-                                 distractors=distractors),
+            seed, model, data, robot,
+            instruction=c.instruction.format(color=colors[0], bowl=describe(bowl_obj, bowl_colour)),
+            affordance_geom_ids=drawn_geom_ids(model, "block"),
+            attributes={"color": colors[0], "block": block_obj, "bowl": describe(bowl_obj, bowl_colour)},
+            state=PutInBowlState(block_object=block_obj, block_half=np.asarray(block.size) / 2, block_xy=block_xy,
+                                 block_yaw=block_yaw, bowl_object=bowl_obj, bowl_xy=bowl_xy,
+                                 bowl_radius=bowl.rim_radius, bowl_rim_height=bowl.rim_height,
+                                 bowl_floor_radius=bowl.inner_radius, decoys=decoys, distractors=distractors),
         )
 
     def skill_params(self, episode: Episode) -> dict:
-        c = self.config  # the rim height is a constant of the scene, not per-episode state
-        return {"mode": "place", "place_height_m": c.bowl_height + c.release_above_rim_m, "grasp_height_frac": 0.4}
+        rim = episode.state.bowl_rim_height  # this episode's bowl
+        return {"mode": "place", "place_height_m": rim + self.config.release_above_rim_m, "grasp_height_frac": 0.4}
 
     def expert(self, episode: Episode) -> Expert:
         s = episode.state
@@ -107,26 +142,28 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
         return Expert(plan=plan, trace_world=trace)
 
     def replan_state(self, episode: Episode) -> PutInBowlState:
-        """The block where it lies now (a later round picks it up from there)."""
+        """The block and the bowl where they are now (a later round picks the block up from there)."""
         xy, yaw = body_xy_yaw(episode, "block")
-        s = episode.state
-        return dataclasses.replace(s, block_xy=xy, block_yaw=yaw,
-                                   support_z=support_z(episode, "block", float(s.block_half[2])))
+        bowl_xy, _ = body_xy_yaw(episode, "bowl")
+        return dataclasses.replace(episode.state, block_xy=xy, block_yaw=yaw, bowl_xy=bowl_xy,
+                                   support_z=support_z(episode, "block", 0.0))  # its origin: its bottom
 
     subgoals = pick_place_subgoals(
-        "block", rest_z=lambda task, ep: TABLE_TOP_Z + float(ep.state.block_half[2]),
+        "block", rest_z=lambda task, ep: TABLE_TOP_Z,  # the block's origin is its bottom
         over_goal=lambda task, ep: task._block_to_bowl(ep)[1] <= ep.state.bowl_radius,
         placed=lambda task, ep: task._inside(ep))
 
     def _block_to_bowl(self, episode: Episode) -> tuple[np.ndarray, float]:
-        """The block's position [m] and its xy distance to the bowl's centre [m]."""
-        pos = episode.data.xpos[episode.model.body("block").id]
-        return pos, float(np.hypot(*(pos[:2] - episode.state.bowl_xy)))
+        """The block's centre (its centre of mass) [m] and its xy distance to the bowl's axis now [m]."""
+        m, d = episode.model, episode.data
+        pos = d.xipos[m.body("block").id]
+        return pos, float(np.hypot(*(pos[:2] - d.xpos[m.body("bowl").id, :2])))
 
     def _inside(self, episode: Episode) -> bool:
-        """The block's centre within the floor radius and below the rim top."""
+        """The block's centre within the bowl's inner radius and below its rim top."""
         pos, dist = self._block_to_bowl(episode)
-        return dist <= episode.state.bowl_floor_radius and pos[2] < TABLE_TOP_Z + self.config.bowl_height
+        rim_top = episode.data.xpos[episode.model.body("bowl").id, 2] + episode.state.bowl_rim_height
+        return dist <= episode.state.bowl_floor_radius and pos[2] < rim_top
 
     def evaluate(self, episode: Episode) -> Outcome:
         s, m, d = episode.state, episode.model, episode.data

@@ -12,6 +12,7 @@ from sim2d3d.config import task_config
 from sim2d3d.prompts import get_preset
 from sim2d3d.render import SceneRenderer
 from sim2d3d.tasks.groundtruth import ground_truth
+from sim2d3d.tasks.library_objects import drawn_geom_ids
 from sim2d3d.tasks.registry import make_task
 from sim2d3d.timing import StageTimer
 
@@ -39,9 +40,15 @@ class Prepared(NamedTuple):
 
 
 def distractor_geom_ids(ep) -> list[tuple[int, ...]]:
-    """The geom ids of each distractor of `ep` (its geom is named after it, see tasks.distractors)."""
-    ids = (mujoco.mj_name2id(ep.model, mujoco.mjtObj.mjOBJ_GEOM, d.name) for d in ep.state.distractors)
-    return [(int(i),) for i in ids if i >= 0]
+    """The geom ids of each distractor of `ep`: its geom named after it (tasks.distractors), or a
+    library object's drawn geoms `<name>/visual<k>` (tasks.library_objects)."""
+    out = []
+    for d in ep.state.distractors:
+        i = mujoco.mj_name2id(ep.model, mujoco.mjtObj.mjOBJ_GEOM, d.name)
+        ids = (int(i),) if i >= 0 else drawn_geom_ids(ep.model, d.name)
+        if ids:
+            out.append(ids)
+    return out
 
 
 def make_task_for(cfg):

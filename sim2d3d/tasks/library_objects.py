@@ -1,0 +1,112 @@
+"""Library objects in a task's scene: toy blocks in a drawn colour, a bowl's measured inside, clutter.
+
+Every object comes from `sim2d3d.library.catalog` (its mesh, material, colliders, mass), so a scene
+looks like a tabletop a person knows and names its objects with the library's own words.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import NamedTuple, Sequence
+
+import mujoco
+import numpy as np
+
+from sim2d3d.library import catalog
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.base import TABLE_TOP_Z, Placed
+from sim2d3d.tasks.distractors import Keepout
+
+MATERIAL_WORDS = ("ceramic", "wooden", "plastic", "metal", "glass", "cardboard")
+COLOUR_WORDS = (*palette.COLORS, "white", "brown", "grey", "black")
+INSIDE_AT_M = 0.01
+"""Height above a bowl's inside floor where `BowlShape.inner_radius` is measured [m]: a block resting
+in the bowl has its centre about there, a block leaning on the outside has it beyond the rim."""
+
+
+class BowlShape(NamedTuple):
+    """A library bowl's inside, from its revolved profile (object frame: the bottom at z = 0) [m]."""
+
+    rim_radius: float  # the outer rim
+    rim_height: float  # top of the rim above the bottom
+    floor_height: float  # the inside floor above the bottom
+    inner_radius: float  # the inside's radius INSIDE_AT_M above its floor
+
+
+@functools.lru_cache(maxsize=None)
+def bowl_shape(obj: str) -> BowlShape:
+    """The inside of library object `obj`: a container whose first visual piece is a revolved profile
+    (outer wall up to the rim, then the inner wall down to the floor); ValueError for anything else."""
+    d = catalog.load(obj)
+    v = d.visual[0]
+    if d.container is None or v.generator != "revolve":
+        raise ValueError(f"{obj!r} is not a revolved container (a bowl)")
+    rz = np.asarray(v.args["profile_rz"], float)
+    top = int(np.argmax(rz[:, 1]))
+    inner = rz[top:][rz[top:, 0] > 0]  # from the rim top down the inside, axis point dropped
+    if len(inner) < 2 or np.any(np.diff(inner[:, 1]) > 1e-9):
+        raise ValueError(f"{obj!r}: its profile's inside does not run down from the rim to the floor")
+    floor = float(d.container.floor[2])
+    r_in = float(np.interp(floor + INSIDE_AT_M, inner[::-1, 1], inner[::-1, 0]))
+    return BowlShape(float(rz[:, 0].max()), float(rz[:, 1].max()), floor, r_in)
+
+
+@functools.lru_cache(maxsize=None)
+def footprint(obj: str) -> tuple[float, float, float]:
+    """Library object `obj`'s drawn extents (x, y, z) [m], as `catalog.build` measures them."""
+    return tuple(float(s) for s in catalog.build(mujoco.MjSpec(), obj, pos=(0.0, 0.0, 0.0)).size)
+
+
+def footprint_radius(obj: str) -> float:
+    """The radius [m] of the disc its footprint covers at any yaw."""
+    x, y, _ = footprint(obj)
+    return 0.5 * float(np.hypot(x, y))
+
+
+def describe(obj: str, color: str = "") -> str:
+    """What a person calls `obj`: its colour (`color`, or the library's first colour adjective), its
+    material adjective and its first noun, e.g. "blue ceramic bowl", "red wooden block"."""
+    d = catalog.load(obj)
+    colour = color or next((a for a in d.adjectives if a in COLOUR_WORDS), "")
+    material = next((a for a in d.adjectives if a in MATERIAL_WORDS), "")
+    return " ".join(w for w in (colour, material, d.nouns[0]) if w)
+
+
+def colour_of(obj: str) -> str:
+    """The library's first colour adjective of `obj` ("" if none)."""
+    return next((a for a in catalog.load(obj).adjectives if a in COLOUR_WORDS), "")
+
+
+def add_object(spec, name: str, obj: str, xy, yaw: float, color: str = "") -> catalog.BuiltObject:
+    """Library object `obj` as `name`, standing on the table at `xy` turned by `yaw` [rad]; `color` (a
+    palette name) recolours its main material, "" keeps the library's."""
+    rgba = palette.rgba(color) if color else None
+    return catalog.build(spec, obj, name=name, pos=(float(xy[0]), float(xy[1]), TABLE_TOP_Z), yaw=float(yaw),
+                         rgba=rgba)
+
+
+def scatter(spec, rng: np.random.Generator, items: Sequence[tuple[str, str]], names: Sequence[str],
+            keep: list[Keepout], area=((0.33, 0.66), (-0.3, 0.3)), *, margin: float = 0.01,
+            tries: int = 200) -> tuple[Placed, ...]:
+    """Each (library object, colour or "") of `items` as the matching name of `names`, at a seeded spot
+    in `area` (x, y ranges [m]) whose footprint disc clears every disc of `keep` by `margin` [m] (and
+    joins `keep`); one that finds no room in `tries` draws is left out. Placed.shape: the object."""
+    placed = []
+    for (obj, color), name in zip(items, names):
+        r = footprint_radius(obj)
+        for _ in range(tries):
+            xy = np.array([rng.uniform(*area[0]), rng.uniform(*area[1])])
+            if all(np.hypot(*(xy - [o.x, o.y])) > o.radius + r + margin for o in keep):
+                break
+        else:
+            continue  # no room: fewer objects rather than an overlap
+        add_object(spec, name, obj, xy, float(rng.uniform(-np.pi, np.pi)), color)
+        keep.append(Keepout(*xy, r))
+        placed.append(Placed(name, obj, color or colour_of(obj), tuple(xy.round(4).tolist())))
+    return tuple(placed)
+
+
+def drawn_geom_ids(model: mujoco.MjModel, name: str) -> tuple[int, ...]:
+    """The drawn (visual) geoms of library object `name` in a compiled model, its parts' included."""
+    return tuple(g for g in range(model.ngeom) if model.geom_group[g] == catalog.VISUAL_GROUP
+                 and model.geom(g).name.startswith(f"{name}/"))
