@@ -176,19 +176,19 @@ def test_history_prompt_shows_the_previous_answer():
 
 def test_replay_keys_answers_by_round(tmp_path):
     """Answers written per (episode, round) replay into the same record; a line without a round is round 1."""
-    direct = _run("scene=put_in_bowl", "seed=5", "policy.noise_px=8", "rounds=3").result
-    assert direct.success_round == 2  # seed 5 fails in round 1 at 8 px (test_recovery sees the same)
-    lines = [{"scene": "put_in_bowl", "seed": 5, "asks": "both", "round": x.index, "answer": x.answers[0]}
+    direct = _run("scene=put_in_bowl", "seed=7", "policy.noise_px=16", "rounds=3").result
+    assert direct.success_round == 2  # seed 7 misses in round 1 at 16 px (the library bowls forgive 8 px)
+    lines = [{"scene": "put_in_bowl", "seed": 7, "asks": "both", "round": x.index, "answer": x.answers[0]}
              for x in direct.rounds]
     del lines[0]["round"]  # an older line: round 1
     path = tmp_path / "answers.jsonl"
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
-    replayed = _run("scene=put_in_bowl", "seed=5", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
+    replayed = _run("scene=put_in_bowl", "seed=7", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
     keys = ("success", "success_round", "answers", "metrics", "progress", "measure", "failure")
     assert {k: getattr(replayed, k) for k in keys} == {k: getattr(direct, k) for k in keys}
     assert [x.answers for x in replayed.rounds] == [x.answers for x in direct.rounds]
     path.write_text(json.dumps(lines[0]) + "\n")  # no round-2 line: round 2 is a model_error
-    short = _run("scene=put_in_bowl", "seed=5", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
+    short = _run("scene=put_in_bowl", "seed=7", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
     assert [x.failure for x in short.rounds] == [Failure.NONE, Failure.MODEL_ERROR, Failure.MODEL_ERROR]
 
 
