@@ -58,8 +58,23 @@ def test_instruction_names_the_attributes_in_the_scene(scene):
         for value in ep.attributes.values():
             assert str(value) in ep.instruction
         if "color" in ep.attributes:  # the affordance object shows that colour
-            rgba = ep.model.geom_rgba[ep.affordance_geom_ids[0]]
-            assert np.allclose(rgba[:3], COLORS[ep.attributes["color"]])
+            shown = _shown_rgb(ep.model, ep.affordance_geom_ids[0])
+            if ep.model.geom_matid[ep.affordance_geom_ids[0]] < 0:
+                assert np.allclose(shown, COLORS[ep.attributes["color"]])
+            else:  # a library object: its tinted material (a texture's mean) is nearest that palette colour
+                assert min(COLORS, key=lambda c: np.linalg.norm(shown - COLORS[c])) == ep.attributes["color"]
+
+
+def _shown_rgb(model, gid: int) -> np.ndarray:
+    """The colour a geom is drawn in: its rgba, its material's, or the material's texture's mean times it."""
+    mat = model.geom_matid[gid]
+    if mat < 0:
+        return model.geom_rgba[gid][:3]
+    tex = model.mat_texid[mat][mujoco.mjtTextureRole.mjTEXROLE_RGB]
+    if tex < 0:
+        return model.mat_rgba[mat][:3]
+    adr, n, nc = model.tex_adr[tex], model.tex_height[tex] * model.tex_width[tex], model.tex_nchannel[tex]
+    return model.tex_data[adr:adr + n * nc].reshape(n, nc)[:, :3].mean(0) / 255 * model.mat_rgba[mat][:3]
 
 
 def _rounds(scene) -> str:

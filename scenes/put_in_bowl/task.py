@@ -122,7 +122,7 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
             seed, model, data, robot,
             instruction=c.instruction.format(color=colors[0], bowl=describe(bowl_obj, bowl_colour)),
             affordance_geom_ids=drawn_geom_ids(model, "block"),
-            attributes={"color": colors[0], "block": block_obj, "bowl": describe(bowl_obj, bowl_colour)},
+            attributes={"color": colors[0], "bowl": describe(bowl_obj, bowl_colour)},
             state=PutInBowlState(block_object=block_obj, block_half=np.asarray(block.size) / 2, block_xy=block_xy,
                                  block_yaw=block_yaw, bowl_object=bowl_obj, bowl_xy=bowl_xy,
                                  bowl_radius=bowl.rim_radius, bowl_rim_height=bowl.rim_height,
