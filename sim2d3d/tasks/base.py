@@ -42,7 +42,8 @@ class TaskConfig:
 
 
 class Placed(NamedTuple):
-    """An object put on the table by `build` (a decoy, a distractor): name, shape, colour, xy [m]."""
+    """An object put on the table by `build` (a decoy, a distractor): name, shape (a primitive, or the
+    library object it is), colour, xy [m]."""
 
     name: str
     shape: str
