@@ -12,6 +12,8 @@ from typing import Iterable, NamedTuple, Sequence
 
 import mujoco
 
+from sim2d3d.library import catalog
+
 CATEGORIES = (
     "block", "bowl", "plate", "mug", "cup", "towel", "stain", "cabinet", "drawer", "door", "handle", "button",
     "button panel", "peg", "board", "ball", "cylinder", "can", "box", "carrot", "corn", "banana", "apple", "lemon",
@@ -74,9 +76,17 @@ def prefixed_geoms(model: mujoco.MjModel, prefix: str) -> tuple[int, ...]:
     return tuple(g for g in range(model.ngeom) if (model.geom(g).name or "").startswith(prefix))
 
 
+def placed_category(shape: str) -> str:
+    """The category of a placed object's `shape`: a primitive's (`SHAPE_CATEGORY`), a library object's
+    own (its name is the shape of a library object a scene placed), else "object"."""
+    if shape in SHAPE_CATEGORY:
+        return SHAPE_CATEGORY[shape]
+    return catalog.load(shape).category if shape in catalog.names() else "object"
+
+
 def placed_objects(model: mujoco.MjModel, placed: Sequence, role: str = "distractor") -> tuple[SceneObject, ...]:
     """`tasks.base.Placed` objects (distractors, decoys) as scene objects: their body's geoms, else
-    the geom of their name; the category from their shape (`SHAPE_CATEGORY`)."""
+    the geom of their name; the category from their shape (`placed_category`)."""
     out = []
     for p in placed:
         if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, p.name) >= 0:
@@ -84,7 +94,7 @@ def placed_objects(model: mujoco.MjModel, placed: Sequence, role: str = "distrac
         else:
             ids = named_geoms(model, p.name)
         if ids:
-            out.append(scene_object(p.name, SHAPE_CATEGORY.get(p.shape, "object"), role, ids))
+            out.append(scene_object(p.name, placed_category(p.shape), role, ids))
     return tuple(out)
 
 
