@@ -146,3 +146,15 @@ def test_bad_object_choices_are_one_clear_error():
                     (dict(colors=("red", "blue")), r"colors needs 1 \+ n_decoy_blocks = 3")):
         with pytest.raises(ValueError, match=msg):
             PutInBowlConfig(**kw)
+
+
+def test_scene_objects_carry_the_library_categories(episodes):
+    """result.json's `objects`: each library object under its own category noun, never the fallback "object"."""
+    task, eps = episodes
+    for ep in eps:
+        objs = {o.name: o for o in task.scene_objects(ep)}
+        s = ep.state
+        assert objs["block"].category == "block" and objs["bowl"].category == "bowl"
+        for p in (*s.decoys, *s.distractors):
+            assert objs[p.name].category == catalog.load(p.shape).category, p
+        assert "object" not in {o.category for o in objs.values()}
