@@ -38,7 +38,7 @@ MAX_SEEDS = 32
 
 
 def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=(), *,
-                  camera: str | None = None, look: str = "plain", style: str = "flat",
+                  camera: str | None = None, look: str = "auto", style: str = "flat",
                   shadows: bool = False) -> np.ndarray:
     """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it.
     camera: a named view (None: each scene's own); look: how the robot is drawn (`robot.look`);
@@ -104,7 +104,7 @@ def parse(argv: list[str]) -> tuple[dict, list[str]]:
 
     picked = {}
     for key, check, default in (("camera", lambda v: camera_view(v).name if v else None, ""),
-                                ("robot.look", check_look, "plain")):
+                                ("robot.look", check_look, "auto")):
         try:
             picked[key] = check(args.get(key, default))
         except ValueError as e:

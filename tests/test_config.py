@@ -13,7 +13,7 @@ def test_group_shorthand_and_dotted_overrides():
     cfg = load_config(["seed=3", "policy=oracle", "policy.noise_px=5", "video=true", "robot=menagerie", "robot.path=/x"])
     d = to_dict(cfg)
     assert d["seed"] == 3 and d["policy"]["noise_px"] == 5.0 and d["video"] is True
-    assert d["robot"] == {"kind": "menagerie", "path": "/x", "look": "plain"}
+    assert d["robot"] == {"kind": "menagerie", "path": "/x", "look": "auto"}
     assert d["out"] == "outputs/wipe_table/seed3"
 
 

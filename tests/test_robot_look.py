@@ -89,7 +89,7 @@ def test_the_scene_keeps_its_geom_ids_and_ground_truth_box():
     from sim2d3d.pipeline import prepare
 
     for scene in ("put_in_bowl", "open_drawer"):
-        preps = [prepare(load_config([f"scene={scene}", "seed=1", f"robot.look={look}"])) for look in ROBOT_LOOKS]
+        preps = [prepare(load_config([f"scene={scene}", "seed=1", f"robot.look={look}"])) for look in ("plain", "shells")]
         try:
             (a, b) = preps
             assert a.episode.affordance_geom_ids == b.episode.affordance_geom_ids
@@ -102,15 +102,16 @@ def test_the_scene_keeps_its_geom_ids_and_ground_truth_box():
 
 
 def test_bad_looks_are_one_clear_error():
-    with pytest.raises(ValueError, match="not one of plain, shells"):
+    with pytest.raises(ValueError, match="not one of auto, plain, shells"):
         load_robot("ours", look="shiny")
-    with pytest.raises(ValueError, match="not one of plain, shells"):
+    with pytest.raises(ValueError, match="not one of auto, plain, shells"):
         make_task("put_in_bowl").build(0, robot_look="shiny")
-    with pytest.raises(ConfigError, match="robot.look: expected one of plain, shells") as e:
+    with pytest.raises(ConfigError, match="robot.look: expected one of auto, plain, shells") as e:
         load_config(["robot.look=shiny"])
     assert "\n" not in str(e.value)
     with pytest.raises(ConfigError, match="robot=ours"):
         load_config(["robot=menagerie", "robot.path=/x", "robot.look=shells"])
+    assert load_config(["robot=menagerie", "robot.path=/x"]).robot.look == "auto"  # the default: its own meshes
 
 
 def test_the_shells_rebuild_bit_for_bit():
@@ -122,3 +123,21 @@ def test_the_shells_rebuild_bit_for_bit():
         assert (b1, m1) == (b2, m2)
         assert a.vertices.tobytes() == b.vertices.tobytes() and a.faces.tobytes() == b.faces.tobytes()
         assert signed_volume(a) > 0
+
+
+def test_auto_is_shells_for_ours_and_plain_for_another_kind():
+    """`robot.look=auto` (the default) draws our Panda with shells; menagerie keeps its own meshes."""
+    from sim2d3d.config import load_config
+    from sim2d3d.robot.look import resolve_look
+
+    assert load_config(["scene=put_in_bowl"]).robot.look == "auto"
+    assert resolve_look("ours", "auto") == "shells" and resolve_look("menagerie", "auto") == "plain"
+    assert resolve_look("ours", "plain") == "plain" and resolve_look("ours", "shells") == "shells"
+    for bad in ("", "Shells", "glossy"):
+        with pytest.raises(ValueError, match="not one of auto, plain, shells"):
+            resolve_look("ours", bad)
+    from sim2d3d.robot.loader import load_robot
+
+    auto, plain = load_robot("ours")[0].compile(), load_robot("ours", look="plain")[0].compile()
+    shells = load_robot("ours", look="shells")[0].compile()
+    assert auto.nmesh == shells.nmesh > plain.nmesh

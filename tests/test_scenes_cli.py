@@ -82,7 +82,7 @@ def test_a_sheet_from_a_named_camera_with_the_shelled_panda(tmp_path, capsys):
     assert main([f"sheet={paths[1]}", "seeds=1", "camera=near", "robot.look=shells"]) == 0
     a, b = (cv2.imread(str(p)) for p in paths)
     assert a.shape == b.shape and not (a == b).all()
-    for bad, what in (("camera=top", "not one of front, near, side"), ("robot.look=shiny", "not one of plain, shells")):
+    for bad, what in (("camera=top", "not one of front, near, side"), ("robot.look=shiny", "not one of auto, plain, shells")):
         assert main([bad]) == 2
         err = capsys.readouterr().err
         assert what in err and len(err.strip().splitlines()) == 1

@@ -293,7 +293,7 @@ def validate(cfg: Any) -> None:
         raise ConfigError(f"lift.depth: 'model' needs a preset whose trace carries a depth ({with_depth}); "
                           f"policy.preset={preset} answers in 2D")
     robot = cfg.get("robot")
-    if robot is not None and robot.kind != "ours" and robot.get("look", "plain") != "plain":
+    if robot is not None and robot.kind != "ours" and robot.get("look", "auto") not in ("auto", "plain"):
         raise ConfigError(f"robot.look: {robot.look!r} is for robot=ours; robot={robot.kind} is drawn with its own meshes")
     if robot is not None and robot.kind == "menagerie" and not robot.path:
         raise ConfigError("robot.path: robot=menagerie needs robot.path=DIR, the folder holding menagerie's "

@@ -115,7 +115,7 @@ class RobotConfig:
 
     kind: str = "ours"
     path: str | None = None
-    look: str = "plain"  # ROBOT_LOOKS: how `ours` is drawn: "plain" primitives, "shells" smooth link shells
+    look: str = "auto"  # ROBOT_LOOKS: how `ours` is drawn: "auto" = "shells" smooth link shells, "plain" primitives
 
 
 MIN_IMAGE_PX = 64

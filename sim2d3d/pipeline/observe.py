@@ -61,7 +61,7 @@ def make_task_for(cfg):
 def build_for(task, cfg, *, models=None):
     """`task`'s episode of `cfg`'s seed, robot (kind, path, look), camera (`camera=`; "" = the task's) and render style."""
     robot = cfg.robot
-    return task.build(int(cfg.seed), robot.kind, robot.path, models=models, robot_look=robot.get("look", "plain"),
+    return task.build(int(cfg.seed), robot.kind, robot.path, models=models, robot_look=robot.get("look", "auto"),
                       camera=cfg.get("camera") or None, style=cfg.render.get("style", "flat"))
 
 

@@ -27,7 +27,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.paths import assets_dir
-from sim2d3d.robot.look import apply_look, check_look
+from sim2d3d.robot.look import apply_look, check_look, resolve_look
 
 ROBOT_KINDS = ("ours", "menagerie")
 
@@ -135,16 +135,18 @@ def robot_xml_path(kind: str = "ours", path: str | Path | None = None) -> Path:
 
 
 def load_robot(
-    kind: str = "ours", path: str | Path | None = None, *, gravcomp: bool = True, look: str = "plain"
+    kind: str = "ours", path: str | Path | None = None, *, gravcomp: bool = True, look: str = "auto"
 ) -> tuple[mujoco.MjSpec, RobotInfo]:
     """Load robot `kind` as a fresh `MjSpec` plus its (unprefixed) `RobotInfo`.
 
     gravcomp: set ``gravcomp=1`` on every robot body (gravity compensated as a passive force, as the
         real Franka controller does); the published PD gains alone sag by several mm under gravity.
-    look: how `ours` is drawn (`sim2d3d.robot.look.ROBOT_LOOKS`: "plain" primitives or "shells");
-        visual geoms only. Menagerie's robot has its own meshes: only "plain" applies to it.
+    look: how `ours` is drawn (`sim2d3d.robot.look.ROBOT_LOOKS`: "auto" = "shells" for `ours`,
+        "plain" primitives or "shells"); visual geoms only. Menagerie's robot has its own meshes: only
+        "auto" / "plain" apply to it.
     """
-    check_look(look)
+    requested = check_look(look)
+    look = resolve_look(kind, requested)
     if kind != "ours" and look != "plain":
         raise ValueError(f"robot look {look!r} is for robot kind 'ours'; {kind!r} is drawn as it comes (plain)")
     xml = robot_xml_path(kind, path)

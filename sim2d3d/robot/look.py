@@ -18,8 +18,9 @@ import numpy as np
 
 from sim2d3d.robot.shells import Mesh, frame_z, lathe, merged, placed, rounded_box, rounded_profile, tube
 
-ROBOT_LOOKS = ("plain", "shells")
-"""The valid `robot.look=` values (the `ours` robot only)."""
+ROBOT_LOOKS = ("auto", "plain", "shells")
+"""The valid `robot.look=` values: `auto` (the default) is `shells` for our Panda and a robot's own
+meshes (`plain`) for any other kind; `plain` and `shells` apply to the `ours` robot only."""
 
 VISUAL_GROUP = 2
 
@@ -156,6 +157,13 @@ def check_look(look: str) -> str:
     """`look` if it is one of ROBOT_LOOKS, else a ValueError naming them."""
     if look not in ROBOT_LOOKS:
         raise ValueError(f"robot look {look!r} not one of {', '.join(ROBOT_LOOKS)}")
+    return look
+
+
+def resolve_look(kind: str, look: str) -> str:
+    """The look `look` means for a robot of `kind`: `auto` is `shells` for `ours`, `plain` otherwise."""
+    if check_look(look) == "auto":
+        return "shells" if kind == "ours" else "plain"
     return look
 
 

@@ -162,7 +162,7 @@ class Task(abc.ABC):
     min_rounds: ClassVar[int] = 1
     """How many rounds (answer -> motion) the task needs at least: one trace per step (`rounds=`)."""
     _models: tuple | None = None  # (ModelCache, key) while `build` runs with one (see `compose`)
-    _look: str = "plain"  # while `build` runs: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`)
+    _look: str = "auto"  # while `build` runs: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`)
     _view: str | None = None  # while `build` runs: the camera asked for (None: the task's `camera`)
     _style: tuple = ("flat", 0)  # the render style and the seed while `build` runs (see `compose`)
 
@@ -211,12 +211,13 @@ class Task(abc.ABC):
         return self._view or self.camera
 
     def build(self, seed: int, robot_kind: str = "ours", robot_path: str | None = None, *,
-              models=None, robot_look: str = "plain", camera: str | None = None, style: str = "flat") -> Episode:
+              models=None, robot_look: str = "auto", camera: str | None = None, style: str = "flat") -> Episode:
         """Compile a seeded instance with the robot at home: `make_episode` with this seed's draws.
 
         models: a `sim2d3d.tasks.compiled.ModelCache`; a build of this task, seed and robot met before
         copies the model it compiled instead of compiling again (the same episode, bitwise).
-        robot_look: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`; visual geoms only).
+        robot_look: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`, "auto": our Panda's shells, another
+            kind's own meshes; visual geoms only).
         camera: the named view to render (`sim2d3d.camera.CAMERAS`); None or "" is the task's `camera`.
         style: the render style (`render.style`, sim2d3d.library.look.STYLES): what is drawn (varied per
         seed from its own generator), never the physics or a draw of the scene."""
@@ -234,7 +235,7 @@ class Task(abc.ABC):
         try:
             return self.make_episode(Draw(rng_for(self.name, seed)), seed, robot_kind, robot_path)
         finally:
-            self._models, self._look, self._view, self._style = None, "plain", None, ("flat", 0)
+            self._models, self._look, self._view, self._style = None, "auto", None, ("flat", 0)
 
     def episode(self, seed: int, model: mujoco.MjModel, data: mujoco.MjData, robot, *, instruction: str,
                 affordance_geom_ids: tuple[int, ...], state: TaskState, attributes: dict | None = None) -> Episode:

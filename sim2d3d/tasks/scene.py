@@ -13,7 +13,7 @@ ROBOT_BASE_POS = (0.0, 0.0, 0.0)
 """Where the robot base sits on the table [m] (world frame)."""
 
 
-def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, look: str = "plain",
+def compose_with_robot(spec: mujoco.MjSpec, kind: str = "ours", path: str | None = None, look: str = "auto",
                        style: str = "flat", seed: int = 0):
     """Attaches the robot (drawn with `look`), dresses the scene in render `style` for `seed`
     (sim2d3d.library.look: visual only, added last so no id moves), compiles, and returns
