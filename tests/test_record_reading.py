@@ -46,6 +46,10 @@ BAD = [  # (the change, the field the error must name)
     ({"outcome": {"deep": [1, {"x": float("nan")}]}}, "outcome.deep[1].x"),
     ({"future": float("nan")}, "future"),
     ({"schema": "3"}, "schema"),
+    ({"progress": 10 ** 400}, "progress"),  # JSON reads 1 and 400 zeros as an int no float holds
+    ({"metrics": {"iou": -10 ** 400}}, "metrics.iou"),
+    ({"tracking_error_max_m": 10 ** 400}, "tracking_error_max_m"),
+    ({"config": {"seed": 10 ** 400}}, "config.seed"),
 ]
 
 

@@ -73,12 +73,16 @@ def text(value: Any, path: str) -> str:
     fail(path, "a string", value)
 
 
+FLOAT_MAX = float(np.finfo(np.float64).max)
+
+
 def _number(value: Any) -> float | int | None:
-    """`value` as a Python int / float when it is a (non-bool) number, else None."""
+    """`value` as a Python int / float when it is a (non-bool) number a float can hold, else None (JSON
+    reads ``1`` followed by 400 zeros as an int that no float, mean or plot takes)."""
     if isinstance(value, (bool, np.bool_)):
         return None
     if isinstance(value, (int, np.integer)):
-        return int(value)
+        return int(value) if abs(int(value)) <= FLOAT_MAX else None
     if isinstance(value, (float, np.floating)):
         return float(value)
     return None
@@ -101,7 +105,7 @@ def integer(lo: int | None = None, hi: int | None = None, what: str = "") -> Che
 
 
 def number(value: Any, path: str) -> float | int:
-    """A finite number (int or float; numpy scalars as Python ones)."""
+    """A finite number (int or float a float can hold; numpy scalars as Python ones)."""
     x = _number(value)
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         fail(path, "a finite number", value)
@@ -184,7 +188,7 @@ def json_value(value: Any, path: str) -> Any:
             out = v
         elif isinstance(v, (bool, np.bool_)):
             out = bool(v)
-        elif _number(v) is not None:
+        elif isinstance(v, (int, float, np.integer, np.floating)):
             out = number(v, p)
         else:
             fail(p, "a JSON value", v)

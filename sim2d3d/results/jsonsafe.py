@@ -21,6 +21,16 @@ def round_finite(x: float, digits: int) -> float:
     return round(x, digits)
 
 
+def utf8_text(text: str) -> str:
+    """`text` as UTF-8 can hold it (a parquet column, a CSV cell): surrogate pairs joined, a lone
+    surrogate (a cut ``\\ud83d`` escape in an answer, a non-UTF-8 byte of a command line) as U+FFFD."""
+    try:
+        text.encode("utf-8")
+        return text
+    except UnicodeEncodeError:
+        return text.encode("utf-16-le", "surrogatepass").decode("utf-16-le", "replace")
+
+
 def json_safe(obj: Any, path: str = "", non_finite: list[str] | None = None) -> Any:
     """`obj` as plain JSON values; the paths of non-finite numbers (now null) go to `non_finite`."""
     if isinstance(obj, Enum):

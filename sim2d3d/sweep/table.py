@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Iterable
 
 from sim2d3d.results import EpisodeResult, ExecutionInfo, Geometry2D, ParseInfo
+from sim2d3d.results.jsonsafe import utf8_text
 
 FILE = "episodes.parquet"
 ABSENT = "_absent"
@@ -117,8 +118,10 @@ def build_table(records: Iterable[EpisodeResult]):
         meta = {"sim2d3d.path": json.dumps(list(path)), "sim2d3d.json": "1" if kind == "json" else "0"}
         if kind == "json":
             values = [None if v is None else json.dumps(v, sort_keys=True) for v in values]
+        elif kind == "string":  # a lone surrogate (a cut escape in an answer) is no UTF-8
+            values = [None if v is None else utf8_text(v) for v in values]
         pa_type = {"bool": pa.bool_(), "int": pa.int64(), "float": pa.float64()}.get(kind, pa.string())
-        fields.append(pa.field(column_name(path), pa_type, metadata=meta))
+        fields.append(pa.field(utf8_text(column_name(path)), pa_type, metadata=meta))
         arrays.append(pa.array([float(v) if kind == "float" and v is not None else v for v in values], pa_type))
     absent = [[f.name for f, p in zip(fields, paths) if p not in row] for row in flat]
     fields.append(pa.field(ABSENT, pa.string(), metadata={"sim2d3d.path": "[]", "sim2d3d.json": "1"}))
