@@ -37,10 +37,12 @@ from omegaconf import OmegaConf
 
 from sim2d3d.config import SCENE_PREFIX, ConfigError, RunConfig, config_help, load_config, schema_for
 from sim2d3d.config.load import resolve_rounds
+from sim2d3d.config.keys import check_text
 from sim2d3d.config.paths import in_file, out_dir, out_file
 from sim2d3d.config.selection import parse_scenes, parse_seeds
 from sim2d3d.policies.base import ModelError, Policy, PolicyRequest
 from sim2d3d.prompts import ContentPart, Message, Prompt
+from sim2d3d.report.image_file import read_image, write_image
 from sim2d3d.results import EpisodeId
 
 
@@ -122,7 +124,7 @@ def export_prompts(cfg) -> Path:
                     continue  # rounds: this episode is over, no round left to ask
                 later = f"_round{reqs[0].round}" if reqs[0].round > 1 else ""
                 rel = f"images/{scene}_{int(seed)}{later}.png"
-                cv2.imwrite(str(out / rel), cv2.cvtColor(np.ascontiguousarray(reqs[0].prompt.image), cv2.COLOR_RGB2BGR))
+                write_image(out / rel, cv2.cvtColor(np.ascontiguousarray(reqs[0].prompt.image), cv2.COLOR_RGB2BGR))
                 for r in reqs:
                     f.write(json_line(_record(r, rel)))
     tmp.replace(path)
@@ -142,7 +144,7 @@ def json_line(obj) -> str:
 
 def prompt_from_record(rec: dict, root: Path) -> Prompt:
     """The Prompt of one exported line (image read from its PNG); ValueError if its hash differs."""
-    bgr = cv2.imread(str(Path(root) / rec["image"]), cv2.IMREAD_COLOR)
+    bgr = read_image(Path(root) / rec["image"])
     if bgr is None:
         raise ValueError(f"cannot read image {rec['image']} under {root}")
     msgs = tuple(Message(m["role"], tuple(ContentPart("image") if c["type"] == "image" else ContentPart("text", c["text"])
@@ -213,6 +215,7 @@ def parse(argv: Sequence[str]):
     """The ExportConfig of a command line with `scenes` / `seeds` as lists, checked; nothing is written.
     A ConfigError says in one line what is wrong."""
     argv = [a for a in argv if a not in ("-h", "--help")]
+    check_text(argv)
     _check_keys(argv)
     load = lambda items: load_config(items, schema=ExportConfig, tool="export", auto_rounds=False)  # noqa: E731
     cfg = load([a for a in argv if not a.lstrip("+").startswith(SCENE_PREFIX)])

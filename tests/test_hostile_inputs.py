@@ -28,3 +28,86 @@ def test_the_parquet_table_takes_lone_surrogates_in_values_and_keys(tmp_path):
     table = pq.read_table(path).to_pylist()[0]
     assert table["key"] == "s/\ufffd" and table["instruction"] == "press \ufffd"
     assert "attributes.col\ufffd" in table
+
+
+NOT_UTF8 = b"\xff".decode("utf-8", "surrogateescape")  # what Python makes of a byte the locale cannot decode
+
+
+def _tool_parsers():
+    from sim2d3d.dataset.__main__ import parse as dataset
+    from sim2d3d.export import parse as export
+    from sim2d3d.run import parse as run
+    from sim2d3d.sweep.__main__ import parse as sweep
+    from sim2d3d.train.cli import parse as train_parse
+    from sim2d3d.train.sft import SFTSettings
+
+    return {"run": (run, ["scene=press_button"]), "sweep": (sweep, ["scenes=press_button", "seeds=0"]),
+            "export": (export, ["scenes=press_button", "seeds=0"]), "dataset": (dataset, ["scenes=press_button", "seeds=0"]),
+            "train": (lambda a: train_parse(a, SFTSettings, ("model", "dataset")), ["model=m", "dataset=d"])}
+
+
+@pytest.mark.parametrize("tool", ["run", "sweep", "export", "dataset", "train"])
+@pytest.mark.parametrize("item", [f"out=/tmp/{NOT_UTF8}x", f"sce{NOT_UTF8}ne=1", f"policy.preset={NOT_UTF8}"])
+def test_a_non_utf8_argument_is_one_line_naming_it(tool, item):
+    """A byte such as 0xff on the command line is a ConfigError before YAML sees it (a UnicodeEncodeError
+    traceback from the YAML parser before)."""
+    from sim2d3d.config import ConfigError
+
+    parse, base = _tool_parsers()[tool]
+    with pytest.raises(ConfigError) as e:
+        parse(base + [item])
+    msg = str(e.value)
+    assert "not UTF-8" in msg and "\n" not in msg and (item.split("=")[0] + "=" in msg or "\\xff" in msg)
+    msg.encode("utf-8")  # printable as it is
+
+
+def test_images_are_read_and_written_by_a_non_utf8_path(tmp_path):
+    """OpenCV's imread / imwrite crash the process on such a path (the report's thumbnails, out= of a
+    folder with a 0xff byte): run in a child so that a crash fails the test instead of ending it."""
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np\n"
+            "from pathlib import Path\n"
+            "from sim2d3d.html_report.episodes import thumbnail\n"
+            "from sim2d3d.report.overlay import write_png\n"
+            "d = Path(sys.argv[1]) / (b'\\xff'.decode('utf-8', 'surrogateescape'))\n"
+            "d.mkdir()\n"
+            "write_png(d / 'a.png', np.zeros((20, 500, 3), np.uint8))\n"
+            "assert thumbnail(d / 'a.png', d / 't' / 'a.jpg')\n"
+            "assert not thumbnail(d / 'missing.png', d / 't' / 'b.jpg')\n")
+    p = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+
+
+def test_a_home_folder_of_no_user_is_one_line_in_every_path_check():
+    """`~nosuchuser/x` makes Path.expanduser raise RuntimeError (a traceback in every tool before)."""
+    from sim2d3d.config import ConfigError
+    from sim2d3d.config.paths import in_dir, in_file, out_dir, out_file
+    from sim2d3d.report.files import OutError, check_out
+
+    bad = "~sim2d3d-no-such-user/x"
+    for check in (out_dir, lambda v: out_file(v, "answers_out"), lambda v: in_file(v, "answer"),
+                  lambda v: in_dir(v, "summarize", sep=" ")):
+        with pytest.raises(ConfigError, match="no home folder"):
+            check(bad)
+    with pytest.raises(OutError, match="no home folder"):
+        check_out(bad)
+
+
+def test_replay_path_of_no_user_is_a_value_error():
+    from types import SimpleNamespace
+
+    from sim2d3d.policies.replay import ReplayPolicy
+
+    with pytest.raises(ValueError, match="policy.replay_path=.*no home folder"):
+        ReplayPolicy(SimpleNamespace(replay_path="~sim2d3d-no-such-user/a.jsonl", replay_check_hash=True))
+
+
+def test_compare_names_a_symlink_loop_as_no_folder(tmp_path):
+    from sim2d3d.compare.load import LoadError, load_runs
+
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    with pytest.raises(LoadError, match="no such folder"):
+        load_runs([tmp_path / "a", tmp_path / "b"])

@@ -137,6 +137,9 @@ def load_runs(paths: Sequence[str | Path], names: Sequence[str] | None = None) -
         raise LoadError(f"compare needs at least two run folders, got {len(paths)}")
     if names is not None and len(names) != len(paths):
         raise LoadError(f"names= gives {len(names)} names for {len(paths)} run folders")
+    for p in paths:  # a folder that is none (a symlink loop included) is named before any path is resolved
+        if not Path(p).is_dir() and not Path(p).is_file():
+            raise LoadError(f"{printable(str(p))}: no such folder")
     resolved = [Path(p).resolve() for p in paths]
     twice = sorted({str(p) for p in paths if resolved.count(Path(p).resolve()) > 1})
     if twice:

@@ -36,3 +36,18 @@ def check_keys(keys: Iterable[str], valid: Iterable[str], tool: str, hint: str =
     for key in keys:
         if key not in known:
             raise unknown_key(key, valid, tool, hint)
+
+
+def check_text(argv: Iterable[str]) -> None:
+    """Every `key=value` item is UTF-8 text. A byte the locale cannot decode (``$'\\xff'``) reaches
+    Python as a lone surrogate, which YAML, JSON files and file names of the outputs cannot hold: a
+    one-line ConfigError naming the key, before anything is parsed."""
+    for item in argv:
+        try:
+            item.encode("utf-8")
+        except UnicodeEncodeError as e:
+            key = item.split("=", 1)[0] if "=" in item else ""
+            where = f"{key}=" if key and key.isprintable() and key.isascii() else repr(item.encode("utf-8", "surrogateescape"))
+            byte = item[e.start].encode("utf-8", "surrogateescape")
+            raise ConfigError(f"{where}: not UTF-8 text (byte {byte!r} at character {e.start} of the argument); "
+                              "give names and paths in UTF-8") from None

@@ -9,11 +9,23 @@ from pathlib import Path
 from sim2d3d.config.sections import ConfigError
 
 
-def _given(value, key: str) -> Path:
+def expand(text: str) -> Path:
+    """`text` as a path, a leading ``~`` or ``~user`` expanded; ValueError for a ``~user`` of no known user
+    (or a ``~`` without a home folder), which `Path.expanduser` raises as a RuntimeError."""
+    try:
+        return Path(text).expanduser()
+    except RuntimeError:
+        raise ValueError(f"{text.split('/', 1)[0]} is no home folder (no such user)") from None
+
+
+def _given(value, key: str, sep: str = "=") -> Path:
     text = "" if value is None else str(value)
     if not text.strip():
         raise ConfigError(f"{key}= is empty; give a path")
-    return Path(text).expanduser()
+    try:
+        return expand(text)
+    except ValueError as e:
+        raise ConfigError(f"{key}{sep}{text}: {e}") from None
 
 
 def out_dir(value, key: str = "out") -> Path:
@@ -65,7 +77,7 @@ def in_file(value, key: str) -> Path:
 def in_dir(value, key: str, holds: str = "", sep: str = "=") -> Path:
     """The existing folder `value` (holding the file `holds`, when given); `sep`: between key and value
     in the message (`out=DIR`, `summarize DIR`)."""
-    path = _given(value, key)
+    path = _given(value, key, sep)
     if not path.is_dir():
         raise ConfigError(f"{key}{sep}{value}: {'is a file, not a folder' if path.exists() else 'no such folder'}")
     if holds and not (path / holds).is_file():

@@ -13,6 +13,7 @@ import cv2
 
 from sim2d3d.html_report.data import PICTURES, VIDEO, RunData, episode_files
 from sim2d3d.report.files import copy_file
+from sim2d3d.report.image_file import read_image, write_image
 from sim2d3d.results import EpisodeResult
 from sim2d3d.results.read import identity
 from sim2d3d.sweep.sample_dir import key_dir
@@ -23,7 +24,7 @@ ANSWER_CHARS = 4000  # an answer longer than this is cut in the page (the record
 
 def thumbnail(src: Path, dst: Path, width_px: int = THUMB_WIDTH_PX) -> bool:
     """A JPEG of `src` at most `width_px` wide (INTER_AREA); False when `src` is not an image."""
-    img = cv2.imread(str(src), cv2.IMREAD_COLOR)
+    img = read_image(src)
     if img is None:
         return False
     h, w = img.shape[:2]
@@ -32,7 +33,7 @@ def thumbnail(src: Path, dst: Path, width_px: int = THUMB_WIDTH_PX) -> bool:
     dst.parent.mkdir(parents=True, exist_ok=True)
     tmp = dst.with_name(f".{dst.stem}.{os.getpid()}.tmp.jpg")  # the extension tells OpenCV the format
     try:
-        ok = bool(cv2.imwrite(str(tmp), img, [cv2.IMWRITE_JPEG_QUALITY, 82]))
+        ok = write_image(tmp, img, [cv2.IMWRITE_JPEG_QUALITY, 82])
         if ok:
             os.replace(tmp, dst)
         return ok

@@ -18,6 +18,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
+from sim2d3d.config.paths import expand
 from sim2d3d.policies.base import Answer, ModelError, Policy, PolicyRequest, register
 from sim2d3d.results.fields import json_value, nullable, printable, record, text
 from sim2d3d.results.read import lines
@@ -44,7 +45,10 @@ class ReplayPolicy(Policy):
         path = str(cfg.replay_path or "")
         if not path:
             raise ValueError("policy=replay needs policy.replay_path=<answers .jsonl>")
-        self.path = Path(path).expanduser()
+        try:
+            self.path = expand(path)
+        except ValueError as e:  # a ~user of no known user
+            raise ValueError(f"policy.replay_path={path}: {e}") from None
         if not self.path.is_file():
             raise ValueError(f"policy.replay_path: no file {self.path}")
         self.check_hash = bool(cfg.replay_check_hash)

@@ -14,6 +14,8 @@ import os
 import shutil
 from pathlib import Path
 
+from sim2d3d.config.paths import expand
+
 REPLACEMENT = "\ufffd"
 
 
@@ -35,7 +37,10 @@ def check_out(value, key: str = "out") -> Path:
     text = "" if value is None else os.fspath(value)
     if not str(text).strip():
         raise OutError(f"{key}= is empty: give the folder to write to")
-    path = Path(text).expanduser()
+    try:
+        path = expand(str(text))
+    except ValueError as e:
+        raise OutError(f"{key}={safe_text(str(text))}: {e}") from None
     if path.exists() and not path.is_dir():
         raise OutError(f"{key}={safe_text(str(text))} is a file, not a folder: give a folder to write to")
     return path

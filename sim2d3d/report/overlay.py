@@ -5,6 +5,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from sim2d3d.report.image_file import write_image
+
 GT_BGR = (60, 200, 60)  # green
 PRED_BGR = (40, 90, 255)  # orange-red
 EXEC_BGR = (255, 170, 40)  # blue
@@ -71,5 +73,5 @@ def before_after(prompt_rgb, final_rgb, *, title: str = "", **geometry) -> np.nd
 
 def write_png(path, rgb) -> None:
     """Writes an RGB uint8 image as PNG."""
-    if not cv2.imwrite(str(path), cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR)):
+    if not write_image(path, cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR)):
         raise OSError(f"could not write {path}")

@@ -10,12 +10,13 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError
-from sim2d3d.config.keys import nearest
+from sim2d3d.config.keys import check_text, nearest
 
 
 def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
     """`schema` filled from `key=value` items (typed: a wrong type or an unknown key names the valid keys)."""
     valid = [f.name for f in fields(schema)]
+    check_text(argv)
     bad = [a for a in argv if "=" not in a]
     if bad:
         raise ConfigError(f"expected key=value items, got {bad}; keys: {', '.join(valid)}")
