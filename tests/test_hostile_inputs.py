@@ -111,3 +111,37 @@ def test_compare_names_a_symlink_loop_as_no_folder(tmp_path):
     (tmp_path / "b").symlink_to(tmp_path / "a")
     with pytest.raises(LoadError, match="no such folder"):
         load_runs([tmp_path / "a", tmp_path / "b"])
+
+
+@pytest.mark.parametrize("item, key", [
+    ("rounds=1000000000000", "rounds"),  # ran for ever
+    ("rounds=null", "rounds"),  # a traceback: a null skipped every value check
+    ("render.width=100000", "render.width"),  # no GL framebuffer is that large: a MuJoCo FatalError traceback
+    ("render.height=1000000000000", "render.height"),
+    ("scene.n_distractors=1000000000000", "n_distractors"),  # placed for ever
+    ("robot.path=/etc/passwd", "robot.path"),  # MuJoCo's own warning line, then the error
+    ("scene=[a", "scene=[a"),  # YAML cannot read it: a yaml traceback in sweep and dataset
+    ("seeds=:", "seeds=:"),
+])
+@pytest.mark.parametrize("tool", ["run", "sweep", "dataset"])
+def test_a_huge_null_or_unreadable_value_is_one_line_naming_the_key(tool, item, key):
+    from sim2d3d.config import ConfigError, check_files
+
+    parse, base = _tool_parsers()[tool]
+    if tool == "run" and item.startswith("seeds="):
+        item, key = "seed=:", "seed"
+    if tool != "run" and item.startswith("scene=["):
+        item, key = "scenes=[a", "scenes=[a"
+    if tool == "dataset" and item.startswith("rounds="):
+        pytest.skip("a dataset asks one round")
+    try:
+        got = parse(base + [item])
+        cfg = getattr(got, "base_config", None) or getattr(got, "config", None) or got
+        check_files(cfg)
+    except ConfigError as e:
+        assert key in str(e) and "\n" not in str(e), str(e)
+        return
+    except ValueError as e:  # a plan that checks its scene fields when built
+        assert key in str(e) and "\n" not in str(e), str(e)
+        return
+    pytest.fail(f"{tool} {item}: accepted")

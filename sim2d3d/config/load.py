@@ -21,7 +21,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config.keys import unknown_key
 from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
-from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS, TASK_SECTION,
+from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MAX_IMAGE_PX, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS, TASK_SECTION,
                                      ConfigError, PolicyConfig, RunConfig, policy_section)
 from sim2d3d.prompts.presets import PRESETS
 from sim2d3d.robot.loader import ROBOT_KINDS, robot_xml_path
@@ -48,6 +48,21 @@ def _expand_groups(overrides: Sequence[str]) -> list[str]:
             key = f"{key}.{GROUPS[key]}"
         out.append(f"{key}={literal_colons(value)}")
     return out
+
+
+def dotlist(items: Sequence[str]) -> Any:
+    """`OmegaConf.from_dotlist(items)`; a value YAML cannot read (``seeds=:``, ``scene=[a``) is a
+    one-line ConfigError naming its item, not a yaml traceback."""
+    try:
+        return OmegaConf.from_dotlist(list(items))
+    except (OmegaConfBaseException, yaml.YAMLError):
+        for item in items:  # which one: each alone
+            try:
+                OmegaConf.from_dotlist([item])
+            except (OmegaConfBaseException, yaml.YAMLError) as e:
+                first = str(e).strip().splitlines()[0] if str(e).strip() else e.__class__.__name__
+                raise ConfigError(f"{item}: not a value YAML reads ({first})") from None
+        raise
 
 
 def error_key(e: OmegaConfBaseException) -> str:
@@ -125,7 +140,7 @@ def for_chosen_policy(overrides: Sequence[str]) -> list[str]:
     """`overrides` without the `policy.<field>=` ones that only other adapters have: a sweep over
     `policy=[a,b]` sets each adapter's fields once, and each combination keeps its own."""
     expanded = _expand_groups(overrides)
-    own = _fields(policy_section(_chosen_policy(OmegaConf.from_dotlist(expanded), RunConfig)))
+    own = _fields(policy_section(_chosen_policy(dotlist(expanded), RunConfig)))
     anyone = {f for section in POLICY_SECTIONS.values() for f in _fields(section)}
 
     def of_another_adapter(item: str) -> bool:
@@ -196,10 +211,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig, *, tool
     `rounds=auto` (the default) becomes the scene's `min_rounds` unless `auto_rounds` is false (a
     config of several scenes: each episode's config resolves it, see `resolve_rounds`).
     """
-    try:
-        cli = OmegaConf.from_dotlist(_expand_groups(overrides))
-    except (OmegaConfBaseException, yaml.YAMLError) as e:  # e.g. a value YAML cannot read: `key=...`
-        raise ConfigError(f"{e.__class__.__name__}: {str(e).splitlines()[0]}") from None
+    cli = dotlist(_expand_groups(overrides))
     name = _chosen_policy(cli, schema)
     _check_policy_keys(cli, name)
     base = _schema(name, schema)  # read-only; the merge below makes the config's own copy of it
@@ -224,6 +236,10 @@ AUTO_ROUNDS = "auto"
 """`rounds=auto`: as many rounds as the scene needs (its task's `min_rounds`)."""
 
 
+MAX_ROUNDS = 100
+"""Most rounds an episode may have: the scenes need 1 to 3; `rounds=10**9` would run for ever."""
+
+
 def resolve_rounds(cfg: Any) -> Any:
     """`cfg` with `rounds=auto` replaced by its scene's `min_rounds` (what a record shows: the rounds used)."""
     if OmegaConf.select(cfg, "rounds", default=None) == AUTO_ROUNDS:
@@ -241,8 +257,9 @@ def non_negative(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
 
 
-def int_at_least(low: int):
-    return lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= low
+def int_at_least(low: int, high: int | None = None):
+    """An int >= `low` (and <= `high`, when given)."""
+    return lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= low and (high is None or v <= high)
 
 
 def one_of(names: Sequence[str]):
@@ -251,11 +268,11 @@ def one_of(names: Sequence[str]):
 
 VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
     ("seed", int_at_least(0), "a non-negative integer"),
-    ("rounds", lambda v: v == AUTO_ROUNDS or int_at_least(1)(v),
-     "auto (the scene's min_rounds) or an integer >= 1 (rounds of look, answer, act)"),
+    ("rounds", lambda v: v == AUTO_ROUNDS or int_at_least(1, MAX_ROUNDS)(v),
+     f"auto (the scene's min_rounds) or an integer in 1..{MAX_ROUNDS} (rounds of look, answer, act)"),
     ("policy.history", lambda v: isinstance(v, bool), "true or false"),
-    ("render.width", int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
-    ("render.height", int_at_least(MIN_IMAGE_PX), f"an integer >= {MIN_IMAGE_PX} [px]"),
+    ("render.width", int_at_least(MIN_IMAGE_PX, MAX_IMAGE_PX), f"an integer in {MIN_IMAGE_PX}..{MAX_IMAGE_PX} [px]"),
+    ("render.height", int_at_least(MIN_IMAGE_PX, MAX_IMAGE_PX), f"an integer in {MIN_IMAGE_PX}..{MAX_IMAGE_PX} [px]"),
     ("execution.control_dt", positive, "a finite number > 0 [s] (rounded to a multiple of the physics timestep)"),
     ("execution.reach_tol_m", positive, "a finite number > 0 [m]"),
     ("execution.assist", one_of(ASSIST_MODES), f"one of {', '.join(ASSIST_MODES)}"),
@@ -271,11 +288,14 @@ VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
 """(key, check, what is valid) of the run config's values: one place for `run` and the sweep."""
 
 
+_ABSENT = object()
+
+
 def check_values(cfg: Any, rules: Sequence[tuple[str, Any, str]]) -> None:
     """Raises a one-line ConfigError naming the first key of `rules` whose (set) value fails its check."""
     for key, ok, expected in rules:
-        value = OmegaConf.select(cfg, key, default=None)
-        if value is not None and not ok(value):
+        value = OmegaConf.select(cfg, key, default=_ABSENT)  # a key of another policy's section: absent
+        if value is not _ABSENT and (value is None or not ok(value)):  # `rounds=null` is no value either
             raise ConfigError(f"{key}: expected {expected}, got {value!r}")
 
 
@@ -305,7 +325,7 @@ def check_files(cfg: Any) -> None:
 def config_help(overrides: Sequence[str] = (), schema: type = RunConfig) -> str:
     """`--help` text: the defaults of `schema` with the section of the chosen policy only (`policy=NAME`)."""
     picks = [o for o in _expand_groups([o for o in overrides if "=" in o]) if o.startswith("policy.name=")]
-    name = _chosen_policy(OmegaConf.from_dotlist(picks), schema)
+    name = _chosen_policy(dotlist(picks), schema)
     section = policy_section(name)
     doc = (section.__doc__ or "").strip().splitlines()[0]
     others = ", ".join(n for n in sorted(POLICY_SECTIONS) if n != name)

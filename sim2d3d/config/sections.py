@@ -121,10 +121,14 @@ MIN_IMAGE_PX = 64
 """Smallest image side accepted [px]: below, a scene's affordance object may cover no pixel (8x8:
 wipe_table, 32x32: open_door seed 0), and the episode cannot start. 48 still worked for every scene."""
 
+MAX_IMAGE_PX = 4096
+"""Largest image side accepted [px] (4K): an offscreen framebuffer of 100000 px is no GL's, and each
+image is held several times (RGB, depth, overlays)."""
+
 
 @dataclass
 class RenderConfig:
-    """The camera image: `width` x `height` [px], each >= MIN_IMAGE_PX."""
+    """The camera image: `width` x `height` [px], each in MIN_IMAGE_PX..MAX_IMAGE_PX."""
 
     width: int = 640
     height: int = 480

@@ -19,7 +19,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError, check_files, load_config
 from sim2d3d.config.keys import check_keys
-from sim2d3d.config.load import check_values, int_at_least, literal_colons, merge, omegaconf_error, one_of, run_keys
+from sim2d3d.config.load import check_values, dotlist, int_at_least, literal_colons, merge, omegaconf_error, one_of, run_keys
 from sim2d3d.config.selection import parse_scenes, parse_seeds
 from sim2d3d.prompts import PRESETS
 
@@ -149,7 +149,7 @@ def _split_argv(argv: Sequence[str]) -> tuple[list[str], list[str]]:
 
 def load_dataset_config(items: Sequence[str]) -> Any:
     try:
-        cfg = merge(OmegaConf.structured(DatasetConfig), OmegaConf.from_dotlist(list(items)))
+        cfg = merge(OmegaConf.structured(DatasetConfig), dotlist(items))
     except OmegaConfBaseException as e:
         raise omegaconf_error(e) from None
     check_values(cfg, RULES)

@@ -130,6 +130,8 @@ def robot_xml_path(kind: str = "ours", path: str | Path | None = None) -> Path:
             xml = xml / "panda.xml"
     if not xml.is_file():
         raise FileNotFoundError(f"robot kind {kind!r}: MJCF file {str(xml)!r} not found")
+    if xml.suffix.lower() != ".xml":  # MuJoCo would guess a decoder for it and print a warning of its own
+        raise FileNotFoundError(f"robot kind {kind!r}: {str(xml)!r} is not an MJCF .xml file")
     return xml
 
 

@@ -22,7 +22,7 @@ from omegaconf.errors import OmegaConfBaseException
 from sim2d3d.config import (GROUPS, TASK_SECTION, ConfigError, check_files, config_key, for_chosen_policy, load_config,
                             to_dict)
 from sim2d3d.config.keys import check_keys
-from sim2d3d.config.load import check_values, int_at_least, literal_colons, merge, omegaconf_error, one_of, positive, run_keys
+from sim2d3d.config.load import check_values, dotlist, int_at_least, literal_colons, merge, omegaconf_error, one_of, positive, run_keys
 from sim2d3d.config.selection import parse_scenes, parse_seeds  # noqa: F401 (the sweep's scenes= / seeds=)
 from sim2d3d.sweep.plugins import import_plugins
 
@@ -138,7 +138,7 @@ SWEEP_RULES = (
 def load_sweep_config(items: Sequence[str]) -> Any:
     base = OmegaConf.structured(SweepConfig)
     try:
-        cfg = merge(base, OmegaConf.from_dotlist(list(items)))
+        cfg = merge(base, dotlist(items))
     except OmegaConfBaseException as e:
         raise omegaconf_error(e) from None
     check_values(cfg, SWEEP_RULES)
@@ -186,7 +186,9 @@ def _split_swept(run_items) -> tuple[list[str], list[tuple[str, list[str]]]]:
     fixed, swept_raw = [], []
     for key, value in run_items:
         try:
-            parsed = OmegaConf.to_container(OmegaConf.from_dotlist([f"v={value}"]))["v"]
+            parsed = OmegaConf.to_container(dotlist([f"v={value}"]))["v"]
+        except ConfigError:
+            raise ConfigError(f"{key}={value}: not a value YAML reads") from None
         except OmegaConfBaseException as e:
             raise ConfigError(f"{key}={value}: {e}") from None
         if isinstance(parsed, list):

@@ -25,6 +25,11 @@ CAMERAS = ("front",)
 """The cameras every scene has (the fixed views of assets/tabletop/tabletop.xml); a task renders one."""
 
 
+MAX_DISTRACTORS = 50
+"""Most clutter objects a scene may ask for: the table has room for fewer (each is tried 200 times),
+and `scene.n_distractors=10**12` would try for ever."""
+
+
 @dataclass(frozen=True)
 class TaskConfig:
     """Fields every task config has; a scene's config derives from it (and may change the defaults).
@@ -39,8 +44,9 @@ class TaskConfig:
     def __post_init__(self):
         if not self.horizon_s > 0:
             raise ValueError(f"horizon_s must be > 0, got {self.horizon_s}")
-        if self.n_distractors < 0:
-            raise ValueError(f"n_distractors must be >= 0, got {self.n_distractors}")
+        if not 0 <= self.n_distractors <= MAX_DISTRACTORS:
+            raise ValueError(f"n_distractors must be in 0..{MAX_DISTRACTORS} (the table holds no more), "
+                             f"got {self.n_distractors}")
 
 
 class Placed(NamedTuple):

@@ -10,6 +10,7 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError
+from sim2d3d.config.load import dotlist
 from sim2d3d.config.keys import check_text, nearest
 
 
@@ -26,7 +27,7 @@ def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
         mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
         raise ConfigError(f"{unknown[0]!r}: not a key of this script{mean} (--help lists its keys)")
     try:
-        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), OmegaConf.from_dotlist(list(argv))))
+        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), dotlist(argv)))
     except OmegaConfBaseException as e:
         raise ConfigError(f"{e.full_key or 'value'}: {e.msg.splitlines()[0]}") from None
     missing = [k for k in required if not getattr(cfg, k)]
