@@ -145,3 +145,34 @@ def test_a_huge_null_or_unreadable_value_is_one_line_naming_the_key(tool, item, 
         assert key in str(e) and "\n" not in str(e), str(e)
         return
     pytest.fail(f"{tool} {item}: accepted")
+
+
+@pytest.mark.parametrize("item, key", [("lr=nan", "lr"), ("lr=-1", "lr"), ("batch_size=0", "batch_size"),
+                                       ("limit=0", "limit"), ("seed=-1", "seed"), ("logging_steps=0", "logging_steps")])
+@pytest.mark.parametrize("script", ["sft", "grpo"])
+def test_a_train_script_value_out_of_range_is_one_line_before_training(script, item, key, tmp_path):
+    """Checked with the command line, not after minutes of loading a model (or never: lr=nan trained)."""
+    from sim2d3d.config import ConfigError
+    from sim2d3d.train.cli import parse
+    from sim2d3d.train.grpo import GRPOSettings
+    from sim2d3d.train.sft import SFTSettings
+
+    schema = {"sft": SFTSettings, "grpo": GRPOSettings}[script]
+    with pytest.raises(ConfigError, match=f"^{key}: expected"):
+        parse(["model=m", "dataset=d", item], schema, ("model", "dataset"))
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(ConfigError, match="is a file"):
+        parse(["model=m", "dataset=d", f"out={tmp_path / 'f'}"], schema, ("model", "dataset"))
+    assert parse(["model=m", "dataset=d"], schema, ("model", "dataset")).lr > 0
+
+
+@pytest.mark.parametrize("item", ["num_generations=1000000000", "num_generations=1", "sim_backend=spark", "vllm_mode=x",
+                                  "temperature=inf", "sim=-1", "format=nan", "sim_workers=1000000000", "sim_timeout_s=0",
+                                  "max_completion_length=0", "beta=-0.1"])
+def test_a_grpo_value_out_of_range_is_one_line(item):
+    from sim2d3d.config import ConfigError
+    from sim2d3d.train.cli import parse
+    from sim2d3d.train.grpo import GRPOSettings
+
+    with pytest.raises(ConfigError, match=f"^{item.split('=')[0]}: expected"):
+        parse(["model=m", "dataset=d", item], GRPOSettings, ("model", "dataset"))

@@ -11,7 +11,16 @@ from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError
 from sim2d3d.config.load import dotlist
+from sim2d3d.report.files import OutError, check_out
 from sim2d3d.config.keys import check_text, nearest
+
+
+def out_dir_check(value) -> None:
+    """`out=` names a folder to write to (not empty, not a file): known before training, not after."""
+    try:
+        check_out(value)
+    except OutError as e:
+        raise ConfigError(str(e)) from None
 
 
 def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
@@ -33,6 +42,12 @@ def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
     missing = [k for k in required if not getattr(cfg, k)]
     if missing:
         raise ConfigError(f"missing {', '.join(k + '=' for k in missing)}")
+    for key, ok, expected in getattr(schema, "rules", ()):  # before minutes of loading a model
+        value = getattr(cfg, key)
+        if value is not None and not ok(value):
+            raise ConfigError(f"{key}: expected {expected}, got {value!r}")
+    if hasattr(cfg, "out"):
+        out_dir_check(cfg.out)
     return cfg
 
 

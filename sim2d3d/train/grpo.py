@@ -14,6 +14,9 @@ import json
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import ClassVar
+
+from sim2d3d.config.load import int_at_least, non_negative, one_of, positive
 
 from sim2d3d.train.checkpoint import accelerator_present
 from sim2d3d.train.result import TrainResult, last_loss
@@ -25,7 +28,19 @@ OPEN_LOOP = {"format": "format_reward", "path": "path_reward", "affordance": "af
 
 @dataclass
 class GRPOSettings:
-    """`scripts/train_grpo.py` keys. Reward weights: 0 leaves that function out."""
+    """`scripts/train_grpo.py` keys. Reward weights: 0 leaves that function out (`rules`: the valid
+    values, checked before any model is loaded)."""
+
+    rules: ClassVar[tuple] = (
+        ("steps", int_at_least(1), "an integer >= 1"), ("limit", int_at_least(1), "an integer >= 1"),
+        *((w, non_negative, "a finite number >= 0") for w in ("sim", *OPEN_LOOP, "sim_success", "sim_progress", "beta")),
+        ("sim_workers", int_at_least(1, 1024), "an integer in 1..1024"), ("sim_backend", one_of(("local", "ray")), "local or ray"),
+        ("sim_timeout_s", positive, "a finite number > 0 [s]"),
+        ("num_generations", int_at_least(2, 1024), "an integer in 2..1024 (GRPO compares a group)"),
+        ("batch_size", int_at_least(1, 1 << 16), "an integer in 1..65536"), ("lr", positive, "a finite number > 0"),
+        ("max_completion_length", int_at_least(1, 1 << 20), "an integer in 1..1048576 [tokens]"),
+        ("temperature", positive, "a finite number > 0"), ("vllm_mode", one_of(("colocate", "server")), "colocate or server"),
+        ("seed", int_at_least(0, 2 ** 32 - 1), "an integer in 0..2**32-1"), ("logging_steps", int_at_least(1), "an integer >= 1"))
 
     model: str = ""  # the checkpoint folder to start from
     dataset: str = ""  # a python -m sim2d3d.dataset format=hf folder

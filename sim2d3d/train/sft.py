@@ -9,13 +9,22 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass
+from typing import ClassVar
+
+from sim2d3d.config.load import int_at_least, positive
 
 from sim2d3d.train.result import TrainResult, last_loss
 
 
 @dataclass
 class SFTSettings:
-    """`scripts/train_sft.py` keys."""
+    """`scripts/train_sft.py` keys (`rules`: their valid values, checked before any model is loaded)."""
+
+    rules: ClassVar[tuple] = (
+        ("steps", int_at_least(1), "an integer >= 1"), ("lr", positive, "a finite number > 0"),
+        ("batch_size", int_at_least(1, 1 << 16), "an integer in 1..65536"), ("limit", int_at_least(1), "an integer >= 1"),
+        ("seed", int_at_least(0, 2 ** 32 - 1), "an integer in 0..2**32-1"),
+        ("logging_steps", int_at_least(1), "an integer >= 1"))
 
     model: str = ""  # the checkpoint folder to start from
     dataset: str = ""  # a python -m sim2d3d.dataset format=hf folder
