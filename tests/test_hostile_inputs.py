@@ -176,3 +176,37 @@ def test_a_grpo_value_out_of_range_is_one_line(item):
 
     with pytest.raises(ConfigError, match=f"^{item.split('=')[0]}: expected"):
         parse(["model=m", "dataset=d", item], GRPOSettings, ("model", "dataset"))
+
+
+@pytest.mark.parametrize("content", [b"[]", b'"x"', b"null", b"1", b"\xff{", b"[" * 100000, "folder"])
+def test_a_sweep_resumed_over_a_broken_sweep_json_is_one_line(tmp_path, content):
+    """A manifest that is no JSON object (or a folder) was an AttributeError / IsADirectoryError traceback."""
+    from sim2d3d.sweep.store import MANIFEST, EpisodeStore, ManifestMismatch
+
+    if content == "folder":
+        (tmp_path / MANIFEST).mkdir()
+    else:
+        (tmp_path / MANIFEST).write_bytes(content)
+    with pytest.raises(ManifestMismatch, match="is not a sweep manifest") as e:
+        EpisodeStore(tmp_path).check_manifest({"base_hash": "h", "base_config": {}})
+    assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("field, value", [("complete", None), ("complete", "yes"), ("rows", "1"), ("rows", 10 ** 400),
+                                          ("episodes", -1), ("files", "a.parquet"), ("files", [1]), ("skipped", None),
+                                          ("skipped", float("inf"))])
+def test_a_dataset_manifest_entry_of_the_wrong_type_is_one_line(tmp_path, field, value):
+    """A resumed (or complete) split trusts its entry: a wrong type was a traceback (KeyError, TypeError)."""
+    from sim2d3d.dataset.staging import MANIFEST, read_manifest
+
+    entry = {"identity": {"split": "train", "format": "hf"}, "complete": True, "episodes": 1, "rows": 1,
+             "files": ["data/train-00000-of-00001.parquet"], "skipped": []}
+    (tmp_path / MANIFEST).write_text(json.dumps({"splits": {"train": {**entry, field: value}}}))
+    with pytest.raises(ValueError, match=f"splits.train.{field}"):
+        read_manifest(tmp_path)
+    (tmp_path / MANIFEST).write_text(json.dumps({"splits": {"train": entry}}))
+    assert read_manifest(tmp_path)["splits"]["train"] == entry
+    (tmp_path / MANIFEST).unlink()
+    (tmp_path / MANIFEST).mkdir()
+    with pytest.raises(ValueError, match="not a dataset manifest"):
+        read_manifest(tmp_path)

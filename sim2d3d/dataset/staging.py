@@ -25,6 +25,8 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 from sim2d3d.config import ConfigError
+from sim2d3d.results.fields import boolean, json_object, json_value, list_of, printable, record, text
+from sim2d3d.results.schema import COUNT
 
 MANIFEST = "dataset.json"
 STAGING = ".staging"
@@ -96,18 +98,30 @@ class DatasetMismatch(ConfigError):
     """The folder already holds this split made by another command (or another format)."""
 
 
+ENTRY = record({"identity": json_object, "complete": boolean, "episodes": COUNT, "rows": COUNT,
+                "files": list_of(text), "skipped": list_of(json_object)}, required=("identity",), rest=json_value)
+"""A split's entry in dataset.json (what `finish` writes): a resumed or complete split trusts it."""
+
+
 def read_manifest(out: Path) -> dict:
     path = Path(out) / MANIFEST
     if not path.exists():
         return {"splits": {}}
     try:
-        manifest = json.loads(path.read_text(encoding="utf-8"))
-    except ValueError as e:
-        raise DatasetMismatch(f"{path}: not a dataset manifest ({e})") from None
+        manifest = json.loads(path.read_bytes())
+    except RecursionError:
+        raise DatasetMismatch(f"{path}: not a dataset manifest (nested too deeply)") from None
+    except (OSError, ValueError) as e:  # a folder, not UTF-8, not JSON
+        raise DatasetMismatch(f"{path}: not a dataset manifest ({getattr(e, 'strerror', None) or str(e)[:120]})") from None
     splits = manifest.get("splits") if isinstance(manifest, dict) else None
     if not isinstance(splits, dict) or not all(isinstance(e, dict) and isinstance(e.get("identity"), dict)
                                                for e in splits.values()):
         raise DatasetMismatch(f"{path}: not a dataset manifest (expected {{\"splits\": {{split: {{\"identity\": ...}}}}}})")
+    try:
+        for split, entry in splits.items():
+            splits[split] = ENTRY(entry, f"splits.{split}")
+    except (ValueError, RecursionError) as e:  # FieldError: a field of the wrong type
+        raise DatasetMismatch(f"{path}: not a dataset manifest ({printable(str(e), 300)})") from None
     return manifest
 
 

@@ -88,6 +88,22 @@ def compact(path: str | Path) -> int:
     return drop
 
 
+def _old_manifest(path: Path) -> dict:
+    """The sweep.json already in a folder; ManifestMismatch (one line) when it is not one (a folder,
+    not UTF-8, not JSON, nested too deeply, not an object): a sweep never resumes from what it cannot read."""
+    try:
+        old = json.loads(path.read_bytes())
+        why = "" if isinstance(old, dict) else f"JSON {type(old).__name__}, not an object"
+    except RecursionError:
+        why = "nested too deeply"
+    except (OSError, ValueError) as e:
+        why = getattr(e, "strerror", None) or str(e)[:120]
+    if not why:
+        return old
+    raise ManifestMismatch(f"{printable(str(path))} is not a sweep manifest ({printable(why)}); use another out=, "
+                           "or move it away to start this sweep there")
+
+
 class ManifestMismatch(RuntimeError):
     pass
 
@@ -160,9 +176,10 @@ class EpisodeStore:
         """Refuses another base config in this folder; writes `manifest` (unless `write` is false)."""
         path = self.dir / MANIFEST
         if path.exists():
-            old = json.loads(path.read_text())
+            old = _old_manifest(path)
             if old.get("base_hash") != manifest["base_hash"] and not force:
-                diff = config_diff(old.get("base_config") or {}, manifest["base_config"])
+                base = old.get("base_config")
+                diff = config_diff(base if isinstance(base, dict) else {}, manifest["base_config"])
                 raise ManifestMismatch(f"out={self.dir} holds a sweep with another base config (was -> now: {diff}); "
                                        f"use another out=, or the same settings to resume")
             if old.get("base_hash") == manifest["base_hash"]:
