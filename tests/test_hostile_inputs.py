@@ -210,3 +210,19 @@ def test_a_dataset_manifest_entry_of_the_wrong_type_is_one_line(tmp_path, field,
     (tmp_path / MANIFEST).mkdir()
     with pytest.raises(ValueError, match="not a dataset manifest"):
         read_manifest(tmp_path)
+
+
+@pytest.mark.parametrize("content", [b"", b"\n\n"])
+def test_an_empty_answers_file_is_missing_answers_not_a_crash(tmp_path, content):
+    """No line gives no preset to compare with (an IndexError traceback before): each request is a
+    `missing_answer` model error, as a file without the episode's line is."""
+    from types import SimpleNamespace
+
+    from sim2d3d.policies.replay import ReplayPolicy
+
+    path = tmp_path / "answers.jsonl"
+    path.write_bytes(content)
+    policy = ReplayPolicy(SimpleNamespace(replay_path=str(path), replay_check_hash=True))
+    req = SimpleNamespace(episode=("press_button", 0), round=1, prompt=SimpleNamespace(preset="default", asks="both"))
+    (got,) = policy.respond([req])
+    assert got.kind == "missing_answer"

@@ -71,7 +71,7 @@ class ReplayPolicy(Policy):
         for req in requests:
             scene, seed = req.episode
             p = req.prompt
-            if None not in self.presets and p.preset not in self.presets:
+            if self.presets and None not in self.presets and p.preset not in self.presets:  # an empty file: no answer
                 raise ReplayMismatchError(f"{self.path}: answers were made with preset(s) {sorted(self.presets)}, this run "
                                           f"uses {p.preset!r} (set policy.preset={sorted(self.presets)[0]})")
             got = self.entries.get((scene, seed, int(req.round), p.asks))
