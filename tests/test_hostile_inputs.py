@@ -226,3 +226,13 @@ def test_an_empty_answers_file_is_missing_answers_not_a_crash(tmp_path, content)
     req = SimpleNamespace(episode=("press_button", 0), round=1, prompt=SimpleNamespace(preset="default", asks="both"))
     (got,) = policy.respond([req])
     assert got.kind == "missing_answer"
+
+
+@pytest.mark.parametrize("field", ["success", "progress", "invalid_reward", "error_reward", "timeout_s", "workers"])
+@pytest.mark.parametrize("value", [10 ** 400, -10 ** 400, 10 ** 5000], ids=["1e400", "-1e400", "1e5000"])
+def test_sim_reward_settings_beyond_any_float_are_one_value_error(field, value):
+    """`math.isfinite(10**400)` raised OverflowError (and `repr` of a 5000-digit int a ValueError of its own)."""
+    from sim2d3d.rewards.sim_config import SimRewardConfig
+
+    with pytest.raises(ValueError, match=f"SimRewardConfig.{field} must be .*int of \\d+ bits"):
+        SimRewardConfig.from_kwargs(**{field: value})

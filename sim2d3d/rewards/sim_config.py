@@ -11,9 +11,10 @@ raised) gets `error_reward` (None: TRL's "not applicable", left out of its sum).
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass, fields
+
+from sim2d3d.results.fields import FLOAT_MAX, got
 
 BACKENDS = ("local", "ray")
 START_METHODS = ("spawn", "forkserver")
@@ -22,8 +23,8 @@ MAX_WORKERS = 1024
 
 
 def _finite(name: str, value, *, at_least: float | None = None) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"SimRewardConfig.{name} must be a finite number, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not abs(value) <= FLOAT_MAX:
+        raise ValueError(f"SimRewardConfig.{name} must be a finite number, got {got(value)}")  # 10**400: no float
     if at_least is not None and value < at_least:
         raise ValueError(f"SimRewardConfig.{name} must be >= {at_least}, got {value!r}")
 
@@ -31,7 +32,7 @@ def _finite(name: str, value, *, at_least: float | None = None) -> None:
 def _count(name: str, value, most: int | None = None) -> None:
     if isinstance(value, bool) or not isinstance(value, int) or value < 1 or (most is not None and value > most):
         bound = f" and <= {most}" if most is not None else ""
-        raise ValueError(f"SimRewardConfig.{name} must be an integer >= 1{bound}, got {value!r}")
+        raise ValueError(f"SimRewardConfig.{name} must be an integer >= 1{bound}, got {got(value)}")
 
 
 def _path(name: str, value) -> str | None:
