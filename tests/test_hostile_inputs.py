@@ -236,3 +236,16 @@ def test_sim_reward_settings_beyond_any_float_are_one_value_error(field, value):
 
     with pytest.raises(ValueError, match=f"SimRewardConfig.{field} must be .*int of \\d+ bits"):
         SimRewardConfig.from_kwargs(**{field: value})
+
+
+@pytest.mark.parametrize("tool, item", [("run", "seed=1000000000000000000000000000000"), ("run", "seed=9223372036854775808"),
+                                        ("sweep", "seeds=[1000000000000000000000000000000]"),
+                                        ("sweep", "seeds=9223372036854775807:9223372036854775809"),
+                                        ("export", "seeds=[9223372036854775808]")])
+def test_a_seed_no_record_holds_is_refused_before_the_episode(tool, item):
+    """A seed >= 2**63 ran its episode, then failed when its record was checked (nothing written)."""
+    from sim2d3d.config import ConfigError
+
+    parse, base = _tool_parsers()[tool]
+    with pytest.raises(ConfigError, match="2\\*\\*63"):
+        parse([b for b in base if not b.startswith("seed")] + [item])

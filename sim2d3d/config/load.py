@@ -19,6 +19,7 @@ import yaml
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from sim2d3d.config.selection import SEED_END
 from sim2d3d.config.keys import unknown_key
 from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
 from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MAX_IMAGE_PX, MIN_IMAGE_PX, ORACLE_ERRORS, POLICY_SECTIONS, TASK_SECTION,
@@ -267,7 +268,7 @@ def one_of(names: Sequence[str]):
 
 
 VALUE_RULES: tuple[tuple[str, Any, str], ...] = (
-    ("seed", int_at_least(0), "a non-negative integer"),
+    ("seed", int_at_least(0, SEED_END - 1), "a non-negative integer below 2**63"),
     ("rounds", lambda v: v == AUTO_ROUNDS or int_at_least(1, MAX_ROUNDS)(v),
      f"auto (the scene's min_rounds) or an integer in 1..{MAX_ROUNDS} (rounds of look, answer, act)"),
     ("policy.history", lambda v: isinstance(v, bool), "true or false"),

@@ -23,6 +23,10 @@ _INT = re.compile(r"\s*\d+\s*")
 _RANGE = re.compile(r"\s*(\d+):(\d+)(?::(\d+))?\s*")
 
 
+SEED_END = 2 ** 63
+"""Seeds are below it: an int64 column (episodes.parquet) holds them, and a record's check requires it."""
+
+
 def _plain(spec: Any) -> Any:
     return OmegaConf.to_container(spec) if OmegaConf.is_config(spec) else spec
 
@@ -68,6 +72,9 @@ def parse_seeds(spec: Any, key: str = "seeds") -> list[int]:
         seeds = [_seed(spec, spec, key)]
     if not seeds:
         raise ConfigError(f"{key}: expected {SEEDS_FORMS}, got an empty list")
+    if max(seeds) >= SEED_END:  # checked before any episode, not when its record is written
+        raise ConfigError(f"{key}: a seed must be below 2**63 (what a record and episodes.parquet hold), "
+                          f"got one of {max(seeds).bit_length()} bits")
     return sorted(set(seeds))
 
 
