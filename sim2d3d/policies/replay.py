@@ -18,6 +18,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
+from sim2d3d.config.paths import expand
 from sim2d3d.policies.base import Answer, ModelError, Policy, PolicyRequest, register
 from sim2d3d.results.fields import json_value, nullable, printable, record, text
 from sim2d3d.results.read import lines
@@ -44,7 +45,10 @@ class ReplayPolicy(Policy):
         path = str(cfg.replay_path or "")
         if not path:
             raise ValueError("policy=replay needs policy.replay_path=<answers .jsonl>")
-        self.path = Path(path).expanduser()
+        try:
+            self.path = expand(path)
+        except ValueError as e:  # a ~user of no known user
+            raise ValueError(f"policy.replay_path={path}: {e}") from None
         if not self.path.is_file():
             raise ValueError(f"policy.replay_path: no file {self.path}")
         self.check_hash = bool(cfg.replay_check_hash)
@@ -67,7 +71,7 @@ class ReplayPolicy(Policy):
         for req in requests:
             scene, seed = req.episode
             p = req.prompt
-            if None not in self.presets and p.preset not in self.presets:
+            if self.presets and None not in self.presets and p.preset not in self.presets:  # an empty file: no answer
                 raise ReplayMismatchError(f"{self.path}: answers were made with preset(s) {sorted(self.presets)}, this run "
                                           f"uses {p.preset!r} (set policy.preset={sorted(self.presets)[0]})")
             got = self.entries.get((scene, seed, int(req.round), p.asks))

@@ -10,12 +10,23 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config import ConfigError
-from sim2d3d.config.keys import nearest
+from sim2d3d.config.load import dotlist
+from sim2d3d.report.files import OutError, check_out
+from sim2d3d.config.keys import check_text, nearest
+
+
+def out_dir_check(value) -> None:
+    """`out=` names a folder to write to (not empty, not a file): known before training, not after."""
+    try:
+        check_out(value)
+    except OutError as e:
+        raise ConfigError(str(e)) from None
 
 
 def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
     """`schema` filled from `key=value` items (typed: a wrong type or an unknown key names the valid keys)."""
     valid = [f.name for f in fields(schema)]
+    check_text(argv)
     bad = [a for a in argv if "=" not in a]
     if bad:
         raise ConfigError(f"expected key=value items, got {bad}; keys: {', '.join(valid)}")
@@ -25,12 +36,18 @@ def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
         mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
         raise ConfigError(f"{unknown[0]!r}: not a key of this script{mean} (--help lists its keys)")
     try:
-        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), OmegaConf.from_dotlist(list(argv))))
+        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), dotlist(argv)))
     except OmegaConfBaseException as e:
         raise ConfigError(f"{e.full_key or 'value'}: {e.msg.splitlines()[0]}") from None
     missing = [k for k in required if not getattr(cfg, k)]
     if missing:
         raise ConfigError(f"missing {', '.join(k + '=' for k in missing)}")
+    for key, ok, expected in getattr(schema, "rules", ()):  # before minutes of loading a model
+        value = getattr(cfg, key)
+        if value is not None and not ok(value):
+            raise ConfigError(f"{key}: expected {expected}, got {value!r}")
+    if hasattr(cfg, "out"):
+        out_dir_check(cfg.out)
     return cfg
 
 
