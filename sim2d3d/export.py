@@ -37,7 +37,7 @@ from omegaconf import OmegaConf
 
 from sim2d3d.config import SCENE_PREFIX, ConfigError, RunConfig, config_help, load_config, schema_for
 from sim2d3d.config.load import resolve_rounds
-from sim2d3d.config.keys import check_text
+from sim2d3d.config.keys import check_repeated, check_text
 from sim2d3d.config.paths import in_file, out_dir, out_file
 from sim2d3d.config.selection import parse_scenes, parse_seeds
 from sim2d3d.policies.base import ModelError, Policy, PolicyRequest
@@ -216,6 +216,7 @@ def parse(argv: Sequence[str]):
     A ConfigError says in one line what is wrong."""
     argv = [a for a in argv if a not in ("-h", "--help")]
     check_text(argv)
+    check_repeated(argv, "export")
     _check_keys(argv)
     load = lambda items: load_config(items, schema=ExportConfig, tool="export", auto_rounds=False)  # noqa: E731
     cfg = load([a for a in argv if not a.lstrip("+").startswith(SCENE_PREFIX)])

@@ -9,7 +9,7 @@ from __future__ import annotations
 import sys
 
 from sim2d3d.config import ConfigError, check_files, config_help, load_config, to_dict
-from sim2d3d.config.keys import check_text
+from sim2d3d.config.keys import check_repeated, check_text
 from sim2d3d.config.paths import out_dir
 
 
@@ -17,6 +17,7 @@ def parse(argv: list[str]):
     """The RunConfig of a command line, checked (keys, values, the scene's fields), nothing run or written;
     a ConfigError says what is wrong in one line. `main` runs what it returns."""
     check_text(argv)
+    check_repeated(argv, "run")
     return load_config([a for a in argv if a not in ("-h", "--help")])
 
 

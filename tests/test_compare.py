@@ -172,7 +172,7 @@ def test_cli_bad_input_is_rc_2_with_one_line(tmp_path, capsys):
     assert "no such folder" in _one_line_error(capsys, [str(a), str(tmp_path / "nope")])
     assert "no episodes" in _one_line_error(capsys, [str(a), str(tmp_path / "empty")])
     assert "at least two" in _one_line_error(capsys, [str(a)])
-    assert "unknown key" in _one_line_error(capsys, [str(a), str(b), "bootstraps=3"])
+    assert "not a key of python -m sim2d3d.compare; did you mean bootstrap=" in _one_line_error(capsys, [str(a), str(b), "bootstraps=3"])
     assert "integer" in _one_line_error(capsys, [str(a), str(b), "bootstrap=many"])
     assert "[1, 100000]" in _one_line_error(capsys, [str(a), str(b), "bootstrap=0"])
     assert "retest" in _one_line_error(capsys, [str(a), str(b), "retest=maybe"])

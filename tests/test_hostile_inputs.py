@@ -134,6 +134,7 @@ def test_a_huge_null_or_unreadable_value_is_one_line_naming_the_key(tool, item, 
         item, key = "scenes=[a", "scenes=[a"
     if tool == "dataset" and item.startswith("rounds="):
         pytest.skip("a dataset asks one round")
+    base = [b for b in base if b.split("=", 1)[0] != item.split("=", 1)[0]]  # each key once
     try:
         got = parse(base + [item])
         cfg = getattr(got, "base_config", None) or getattr(got, "config", None) or got
@@ -250,3 +251,34 @@ def test_a_seed_no_record_holds_is_refused_before_the_episode(tool, item):
     parse, base = _tool_parsers()[tool]
     with pytest.raises(ConfigError, match="2\\*\\*63"):
         parse([b for b in base if not b.startswith("seed")] + [item])
+
+
+@pytest.mark.parametrize("tool, argv", [
+    ("run", ["seed=0", "seed=1"]), ("run", ["policy=oracle", "policy.name=expert"]),
+    ("sweep", ["seeds=0:2", "seeds=0:3"]), ("export", ["scenes=wipe_table", "scenes=open_drawer"]),
+    ("dataset", ["preset=default", "preset=maniplvm_r1"]), ("compare", ["A", "B", "bootstrap=5", "bootstrap=6"]),
+    ("report", ["A", "per_page=5", "per_page=6"]),
+])
+def test_a_key_given_twice_is_one_line(tmp_path, capsys, tool, argv):
+    """`seed=0 seed=1` ran seed 1 silently (the last one won); which was meant is not for the tool to guess."""
+    import importlib
+
+    module = {"run": "sim2d3d.run", "sweep": "sim2d3d.sweep.__main__", "export": "sim2d3d.export",
+              "dataset": "sim2d3d.dataset.__main__", "compare": "sim2d3d.compare.__main__",
+              "report": "sim2d3d.html_report.__main__"}[tool]
+    for d in ("A", "B"):
+        (tmp_path / d).mkdir()
+    argv = [str(tmp_path / a) if a in ("A", "B") else a for a in argv] + [f"out={tmp_path / 'out'}"]
+    rc = importlib.import_module(module).main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "given twice" in err[0], err
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_train_scripts_refuse_a_key_given_twice():
+    from sim2d3d.config import ConfigError
+    from sim2d3d.train.cli import parse
+    from sim2d3d.train.sft import SFTSettings
+
+    with pytest.raises(ConfigError, match="steps: given twice"):
+        parse(["model=m", "dataset=d", "steps=1", "steps=2"], SFTSettings)

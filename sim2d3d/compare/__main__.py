@@ -30,6 +30,7 @@ from __future__ import annotations
 import os
 import sys
 
+from sim2d3d.config.keys import nearest
 from sim2d3d.report.files import check_out, safe_text
 from sim2d3d.results.fields import printable
 
@@ -62,6 +63,7 @@ def parse_args(argv: list[str]) -> tuple[list[str], dict]:
     """Run folders (positional) and the options (key=value); `ArgError` names what is wrong."""
     dirs, opts = [], {"out": "outputs/compare", "n_boot": 2000, "bootstrap_seed": 0, "names": None,
                       "retest": "auto", "plots": True}
+    given = set()
     for a in argv:
         if "=" not in a or os.path.isdir(a):
             dirs.append(a)
@@ -70,8 +72,13 @@ def parse_args(argv: list[str]) -> tuple[list[str], dict]:
         if key in HINTS:
             raise ArgError(HINTS[key])
         if key not in KEYS:
-            raise ArgError(f"unknown key {printable(key)!r}; keys: {', '.join(KEYS)} (run folders are given "
-                           "without key=)")
+            guess = nearest(key, KEYS)
+            mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
+            raise ArgError(f"{printable(key)}: not a key of python -m sim2d3d.compare{mean} (keys: {', '.join(KEYS)}; "
+                           "run folders are given without key=)")
+        if key in given:
+            raise ArgError(f"{key}: given twice to python -m sim2d3d.compare; give each key once")
+        given.add(key)
         if key == "bootstrap":
             opts["n_boot"] = _int(key, value)
         elif key == "bootstrap_seed":

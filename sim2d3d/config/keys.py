@@ -51,3 +51,24 @@ def check_text(argv: Iterable[str]) -> None:
             byte = item[e.start].encode("utf-8", "surrogateescape")
             raise ConfigError(f"{where}: not UTF-8 text (byte {byte!r} at character {e.start} of the argument); "
                               "give names and paths in UTF-8") from None
+
+
+GROUP_FIELDS = {"policy": "policy.name", "robot": "robot.kind", "scene": "scene"}
+"""`group=NAME` is the same key as its dotted field (`policy=oracle` sets `policy.name`)."""
+
+
+def check_repeated(argv: Iterable[str], tool: str) -> None:
+    """A key given twice (`seed=0 seed=1`, `policy=oracle policy.name=hf`) is one ConfigError: which
+    value was meant is not for the tool to guess (Hydra refuses it too). `tool`: `run` (python -m
+    sim2d3d.run) or a script's path."""
+    seen: set[str] = set()
+    for item in argv:
+        if "=" not in item or item.startswith("-"):
+            continue
+        key = item.split("=", 1)[0].strip().lstrip("+")
+        key = GROUP_FIELDS.get(key, key)
+        if key in seen:  # the values are not echoed: one of them could be a secret
+            raise ConfigError(f"{key if key.isprintable() else repr(key)}: given twice to {tool if '/' in tool else 'python -m sim2d3d.' + tool}; "
+                              "give each key once")
+        seen.add(key)
+

@@ -33,10 +33,11 @@ import sys
 def parse(argv: list[str]):
     """The DatasetPlan of a command line, checked, nothing rendered or written; a ConfigError says in
     one line what is wrong (`main` builds what it returns)."""
-    from sim2d3d.config.keys import check_text
+    from sim2d3d.config.keys import check_repeated, check_text
     from sim2d3d.dataset.config import make_plan
 
     check_text(argv)
+    check_repeated(argv, "dataset")
     return make_plan([a for a in argv if a not in ("-h", "--help")])
 
 

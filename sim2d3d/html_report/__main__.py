@@ -32,12 +32,16 @@ def parse(argv: list[str]) -> tuple[str, str | None, int]:
     argv = [a for a in argv if a not in ("-h", "--help")]
     is_dir = [("=" not in a or os.path.isdir(a)) for a in argv]  # a folder may have "=" in its name
     dirs = [a for a, d in zip(argv, is_dir) if d]
-    opts = dict(a.split("=", 1) for a, d in zip(argv, is_dir) if not d)
+    pairs = [a.split("=", 1) for a, d in zip(argv, is_dir) if not d]
+    opts = dict(pairs)
     bad = sorted(set(opts) - set(KEYS))
     if bad:
         guess = nearest(bad[0], KEYS)
         mean = f"; did you mean {' or '.join(g + '=' for g in guess)}?" if guess else ""
         raise ReportError(f"{printable(bad[0])}: not a key of python -m sim2d3d.report{mean} (keys: {', '.join(KEYS)})")
+    if len(pairs) != len(opts):
+        twice = next(k for k, _ in pairs if [p[0] for p in pairs].count(k) > 1)
+        raise ReportError(f"{twice}: given twice to python -m sim2d3d.report; give each key once")
     if len(dirs) != 1:
         raise ReportError(f"give one sweep or compare folder, got {len(dirs)}")
     try:

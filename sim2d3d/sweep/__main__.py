@@ -39,10 +39,11 @@ def parse(argv: list[str]):
         if len(argv) != 2:
             raise ConfigError("usage: python -m sim2d3d.sweep summarize DIR")
         return "summarize", argv[1]
-    from sim2d3d.config.keys import check_text
+    from sim2d3d.config.keys import check_repeated, check_text
     from sim2d3d.sweep.config import make_plan
 
     check_text(argv)
+    check_repeated(argv, "sweep")
     return make_plan(argv)
 
 

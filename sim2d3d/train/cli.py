@@ -12,7 +12,7 @@ from omegaconf.errors import OmegaConfBaseException
 from sim2d3d.config import ConfigError
 from sim2d3d.config.load import dotlist
 from sim2d3d.report.files import OutError, check_out
-from sim2d3d.config.keys import check_text, nearest
+from sim2d3d.config.keys import check_repeated, check_text, nearest
 
 
 def out_dir_check(value) -> None:
@@ -27,6 +27,7 @@ def parse(argv: Sequence[str], schema: type, required: Sequence[str] = ()):
     """`schema` filled from `key=value` items (typed: a wrong type or an unknown key names the valid keys)."""
     valid = [f.name for f in fields(schema)]
     check_text(argv)
+    check_repeated(argv, "scripts/train_*.py")
     bad = [a for a in argv if "=" not in a]
     if bad:
         raise ConfigError(f"expected key=value items, got {bad}; keys: {', '.join(valid)}")
