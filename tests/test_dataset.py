@@ -106,7 +106,8 @@ def test_same_files_whatever_the_worker_count(hf_dir, tmp_path):
 def test_resume_after_interruption(hf_dir, tmp_path):
     out = tmp_path / "cut"
     cmd = [sys.executable, "-m", "sim2d3d.dataset", *COMMAND, f"out={out}", "workers=1"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,  # Ctrl-C as a terminal
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # sends it, background too
     t_end = time.monotonic() + 120
     while not list((out / ".staging" / "train").glob("*.json")) and time.monotonic() < t_end:
         time.sleep(0.01)
@@ -200,7 +201,9 @@ def test_split_seeds_never_meet_each_other_or_the_test_suite():
     (["out"], "'out' is not key=value"),
 ])
 def test_bad_keys_are_one_line_errors(args, message, capsys, tmp_path):
-    assert main(["scenes=wipe_table", "seeds=0", f"out={tmp_path}"] + args) == 2
+    given = {a.split("=", 1)[0] for a in args}
+    base = [a for a in ("scenes=wipe_table", "seeds=0") if a.split("=", 1)[0] not in given]  # each key once
+    assert main(base + [f"out={tmp_path}"] + args) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
     assert not (tmp_path / "dataset.json").exists()

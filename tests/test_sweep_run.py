@@ -245,13 +245,20 @@ def _wait_lines(path: Path, n: int, proc, limit=60.0):
     raise AssertionError(f"no {n} records in {limit} s")
 
 
+def _default_sigint() -> None:
+    """In the child: Ctrl-C as a terminal delivers it. A suite started in the background (`cmd &` in a
+    script) inherits SIGINT ignored, and Python then never raises KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_interrupt_and_sigkill_then_resume(tmp_path):
     out = tmp_path / "kill"
     cmd = [sys.executable, "-m", "sim2d3d.sweep", *BASE, "seeds=0:6", "workers=2", f"out={out}"]
     jsonl = out / "episodes.jsonl"
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     # Ctrl-C: clean stop, summaries and a resume hint
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True,
+                         preexec_fn=_default_sigint)
     try:
         _wait_lines(jsonl, 1, p)
         p.send_signal(signal.SIGINT)
