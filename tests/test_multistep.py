@@ -10,7 +10,8 @@ from sim2d3d.config import load_config
 from sim2d3d.parsing.coords import pixels_to_canonical
 from sim2d3d.pipeline import run_episode
 from sim2d3d.results import EpisodeResult
-from sim2d3d.tasks.base import Task
+from sim2d3d.tasks.base import TABLE_TOP_Z, Task
+from sim2d3d.tasks.library_objects import drawn_geom_ids
 from sim2d3d.tasks.registry import make_task, scene_names, task_class
 
 MULTI = ("put_both_in_bowl", "drawer_then_place")
@@ -57,7 +58,10 @@ def test_each_rounds_box_is_the_object_its_step_acts_on(seed):
         r = run_episode(load_config([f"scene={scene}", f"seed={seed}", "rounds=2"]), pictures=False).result
         assert r.success, (scene, seed, r.progress)
         ep = make_task(scene).build(seed)
-        centre = {g: ep.data.geom_xpos[ep.model.geom(g).id] for g in (first, second)}
+        if scene == "put_both_in_bowl":  # library blocks: a block's centre is its body's centre of mass
+            centre = {b: ep.data.xipos[ep.model.body(b).id] for b in (first, second)}
+        else:
+            centre = {g: ep.data.geom_xpos[ep.model.geom(g).id] for g in (first, second)}
         b1, b2 = (np.asarray(rnd.ground_truth.box) for rnd in r.rounds)
         assert _inside(b1, _canonical(ep, centre[first])) and not _inside(b1, _canonical(ep, centre[second]))
         assert _inside(b2, _canonical(ep, centre[second])) and not _inside(b2, _canonical(ep, centre[first]))
@@ -77,10 +81,10 @@ def test_put_both_plans_the_block_still_outside_from_where_it_lies():
     s = ep.state
     side = np.sign(s.block_xy["block_b"][1] - s.bowl_xy[1])
     _put(ep, "block_b", [*(s.bowl_xy + [0, side * 0.03]), 0.03])  # the model put the second-named block in first
-    assert task.affordance_for(ep) == (ep.model.geom("block_a").id,)
+    assert task.affordance_for(ep) == drawn_geom_ids(ep.model, "block_a")
     assert task.evaluate(ep).details["block_b"]["inside"]
     moved = s.block_xy["block_a"] + [0.03, -0.02 * side]
-    _put(ep, "block_a", [*moved, s.block_half["block_a"][2]])  # and nudged the other one
+    _put(ep, "block_a", [*moved, TABLE_TOP_Z])  # and nudged the other one (a library block's origin: its bottom)
     trace = task.expert(ep).trace_world
     np.testing.assert_allclose(trace[0, :2], moved, atol=1e-9)  # grasped where it lies now
     assert np.sign(trace[-1, 1] - s.bowl_xy[1]) == -side  # released on the bowl's free half

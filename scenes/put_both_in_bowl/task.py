@@ -1,12 +1,15 @@
-"""put_both_in_bowl: "Put the {color_a} and the {color_b} block in the bowl" (two steps).
+"""put_both_in_bowl: "Put the {color_a} and the {color_b} block in the {bowl}" (two steps).
 
-One wide bowl, two named blocks of palette colours on either side of it, a decoy block of another
-colour. One trace moves one block, so the task takes two rounds with the same instruction: the
+Library objects throughout (`sim2d3d.library`): one wide library bowl (its glaze drawn per seed), two
+named wooden toy blocks of palette colours on either side of it, a decoy block of another colour and
+library clutter. The instruction names the bowl as a person would (`describe`). One trace moves one block, so the task takes two rounds with the same instruction: the
 model has to see which block is still outside. The expert's next step is the first named block not
 in the bowl, grasped where it lies now and released over the free half of the bowl (the side of the
 bowl's centre line along world y away from a block already inside, else its own side), so the two
 blocks end side by side. The skill is pick_place, as in put_in_bowl.
-Success: both blocks' centres within the floor radius (xy), below the rim top, and released.
+Success: both blocks' centres within the bowl's inner radius (xy, `INSIDE_AT_M` above its inside floor,
+from the bowl's own profile), below its rim top, and released. The bowl stands free: the tests read
+where it is now.
 Measure: the mean of the two blocks' put_in_bowl measure.
 Subgoals: first_reached ... first_released, then second_reached ... second_released (reached,
 grasped, lifted, transported, placed, released for whichever named block is still outside; placed:
@@ -25,8 +28,10 @@ import numpy as np
 
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
-from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.objects import add_block, add_bowl, add_decoy_blocks, draw_block_half, touches_robot
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import (add_object, bowl_choice, bowl_shape, check_bowls, check_objects, describe,
+                                           drawn_geom_ids, scatter, scatter_clutter)
+from sim2d3d.tasks.objects import touches_robot
 from sim2d3d.tasks.scene_objects import drawn_geoms, placed_objects, scene_object
 from sim2d3d.tasks.steps import block_grasp, pick_place_expert
 from sim2d3d.tasks.subgoals import body_id, carry_subgoals
@@ -37,22 +42,23 @@ BLOCKS = ("block_a", "block_b")  # body (and geom) names, in the instruction's o
 
 @dataclass(frozen=True)
 class PutBothInBowlConfig(TaskConfig):
-    """Randomization ranges (uniform, [m] / [rad]) and success thresholds of put_both_in_bowl."""
+    """Object choices (library names; a bowl "name:colour" is re-glazed in a palette colour, and it
+    must be wide enough for two blocks), randomization ranges (uniform, [m] / [rad]) and success
+    thresholds of put_both_in_bowl."""
 
-    instruction: str = "Put the {color_a} and the {color_b} block in the bowl"
+    instruction: str = "Put the {color_a} and the {color_b} block in the {bowl}"
     colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink", "cyan")
-    bowl_rgba: tuple[tuple[float, float, float, float], ...] = (
-        (0.92, 0.92, 0.9, 1), (0.55, 0.42, 0.3, 1), (0.35, 0.38, 0.42, 1))  # white, wood, slate
-    block_half: tuple[float, float] = (0.02, 0.023)  # across the fingers
-    block_half_height: tuple[float, float] = (0.019, 0.023)
-    block_mass: float = 0.07
+    blocks: tuple[str, ...] = ("block_red", "block_natural")  # the named blocks: cubes (any yaw grasps them)
+    decoy_blocks: tuple[str, ...] = ("block_red", "block_natural", "block_blue", "block_arch", "block_triangle")
+    bowls: tuple[str, ...] = ("bowl_wood", "bowl_wood:blue", "bowl_wood:green", "bowl_wood:red")
+    distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "carrot", "sponge",
+                                           "mug_red", "mug_white", "cup_green")
     block_x: tuple[float, float] = (0.38, 0.5)
     block_abs_y: tuple[float, float] = (0.19, 0.26)  # block_a's side (sign of y) drawn, block_b opposite
     block_yaw: tuple[float, float] = (-0.6, 0.6)
     bowl_x: tuple[float, float] = (0.5, 0.58)
     bowl_y: tuple[float, float] = (-0.03, 0.03)
-    bowl_radius: tuple[float, float] = (0.086, 0.092)  # rim radius: wide enough for two blocks
-    bowl_height: float = 0.04
+    min_inner_radius_m: float = 0.06  # a bowl narrower inside than this does not hold two blocks side by side
     slot_fraction: float = 0.45  # release points: the bowl's centre +- this x its floor radius along world y
     n_decoy_blocks: int = 1
     release_above_rim_m: float = 0.02
@@ -60,6 +66,11 @@ class PutBothInBowlConfig(TaskConfig):
 
     def __post_init__(self):
         super().__post_init__()
+        check_objects(self, "blocks", "decoy_blocks", "distractor_objects")
+        check_bowls(self.bowls)
+        narrow = [e for e in self.bowls if bowl_shape(bowl_choice(e)[0]).inner_radius < self.min_inner_radius_m]
+        if narrow:
+            raise ValueError(f"bowls: {narrow} are narrower inside than min_inner_radius_m={self.min_inner_radius_m}")
         if not 0.0 <= self.slot_fraction < 1.0:
             raise ValueError(f"slot_fraction must be in [0, 1), got {self.slot_fraction}")
         if len(self.colors) < 2 + self.n_decoy_blocks:
@@ -68,14 +79,18 @@ class PutBothInBowlConfig(TaskConfig):
 
 @dataclass(frozen=True, kw_only=True)
 class PutBothInBowlState(TaskState):
-    """Per named block (`BLOCKS`) its half extents (x, y, z) [m] and start xy [m]; the bowl (xy, rim
-    and floor radii [m]) and the decoy blocks."""
+    """Per named block (`BLOCKS`) its library object, half extents (x, y, z) [m] and start xy [m] (its
+    body origin is its bottom); the bowl (library object, start xy, rim radius and height, inner radius
+    [m]) and the decoy blocks."""
 
+    block_object: Mapping[str, str]
     block_half: Mapping[str, np.ndarray]
     block_xy: Mapping[str, np.ndarray]
+    bowl_object: str
     bowl_xy: np.ndarray
     bowl_radius: float
-    bowl_floor_radius: float
+    bowl_rim_height: float
+    bowl_floor_radius: float  # the inner radius that counts as inside (BowlShape.inner_radius)
     decoys: tuple[Placed, ...]
 
 
@@ -88,39 +103,50 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
         colors = palette.pick(draw.rng, c.colors, k=2 + c.n_decoy_blocks)
         side = draw.sign()
         bowl_xy = np.array([draw.uniform(c.bowl_x), draw.uniform(c.bowl_y)])
-        bowl_r = draw.uniform(c.bowl_radius)
+        bowl_obj, bowl_colour = bowl_choice(draw.choice(c.bowls))
+        bowl = bowl_shape(bowl_obj)
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        r_floor = add_bowl(spec, "bowl", bowl_xy, draw.choice(c.bowl_rgba), bowl_r, c.bowl_height)
-        keep = [Keepout(*bowl_xy, bowl_r + 0.06)]
-        halves, starts = {}, {}
+        add_object(spec, "bowl", bowl_obj, bowl_xy, draw.uniform((-np.pi, np.pi)), bowl_colour)
+        keep = [Keepout(*bowl_xy, bowl.rim_radius + 0.04)]
+        objects, halves, starts = {}, {}, {}
         for name, color, sign in zip(BLOCKS, colors, (side, -side)):
-            halves[name] = draw_block_half(draw, c.block_half, c.block_half_height)
+            objects[name] = draw.choice(c.blocks)
             starts[name] = np.array([draw.uniform(c.block_x), sign * draw.uniform(c.block_abs_y)])
-            add_block(spec, name, starts[name], draw.uniform(c.block_yaw), halves[name], palette.rgba(color),
-                      c.block_mass)
+            built = add_object(spec, name, objects[name], starts[name], draw.uniform(c.block_yaw), color)
+            halves[name] = np.asarray(built.size) / 2
             keep += [Keepout(*starts[name], 0.09), *segment_keepouts(starts[name], bowl_xy, 0.07)]
-        decoys = add_decoy_blocks(spec, draw, colors[2:], keep, c.block_half, c.block_half_height, c.block_mass)
-        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=tuple(colors))
+        decoys = scatter(spec, draw.rng, [(draw.choice(c.decoy_blocks), col) for col in colors[2:]],
+                         [f"decoy_block{k}" for k in range(len(colors) - 2)], keep)
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        bowl_words = describe(bowl_obj, bowl_colour)
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction.format(color_a=colors[0], color_b=colors[1]),
-            affordance_geom_ids=(model.geom(BLOCKS[0]).id,), attributes={"color_a": colors[0], "color_b": colors[1]},
-            state=PutBothInBowlState(block_half=MappingProxyType(halves), block_xy=MappingProxyType(starts),
-                                     bowl_xy=bowl_xy, bowl_radius=bowl_r, bowl_floor_radius=r_floor,
-                                     decoys=decoys, distractors=distractors),
+            seed, model, data, robot,
+            instruction=c.instruction.format(color_a=colors[0], color_b=colors[1], bowl=bowl_words),
+            affordance_geom_ids=drawn_geom_ids(model, BLOCKS[0]),
+            attributes={"color_a": colors[0], "color_b": colors[1], "bowl": bowl_words},
+            state=PutBothInBowlState(block_object=MappingProxyType(objects), block_half=MappingProxyType(halves),
+                                     block_xy=MappingProxyType(starts), bowl_object=bowl_obj, bowl_xy=bowl_xy,
+                                     bowl_radius=bowl.rim_radius, bowl_rim_height=bowl.rim_height,
+                                     bowl_floor_radius=bowl.inner_radius, decoys=decoys, distractors=distractors),
         )
 
     # --- the step the current state asks for -------------------------------------------------------
 
+    def _bowl_now(self, episode: Episode) -> np.ndarray:
+        """The bowl's origin (the middle of its bottom) now [m]: it stands free and may be pushed."""
+        return episode.data.xpos[body_id(episode, "bowl")]
+
     def _to_bowl(self, episode: Episode, block: str) -> tuple[np.ndarray, float]:
-        """A block's position [m] and its xy distance to the bowl's centre [m] now."""
-        pos = episode.data.xpos[body_id(episode, block)]
-        return pos, float(np.hypot(*(pos[:2] - episode.state.bowl_xy)))
+        """A block's centre (its centre of mass) [m] and its xy distance to the bowl's axis [m] now."""
+        pos = episode.data.xipos[body_id(episode, block)]
+        return pos, float(np.hypot(*(pos[:2] - self._bowl_now(episode)[:2])))
 
     def _inside(self, episode: Episode, block: str) -> bool:
-        """The block's centre within the floor radius and below the rim top."""
+        """The block's centre within the bowl's inner radius and below its rim top."""
         pos, dist = self._to_bowl(episode, block)
-        return dist <= episode.state.bowl_floor_radius and pos[2] < TABLE_TOP_Z + self.config.bowl_height
+        s = episode.state
+        return dist <= s.bowl_floor_radius and pos[2] < self._bowl_now(episode)[2] + s.bowl_rim_height
 
     def _placed(self, episode: Episode) -> tuple[str, ...]:
         return tuple(b for b in BLOCKS if self._inside(episode, b))
@@ -137,16 +163,17 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
         """The free half of the bowl along world y: away from a block already inside, else the block's own side."""
         s = episode.state
         others = [b for b in self._placed(episode) if b != block]
-        dy = float(self._to_bowl(episode, (others or [block])[0])[0][1] - s.bowl_xy[1])
+        bowl_xy = self._bowl_now(episode)[:2]
+        dy = float(self._to_bowl(episode, (others or [block])[0])[0][1] - bowl_xy[1])
         side = (1.0 if dy >= 0 else -1.0) * (-1.0 if others else 1.0)
-        return s.bowl_xy + [0.0, side * self.config.slot_fraction * s.bowl_floor_radius]
+        return bowl_xy + [0.0, side * self.config.slot_fraction * s.bowl_floor_radius]
 
     def affordance_for(self, episode: Episode) -> tuple[int, ...]:
-        return (episode.model.geom(self._next_block(episode)).id,)
+        return drawn_geom_ids(episode.model, self._next_block(episode))
 
     def skill_params(self, episode: Episode) -> dict:
-        c = self.config  # the rim height is a constant of the scene, not per-episode state
-        return {"mode": "place", "place_height_m": c.bowl_height + c.release_above_rim_m, "grasp_height_frac": 0.4}
+        rim = episode.state.bowl_rim_height  # this episode's bowl
+        return {"mode": "place", "place_height_m": rim + self.config.release_above_rim_m, "grasp_height_frac": 0.4}
 
     def own_objects(self, episode: Episode) -> tuple:
         """Both named blocks, the bowl they go in, the decoy blocks."""
@@ -157,14 +184,14 @@ class PutBothInBowl(Task, name="put_both_in_bowl", skill="pick_place", config=Pu
 
     def expert(self, episode: Episode) -> Expert:
         block = self._next_block(episode)
-        geom = block_grasp(episode, block, episode.state.block_half[block])
+        geom = block_grasp(episode, block, episode.state.block_half[block], at_com=True)
         return pick_place_expert(episode, geom, self._release_xy(episode, block), self.skill_params(episode))
 
     subgoals = tuple(
         g for k, prefix in enumerate(("first_", "second_"), start=1)
         for g in carry_subgoals(
             lambda task, ep: task._left(ep),
-            rest_z=lambda task, ep, b: TABLE_TOP_Z + float(ep.state.block_half[b][2]),
+            rest_z=lambda task, ep, b: TABLE_TOP_Z,  # a block's origin is its bottom
             over_goal=lambda task, ep, b: task._to_bowl(ep, b)[1] <= ep.state.bowl_radius,
             placed=lambda task, ep, k=k: len(task._placed(ep)) >= k,
             placed_bodies=lambda task, ep: task._placed(ep), prefix=prefix))

@@ -20,22 +20,16 @@ import mujoco
 import numpy as np
 
 import sim2d3d.skills.pick_place as pick_place
-from sim2d3d.library import catalog
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import add_object, bowl_shape, describe, drawn_geom_ids, scatter
+from sim2d3d.tasks.library_objects import (add_object, bowl_choice, bowl_shape, check_bowls, check_objects, describe,
+                                           drawn_geom_ids, scatter, scatter_clutter)
 from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
 from sim2d3d.tasks.scene_objects import drawn_geoms, placed_objects, scene_object
 from sim2d3d.tasks.subgoals import pick_place_subgoals
 
 HERE = Path(__file__).resolve().parent
-
-
-def _bowl_choice(entry: str) -> tuple[str, str]:
-    """("bowl_blue", "") or ("bowl_white", "green") of "bowl_blue" / "bowl_white:green"."""
-    obj, _, colour = entry.partition(":")
-    return obj, colour
 
 
 @dataclass(frozen=True)
@@ -62,18 +56,8 @@ class PutInBowlConfig(TaskConfig):
 
     def __post_init__(self):
         super().__post_init__()
-        known = catalog.names()
-        for field in ("blocks", "decoy_blocks", "distractor_objects"):
-            bad = [o for o in getattr(self, field) if o not in known]
-            if bad or not getattr(self, field):
-                raise ValueError(f"{field} must name library objects ({', '.join(known)}), got {getattr(self, field)}")
-        for entry in self.bowls:
-            obj, colour = _bowl_choice(entry)
-            if obj not in known or (colour and colour not in palette.COLORS):
-                raise ValueError(f"bowls: {entry!r} is not a library bowl[:palette colour]")
-            bowl_shape(obj)  # a revolved container, or a ValueError saying so
-        if not self.bowls:
-            raise ValueError("bowls must name at least one library bowl")
+        check_objects(self, "blocks", "decoy_blocks", "distractor_objects")
+        check_bowls(self.bowls)
         if len(self.colors) < 1 + self.n_decoy_blocks:
             raise ValueError(f"colors needs 1 + n_decoy_blocks = {1 + self.n_decoy_blocks} names, got {self.colors}")
 
@@ -105,7 +89,7 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
         block_obj = draw.choice(c.blocks)
         block_xy = np.array([draw.uniform(c.block_x), side * draw.uniform(c.block_abs_y)])
         block_yaw = draw.uniform(c.block_yaw)
-        bowl_obj, bowl_colour = _bowl_choice(draw.choice(c.bowls))
+        bowl_obj, bowl_colour = bowl_choice(draw.choice(c.bowls))
         bowl = bowl_shape(bowl_obj)
         bowl_xy = np.array([draw.uniform(c.bowl_x), -side * draw.uniform(c.bowl_y)])
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
@@ -115,9 +99,7 @@ class PutInBowl(Task, name="put_in_bowl", skill="pick_place", config=PutInBowlCo
         keep += segment_keepouts(block_xy, bowl_xy, 0.07)
         decoys = scatter(spec, draw.rng, [(draw.choice(c.decoy_blocks), col) for col in colors[1:]],
                          [f"decoy_block{k}" for k in range(len(colors) - 1)], keep)
-        clutter = [c.distractor_objects[i] for i in draw.rng.permutation(len(c.distractor_objects))[:c.n_distractors]]
-        distractors = scatter(spec, draw.rng, [(o, "") for o in clutter],
-                              [f"distractor{k}" for k in range(len(clutter))], keep, ((0.3, 0.72), (-0.35, 0.35)))
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         return self.episode(
             seed, model, data, robot,

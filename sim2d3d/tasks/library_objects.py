@@ -63,6 +63,32 @@ def footprint_radius(obj: str) -> float:
     return 0.5 * float(np.hypot(x, y))
 
 
+def bowl_choice(entry: str) -> tuple[str, str]:
+    """("bowl_blue", "") or ("bowl_white", "green") of "bowl_blue" / "bowl_white:green"."""
+    obj, _, colour = entry.partition(":")
+    return obj, colour
+
+
+def check_objects(config, *fields: str) -> None:
+    """ValueError unless each named field of `config` is a non-empty tuple of library object names."""
+    known = catalog.names()
+    for field in fields:
+        bad = [o for o in getattr(config, field) if o not in known]
+        if bad or not getattr(config, field):
+            raise ValueError(f"{field} must name library objects ({', '.join(known)}), got {getattr(config, field)}")
+
+
+def check_bowls(entries: Sequence[str], field: str = "bowls") -> None:
+    """ValueError unless every entry is a library bowl, "name" or "name:palette colour" (at least one)."""
+    if not entries:
+        raise ValueError(f"{field} must name at least one library bowl")
+    for entry in entries:
+        obj, colour = bowl_choice(entry)
+        if obj not in catalog.names() or (colour and colour not in palette.COLORS):
+            raise ValueError(f"{field}: {entry!r} is not a library bowl[:palette colour]")
+        bowl_shape(obj)  # a revolved container, or a ValueError saying so
+
+
 def describe(obj: str, color: str = "") -> str:
     """What a person calls `obj`: its colour (`color`, or the library's first colour adjective), its
     material adjective and its first noun, e.g. "blue ceramic bowl", "red wooden block"."""
@@ -104,6 +130,14 @@ def scatter(spec, rng: np.random.Generator, items: Sequence[tuple[str, str]], na
         keep.append(Keepout(*xy, r))
         placed.append(Placed(name, obj, color or colour_of(obj), tuple(xy.round(4).tolist())))
     return tuple(placed)
+
+
+def scatter_clutter(spec, rng: np.random.Generator, objects: Sequence[str], n: int, keep: list[Keepout],
+                    area=((0.3, 0.72), (-0.35, 0.35))) -> tuple[Placed, ...]:
+    """`n` of the library `objects` (a seeded choice, no repeats, their own colours) scattered in `area`
+    as distractor0, distractor1, ... (see `scatter`)."""
+    chosen = [objects[i] for i in rng.permutation(len(objects))[:n]]
+    return scatter(spec, rng, [(o, "") for o in chosen], [f"distractor{k}" for k in range(len(chosen))], keep, area)
 
 
 def drawn_geom_ids(model: mujoco.MjModel, name: str) -> tuple[int, ...]:

@@ -21,11 +21,14 @@ def body_pose(episode: Episode, body: str) -> tuple[np.ndarray, np.ndarray]:
     return d.xpos[b].copy(), d.xmat[b].reshape(3, 3).copy()
 
 
-def block_grasp(episode: Episode, body: str, half) -> pick_place.GraspGeometry:
+def block_grasp(episode: Episode, body: str, half, *, at_com: bool = False) -> pick_place.GraspGeometry:
     """Top-down grasp of a box of half extents `half` (3,) [m] as it lies now: its centre (x, y),
     the yaw of the box axis nearest the horizontal plane, its height along world z and the support
-    under it (its lowest point) [m]. For an upright block this is the pose `build` drew."""
+    under it (its lowest point) [m]. For an upright block this is the pose `build` drew. `at_com`:
+    the box's centre is the body's centre of mass (a library block, whose origin is its bottom)."""
     pos, R = body_pose(episode, body)
+    if at_com:
+        pos = episode.data.xipos[episode.model.body(body).id].copy()
     up = int(np.argmax(np.abs(R[2])))  # the box axis nearest world z
     side = R[:, (up + 1) % 3]
     height = 2.0 * float(np.abs(R[2]) @ np.asarray(half, float))
