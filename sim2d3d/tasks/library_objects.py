@@ -57,6 +57,58 @@ def footprint(obj: str) -> tuple[float, float, float]:
     return tuple(float(s) for s in catalog.build(mujoco.MjSpec(), obj, pos=(0.0, 0.0, 0.0)).size)
 
 
+class FootBox(NamedTuple):
+    """A library object's drawn footprint in its own frame: the rectangle's centre (x, y) and half
+    extents (x, y) [m], and its height [m] (its bottom is at z = 0)."""
+
+    centre: np.ndarray
+    half: np.ndarray
+    height: float
+
+
+@functools.lru_cache(maxsize=None)
+def foot_box(obj: str) -> FootBox:
+    """Library object `obj`'s footprint rectangle, measured on its drawn meshes' vertices (a mug's
+    handle or a banana's curve puts the centre off the body origin)."""
+    spec = mujoco.MjSpec()
+    catalog.build(spec, obj, name="o", pos=(0.0, 0.0, 0.0))
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    pts = []
+    for g in drawn_geom_ids(m, "o"):
+        mesh = int(m.geom_dataid[g])
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH and mesh >= 0:  # its vertices (exact)
+            local = m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]]
+        else:  # a primitive: its bounding box
+            local = m.geom_aabb[g, :3] + corners * m.geom_aabb[g, 3:]
+        pts.append(d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T)
+    pts = np.vstack(pts)
+    lo, hi = pts.min(0), pts.max(0)
+    return FootBox((lo[:2] + hi[:2]) / 2, (hi[:2] - lo[:2]) / 2, float(hi[2]))
+
+
+def reach_radius(obj: str) -> float:
+    """The radius [m] about its body origin (a bowl's or mug's axis) of the disc its footprint covers:
+    a revolved container's rim, else the footprint rectangle's farthest corner."""
+    try:
+        return bowl_shape(obj).rim_radius
+    except ValueError:
+        b = foot_box(obj)
+        return float(np.hypot(*(np.abs(b.centre) + b.half)))
+
+
+def check_choices(entries: Sequence[str], field: str) -> None:
+    """ValueError unless every entry is "library name" or "library name:palette colour" (at least one)."""
+    if not entries:
+        raise ValueError(f"{field} must name at least one library object")
+    for entry in entries:
+        obj, colour = bowl_choice(entry)
+        if obj not in catalog.names() or (colour and colour not in palette.COLORS):
+            raise ValueError(f"{field}: {entry!r} is not a library object[:palette colour]")
+
+
 def footprint_radius(obj: str) -> float:
     """The radius [m] of the disc its footprint covers at any yaw."""
     x, y, _ = footprint(obj)
@@ -64,7 +116,8 @@ def footprint_radius(obj: str) -> float:
 
 
 def bowl_choice(entry: str) -> tuple[str, str]:
-    """("bowl_blue", "") or ("bowl_white", "green") of "bowl_blue" / "bowl_white:green"."""
+    """("bowl_blue", "") or ("bowl_white", "green") of "bowl_blue" / "bowl_white:green" (any library
+    object "name[:palette colour]")."""
     obj, _, colour = entry.partition(":")
     return obj, colour
 
