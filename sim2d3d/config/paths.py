@@ -33,13 +33,18 @@ def out_dir(value, key: str = "out") -> Path:
     path = _given(value, key)
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{key}={value}: is a file, not a folder")
+    _writable_folder(path, key, value)
+    return path
+
+
+def _writable_folder(folder: Path, key: str, value) -> None:
+    """Makes `folder` (parents too) and checks a file can be made in it; a ConfigError naming `key=value`."""
     try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=path):
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
             pass
     except OSError as e:
         raise ConfigError(f"{key}={value}: cannot write there ({e.strerror or e})") from None
-    return path
 
 
 def out_file(value, key: str) -> Path:
@@ -50,12 +55,7 @@ def out_file(value, key: str) -> Path:
     parent = path.parent
     if parent.exists() and not parent.is_dir():
         raise ConfigError(f"{key}={value}: {parent} is a file, not a folder")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=parent):
-            pass
-    except OSError as e:
-        raise ConfigError(f"{key}={value}: cannot write there ({e.strerror or e})") from None
+    _writable_folder(parent, key, value)
     return path
 
 

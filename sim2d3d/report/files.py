@@ -15,6 +15,7 @@ import shutil
 from pathlib import Path
 
 from sim2d3d.config.paths import expand
+from sim2d3d.results.jsonsafe import utf8_text
 
 REPLACEMENT = "\ufffd"
 
@@ -23,13 +24,8 @@ class OutError(ValueError):
     """An `out=` that cannot be a folder of outputs (empty, a file, not creatable): one line."""
 
 
-def safe_text(text: str) -> str:
-    """`text` as UTF-8 can hold it: surrogate pairs joined, lone surrogates as U+FFFD."""
-    try:
-        text.encode("utf-8")
-        return text
-    except UnicodeEncodeError:
-        return text.encode("utf-16", "surrogatepass").decode("utf-16", "replace")
+safe_text = utf8_text
+"""`text` as UTF-8 can hold it (results.jsonsafe.utf8_text, the one such function)."""
 
 
 def check_out(value, key: str = "out") -> Path:

@@ -14,17 +14,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from sim2d3d.results.jsonsafe import utf8_text
+
 REPLACEMENT = "\ufffd"
 """What a lone surrogate becomes."""
 
 
-def utf8_safe(text: str) -> str:
-    """`text` with its surrogate pairs joined and every lone surrogate replaced by U+FFFD."""
-    try:
-        text.encode("utf-8")
-        return text
-    except UnicodeEncodeError:
-        return text.encode("utf-16-le", "surrogatepass").decode("utf-16-le", "replace")
+utf8_safe = utf8_text
+"""`text` with its surrogate pairs joined and every lone surrogate as U+FFFD (results.jsonsafe.utf8_text)."""
 
 
 def as_text(value) -> str | None:
