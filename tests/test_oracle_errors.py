@@ -275,6 +275,6 @@ def test_episodes_record_the_error_and_answer_with_it():
     move = canonical_to_pixels(np.asarray(rec.prediction.trace), size) - canonical_to_pixels(
         np.asarray(rec.ground_truth.trace), size)
     assert np.allclose(np.linalg.norm(move, axis=1), 6.0, atol=1.0)  # the answer's integers round by < 1 px
-    peg = load_config(["scene=insert_round_peg", "seed=0", "policy.error=wrong_object"])  # no distractor there
+    peg = load_config(["scene=insert_round_peg", "seed=0", "scene.n_distractors=0", "policy.error=wrong_object"])  # no clutter
     rec = run_episode(peg, config_dict=to_dict(peg), pictures=False).result
     assert rec.failure == "model_error" and "no_distractor" in rec.failure_detail and not rec.success

@@ -1,0 +1,166 @@
+"""insert_round_peg dressed from the object library: a library shape-sorter board (its round, square and
+triangular holes), the round wooden peg, decoy pegs and clutter (no bare primitives); the library's words;
+the hole and its success test read from the board and checked by physics; expert and oracle on a few seeds."""
+
+from __future__ import annotations
+
+import runpy
+
+import mujoco
+import numpy as np
+import pytest
+
+from answers import FixedAnswer, default_answer
+from sim2d3d.config import load_config
+from sim2d3d.library import catalog
+from sim2d3d.paths import assets_dir
+from sim2d3d.pipeline import run_episode
+from sim2d3d.render.renderer import SceneRenderer
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.groundtruth import box_from_segmentation
+from sim2d3d.tasks.library_objects import drawn_geom_ids
+from sim2d3d.tasks.registry import make_task
+
+SEEDS = range(6)
+BOARD_DIR = assets_dir() / "objects" / "peg_board"
+
+
+@pytest.fixture(scope="module")
+def episodes():
+    task = make_task("insert_round_peg")
+    return task, [task.build(s) for s in SEEDS]
+
+
+@pytest.fixture(scope="module")
+def board_generator():
+    return runpy.run_path(str(BOARD_DIR / "generate.py"))
+
+
+def test_every_object_is_a_library_object(episodes):
+    _, eps = episodes
+    for ep in eps:
+        m, s = ep.model, ep.state
+        assert catalog.load(s.peg_object).category == "peg" and catalog.load(s.board_object).category == "board"
+        assert s.decoys and all(catalog.load(p.shape).category == "peg" for p in s.decoys)
+        assert all(p.shape in catalog.names() and catalog.load(p.shape).category != "peg" for p in s.distractors)
+        for name in ["peg", "board", *(p.name for p in (*s.decoys, *s.distractors))]:
+            bid = m.body(name).id
+            mine = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == bid]
+            assert mine and all(m.geom(g).name.startswith(f"{name}/") for g in mine)  # the library's geoms only
+            assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name) < 0  # no bare primitive named after it
+        n = len(catalog.load(s.peg_object).visual)
+        assert set(ep.affordance_geom_ids) == {m.geom(f"peg/visual{k}").id for k in range(n)}  # the drawn peg
+
+
+def test_the_instruction_names_the_peg_and_board_with_the_librarys_words(episodes):
+    _, eps = episodes
+    boards = set()
+    for ep in eps:
+        s, a = ep.state, ep.attributes
+        assert ep.instruction == f"Put the round {a['color']} peg into the round hole of the {a['board']}"
+        peg, board = catalog.load(s.peg_object), catalog.load(s.board_object)
+        assert "round" in peg.adjectives and "peg" in peg.nouns
+        words = a["board"].split()
+        assert words[-1] == board.nouns[0] and set(words[:-1]) <= set(board.adjectives) | set(palette.COLORS)
+        colours = [a["color"], *(p.color for p in s.decoys)]
+        assert len(set(colours)) == len(colours)  # the named peg's colour is its own among the pegs
+        boards.add(a["board"])
+    assert len(boards) >= 3  # natural and painted boards vary with the seed
+
+
+def test_the_board_file_is_its_generators_output_and_the_hole_is_read_from_it(board_generator, episodes):
+    from scenes.insert_round_peg.task import round_hole
+
+    g = board_generator
+    assert (BOARD_DIR / "object.yaml").read_text() == g["text"]()
+    hole = round_hole("peg_board")
+    np.testing.assert_allclose(hole.centre_xy, [0.0, -g["PITCH"]], atol=1e-9)
+    assert hole.radius == pytest.approx(g["ROUND_R"], abs=1e-5) and hole.board_height == pytest.approx(g["HEIGHT"])
+    peg_r = catalog.load("peg").collision[0].size[0]
+    assert g["SQUARE_HALF"] < peg_r < hole.radius - 0.005 and g["TRIANGLE_IN_R"] < peg_r  # fits the round hole only
+    _, eps = episodes
+    for ep in eps:
+        s, m = ep.state, ep.model
+        yaw = s.board_yaw
+        R = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        np.testing.assert_allclose(s.hole_xy, s.board_xy + R @ hole.centre_xy, atol=1e-12)
+        np.testing.assert_allclose(ep.data.xpos[m.body("board").id, :2], s.board_xy, atol=1e-12)
+        assert (s.peg_radius, s.peg_height) == pytest.approx((peg_r, 0.07))
+    assert {np.sign(np.cos(ep.state.board_yaw)) for ep in eps} == {-1.0, 1.0}  # turned end for end
+    with pytest.raises(ValueError, match="not a peg board"):
+        round_hole("block_red")
+
+
+def _drop(task, ep, local_xy, lift: float = 0.005):
+    """The peg set upright over the board point `local_xy` (board frame) `lift` above the board, let fall."""
+    s, m, d = ep.state, ep.model, ep.data
+    c, sn = np.cos(s.board_yaw), np.sin(s.board_yaw)
+    xy = s.board_xy + np.array([[c, -sn], [sn, c]]) @ np.asarray(local_xy)
+    adr = m.jnt_qposadr[m.body("peg").jntadr[0]]
+    d.qpos[adr:adr + 7] = [*xy, s.board_height + lift, 1, 0, 0, 0]
+    d.qvel[m.jnt_dofadr[m.body("peg").jntadr[0]]:][:6] = 0
+    for _ in range(int(0.6 / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    return task._in_hole(ep)
+
+
+def test_the_peg_falls_into_the_round_hole_only(board_generator):
+    """Physics, not the predicate's constants: dropped over the round hole the peg goes through to the
+    table (seated, success); over the square or triangular hole, or beside the round one by more than
+    the clearance, it stays on the board (not seated)."""
+    task = make_task("insert_round_peg")
+    ep = task.build(2)
+    g, s = board_generator, ep.state
+    depth, off = _drop(task, ep, [0.0, -g["PITCH"]])
+    assert depth == pytest.approx(s.board_height, abs=2e-3) and off < 0.008
+    assert task._seated(ep) and task.evaluate(ep).success
+    for local in ([0.0, 0.0], [0.0, g["PITCH"]], [0.0, -g["PITCH"] + 0.04]):
+        depth, _ = _drop(task, ep, local)
+        assert depth < 0.003 and not task._seated(ep) and not task.evaluate(ep).success, local
+
+
+def test_the_affordance_box_is_the_pegs_visible_mesh(episodes):
+    task, eps = episodes
+    for ep in eps[:2]:
+        ids = set(ep.affordance_geom_ids)
+        with SceneRenderer(ep.model, 320, 240) as r:
+            seg = r.render_all(ep.data, ep.camera, rgb=False).seg
+        mask = np.isin(seg, list(ids))
+        assert mask.sum() > 20 and not any(ep.model.geom_group[g] == catalog.COLLISION_GROUP for g in np.unique(seg[mask]))
+        rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
+        assert np.array_equal(box_from_segmentation(seg, ids), [cols[0], rows[0], cols[-1] + 1, rows[-1] + 1])
+        objs = {o.name: o for o in task.scene_objects(ep)}
+        assert (objs["peg"].category, objs["peg"].role) == ("peg", "task_object")
+        assert (objs["board"].category, objs["board"].role) == ("board", "reference")
+        for p in (*ep.state.decoys, *ep.state.distractors):
+            assert objs[p.name].category == catalog.load(p.shape).category
+        assert "object" not in {o.category for o in objs.values()}
+
+
+@pytest.mark.parametrize("policy", ["expert", "oracle"])
+def test_expert_and_oracle_insert_the_peg(policy):
+    for seed in (1, 4):
+        r = run_episode(load_config(["scene=insert_round_peg", f"seed={seed}", f"policy={policy}"]), pictures=False).result
+        assert r.success, (seed, r.failure, r.progress)
+
+
+def test_an_answer_that_leaves_the_peg_where_it_is_fails():
+    def stay(req):
+        gt = req.ground_truth
+        return default_answer(gt.box, [gt.trace[0]] * 3)
+
+    r = run_episode(load_config(["scene=insert_round_peg", "seed=1"]), policy=FixedAnswer(stay), pictures=False).result
+    assert not r.success and r.measure < 0.5
+
+
+def test_bad_object_choices_are_one_clear_error():
+    from scenes.insert_round_peg.task import InsertRoundPegConfig
+
+    for kw, msg in ((dict(boards=("bowl_blue",)), "not a peg board"),
+                    (dict(boards=("peg_board:teal",)), "library object"),
+                    (dict(boards=()), "at least one library object"),
+                    (dict(peg="block_red"), "library peg"),
+                    (dict(decoy_pegs=("peg", "rock")), "decoy_pegs must name library objects"),
+                    (dict(colors=("red", "blue", "green")), r"colors needs 2 \+ n_decoy_pegs = 4")):
+        with pytest.raises(ValueError, match=msg):
+            InsertRoundPegConfig(**kw)
