@@ -91,6 +91,35 @@ def test_the_board_file_is_its_generators_output_and_the_hole_is_read_from_it(bo
         round_hole("block_red")
 
 
+def _in_a_box(boxes, pts: np.ndarray) -> np.ndarray:
+    """Whether each board-frame point (N, 2) lies inside one of the collision boxes (their xy footprint)."""
+    inside = np.zeros(len(pts), bool)
+    for b in boxes:
+        yaw = np.radians(b.get("euler", [0, 0, 0])[2])
+        rel = (pts - b["pos"][:2]) @ np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        inside |= np.all(np.abs(rel) < np.asarray(b["size"][:2]), axis=1)
+    return inside
+
+
+def test_the_colliders_leave_open_exactly_the_drawn_holes(board_generator):
+    """Each hole's drawn outline (the notches of the extruded half boards, both sides), sampled densely:
+    1 mm inside it no collision box, 2.5 mm outside it (beyond the round hole's octagon corners) a box."""
+    d = board_generator["definition"]()
+    boxes = d["collision"]
+    assert all(b["type"] == "box" for b in boxes)
+    outline = np.asarray(d["visual"][0]["mesh"]["extrude"]["polygon_xy"], float)
+    for shape, yc in board_generator["HOLES"]:
+        idx = np.flatnonzero((outline[:, 0] < 0) & (np.abs(outline[:, 1] - yc) < 0.045))
+        notch = outline[idx[0] - 1:idx[-1] + 2]  # with its ends on x = 0
+        t = np.linspace(0, 1, 20)[:, None]
+        dense = np.vstack([a + t * (b - a) for a, b in zip(notch[:-1], notch[1:])])
+        dense = np.vstack([dense, dense * [-1, 1]])  # the other half, mirrored
+        centre = np.array([0.0, yc])  # the circle's, the square's and the triangle's (its centroid) centre
+        away = (dense - centre) / np.linalg.norm(dense - centre, axis=1, keepdims=True)
+        assert not _in_a_box(boxes, dense - 0.001 * away).any(), shape
+        assert _in_a_box(boxes, dense + 0.0025 * away).all(), shape
+
+
 def _drop(task, ep, local_xy, lift: float = 0.005):
     """The peg set upright over the board point `local_xy` (board frame) `lift` above the board, let fall."""
     s, m, d = ep.state, ep.model, ep.data
