@@ -1,16 +1,16 @@
 """press_button: "Press the {button} on the panel", e.g. "Press the red button on the panel".
 
-A control panel from the object library (`button_panel`, re-laid per seed by `panel.py`) stands fixed
-on the table: a brushed-metal or plastic housing carrying a row of 2-4 domed push buttons in chrome
-bezel rings, each with a legend plate in front, the caps in drawn palette colours. The caps slide
-along z on a preloaded spring with damping (the panel's joints, so they return up and stay calm under
-random contact). Colours are distinct, except that with `repeat_color_p` one colour appears twice;
-then a button of that colour is named by its place, "the left red button", left and right as seen
-facing the panel's front (its legend plates' side, which faces the front and near cameras). The
-Panda presses the named cap from above with its closed fingers. Clutter is library objects, kept off
-the panel and the arm's way to it. Success: the named button travelled past `threshold_m` and no
-decoy did at any time (maxima tracked each control step). Subgoals: reached (the named cap),
-touched, pressed (past `threshold_m`).
+A control panel from the object library (`button_panel`, re-laid per seed by
+`sim2d3d.tasks.button_panel`) stands fixed on the table: a brushed-metal or plastic housing carrying
+a row of 2-4 domed push buttons in chrome bezel rings, each with a legend plate in front, the caps in
+drawn palette colours. The caps slide along z on a preloaded spring with damping (the panel's
+joints, so they return up and stay calm under random contact). Colours are distinct, except that
+with `repeat_color_p` one colour appears twice; then a button of that colour is named by its place,
+"the left red button", left and right as seen facing the panel's front (its legend plates' side,
+which faces the front and near cameras). The Panda presses the named cap from above with its closed
+fingers. Clutter is library objects, kept off the panel and the arm's way to it. Success: the named
+button travelled past `threshold_m` and no decoy did at any time (maxima tracked each control step).
+Subgoals: reached (the named cap), touched, pressed (past `threshold_m`).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from scenes.press_button.panel import PanelLayout, panel_def
+from sim2d3d.tasks.button_panel import PanelLayout, panel_def
 from sim2d3d.library import catalog, schema
 from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette

@@ -1,7 +1,8 @@
 # button_panel: a brushed-metal control panel with three domed push buttons (red, green, blue), each in a
 # chrome bezel ring with a white legend plate in front of it (the panel's front: its -y side). The caps
 # slide on sprung joints (300 N/m, 18 mm travel); collision: the housing as a box, each cap the convex
-# hull of its domed mesh. scenes/press_button re-lays it for 2-4 buttons in drawn colours (panel.py).
+# hull of its domed mesh. scenes/press_button re-lays it for 2-4 buttons in drawn colours
+# (sim2d3d/tasks/button_panel.py).
 category: button panel
 nouns: [panel, button panel, control panel, switch box]
 adjectives: [grey, metal]

@@ -1,4 +1,4 @@
-"""The press_button panel: the library's `button_panel` re-laid for one episode's row of buttons.
+"""The library's `button_panel` re-laid for one episode's row of buttons (the press_button scene's panel).
 
 The library object is a three-button panel (its housing, a bezel ring and a legend plate per button,
 the domed caps on sprung slides). An episode wants 2-4 buttons in drawn colours, sizes and a housing
