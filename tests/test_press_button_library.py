@@ -158,6 +158,7 @@ def test_bad_choices_are_one_clear_error():
                     (dict(repeat_color_p=1.5), "repeat_color_p"),
                     (dict(panel_finishes=("wood",)), "panel_finishes"),
                     (dict(threshold_m=0.02), "threshold_m"),
+                    (dict(instruction="Press the {color} button"), "only the field"),
                     (dict(distractor_objects=("rock",)), "distractor_objects must name")):
         with pytest.raises(ValueError, match=msg):
             PressButtonConfig(**kw)

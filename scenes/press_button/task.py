@@ -70,6 +70,10 @@ class PressButtonConfig(TaskConfig):
     def __post_init__(self):
         super().__post_init__()
         check_objects(self, "distractor_objects")
+        try:
+            self.instruction.format(button="red button")
+        except (KeyError, IndexError, ValueError):
+            raise ValueError(f"instruction may use only the field {{button}}, got {self.instruction!r}") from None
         lo, hi = self.n_buttons
         if not 1 <= lo <= hi <= 6:
             raise ValueError(f"n_buttons must be [lo, hi] with 1 <= lo <= hi <= 6, got {list(self.n_buttons)}")
