@@ -1,7 +1,12 @@
-"""open_door: "Open the cabinet door".
+"""open_door: "Open the door of the {cabinet}", e.g. "Open the door of the white cupboard".
 
-A cabinet on the robot's -y side, its front turned towards the camera, with one overlay door hinged
-on its robot-side edge (opening towards the robot) and a vertical bar handle near the free edge.
+A kitchen cupboard on the robot's -y side, its front turned towards the camera, with one overlay door
+hinged on its robot-side edge (opening towards the robot) and a vertical bar handle near the free edge.
+The cupboard is the object library's `cabinet_door` at this seed's sizes (`tasks.cupboard`): its words,
+its painted or wood-grain materials in seeded finishes, a frame-and-panel door and a brushed-metal bar
+handle, with the colliders and door dynamics of `tasks.cabinet` the pull was proven on. The instruction
+names it by its carcass' finish and one of the library's nouns (cabinet, cupboard, kitchen cabinet);
+library clutter stands off the door's swing.
 Skill `pull`: enclosure grasp of the bar, then a pull along the arc the trace shows, the TCP yaw
 following the door. Success: hinge angle >= `success_angle_rad`.
 Subgoals: reached, handle_grasped, opened_half (half the success angle), opened.
@@ -17,24 +22,25 @@ import numpy as np
 
 from sim2d3d.skills.pull import PullParams, pull_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
-from sim2d3d.tasks.cabinet import CabinetSpec, HandleSpec, add_carcass, add_door
-from sim2d3d.tasks.distractors import Keepout, add_distractors
+from sim2d3d.tasks.cabinet import CabinetSpec, HandleSpec
+from sim2d3d.tasks.cupboard import (CARCASS_FINISHES, DOOR_FINISHES, HANDLE_FINISHES, CupboardLook, add_cupboard,
+                                    library_words)
+from sim2d3d.tasks.distractors import Keepout
+from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, scatter_clutter
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
-from sim2d3d.tasks.subgoals import handle_subgoals
+from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
 
 HERE = Path(__file__).resolve().parent
-
-CARCASS_RGBA = ((0.92, 0.9, 0.86, 1), (0.82, 0.84, 0.86, 1), (0.7, 0.6, 0.5, 1))
-FRONT_RGBA = ((0.55, 0.4, 0.28, 1), (0.3, 0.45, 0.6, 1), (0.45, 0.55, 0.4, 1),
-              (0.6, 0.25, 0.2, 1))
-HANDLE_RGBA = ((0.2, 0.2, 0.22, 1), (0.78, 0.78, 0.8, 1), (0.8, 0.65, 0.3, 1))
 
 
 @dataclass(frozen=True)
 class OpenDoorConfig(TaskConfig):
-    """Randomization ranges (uniform, [m] / [rad]) and success threshold of open_door."""
+    """Randomization ranges (uniform, [m] / [rad]), the clutter (library objects) and success threshold
+    of open_door."""
 
-    instruction: str = "Open the cabinet door"
+    instruction: str = "Open the door of the {cabinet}"
+    distractor_objects: tuple[str, ...] = ("apple", "lemon", "orange", "banana", "mug_red", "mug_white",
+                                           "cup_green", "sponge", "bowl_blue", "plate_green")
     front_x: tuple[float, float] = (0.46, 0.54)  # cabinet front-centre position on the table
     front_y: tuple[float, float] = (-0.25, -0.21)
     front_yaw: tuple[float, float] = (0.2, 0.4)  # front normal from +y towards +x (the camera)
@@ -53,53 +59,57 @@ class OpenDoorConfig(TaskConfig):
 
     def __post_init__(self):
         super().__post_init__()
+        if "{cabinet}" not in self.instruction:
+            raise ValueError(f"instruction must name the cupboard with {{cabinet}}, got {self.instruction!r}")
+        check_objects(self, "distractor_objects")
         if not (0 < self.success_angle_rad < self.max_angle_rad and 0 < self.pull_angle_rad <= self.max_angle_rad):
             raise ValueError("need 0 < success_angle_rad < max_angle_rad and 0 < pull_angle_rad <= max_angle_rad")
 
 
 @dataclass(frozen=True, kw_only=True)
 class OpenDoorState(TaskState):
-    """The cabinet and handle drawn, the hinge axis point [m] (world), the handle-bar axis point in
-    the door frame [m] and the hinge joint's name."""
+    """The cabinet and handle drawn (sizes, pose; the rgba fields hold the finishes' colours), its look
+    (finishes and noun), the hinge axis point [m] (world), the handle-bar axis point in the door frame
+    [m] and the hinge joint's name."""
 
     cabinet: CabinetSpec
+    look: CupboardLook
     handle: HandleSpec
     hinge_world: np.ndarray
     handle_in_door: np.ndarray
     joint: str
+    handle_collider_ids: tuple[int, ...]  # the bar and its posts (what the fingers touch; the drawn handle does not collide)
 
 
 class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, state=OpenDoorState):
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
-        cab = CabinetSpec(
-            pos_xy=(draw.uniform(c.front_x), draw.uniform(c.front_y)),
-            front_yaw_rad=draw.uniform(c.front_yaw),
-            width=draw.uniform(c.width),
-            depth=draw.uniform(c.depth),
-            height=draw.uniform(c.height),
-            plinth=draw.uniform(c.plinth),
-            carcass_rgba=draw.choice(CARCASS_RGBA),
-            front_rgba=draw.choice(FRONT_RGBA),
-        )
-        handle = HandleSpec(length=draw.uniform(c.handle_length), radius=draw.uniform(c.handle_radius),
-                            standoff=draw.uniform(c.handle_standoff), rgba=draw.choice(HANDLE_RGBA))
+        pos_xy, yaw = (draw.uniform(c.front_x), draw.uniform(c.front_y)), draw.uniform(c.front_yaw)
+        width, depth, height, plinth = (draw.uniform(r) for r in (c.width, c.depth, c.height, c.plinth))
+        carcass, door_finish = draw.choice(CARCASS_FINISHES), draw.choice(DOOR_FINISHES)
+        cab = CabinetSpec(pos_xy=pos_xy, front_yaw_rad=yaw, width=width, depth=depth, height=height, plinth=plinth,
+                          carcass_rgba=(*carcass.color, 1.0), front_rgba=(*door_finish.color, 1.0))
+        length, radius, standoff = (draw.uniform(r) for r in (c.handle_length, c.handle_radius, c.handle_standoff))
+        handle_finish = draw.choice(HANDLE_FINISHES)
+        handle = HandleSpec(length=length, radius=radius, standoff=standoff, rgba=(*handle_finish.color, 1.0))
+        inset = draw.uniform(c.handle_inset)
+        look = CupboardLook(carcass, door_finish, handle_finish, draw.choice(library_words()[0]))
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        body = add_carcass(spec, cab)
-        door = add_door(body, cab, handle, "door", c.max_angle_rad, handle_inset=draw.uniform(c.handle_inset))
-        hinge_w = cab.to_world(door["hinge_local"])
-        reach = float(np.hypot(*door["handle_in_door"][:2]))
+        cup = add_cupboard(spec, cab, handle, inset, c.max_angle_rad, look)
+        reach = float(np.hypot(*cup.handle_in_door[:2]))
         centre = cab.to_world([0, -cab.depth / 2, 0])[:2]
         keep = [Keepout(*centre, float(np.hypot(cab.width, cab.depth)) / 2 + 0.03),
-                Keepout(*hinge_w[:2], reach + 0.12)]
-        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors)
+                Keepout(*cup.hinge_world[:2], reach + 0.12)]  # the door's swing
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction,
-            affordance_geom_ids=tuple(model.geom(g).id for g in door["handle_geoms"]),
-            state=OpenDoorState(cabinet=cab, handle=handle, hinge_world=hinge_w,
-                                handle_in_door=np.asarray(door["handle_in_door"], float), joint=door["joint"],
+            seed, model, data, robot, instruction=c.instruction.format(cabinet=look.words),
+            affordance_geom_ids=tuple(model.geom(g).id for g in cup.handle_geoms),
+            attributes={"cabinet": look.words},
+            state=OpenDoorState(cabinet=cab, look=look, handle=handle, hinge_world=cup.hinge_world,
+                                handle_in_door=cup.handle_in_door, joint=cup.joint,
+                                handle_collider_ids=tuple(model.geom(g).id for g in cup.handle_colliders),
                                 distractors=distractors),
         )
 
@@ -122,11 +132,12 @@ class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, stat
         return path, normal
 
     def own_objects(self, episode: Episode) -> tuple:
-        """The door, its handle (the affordance), the cabinet."""
+        """The door (its handle included), its handle (the affordance), the cupboard's carcass: the
+        library's categories."""
         m = episode.model
-        return (scene_object("door", "door", "task_object", drawn_geoms(m, "door")),
+        return (scene_object("door", "door", "task_object", drawn_geom_ids(m, "cabinet/door")),
                 scene_object("door_handle", "handle", "task_object", episode.affordance_geom_ids),
-                scene_object("cabinet", "cabinet", "furniture", drawn_geoms(m, "cabinet")))
+                scene_object("cabinet", "cabinet", "furniture", drawn_geoms(m, "cabinet", subtree=False)))
 
     def expert(self, episode: Episode) -> Expert:
         p = PullParams.resolve(self.skill_params(episode))
@@ -138,7 +149,12 @@ class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, stat
         """The handle design's typical standoff (the range's middle, not this seed's value)."""
         return {"handle_standoff_m": float(np.mean(self.config.handle_standoff))}
 
-    subgoals = handle_subgoals(opened=lambda task, ep: task.angle(ep) / task.config.success_angle_rad)
+    subgoals = (
+        Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
+        Subgoal("handle_grasped", lambda t, ep: robot_touches_geoms(ep, ep.state.handle_collider_ids)),
+        Subgoal("opened_half", lambda t, ep: t.angle(ep) / t.config.success_angle_rad >= 0.5),
+        Subgoal("opened", lambda t, ep: t.angle(ep) / t.config.success_angle_rad >= 1.0),
+    )  # handle_subgoals' stages, the grasp read on the handle's colliders
 
     def angle(self, episode: Episode) -> float:
         m, d = episode.model, episode.data

@@ -7,6 +7,8 @@ nouns:
 adjectives:
 - white
 - wooden
+- grey
+- painted
 - blue door
 base: fixed
 mass: 6.0
