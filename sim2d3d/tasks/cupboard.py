@@ -219,12 +219,10 @@ def _carcass_visual(carcass, cab: CabinetSpec, mats: dict) -> list[dict]:
     return pieces
 
 
-def cupboard_data(cab: CabinetSpec, handle: HandleSpec, handle_inset: float, max_angle_rad: float,
-                  look: CupboardLook) -> dict:
-    """The seeded cupboard as object.yaml data (the library's words and materials, the proven colliders,
-    hinge and masses, generated meshes)."""
+def _object_data(proven: _Proven, cab: CabinetSpec, handle: HandleSpec, look: CupboardLook) -> dict:
+    """The seeded cupboard as object.yaml data: the library's words and materials, the proven colliders,
+    hinge and door mass, generated meshes."""
     lib = _library_data()
-    proven = _proven(cab, handle, handle_inset, max_angle_rad)
     mats = {k: finished(m, getattr(look, k)) for k, m in _materials().items()}
     joint = proven.door.joints[0]
     part = lib["parts"][0]
@@ -245,10 +243,9 @@ def add_cupboard(spec: mujoco.MjSpec, cab: CabinetSpec, handle: HandleSpec, hand
     """The seeded cupboard built into `spec` by `catalog.build` as `name` (its door `name/door` on the
     hinge `name/door/hinge`), with cabinet.py's dynamics: the door body's mass and inertia, every
     collider's friction and the hinge's limit softness set as `add_carcass` / `add_door` set them."""
-    data = cupboard_data(cab, handle, handle_inset, max_angle_rad, look)
-    d = schema.parse(data, catalog.objects_dir() / LIBRARY_OBJECT / "object.yaml")
-    built = catalog.build(spec, d, name=name, pos=(*cab.pos_xy, TABLE_TOP_Z), yaw=-cab.front_yaw_rad)
     proven = _proven(cab, handle, handle_inset, max_angle_rad)
+    d = schema.parse(_object_data(proven, cab, handle, look), catalog.objects_dir() / LIBRARY_OBJECT / "object.yaml")
+    built = catalog.build(spec, d, name=name, pos=(*cab.pos_xy, TABLE_TOP_Z), yaw=-cab.front_yaw_rad)
     door = built.parts[0]
     body = spec.body(door.body)
     body.explicitinertial = True
@@ -257,7 +254,7 @@ def add_cupboard(spec: mujoco.MjSpec, cab: CabinetSpec, handle: HandleSpec, hand
         for g, p in zip(mine, theirs, strict=True):
             spec.geom(g).friction = p.friction.copy()
     spec.joint(door.joint).solref_limit = proven.door.joints[0].solref_limit.copy()
-    handle = set(proven.info["handle_geoms"])
-    colliders = tuple(g for g, p in zip(door.collision_geoms, proven.door.geoms) if p.name in handle)
+    bar = set(proven.info["handle_geoms"])
+    colliders = tuple(g for g, p in zip(door.collision_geoms, proven.door.geoms) if p.name in bar)
     return Cupboard(built, door.joint, (door.visual_geoms[-1],), colliders, cab.to_world(proven.info["hinge_local"]),
                     np.asarray(proven.info["handle_in_door"], float))
