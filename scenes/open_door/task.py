@@ -42,7 +42,7 @@ class OpenDoorConfig(TaskConfig):
     distractor_objects: tuple[str, ...] = ("apple", "lemon", "orange", "banana", "mug_red", "mug_white",
                                            "cup_green", "sponge", "bowl_blue", "plate_green")
     front_x: tuple[float, float] = (0.44, 0.52)  # cabinet front-centre position on the table (camera=near
-    front_y: tuple[float, float] = (-0.22, -0.18)  # keeps the whole cupboard in frame: 2 cm nearer, 3 cm in)
+    front_y: tuple[float, float] = (-0.21, -0.17)  # keeps the whole cupboard in frame: 2 cm nearer, 4 cm in)
     front_yaw: tuple[float, float] = (0.2, 0.4)  # front normal from +y towards +x (the camera)
     width: tuple[float, float] = (0.26, 0.32)
     depth: tuple[float, float] = (0.2, 0.24)

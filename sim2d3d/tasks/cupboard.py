@@ -43,6 +43,9 @@ FRAME_WIDTH_M = 0.032
 """Width of the door's stiles and rails [m]."""
 EDGE_RADIUS_M = 0.002
 """Rounded edges of the panels [m]."""
+WORKTOP_M, WORKTOP_OVERHANG_M = 0.016, 0.01
+"""The worktop on the carcass (drawn only, above the door's swing): thickness and overhang beyond the
+door's front [m]."""
 SHELF_SETBACK_M = 0.02
 """The drawn shelf's front edge behind the carcass' front [m]."""
 POST_RADIUS_M = 0.0045
@@ -60,7 +63,7 @@ class Finish(NamedTuple):
     params: tuple = ()
 
 
-PAINT = (("joints", False), ("rings", 4.0), ("seam", 0.1))  # grain barely showing under the paint
+PAINT = (("joints", False), ("rings", 3.0), ("seam", 0.05))  # grain barely showing under the paint
 GRAIN = (("joints", False), ("rings", 6.0), ("seam", 0.3))  # oiled wood: one board per panel
 CARCASS_FINISHES = (Finish("white", (0.93, 0.91, 0.86), (0.88, 0.86, 0.81), PAINT),
                     Finish("grey", (0.7, 0.71, 0.72), (0.66, 0.67, 0.68), PAINT),
@@ -69,6 +72,7 @@ DOOR_FINISHES = (Finish("wooden", (0.62, 0.44, 0.28), (0.43, 0.28, 0.16), GRAIN)
                  Finish("blue", (0.36, 0.48, 0.6), (0.33, 0.44, 0.55), PAINT),
                  Finish("green", (0.45, 0.56, 0.42), (0.41, 0.51, 0.38), PAINT),
                  Finish("red", (0.62, 0.27, 0.22), (0.57, 0.24, 0.2), PAINT))
+WORKTOP_FINISH = Finish("oak", (0.7, 0.52, 0.34), (0.5, 0.34, 0.2), GRAIN)
 HANDLE_FINISHES = (Finish("black", (0.2, 0.2, 0.22)), Finish("steel", (0.76, 0.76, 0.79)),
                    Finish("brass", (0.8, 0.65, 0.34)))
 """The finishes a cupboard's carcass, door and bar handle are drawn from (as many as the flat colours
@@ -216,6 +220,9 @@ def _carcass_visual(carcass, cab: CabinetSpec, mats: dict) -> list[dict]:
     z = cab.plinth + (cab.height - cab.plinth) / 2
     pieces.append(_panel((cab.width - 2 * t_side, inner_d, 0.01), (0.0, -SHELF_SETBACK_M - inner_d / 2, z),
                          mats["carcass"]))
+    o, t = FRONT_T + WORKTOP_OVERHANG_M, WORKTOP_M  # flush at the sides and back, over the door in front
+    pieces.append(_panel((cab.width, cab.depth + o, t), (0.0, (o - cab.depth) / 2, cab.height + t / 2),
+                         mats["worktop"]))
     return pieces
 
 
@@ -224,6 +231,7 @@ def _object_data(proven: _Proven, cab: CabinetSpec, handle: HandleSpec, look: Cu
     hinge and door mass, generated meshes."""
     lib = _library_data()
     mats = {k: finished(m, getattr(look, k)) for k, m in _materials().items()}
+    mats["worktop"] = finished(_materials()["carcass"], WORKTOP_FINISH)
     joint = proven.door.joints[0]
     part = lib["parts"][0]
     door = {"name": part["name"], "category": part["category"], "pos": [float(v) for v in proven.door.pos],
