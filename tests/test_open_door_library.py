@@ -129,7 +129,8 @@ def test_the_drawn_door_stands_no_further_out_than_its_front_and_the_drawn_bar_i
                 hx, hy, hz = s.handle_in_door
                 assert local[:, 1].max() == pytest.approx(hy + s.handle.radius, abs=2e-4)
                 assert local[:, 2].max() - local[:, 2].min() == pytest.approx(s.handle.length, abs=1e-3)
-                assert local[:, 2].mean() == pytest.approx(hz, abs=2e-3) and np.ptp(local[:, 0]) <= 2 * s.handle.radius + 1e-6
+                assert local[:, 2].mean() == pytest.approx(hz, abs=2e-3)
+                assert np.ptp(local[:, 0]) <= 2 * s.handle.radius + 1e-6
             else:
                 assert local[:, 1].max() <= FRONT_T + 1e-9
 

@@ -78,7 +78,7 @@ class OpenDoorState(TaskState):
     hinge_world: np.ndarray
     handle_in_door: np.ndarray
     joint: str
-    handle_collider_ids: tuple[int, ...]  # the bar and its posts (what the fingers touch; the drawn handle does not collide)
+    handle_collider_ids: tuple[int, ...]  # the bar and its posts: what the fingers touch (the drawn bar never collides)
 
 
 class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, state=OpenDoorState):
@@ -164,7 +164,8 @@ class OpenDoor(Task, name="open_door", skill="pull", config=OpenDoorConfig, stat
         a = self.angle(episode)
         thr = self.config.success_angle_rad
         return Outcome(a >= thr, float(np.clip(a / thr, 0.0, 1.0)),
-                       {"hinge_angle_deg": round(float(np.degrees(a)), 2), "threshold_deg": round(float(np.degrees(thr)), 2)})
+                       {"hinge_angle_deg": round(float(np.degrees(a)), 2),
+                        "threshold_deg": round(float(np.degrees(thr)), 2)})
 
 
 TASK = OpenDoor
