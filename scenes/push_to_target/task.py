@@ -1,9 +1,12 @@
-"""push_to_target: "Push the {color} block to the {target_color} mark".
+"""push_to_target: "Push the {color} block onto the {target}", e.g. "Push the red block onto the blue mat".
 
-A block rests on the table among thin coloured marks (the named one and decoys of other colours);
-the Panda pushes it with its closed fingers. Success: the block's centre ends within
-`success_radius_m` of the named mark's centre.
-Subgoals: reached, contacted, moved (2 cm), halfway (to the success radius), at_target.
+Library objects throughout (`sim2d3d.library`): a wooden toy block tinted in a palette colour, the
+named target (a woven table mat or a felt coaster, which one and its colour drawn per seed) lying flat
+on the table, decoy mats and coasters in other colours off the push path, and clutter (fruit, a mug, a
+cup...) kept off it too. The Panda pushes the block with its closed fingers. Success: the block's
+centre (its centre of mass) ends within `success_radius_m` of the named target's centre, i.e. on it.
+The targets are welded where they are put (they do not slide under a pushed block), so the centre is
+the drawn one. Subgoals: reached, contacted, moved (2 cm), halfway (to the success radius), at_target.
 """
 
 from __future__ import annotations
@@ -15,11 +18,14 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from sim2d3d.library import catalog
 from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_xy
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
-from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.scene_objects import drawn_geoms, named_geoms, placed_objects, scene_object
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import (add_object, check_objects, describe, drawn_geom_ids, footprint, footprint_radius,
+                                           scatter, scatter_clutter)
+from sim2d3d.tasks.scene_objects import drawn_geoms, placed_objects, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, body_geoms, robot_touches_geoms, tcp_near_body
 
 HERE = Path(__file__).resolve().parent
@@ -28,40 +34,49 @@ MOVED_M = 0.02  # subgoal `moved`: the block's centre this far from its start [m
 
 @dataclass(frozen=True)
 class PushToTargetConfig(TaskConfig):
-    """Randomization ranges (uniform, [m] / [rad]) and success threshold of push_to_target."""
+    """Object choices (library names), randomization ranges (uniform, [m] / [rad]) and the success
+    threshold of push_to_target."""
 
-    instruction: str = "Push the {color} block to the {target_color} mark"
+    instruction: str = "Push the {color} block onto the {target}"
     colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink", "cyan")
-    block_size_xy: tuple[float, float] = (0.04, 0.05)  # side of the (nearly square) footprint
-    block_height: tuple[float, float] = (0.035, 0.05)
-    block_mass: float = 0.15
-    block_friction: float = 0.5
+    blocks: tuple[str, ...] = ("block_red", "block_natural")  # the pushed block: a cube, tinted
+    targets: tuple[str, ...] = ("mat_woven", "coaster_felt")  # the named target and the decoys, tinted
+    distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "mug_red",
+                                           "mug_white", "cup_green")
     block_x: tuple[float, float] = (0.42, 0.58)
     block_y: tuple[float, float] = (-0.15, 0.15)
     block_yaw_off: tuple[float, float] = (-0.3, 0.3)  # block yaw relative to the push direction
-    push_distance: tuple[float, float] = (0.12, 0.2)  # block centre -> target mark centre
+    push_distance: tuple[float, float] = (0.12, 0.2)  # block centre -> target centre
     target_x: tuple[float, float] = (0.36, 0.66)
     target_abs_y: float = 0.24
     start_x: tuple[float, float] = (0.3, 0.7)  # where the TCP must be able to start behind the block
-    mark_radius: tuple[float, float] = (0.028, 0.034)
-    mark_thickness: float = 0.001
-    n_decoys: tuple[int, int] = (1, 2)  # decoy marks of other colours (inclusive range)
-    decoy_x: tuple[float, float] = (0.33, 0.68)
-    decoy_abs_y: float = 0.27
+    n_decoys: tuple[int, int] = (1, 2)  # decoy mats/coasters of other colours (inclusive range)
+    decoy_area: tuple[tuple[float, float], tuple[float, float]] = ((0.3, 0.7), (-0.32, 0.32))
+    lane_clear_m: float = 0.035  # a decoy's footprint this far from the push line (the block's half diagonal)
+    clutter_lane_m: float = 0.1  # clutter this far from the push line (the hand's half width over it)
     success_radius_m: float = 0.03
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_objects(self, "blocks", "targets", "distractor_objects")
+        if len(self.colors) < 2 + self.n_decoys[1]:
+            raise ValueError(f"colors needs 2 + n_decoys[1] = {2 + self.n_decoys[1]} names, got {self.colors}")
+        if not 0 <= self.n_decoys[0] <= self.n_decoys[1]:
+            raise ValueError(f"n_decoys must be (low, high) with 0 <= low <= high, got {self.n_decoys}")
 
 
 @dataclass(frozen=True, kw_only=True)
 class PushToTargetState(TaskState):
-    """The block (size x, y, height [m], start xy, yaw, body id), the push direction [rad], the named
-    mark's centre and the marks' radius [m], and the decoy marks."""
+    """The block (library object, size x, y, height [m], start xy, yaw, body id), the push direction
+    [rad], the named target (library object, centre [m]) and the decoy targets."""
 
+    block_object: str
     block_size: np.ndarray
     block_xy0: np.ndarray
     block_yaw: float
     push_angle: float
+    target_object: str
     target_xy: np.ndarray
-    mark_radius: float
     decoys: tuple[Placed, ...]
     block_body: int
 
@@ -73,7 +88,7 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         self.push = PushParams()
 
     def _layout(self, rng: np.random.Generator, half_x: float):
-        """Block centre, push direction and target mark centre inside the reachable workspace."""
+        """Block centre, push direction and target centre inside the reachable workspace."""
         c = self.config
         for _ in range(1000):
             block = np.array([rng.uniform(*c.block_x), rng.uniform(*c.block_y)])
@@ -86,78 +101,53 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
                 return block, ang, target
         raise RuntimeError("no push layout found: check the PushToTargetConfig ranges")
 
-    def _decoys(self, rng, n: int, block, target, radius: float) -> list[np.ndarray]:
-        """Decoy mark centres away from the target, the block and the push lane."""
-        c = self.config
-        placed: list[np.ndarray] = []
-        for _ in range(400):
-            if len(placed) == n:
-                break
-            p = np.array([rng.uniform(*c.decoy_x), rng.uniform(-c.decoy_abs_y, c.decoy_abs_y)])
-            seg = target - block
-            t = np.clip(np.dot(p - block, seg) / np.dot(seg, seg), 0.0, 1.0)
-            lane = np.linalg.norm(p - (block + t * seg))
-            if (np.linalg.norm(p - target) > 0.1 and lane > radius + 0.06
-                    and all(np.linalg.norm(p - q) > 2 * radius + 0.03 for q in placed)):
-                placed.append(p)
-        return placed
-
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         n_dec = int(draw.rng.integers(c.n_decoys[0], c.n_decoys[1] + 1))
         color, target_color, *decoy_colors = palette.pick(draw.rng, c.colors, k=2 + n_dec)
-        size = np.array([draw.uniform(c.block_size_xy), draw.uniform(c.block_size_xy), draw.uniform(c.block_height)])
+        block_obj, target_obj = draw.choice(c.blocks), draw.choice(c.targets)
+        decoy_objs = [draw.choice(c.targets) for _ in range(n_dec)]
+        size = np.asarray(footprint(block_obj))
         block_xy, push_ang, target_xy = self._layout(draw.rng, size[0] / 2)
         yaw = push_ang + draw.uniform(c.block_yaw_off)  # block local x roughly along the push
-        radius = draw.uniform(c.mark_radius)
-        decoys = self._decoys(draw.rng, n_dec, block_xy, target_xy, radius)
+        d = np.array([np.cos(push_ang), np.sin(push_ang)])
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
-        body = spec.worldbody.add_body(name="block", pos=[*block_xy, TABLE_TOP_Z + size[2] / 2],
-                                       quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
-        body.add_freejoint(name="block_free")
-        body.add_geom(name="block", type=mujoco.mjtGeom.mjGEOM_BOX, size=(size / 2).tolist(),
-                      rgba=palette.rgba(color), mass=c.block_mass,
-                      friction=[c.block_friction, 0.005, 0.0001], group=0)
-        marks = [("target", target_xy, target_color)] + [
-            (f"decoy{k}", xy, col) for k, (xy, col) in enumerate(zip(decoys, decoy_colors))]
-        for name, xy, col in marks:
-            spec.worldbody.add_geom(
-                name=f"mark_{name}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[radius, c.mark_thickness / 2, 0],
-                pos=[*xy, TABLE_TOP_Z + c.mark_thickness / 2], rgba=palette.rgba(col), group=1,
-                contype=0, conaffinity=0)
-        d = np.array([np.cos(push_ang), np.sin(push_ang)])
-        keep = [Keepout(*block_xy, 0.08), Keepout(*target_xy, radius + 0.06)]
-        keep += [Keepout(*xy, radius + 0.03) for xy in decoys]
-        keep += segment_keepouts(block_xy - 0.06 * d, target_xy + 0.03 * d, 0.08)
-        used = (color, target_color, *decoy_colors[: len(decoys)])
-        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=used)
+        add_object(spec, "target", target_obj, target_xy, draw.uniform((-np.pi, np.pi)), target_color)
+        add_object(spec, "block", block_obj, block_xy, yaw, color)
+        r_block = float(np.hypot(size[0], size[1])) / 2
+        keep = [Keepout(*block_xy, r_block), Keepout(*target_xy, footprint_radius(target_obj))]
+        keep += segment_keepouts(block_xy - 0.06 * d, target_xy, c.lane_clear_m)
+        decoys = scatter(spec, draw.rng, list(zip(decoy_objs, decoy_colors)),
+                         [f"decoy{k}" for k in range(n_dec)], keep, c.decoy_area, margin=0.015)
+        keep += [Keepout(*block_xy, 0.08)] + segment_keepouts(block_xy - 0.06 * d, target_xy + 0.03 * d,
+                                                             c.clutter_lane_m)
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-
+        target = describe(target_obj, target_color)
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction.format(color=color, target_color=target_color),
-            affordance_geom_ids=(model.geom("block").id,),
-            attributes={"color": color, "target_color": target_color},
+            seed, model, data, robot, instruction=c.instruction.format(color=color, target=target),
+            affordance_geom_ids=drawn_geom_ids(model, "block"),
+            attributes={"color": color, "target": target},
             state=PushToTargetState(
-                block_size=size, block_xy0=block_xy, block_yaw=yaw, push_angle=push_ang, target_xy=target_xy,
-                mark_radius=radius, block_body=model.body("block").id, distractors=distractors,
-                decoys=tuple(Placed(f"mark_decoy{k}", "disc", col, tuple(xy.round(4).tolist()))
-                             for k, (xy, col) in enumerate(zip(decoys, decoy_colors)))),
+                block_object=block_obj, block_size=size, block_xy0=block_xy, block_yaw=yaw, push_angle=push_ang,
+                target_object=target_obj, target_xy=target_xy, decoys=decoys, block_body=model.body("block").id,
+                distractors=distractors),
         )
 
     def replan_state(self, episode: Episode) -> PushToTargetState:
-        """The block where it is now, pushed straight at the mark from there."""
+        """The block where it is now, pushed straight at the target from there."""
         s = episode.state
         xy = self._block_xy(episode)
         d = s.target_xy - xy
         return dataclasses.replace(s, block_xy0=xy, push_angle=float(np.arctan2(d[1], d[0])))
 
     def own_objects(self, episode: Episode) -> tuple:
-        """The block, the target mark it is pushed onto, the decoy marks."""
-        m = episode.model
+        """The block, the target it is pushed onto, the decoy targets."""
+        m, s = episode.model, episode.state
         return (scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
-                scene_object("mark_target", "mark", "reference", named_geoms(m, "mark_target")),
-                *placed_objects(m, episode.state.decoys))
+                scene_object("target", catalog.load(s.target_object).category, "reference", drawn_geoms(m, "target")),
+                *placed_objects(m, s.decoys))
 
     def expert(self, episode: Episode) -> Expert:
         s, p = episode.state, self.push
@@ -178,13 +168,14 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
     )
 
     def _to_target(self, episode: Episode) -> float:
-        """The block's distance to the mark beyond the success radius, over the start's (0: arrived)."""
+        """The block's distance to the target beyond the success radius, over the start's (0: arrived)."""
         s, r = episode.state, self.config.success_radius_m
         dist = float(np.linalg.norm(self._block_xy(episode) - s.target_xy))
         return (dist - r) / max(float(np.linalg.norm(s.block_xy0 - s.target_xy)) - r, 1e-6)
 
     def _block_xy(self, episode: Episode) -> np.ndarray:
-        return episode.data.xpos[episode.state.block_body, :2].copy()
+        """The block's centre (its centre of mass; the body origin is its bottom) in xy [m]."""
+        return episode.data.xipos[episode.state.block_body, :2].copy()
 
     def evaluate(self, episode: Episode) -> Outcome:
         s = episode.state
