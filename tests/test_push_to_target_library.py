@@ -72,7 +72,7 @@ def test_targets_are_flat_welded_and_the_decoys_and_clutter_keep_off_the_push_la
         m, s = ep.model, ep.state
         for name in ("target", *(p.name for p in s.decoys)):
             assert m.body(name).jntnum[0] == 0 and m.body(name).weldid[0] == 0  # welded to the world
-        assert catalog.build(mujoco.MjSpec(), s.target_object).top_z < 0.003  # a block slides onto it
+        assert _edge_slope_deg(s.target_object) < 20.0 and footprint(s.target_object)[2] < 0.006
         a, b = s.block_xy0, s.target_xy
         for p in (*s.decoys, *s.distractors):
             t = np.clip(np.dot(np.asarray(p.xy) - a, b - a) / np.dot(b - a, b - a), 0, 1)
@@ -80,6 +80,16 @@ def test_targets_are_flat_welded_and_the_decoys_and_clutter_keep_off_the_push_la
             r = 0.5 * np.hypot(*footprint(p.shape)[:2])
             need = c.lane_clear_m if p in s.decoys else c.clutter_lane_m
             assert lane > r + need, (p, lane)
+
+
+def _edge_slope_deg(obj: str) -> float:
+    """The rise of a target's bevelled edge [deg], across its side: a revolved frustum (profile: axis,
+    foot, top edge, axis) of n segments has its sides cos(pi / n) of the radius from the axis."""
+    (piece,) = catalog.load(obj).visual
+    (_, _), (r0, z0), (r1, z1), (_, _) = piece.args["profile_rz"]
+    n = piece.args["segments"]
+    assert z0 == 0.0 and catalog.load(obj).collision[0].type == "mesh"  # the foot on the table, collides as drawn
+    return float(np.degrees(np.arctan2(z1 - z0, (r0 - r1) * np.cos(np.pi / n))))
 
 
 def _put_block(ep, xy):

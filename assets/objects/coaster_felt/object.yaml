@@ -1,7 +1,7 @@
-# coaster_felt: a round felt coaster, 10 cm across, 2.5 mm thick, lying flat on the table.
-# It does not slide under what is pushed onto it (its weight and the felt's grip), so it is welded where
-# it is put (base: fixed). Its collider is a thin disc whose top is flush with the table top: a block
-# pushed onto it slides on as onto felt that gives under it, instead of catching a 2.5 mm step.
+# coaster_felt: a round felt coaster, 10 cm across, 5.5 mm thick, its edge bevelled (1.8 cm wide, 17
+# degrees) so a block pushed against it rides up onto it instead of catching an edge. It does not slide
+# under a pushed block (its weight and the felt's grip), so it is welded where it is put (base: fixed);
+# its collider is its own convex hull.
 category: coaster
 nouns:
 - coaster
@@ -20,12 +20,9 @@ visual:
     revolve:
       profile_rz:
       - [0.0, 0.0]
-      - [0.0488, 0.0]
-      - [0.0498, 0.0006]
-      - [0.05, 0.00125]
-      - [0.0498, 0.0019]
-      - [0.0488, 0.0025]
-      - [0.0, 0.0025]
+      - [0.05, 0.0]
+      - [0.032, 0.0055]
+      - [0.0, 0.0055]
       segments: 72
   material:
     rgba: [0.55, 0.55, 0.55, 1]
@@ -38,7 +35,6 @@ visual:
       weft: [0.5, 0.5, 0.5]
       threads: 96
 collision:
-- type: cylinder
-  size: [0.05, 0.0005]
-  pos: [0, 0, -0.0005]
+- type: mesh
+  of: 0
 grasp: null

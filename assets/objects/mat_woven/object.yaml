@@ -1,7 +1,8 @@
-# mat_woven: a square woven table mat, 11 x 11 cm, 2 mm thick, lying flat on the table.
-# It does not slide under what is pushed onto it (its weight and a grippy back), so it is welded where
-# it is put (base: fixed). Its collider is a thin box whose top is flush with the table top: a block
-# pushed onto it slides on as onto soft cloth that gives under it, instead of catching a 2 mm step.
+# mat_woven: a square woven table mat, 11 x 11 cm, 5.5 mm thick, its edges bevelled all round
+# (2 cm wide, 15 degrees) so a block pushed against it rides up onto it instead of catching an edge.
+# A 4-segment revolve (a square frustum, turned 45 degrees to put its sides along x and y): the weave
+# runs round it in concentric squares. It does not slide under a pushed block (its weight and a grippy
+# back), so it is welded where it is put (base: fixed); its collider is its own convex hull.
 category: mat
 nouns:
 - mat
@@ -14,27 +15,30 @@ adjectives:
 - square
 - flat
 base: fixed
-mass: 0.03
+mass: 0.05
 friction: [0.9, 0.005, 0.0001]
 visual:
 - mesh:
-    rounded_box:
-      size: [0.11, 0.11, 0.002]
-      radius: 0.0008
-      segments: 2
-  pos: [0, 0, 0.001]
+    revolve:
+      profile_rz:
+      - [0.0, 0.0]
+      - [0.07778, 0.0]
+      - [0.04950, 0.0055]
+      - [0.0, 0.0055]
+      segments: 4
+  euler: [0, 0, 45]
   material:
     rgba: [0.82, 0.72, 0.5, 1]
     specular: 0.05
     shininess: 0.1
     texture: fabric
     seed: 11
+    texrepeat: [4, 1]
     params:
       color: [0.82, 0.72, 0.5]
       weft: [0.66, 0.58, 0.4]
-      threads: 20
+      threads: 16
 collision:
-- type: box
-  size: [0.055, 0.055, 0.0005]
-  pos: [0, 0, -0.0005]
+- type: mesh
+  of: 0
 grasp: null
