@@ -37,7 +37,7 @@ def test_every_object_is_a_library_object(episodes):
     task, eps = episodes
     for ep in eps:
         m, s = ep.model, ep.state
-        assert catalog.load(s.block_object).category == "block" and s.block_object in task.config.blocks
+        assert catalog.load(s.block_object).category in ("block", "box") and s.block_object in task.config.objects
         assert s.target_object in task.config.targets and all(p.shape in task.config.targets for p in s.decoys)
         assert all(p.shape in task.config.distractor_objects for p in s.distractors)
         for name in _library_bodies(ep):
@@ -54,15 +54,17 @@ def test_the_instruction_names_them_with_the_librarys_words(episodes):
     _, eps = episodes
     nouns = set()
     for ep in eps:
-        s, colour, phrase = ep.state, ep.attributes["color"], ep.attributes["target"]
-        assert ep.instruction == f"Push the {colour} block onto the {phrase}"
+        s, colour, thing, phrase = ep.state, ep.attributes["color"], ep.attributes["object"], ep.attributes["target"]
+        assert ep.instruction == f"Push the {thing} onto the {phrase}"
+        pushed = catalog.load(s.block_object)
+        assert thing.split() == [colour, *(a for a in pushed.adjectives if a in ("wooden", "cardboard")), pushed.nouns[0]]
         d = catalog.load(s.target_object)
         target_colour, noun = phrase.split(" ", 1)
         assert noun == d.nouns[0] and target_colour in palette.COLORS
         colours = [colour, target_colour, *(p.color for p in s.decoys)]
         assert len(set(colours)) == len(colours)  # block, target and each decoy differ in colour
-        nouns.add(noun)
-    assert nouns == {"mat", "coaster"}  # the target's kind varies with the seed
+        nouns.update((noun, pushed.nouns[0]))
+    assert nouns == {"mat", "coaster", "block", "box"}  # what is pushed and onto what vary with the seed
 
 
 def test_targets_are_flat_welded_and_the_decoys_and_clutter_keep_off_the_push_lane(episodes):
@@ -78,7 +80,8 @@ def test_targets_are_flat_welded_and_the_decoys_and_clutter_keep_off_the_push_la
             t = np.clip(np.dot(np.asarray(p.xy) - a, b - a) / np.dot(b - a, b - a), 0, 1)
             lane = np.linalg.norm(np.asarray(p.xy) - (a + t * (b - a)))
             r = 0.5 * np.hypot(*footprint(p.shape)[:2])
-            need = c.lane_clear_m if p in s.decoys else c.clutter_lane_m
+            swept = 0.5 * np.hypot(*s.block_size[:2])  # the pushed object's half diagonal
+            need = swept + c.lane_margin_m if p in s.decoys else c.clutter_lane_m
             assert lane > r + need, (p, lane)
 
 
@@ -118,7 +121,7 @@ def test_scene_objects_match_segmentation_with_the_librarys_categories():
     try:
         seen = {o.name: o for o in prep.objects}
         s, seg = prep.episode.state, prep.frames.seg
-        assert seen["block"].category == "block" and seen["block"].role == "task_object"
+        assert seen["block"].category == catalog.load(s.block_object).category and seen["block"].role == "task_object"
         assert seen["target"].category == catalog.load(s.target_object).category in ("mat", "coaster")
         for p in (*s.decoys, *s.distractors):
             assert seen[p.name].category == catalog.load(p.shape).category
@@ -153,7 +156,7 @@ def test_bad_object_choices_are_one_clear_error():
     from scenes.push_to_target.task import PushToTargetConfig
 
     for kw, msg in ((dict(targets=("rug",)), "targets must name library objects"),
-                    (dict(blocks=()), "blocks must name library objects"),
+                    (dict(objects=()), "objects must name library objects"),
                     (dict(colors=("red", "blue", "green")), r"colors needs 2 \+ n_decoys\[1\] = 4"),
                     (dict(n_decoys=(2, 1)), "n_decoys must be")):
         with pytest.raises(ValueError, match=msg):

@@ -1,12 +1,14 @@
-"""push_to_target: "Push the {color} block onto the {target}", e.g. "Push the red block onto the blue mat".
+"""push_to_target: "Push the {object} onto the {target}", e.g. "Push the red wooden block onto the blue mat".
 
-Library objects throughout (`sim2d3d.library`): a wooden toy block tinted in a palette colour, the
+Library objects throughout (`sim2d3d.library`): the pushed object (a wooden toy block or a small
+printed cardboard box, tinted in a palette colour; its body is named "block" whichever it is), the
 named target (a woven table mat or a felt coaster, which one and its colour drawn per seed) lying flat
 on the table, decoy mats and coasters in other colours off the push path, and clutter (fruit, a mug, a
-cup...) kept off it too. The Panda pushes the block with its closed fingers. Success: the block's
-centre (its centre of mass) ends within `success_radius_m` of the named target's centre, i.e. on it.
-The targets are welded where they are put (they do not slide under a pushed block), so the centre is
-the drawn one. Subgoals: reached, contacted, moved (2 cm), halfway (to the success radius), at_target.
+cup...) kept off it too. The instruction names both with the library's words (colour, material,
+noun). The Panda pushes the object with its closed fingers; the targets' bevelled edges let it ride
+up onto them. Success: the object's centre (its centre of mass) ends within `success_radius_m` of the
+named target's centre, i.e. on it. The targets are welded where they are put (they do not slide under
+a pushed object), so their centre is the drawn one. Subgoals: reached, contacted, moved (2 cm), halfway (to the success radius), at_target.
 """
 
 from __future__ import annotations
@@ -37,28 +39,28 @@ class PushToTargetConfig(TaskConfig):
     """Object choices (library names), randomization ranges (uniform, [m] / [rad]) and the success
     threshold of push_to_target."""
 
-    instruction: str = "Push the {color} block onto the {target}"
+    instruction: str = "Push the {object} onto the {target}"
     colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink", "cyan")
-    blocks: tuple[str, ...] = ("block_red", "block_natural")  # the pushed block: a cube, tinted
+    objects: tuple[str, ...] = ("block_red", "block_natural", "box_tea")  # the pushed object, tinted
     targets: tuple[str, ...] = ("mat_woven", "coaster_felt")  # the named target and the decoys, tinted
     distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "mug_red",
                                            "mug_white", "cup_green")
     block_x: tuple[float, float] = (0.42, 0.58)
     block_y: tuple[float, float] = (-0.15, 0.15)
-    block_yaw_off: tuple[float, float] = (-0.3, 0.3)  # block yaw relative to the push direction
-    push_distance: tuple[float, float] = (0.12, 0.2)  # block centre -> target centre
+    block_yaw_off: tuple[float, float] = (-0.3, 0.3)  # the object's yaw relative to the push direction
+    push_distance: tuple[float, float] = (0.12, 0.2)  # the object's centre -> target centre
     target_x: tuple[float, float] = (0.36, 0.66)
     target_abs_y: float = 0.24
-    start_x: tuple[float, float] = (0.3, 0.7)  # where the TCP must be able to start behind the block
+    start_x: tuple[float, float] = (0.3, 0.7)  # where the TCP must be able to start behind the object
     n_decoys: tuple[int, int] = (1, 2)  # decoy mats/coasters of other colours (inclusive range)
     decoy_area: tuple[tuple[float, float], tuple[float, float]] = ((0.3, 0.7), (-0.32, 0.32))
-    lane_clear_m: float = 0.035  # a decoy's footprint this far from the push line (the block's half diagonal)
+    lane_margin_m: float = 0.01  # a decoy's footprint this far beyond the pushed object's swept half diagonal
     clutter_lane_m: float = 0.1  # clutter this far from the push line (the hand's half width over it)
     success_radius_m: float = 0.03
 
     def __post_init__(self):
         super().__post_init__()
-        check_objects(self, "blocks", "targets", "distractor_objects")
+        check_objects(self, "objects", "targets", "distractor_objects")
         if len(self.colors) < 2 + self.n_decoys[1]:
             raise ValueError(f"colors needs 2 + n_decoys[1] = {2 + self.n_decoys[1]} names, got {self.colors}")
         if not 0 <= self.n_decoys[0] <= self.n_decoys[1]:
@@ -67,8 +69,8 @@ class PushToTargetConfig(TaskConfig):
 
 @dataclass(frozen=True, kw_only=True)
 class PushToTargetState(TaskState):
-    """The block (library object, size x, y, height [m], start xy, yaw, body id), the push direction
-    [rad], the named target (library object, centre [m]) and the decoy targets."""
+    """The pushed object ("the block": library object, drawn size x, y, height [m], start xy, yaw, body
+    id), the push direction [rad], the named target (library object, centre [m]) and the decoys."""
 
     block_object: str
     block_size: np.ndarray
@@ -105,11 +107,11 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         c = self.config
         n_dec = int(draw.rng.integers(c.n_decoys[0], c.n_decoys[1] + 1))
         color, target_color, *decoy_colors = palette.pick(draw.rng, c.colors, k=2 + n_dec)
-        block_obj, target_obj = draw.choice(c.blocks), draw.choice(c.targets)
+        block_obj, target_obj = draw.choice(c.objects), draw.choice(c.targets)
         decoy_objs = [draw.choice(c.targets) for _ in range(n_dec)]
         size = np.asarray(footprint(block_obj))
         block_xy, push_ang, target_xy = self._layout(draw.rng, size[0] / 2)
-        yaw = push_ang + draw.uniform(c.block_yaw_off)  # block local x roughly along the push
+        yaw = push_ang + draw.uniform(c.block_yaw_off)  # its local x (size[0]) roughly along the push
         d = np.array([np.cos(push_ang), np.sin(push_ang)])
 
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
@@ -117,18 +119,18 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         add_object(spec, "block", block_obj, block_xy, yaw, color)
         r_block = float(np.hypot(size[0], size[1])) / 2
         keep = [Keepout(*block_xy, r_block), Keepout(*target_xy, footprint_radius(target_obj))]
-        keep += segment_keepouts(block_xy - 0.06 * d, target_xy, c.lane_clear_m)
+        keep += segment_keepouts(block_xy - 0.06 * d, target_xy, r_block + c.lane_margin_m)
         decoys = scatter(spec, draw.rng, list(zip(decoy_objs, decoy_colors)),
                          [f"decoy{k}" for k in range(n_dec)], keep, c.decoy_area, margin=0.015)
         keep += [Keepout(*block_xy, 0.08)] + segment_keepouts(block_xy - 0.06 * d, target_xy + 0.03 * d,
                                                              c.clutter_lane_m)
         distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        target = describe(target_obj, target_color)
+        thing, target = describe(block_obj, color), describe(target_obj, target_color)
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction.format(color=color, target=target),
+            seed, model, data, robot, instruction=c.instruction.format(object=thing, target=target),
             affordance_geom_ids=drawn_geom_ids(model, "block"),
-            attributes={"color": color, "target": target},
+            attributes={"color": color, "object": thing, "target": target},
             state=PushToTargetState(
                 block_object=block_obj, block_size=size, block_xy0=block_xy, block_yaw=yaw, push_angle=push_ang,
                 target_object=target_obj, target_xy=target_xy, decoys=decoys, block_body=model.body("block").id,
@@ -143,9 +145,9 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         return dataclasses.replace(s, block_xy0=xy, push_angle=float(np.arctan2(d[1], d[0])))
 
     def own_objects(self, episode: Episode) -> tuple:
-        """The block, the target it is pushed onto, the decoy targets."""
+        """The pushed object, the target it is pushed onto, the decoy targets."""
         m, s = episode.model, episode.state
-        return (scene_object("block", "block", "task_object", drawn_geoms(m, "block")),
+        return (scene_object("block", catalog.load(s.block_object).category, "task_object", drawn_geoms(m, "block")),
                 scene_object("target", catalog.load(s.target_object).category, "reference", drawn_geoms(m, "target")),
                 *placed_objects(m, s.decoys))
 
