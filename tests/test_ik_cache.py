@@ -24,7 +24,8 @@ def _episode(scene: str = "push_to_target", seed: int = 1):
     return make_task_for(load_config([f"scene={scene}", f"seed={seed}"])).build(seed)
 
 
-@pytest.mark.parametrize("first, then", [("push_to_target", "push_to_target"), ("wipe_table", "push_to_target")])
+# put_in_bowl and place_next_to: library scenes whose robots sit alike (the same bodies before it)
+@pytest.mark.parametrize("first, then", [("push_to_target", "push_to_target"), ("put_in_bowl", "place_next_to")])
 def test_kept_ik_gives_the_records_of_a_new_one(first, then):
     IKS.clear()
     fresh = _record(then, 3, noise=6.0)
@@ -40,7 +41,7 @@ def test_kept_ik_gives_the_records_of_a_new_one(first, then):
 def test_key_tells_robot_placements_apart():
     ep = _episode()
     key = robot_key(ep.model, ep.robot)
-    assert robot_key(_episode("wipe_table", 2).model, ep.robot) == key  # the same robot, base and qpos layout
+    assert robot_key(_episode("push_to_target", 2).model, ep.robot) == key  # the same robot, base and qpos layout
     assert robot_key(_episode("open_door", 2).model, ep.robot) != key  # its robot joints sit elsewhere in qpos
     m = ep.model
     root = m.body(ep.robot.root_body).id

@@ -19,7 +19,7 @@ from sim2d3d.tasks.groundtruth import box_from_segmentation
 from sim2d3d.tasks.library_objects import drawn_geom_ids, footprint
 from sim2d3d.tasks.registry import make_task
 
-SEEDS = range(8)
+SEEDS = range(10)
 
 
 @pytest.fixture(scope="module")

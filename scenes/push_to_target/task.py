@@ -52,7 +52,8 @@ class PushToTargetConfig(TaskConfig):
     target_x: tuple[float, float] = (0.36, 0.66)
     target_abs_y: float = 0.24
     start_x: tuple[float, float] = (0.3, 0.7)  # where the TCP must be able to start behind the object
-    n_decoys: tuple[int, int] = (1, 2)  # decoy mats/coasters of other colours (inclusive range)
+    n_decoys: tuple[int, int] = (2, 2)  # decoy mats/coasters of other colours (inclusive range; a fixed
+    # count keeps the robot's body ids, hence its kept IK (`execute.ik_cache`), the same from seed to seed)
     decoy_area: tuple[tuple[float, float], tuple[float, float]] = ((0.3, 0.7), (-0.32, 0.32))
     lane_margin_m: float = 0.01  # a decoy's footprint this far beyond the pushed object's swept half diagonal
     clutter_lane_m: float = 0.1  # clutter this far from the push line (the hand's half width over it)
