@@ -54,7 +54,8 @@ def test_the_instruction_names_them_with_the_librarys_words(episodes):
     _, eps = episodes
     nouns = set()
     for ep in eps:
-        s, colour, thing, phrase = ep.state, ep.attributes["color"], ep.attributes["object"], ep.attributes["target"]
+        s, colour = ep.state, ep.attributes["color"]
+        thing, phrase = ep.attributes["object"], ep.attributes["target"]
         assert ep.instruction == f"Push the {thing} onto the {phrase}"
         pushed = catalog.load(s.block_object)
         assert thing.split() == [colour, *(a for a in pushed.adjectives if a in ("wooden", "cardboard")), pushed.nouns[0]]
@@ -126,7 +127,8 @@ def test_scene_objects_match_segmentation_with_the_librarys_categories():
         for p in (*s.decoys, *s.distractors):
             assert seen[p.name].category == catalog.load(p.shape).category
         for o in seen.values():
-            ids = [g for g in np.unique(seg) if g >= 0 and prep.episode.model.geom(int(g)).name.startswith(o.name + "/")]
+            m = prep.episode.model
+            ids = [g for g in np.unique(seg) if g >= 0 and m.geom(int(g)).name.startswith(o.name + "/")]
             if o.name != "table":
                 assert np.array_equal(o.box_px, box_from_segmentation(seg, ids)), o.name
         ids = set(prep.episode.affordance_geom_ids)

@@ -8,7 +8,8 @@ cup...) kept off it too. The instruction names both with the library's words (co
 noun). The Panda pushes the object with its closed fingers; the targets' bevelled edges let it ride
 up onto them. Success: the object's centre (its centre of mass) ends within `success_radius_m` of the
 named target's centre, i.e. on it. The targets are welded where they are put (they do not slide under
-a pushed object), so their centre is the drawn one. Subgoals: reached, contacted, moved (2 cm), halfway (to the success radius), at_target.
+a pushed object), so their centre is the drawn one.
+Subgoals: reached, contacted, moved (2 cm), halfway (to the success radius), at_target.
 """
 
 from __future__ import annotations
@@ -25,13 +26,13 @@ from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Placed, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import (add_object, check_objects, describe, drawn_geom_ids, footprint, footprint_radius,
-                                           scatter, scatter_clutter)
+from sim2d3d.tasks.library_objects import (add_object, check_objects, describe, drawn_geom_ids, footprint,
+                                           footprint_radius, scatter, scatter_clutter)
 from sim2d3d.tasks.scene_objects import drawn_geoms, placed_objects, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, body_geoms, robot_touches_geoms, tcp_near_body
 
 HERE = Path(__file__).resolve().parent
-MOVED_M = 0.02  # subgoal `moved`: the block's centre this far from its start [m]
+MOVED_M = 0.02  # subgoal `moved`: the pushed object's centre this far from its start [m]
 
 
 @dataclass(frozen=True)
@@ -91,7 +92,7 @@ class PushToTarget(Task, name="push_to_target", skill="push", config=PushToTarge
         self.push = PushParams()
 
     def _layout(self, rng: np.random.Generator, half_x: float):
-        """Block centre, push direction and target centre inside the reachable workspace."""
+        """The object's centre, the push direction and the target's centre inside the reachable workspace."""
         c = self.config
         for _ in range(1000):
             block = np.array([rng.uniform(*c.block_x), rng.uniform(*c.block_y)])
