@@ -1,64 +1,88 @@
-# towel: a dish towel folded over: a thin box collider under a two-layer cloth mesh with a rounded fold
+# towel: a cotton dish towel folded in four (5 x 10.5 x 3.2 cm): an extruded side profile with two
+# rounded folds on one side and the hemmed edges of its four layers on the other, under a box collider
+# a parallel gripper holds by friction (wipe_table's towel: the wipe skill grasps it across its width)
 category: towel
 nouns:
-- towel
 - dish towel
+- towel
 - tea towel
+- kitchen towel
 - cloth
 adjectives:
 - red
-- checked
 - cotton
 - folded
 - soft
 base: free
 mass: 0.08
-friction: [1.2, 0.01, 0.0002]
+friction: [1.0, 0.01, 0.001]
+condim: 4
 visual:
 - mesh:
     extrude:
       polygon_xy:
-      - [-0.0945, 0.0]
-      - [0.098, 0.0]
-      - [0.1, 0.0015]
-      - [0.099, 0.0055]
-      - [0.074, 0.0058]
-      - [0.07, 0.0112]
-      - [0.0573, 0.0104]
-      - [0.0447, 0.0103]
-      - [0.032, 0.0111]
-      - [0.0194, 0.0118]
-      - [0.0067, 0.0115]
-      - [-0.0059, 0.0106]
-      - [-0.0186, 0.0102]
-      - [-0.0312, 0.0108]
-      - [-0.0439, 0.0117]
-      - [-0.0565, 0.0117]
-      - [-0.0692, 0.0108]
-      - [-0.0818, 0.0102]
-      - [-0.0945, 0.0106]
-      - [-0.0966, 0.0106]
-      - [-0.0984, 0.0094]
-      - [-0.0996, 0.0076]
-      - [-0.1, 0.0055]
-      - [-0.0996, 0.0034]
-      - [-0.0984, 0.0016]
-      - [-0.0966, 0.0004]
-      height: 0.13
-  pos: [0, 0.065, 0]
+      - [-0.022, 0.0]
+      - [0.017, 0.0]
+      - [0.021, 0.0011]
+      - [0.0239, 0.004]
+      - [0.025, 0.008]
+      - [0.0239, 0.012]
+      - [0.021, 0.0149]
+      - [0.017, 0.016]
+      - [0.0209, 0.0171]
+      - [0.0237, 0.02]
+      - [0.0248, 0.024]
+      - [0.0237, 0.028]
+      - [0.0209, 0.0309]
+      - [0.017, 0.032]
+      - [0.013, 0.0315]
+      - [0.0081, 0.0318]
+      - [0.0033, 0.032]
+      - [-0.0016, 0.032]
+      - [-0.0064, 0.0319]
+      - [-0.0113, 0.0316]
+      - [-0.0161, 0.0313]
+      - [-0.021, 0.0309]
+      - [-0.023, 0.0314]
+      - [-0.0247, 0.0295]
+      - [-0.025, 0.028]
+      - [-0.0247, 0.0265]
+      - [-0.023, 0.0246]
+      - [-0.0218, 0.0234]
+      - [-0.0235, 0.0215]
+      - [-0.0238, 0.02]
+      - [-0.0235, 0.0185]
+      - [-0.0218, 0.0166]
+      - [-0.0226, 0.0154]
+      - [-0.0243, 0.0135]
+      - [-0.0246, 0.012]
+      - [-0.0243, 0.0105]
+      - [-0.0226, 0.0086]
+      - [-0.0215, 0.0074]
+      - [-0.0232, 0.0055]
+      - [-0.0235, 0.004]
+      - [-0.0232, 0.0025]
+      - [-0.0215, 0.0006]
+      height: 0.105
+      bevel: 0.0004
+      bevel_segments: 1
+  pos: [0, 0.0525, 0]
   euler: [90, 0, 0]
   material:
     rgba: [0.75, 0.2, 0.18, 1]
     specular: 0.02
     shininess: 0.05
     texture: fabric
-    texrepeat: [3, 2]
+    texrepeat: [2, 2]
     params:
       color: [0.75, 0.2, 0.18]
-      weft: [0.9, 0.86, 0.78]
-      threads: 32
+      weft: [0.9, 0.26, 0.23]
+      threads: 40
 collision:
 - type: box
-  size: [0.1, 0.065, 0.0055]
-  pos: [0, 0, 0.0055]
-grasp: null
+  size: [0.025, 0.0525, 0.016]
+  pos: [0, 0, 0.016]
+grasp:
+  axis: [1, 0, 0]
+  width: 0.05
+  point: [0, 0, 0.016]
