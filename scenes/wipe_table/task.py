@@ -1,7 +1,7 @@
 """wipe_table: "Wipe the stain off the table with the {towel}", e.g. "... with the blue dish towel".
 
 Library objects throughout (`sim2d3d.library`): the towel is the library's folded cotton dish towel
-tinted in a palette colour per seed, the clutter is fruit, a mug, a cup, a bottle or a can standing
+tinted in a palette colour per seed, the clutter is fruit, a mug or a cup standing
 off the wiping area, and the stain is a coffee, tea or juice spill drawn in code (`tasks.spill`: a
 ragged, soft-edged blob with satellite drops). The Panda grasps the towel from the top across its
 width and drags it over the spill in contact with the table (`skills.wipe.stroke_plan`). Success:
@@ -23,7 +23,7 @@ from sim2d3d.skills.wipe import WipeGeometry, stroke_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, describe, drawn_geom_ids, scatter_clutter
+from sim2d3d.tasks.library_objects import check_objects, describe, drawn_geom_ids, footprint, scatter
 from sim2d3d.tasks.objects import body_xy_yaw
 from sim2d3d.tasks.scene_objects import drawn_geoms, prefixed_geoms, scene_object
 from sim2d3d.tasks.spill import SPILLS, SpillLook, SpillShape, add_spill
@@ -50,8 +50,11 @@ class WipeTableConfig(TaskConfig):
     stain_semi_x: tuple[float, float] = (0.045, 0.075)
     stain_semi_y: tuple[float, float] = (0.05, 0.085)
     spills: tuple[str, ...] = tuple(SPILLS)
+    # no bottle or can: the Panda's wrist, ~9 cm past the hand and ~20 cm up, sweeps over what stands in
+    # front of the towel's path (2 of 40 dev seeds knocked one over); taller clutter keeps more clear
     distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "mug_red",
-                                           "mug_white", "cup_green", "bottle_water", "can_soda")
+                                           "mug_white", "cup_green")
+    clutter_clear_above_m: float = 0.06  # clutter taller than this keeps half its extra height more clear
     success_fraction: float = 0.8
 
     def __post_init__(self):
@@ -102,7 +105,8 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
         add_spill(spec, stain, SpillLook(spill, stain.seed), TABLE_TOP_Z)
         keep = [Keepout(*towel_xy, 0.1), Keepout(*stain.center_xy, float(np.hypot(*stain.semi_axes)) + 0.06)]
         keep += segment_keepouts(towel_xy, stain.center_xy, 0.09)
-        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
+        distractors = scatter_by_height(spec, draw.rng, c.distractor_objects, c.n_distractors, keep,
+                                        c.clutter_clear_above_m)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
 
         wiper = model.geom("towel/collision0").id
@@ -184,6 +188,21 @@ def stroke_path(stain: SpillShape, towel_size, yaw: float, start_xy) -> np.ndarr
         a, b = (x0, x1) if k % 2 == 0 else (x1, x0)
         pts += [(a, y), (b, y)]
     return np.asarray(pts)
+
+
+def scatter_by_height(spec, rng: np.random.Generator, objects, n: int, keep: list[Keepout],
+                      clear_above_m: float) -> tuple:
+    """`n` of the library `objects` (a seeded choice, no repeats, their own colours) as distractor0,
+    distractor1, ... clear of `keep` (`library_objects.scatter`); one taller than `clear_above_m` [m]
+    keeps half its extra height more clear (a bottle or can beside the towel is in the arm's way and,
+    in front of it, hides it from the camera)."""
+    chosen = [objects[i] for i in rng.permutation(len(objects))[:n]]
+    placed = []
+    for k, obj in enumerate(chosen):
+        margin = 0.01 + 0.5 * max(0.0, footprint(obj)[2] - clear_above_m)
+        placed += scatter(spec, rng, [(obj, "")], [f"distractor{k}"], keep, ((0.3, 0.72), (-0.35, 0.35)),
+                          margin=margin)
+    return tuple(placed)
 
 
 TASK = WipeTable
