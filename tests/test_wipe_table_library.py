@@ -118,7 +118,8 @@ def test_affordance_box_is_the_visible_towel_mesh(episodes):
     for ep in eps[:3]:
         m = ep.model
         ids = set(ep.affordance_geom_ids)
-        assert ids == set(drawn_geom_ids(m, "towel")) == {m.geom("towel/visual0").id}
+        pieces = len(catalog.load("towel").visual)  # the cloth and its stripes
+        assert ids == set(drawn_geom_ids(m, "towel")) == {m.geom(f"towel/visual{k}").id for k in range(pieces)}
         with SceneRenderer(m, 320, 240) as r:
             seg = r.render_all(ep.data, ep.camera, rgb=False).seg
         mask = np.isin(seg, list(ids))

@@ -1,5 +1,6 @@
 # towel: a cotton dish towel folded in four (5 x 10.5 x 3.2 cm): an extruded side profile with two
-# rounded folds on one side and the hemmed edges of its four layers on the other, under a box collider
+# rounded folds on one side and the hemmed edges of its four layers on the other, two woven stripes near
+# its ends (pieces along its length; the first is the main cloth a tint recolours), under a box collider
 # a parallel gripper holds by friction (wipe_table's towel: the wipe skill grasps it across its width)
 category: towel
 nouns:
@@ -13,6 +14,7 @@ adjectives:
 - cotton
 - folded
 - soft
+- striped
 base: free
 mass: 0.08
 friction: [1.0, 0.01, 0.001]
@@ -20,7 +22,7 @@ condim: 4
 visual:
 - mesh:
     extrude:
-      polygon_xy:
+      polygon_xy: &profile
       - [-0.022, 0.0]
       - [0.017, 0.0]
       - [0.021, 0.0011]
@@ -63,7 +65,25 @@ visual:
       - [-0.0235, 0.004]
       - [-0.0232, 0.0025]
       - [-0.0215, 0.0006]
-      height: 0.105
+      height: 0.063
+      bevel: 0.0004
+      bevel_segments: 1
+  pos: [0, 0.0315, 0]
+  euler: [90, 0, 0]
+  material:
+    rgba: [0.75, 0.2, 0.18, 1]
+    specular: 0.02
+    shininess: 0.05
+    texture: fabric
+    texrepeat: [2, 2]
+    params:
+      color: [0.75, 0.2, 0.18]
+      weft: [0.9, 0.26, 0.23]
+      threads: 40
+- mesh:
+    extrude:
+      polygon_xy: *profile
+      height: 0.014
       bevel: 0.0004
       bevel_segments: 1
   pos: [0, 0.0525, 0]
@@ -77,6 +97,60 @@ visual:
     params:
       color: [0.75, 0.2, 0.18]
       weft: [0.9, 0.26, 0.23]
+      threads: 40
+- mesh:
+    extrude:
+      polygon_xy: *profile
+      height: 0.014
+      bevel: 0.0004
+      bevel_segments: 1
+  pos: [0, -0.0385, 0]
+  euler: [90, 0, 0]
+  material:
+    rgba: [0.75, 0.2, 0.18, 1]
+    specular: 0.02
+    shininess: 0.05
+    texture: fabric
+    texrepeat: [2, 2]
+    params:
+      color: [0.75, 0.2, 0.18]
+      weft: [0.9, 0.26, 0.23]
+      threads: 40
+- mesh:
+    extrude:
+      polygon_xy: *profile
+      height: 0.007
+      bevel: 0.0004
+      bevel_segments: 1
+  pos: [0, 0.0385, 0]
+  euler: [90, 0, 0]
+  material:
+    rgba: [0.93, 0.91, 0.86, 1]
+    specular: 0.02
+    shininess: 0.05
+    texture: fabric
+    texrepeat: [2, 2]
+    params:
+      color: [0.93, 0.91, 0.86]
+      weft: [0.86, 0.84, 0.78]
+      threads: 40
+- mesh:
+    extrude:
+      polygon_xy: *profile
+      height: 0.007
+      bevel: 0.0004
+      bevel_segments: 1
+  pos: [0, -0.0315, 0]
+  euler: [90, 0, 0]
+  material:
+    rgba: [0.93, 0.91, 0.86, 1]
+    specular: 0.02
+    shininess: 0.05
+    texture: fabric
+    texrepeat: [2, 2]
+    params:
+      color: [0.93, 0.91, 0.86]
+      weft: [0.86, 0.84, 0.78]
       threads: 40
 collision:
 - type: box
