@@ -79,7 +79,7 @@ def test_the_spill_is_the_cells_the_tracker_counts(episodes):
         m, s = ep.model, ep.state
         xy, depth = s.stain.cells()
         cells = [g for g in range(m.ngeom) if m.geom(g).name.startswith(CELL_PREFIX)]
-        assert len(cells) == len(xy) == s.tracker.wiped.size and len(cells) > 60
+        assert len(cells) == len(xy) == s.tracker.wiped.size and len(cells) > 30
         np.testing.assert_allclose(s.tracker.cell_xy, xy)
         assert all(m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0 for g in cells)
         # inside the rectangle the expert's strokes sweep (test_wipe_expert checks they cover it)

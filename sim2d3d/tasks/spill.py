@@ -38,7 +38,7 @@ class SpillShape:
     center_xy: tuple[float, float]
     semi_axes: tuple[float, float]
     seed: int
-    cell_size: float = 0.008
+    cell_size: float = 0.011  # about as many cells as the old stain had (each a geom: render passes pay per geom)
     main_share: float = 0.82
     wobble: float = 0.22  # relative radius change of the border
     harmonics: int = 6
