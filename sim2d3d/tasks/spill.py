@@ -4,8 +4,8 @@ The stain is still a grid of thin visual cells (`stain.CELL_PREFIX`) that `stain
 erases under the wiper, so "fraction wiped" is measured as before; only the shape and the colours
 are a real spill's: a main blob whose border is bent by several harmonics and a few satellite
 drops, every cell tinted from smooth noise, coffee and tea drying to a darker ring at the rim
-(the coffee-ring effect), and the rim's cells drawn as fainter discs of seeded size, so the edge
-is soft and irregular instead of stair-stepped.
+(the coffee-ring effect), and the rim's cells drawn as fainter squares of seeded size and angle, so
+the edge is soft and irregular instead of stair-stepped.
 """
 
 from __future__ import annotations
@@ -126,21 +126,22 @@ class SpillLook:
 
 
 def add_spill(spec: mujoco.MjSpec, shape: SpillShape, look: SpillLook, z_top: float) -> int:
-    """Adds the spill's cells to the world body of `spec` (visual only, group 1): squares inside, discs
-    of seeded size and offset on the rim (`RIM_BAND`), at two heights so neighbours never z-fight.
+    """Adds the spill's cells to the world body of `spec` (visual only, group 1): squares that tile the
+    inside, and on the rim (`RIM_BAND`) squares of seeded size turned by a seeded angle, a little
+    higher and at two heights, so neighbours never z-fight. Boxes, not discs: a cylinder is drawn
+    with dozens of triangles in every render pass, which cost ~20 % of the prompt render on llvmpipe.
     Returns how many cells."""
     xy, depth = shape.cells()
     rgba = look.cell_rgba(xy, depth)
-    radius = shape.cell_size / 2 * np.random.default_rng(look.seed + 1).uniform(1.1, 1.6, len(xy))
+    rng = np.random.default_rng(look.seed + 1)
+    grow, turn = rng.uniform(0.8, 1.25, len(xy)), rng.uniform(0.0, np.pi / 2, len(xy))
     half = shape.cell_size / 2
     spec.add_material(name=MATERIAL, specular=0.25, shininess=0.4, reflectance=0.0)
     rim = depth < RIM_BAND
     for i, ((x, y), c) in enumerate(zip(xy, rgba)):
         z = z_top + 0.0003 + (0.0002 * (1 + i % 2) if rim[i] else 0.0)
-        if rim[i]:
-            kw = {"type": mujoco.mjtGeom.mjGEOM_CYLINDER, "size": [float(radius[i]), 0.0002, 0.0]}
-        else:
-            kw = {"type": mujoco.mjtGeom.mjGEOM_BOX, "size": [half, half, 0.0002]}
-        spec.worldbody.add_geom(name=f"{CELL_PREFIX}{i}", pos=[float(x), float(y), z], rgba=[float(v) for v in c],
-                                material=MATERIAL, contype=0, conaffinity=0, group=1, **kw)
+        h, a = (half * grow[i], turn[i]) if rim[i] else (half, 0.0)
+        spec.worldbody.add_geom(name=f"{CELL_PREFIX}{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[h, h, 0.0002],
+                                pos=[float(x), float(y), z], quat=[float(np.cos(a / 2)), 0.0, 0.0, float(np.sin(a / 2))],
+                                rgba=[float(v) for v in c], material=MATERIAL, contype=0, conaffinity=0, group=1)
     return len(xy)
