@@ -43,3 +43,26 @@ def save_run(trainer, processor, out: str | Path, summary: dict) -> Path:
             f.write(json.dumps(entry) + "\n")
     (out / "train_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return out
+
+
+def last_checkpoint(out: str | Path) -> str | None:
+    """The newest `out/checkpoint-N` folder a Trainer wrote (its state, to resume from), or None."""
+    found = []
+    for p in Path(out).glob("checkpoint-*"):
+        step = p.name.split("-", 1)[1]
+        if p.is_dir() and step.isdigit() and (p / "trainer_state.json").is_file():
+            found.append((int(step), p))
+    return str(max(found)[1]) if found else None
+
+
+def checkpoint_step(path: str | None) -> int:
+    """The step of a `checkpoint-N` folder (0 for None: a fresh start)."""
+    return int(Path(path).name.split("-", 1)[1]) if path else 0
+
+
+def save_args(save_steps: int) -> dict:
+    """TrainingArguments for `save_steps` (0: no checkpoints; N: a full checkpoint every N steps, all kept,
+    so a rerun resumes from the last and every one can be evaluated)."""
+    if int(save_steps) > 0:
+        return {"save_strategy": "steps", "save_steps": int(save_steps), "save_total_limit": None}
+    return {"save_strategy": "no"}

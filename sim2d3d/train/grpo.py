@@ -18,7 +18,7 @@ from typing import ClassVar
 
 from sim2d3d.config.load import int_at_least, non_negative, one_of, positive
 
-from sim2d3d.train.checkpoint import accelerator_present
+from sim2d3d.train.checkpoint import accelerator_present, checkpoint_step, last_checkpoint, save_args
 from sim2d3d.train.result import TrainResult, last_loss
 
 OPEN_LOOP = {"format": "format_reward", "path": "path_reward", "affordance": "affordance_reward",
@@ -40,7 +40,8 @@ class GRPOSettings:
         ("batch_size", int_at_least(1, 1 << 16), "an integer in 1..65536"), ("lr", positive, "a finite number > 0"),
         ("max_completion_length", int_at_least(1, 1 << 20), "an integer in 1..1048576 [tokens]"),
         ("temperature", positive, "a finite number > 0"), ("vllm_mode", one_of(("colocate", "server")), "colocate or server"),
-        ("seed", int_at_least(0, 2 ** 32 - 1), "an integer in 0..2**32-1"), ("logging_steps", int_at_least(1), "an integer >= 1"))
+        ("seed", int_at_least(0, 2 ** 32 - 1), "an integer in 0..2**32-1"), ("logging_steps", int_at_least(1), "an integer >= 1"),
+        ("save_steps", int_at_least(0), "an integer >= 0"))
 
     model: str = ""  # the checkpoint folder to start from
     dataset: str = ""  # a python -m sim2d3d.dataset format=hf folder
@@ -70,6 +71,7 @@ class GRPOSettings:
     bf16: bool = False
     seed: int = 0
     logging_steps: int = 1
+    save_steps: int = 0  # a checkpoint-N folder every N steps (0: none); a rerun resumes from the last
 
 
 def reward_functions(s: GRPOSettings, sim_reward=None) -> tuple[list, list]:
@@ -106,7 +108,7 @@ def grpo_config(s: GRPOSettings, weights: list):
         num_generations=int(s.num_generations), learning_rate=float(s.lr), beta=float(s.beta),
         max_completion_length=int(s.max_completion_length), temperature=float(s.temperature), top_p=1.0, top_k=0,
         reward_weights=weights, use_vllm=bool(s.use_vllm), vllm_mode=str(s.vllm_mode), bf16=bool(s.bf16),
-        seed=int(s.seed), logging_steps=int(s.logging_steps), save_strategy="no", report_to=[], disable_tqdm=True,
+        seed=int(s.seed), logging_steps=int(s.logging_steps), report_to=[], disable_tqdm=True, **save_args(s.save_steps),
         lr_scheduler_type="constant", warmup_steps=0, dataloader_num_workers=0,
         dataloader_pin_memory=accelerator_present())
 
@@ -138,6 +140,15 @@ def sim_share_callback(sim_reward, path: Path):
     return SimShare()
 
 
+def keep_steps_up_to(path: Path, step: int) -> None:
+    """`path` (sim_steps.jsonl) with only the lines of steps <= `step` (a resume redoes the rest; 0: emptied)."""
+    if not path.is_file():
+        return
+    kept = [line for line in path.read_text(encoding="utf-8").splitlines()
+            if line.strip() and json.loads(line).get("step", step + 1) <= step]
+    path.write_text("".join(line + "\n" for line in kept), encoding="utf-8")
+
+
 def _wait(sim_reward) -> float:
     return float(sim_reward.stats.sim_wait_s) if sim_reward is not None else 0.0
 
@@ -159,11 +170,12 @@ def train_grpo(s: GRPOSettings):
         funcs, weights = reward_functions(s, sim_reward)
         from trl import GRPOTrainer
 
-        (out / "sim_steps.jsonl").unlink(missing_ok=True)
+        resume = last_checkpoint(out) if int(s.save_steps) > 0 else None
+        keep_steps_up_to(out / "sim_steps.jsonl", checkpoint_step(resume))
         trainer = GRPOTrainer(model=model, reward_funcs=funcs, args=grpo_config(s, weights), train_dataset=rows,
                               processing_class=processor, callbacks=[sim_share_callback(sim_reward, out / "sim_steps.jsonl")])
         t0 = time.perf_counter()
-        trainer.train()
+        trainer.train(resume_from_checkpoint=resume)
         train_s = time.perf_counter() - t0
         stats = asdict(sim_reward.stats) if sim_reward is not None else None
     finally:
@@ -171,5 +183,5 @@ def train_grpo(s: GRPOSettings):
             sim_reward.close()
     save_run(trainer, processor, out, {"settings": asdict(s), "rows": len(rows), "train_s": round(train_s, 2),
                                        "reward_functions": [f.__name__ for f in funcs], "reward_weights": weights,
-                                       "sim_reward": stats})
+                                       "sim_reward": stats, "resumed_from": resume})
     return TrainResult(str(out), int(s.steps), train_s, last_loss(trainer.state.log_history))
