@@ -79,19 +79,20 @@ class ExperimentSettings:
 
 
 SMOKE = dict(
-    scenes=["open_door", "push_to_target"], train_seeds="20000:20004", val_seeds="20000:20003",
+    scenes=["open_door", "push_to_target"], train_seeds="20000:20008", val_seeds="20000:20003",
     test_seeds="20000:20003", ood_seeds="25000:25003", ood=["camera=near"],
     hidden=128, layers=2, vision_hidden=32, vision_depth=2, max_pixels=50176,
-    sft_steps=150, sft_lr=3e-3, sft_batch=4, grpo_steps=2, grpo_prompts=2, num_generations=4, grpo_lr=1e-4,
-    beta=0.0, temperature=1.0, grpo_max_completion=96, eval_max_new_tokens=96, curve_points=2)
-"""A handful of rows, every stage; SFT memorises its 8 rows (the loss and val IoU assertions)."""
+    sft_steps=200, sft_lr=3e-3, sft_batch=4, grpo_steps=2, grpo_prompts=2, num_generations=4, grpo_lr=1e-4,
+    beta=0.0, temperature=1.0, grpo_max_completion=128, eval_max_new_tokens=128, curve_points=2)
+"""A handful of rows, every stage; SFT learns its 16 rows (the loss and val IoU assertions). Answers
+are up to ~110 tokens (Qwen's tokenizer writes numbers digit by digit): the token limits leave room."""
 
 FULL = dict(
     scenes=list(SINGLE_STEP), train_seeds="10000:10050", val_seeds="10000:10010", test_seeds="10000:10025",
     ood_seeds="15000:15025", ood=["camera=near"],
     hidden=256, layers=4, vision_hidden=64, vision_depth=2, max_pixels=50176,
     sft_steps=1500, sft_lr=1e-3, sft_batch=8, grpo_steps=60, grpo_prompts=2, num_generations=4, grpo_lr=1e-5,
-    beta=0.0, temperature=1.0, grpo_max_completion=112, eval_max_new_tokens=112, curve_points=4)
+    beta=0.0, temperature=1.0, grpo_max_completion=144, eval_max_new_tokens=144, curve_points=4)
 """The experiment: 8 single-step scenes, 50 train episodes each, a ~3 M-parameter model."""
 
 STAGE_NAMES = ("model", "data", "sft_all", "sft_half", "grpo_open", "grpo_sim", "grpo_both", "evaluate", "curves",
