@@ -37,10 +37,12 @@ def write_plots(ctx, curves: dict) -> dict:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for key, ax in zip(("success_rate", "iou"), axes):
         for a in ARMS:
-            pts = [(r["step"], r[key]) for r in curves.get(a.name, [])]
+            start = int(ctx.s.sft_steps) if a.kind == "grpo" else 0  # GRPO goes on from arm 2's last step
+            pts = [(start + r["step"], r[key]) for r in curves.get(a.name, [])]
             if pts:
                 ax.plot(*zip(*pts), marker="o", label=a.label)
-        ax.set(xlabel="step (from the arm's start)", ylabel=f"val {key}", title=f"val {key} vs step")
+        ax.set(xlabel="training step (GRPO arms after arm 2's SFT steps)", ylabel=f"val {key}",
+               title=f"val {key} vs step")
         ax.legend(fontsize=7)
     files["val_curves"] = _save(fig, out / "val_curves.png")
     return files
