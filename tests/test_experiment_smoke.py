@@ -15,6 +15,9 @@ from tiny_qwen import require_hf
 require_hf()
 pytest.importorskip("trl")
 pytest.importorskip("datasets")
+# ~220 CPU s in all (about 3-4 min on 2 quiet cores); the fixture's run counts against the first test,
+# so the limit leaves room for a machine shared with other jobs
+pytestmark = pytest.mark.timeout(1800)
 
 from sim2d3d.train.experiment.arms import ARM_NAMES, loss_curve, reward_curve  # noqa: E402
 from sim2d3d.train.experiment.data import Context  # noqa: E402

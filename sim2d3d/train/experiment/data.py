@@ -81,7 +81,7 @@ def build_sets(ctx: Context) -> dict:
     for name, (folder, split) in SETS.items():
         idx = indices(ctx, name)
         argv = [f"scenes=[{','.join(ctx.s.scenes)}]", f"seeds=[{','.join(map(str, idx))}]", f"split={split}",
-                f"preset={ctx.s.preset}", f"out={ctx.out / 'data' / folder}", "workers=1", "progress=false",
+                f"preset={ctx.s.preset}", f"out={ctx.out / 'data' / folder}", f"workers={int(ctx.s.eval_workers)}", "progress=false",
                 *overrides(ctx, name)]
         if main(argv) != 0:
             raise RuntimeError(f"python -m sim2d3d.dataset {' '.join(argv)} failed")

@@ -74,7 +74,7 @@ class ExperimentSettings:
     # evaluation (the same sweep for every policy)
     eval_max_new_tokens: int | None = None
     eval_batch: int = 8
-    eval_workers: int = 2
+    eval_workers: int = 2  # worker processes of the sets (python -m sim2d3d.dataset) and of the sweeps
     curve_points: int | None = None  # checkpoints per arm evaluated on val for the learning curves
 
 
