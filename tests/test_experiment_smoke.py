@@ -79,44 +79,41 @@ def test_smoke_runs_every_stage_and_sft_learns(smoke):
     assert model["image_input"]["resized"][0] * model["image_input"]["resized"][1] <= 50176
 
 
-def test_a_rerun_skips_finished_stages_and_remakes_lost_results_identically(smoke, tmp_path):
-    out, _ = smoke
-    copy = tmp_path / "copy"
-    shutil.copytree(out, copy)
-    table = (copy / "results.csv").read_bytes()
-    trained = {p: p.stat().st_mtime_ns for p in (copy / "arms").rglob("*.safetensors")}
+def test_a_rerun_skips_finished_stages_and_remakes_lost_results_identically(smoke):
+    out, _ = smoke  # in place: the sweeps record their model's absolute path, so a moved folder does not resume
+    table = (out / "results.csv").read_bytes()
+    trained = {p: p.stat().st_mtime_ns for p in (out / "arms").rglob("*.safetensors")}
     # lose one evaluation sweep, the table and the plots, as a run stopped there would
-    shutil.rmtree(copy / "eval" / "test" / "grpo_sim")
+    shutil.rmtree(out / "eval" / "test" / "grpo_sim")
     for name in ("evaluate", "table", "plots"):
-        (copy / "stages" / f"{name}.json").unlink()
-    (copy / "results.csv").unlink()
-    again = run_experiment(ExperimentSettings(out=str(copy), profile="smoke"))
+        (out / "stages" / f"{name}.json").unlink()
+    (out / "results.csv").unlink()
+    again = run_experiment(ExperimentSettings(out=str(out), profile="smoke"))
     ran = [o.name for o in again.stages if not o.skipped]
     assert ran == ["evaluate", "table", "plots"], ran
-    assert (copy / "results.csv").read_bytes() == table  # the re-swept arm scores exactly as before
-    assert {p: p.stat().st_mtime_ns for p in (copy / "arms").rglob("*.safetensors")} == trained
+    assert (out / "results.csv").read_bytes() == table  # the re-swept arm scores exactly as before
+    assert {p: p.stat().st_mtime_ns for p in (out / "arms").rglob("*.safetensors")} == trained
     with pytest.raises(ValueError, match="sft_steps"):
-        run_experiment(ExperimentSettings(out=str(copy), profile="smoke", sft_steps=3))
+        run_experiment(ExperimentSettings(out=str(out), profile="smoke", sft_steps=3))
 
 
-def test_an_interrupted_grpo_arm_resumes_from_its_last_checkpoint(smoke, tmp_path):
+def test_an_interrupted_grpo_arm_resumes_from_its_last_checkpoint(smoke):
     out, _ = smoke
-    copy = tmp_path / "copy"
-    shutil.copytree(out, copy)
-    arm = copy / "arms" / "grpo_both"
+    arm = out / "arms" / "grpo_both"
     assert sorted(p.name for p in arm.glob("checkpoint-*")) == ["checkpoint-1", "checkpoint-2"]
+    whole = _weights(arm)
     # what a run killed during step 2 leaves: checkpoint-1, no final model, no marker
     shutil.rmtree(arm / "checkpoint-2")
     for p in arm.iterdir():
         if p.is_file() and p.name != "sim_steps.jsonl":
             p.unlink()
-    (copy / "stages" / "grpo_both.json").unlink()
-    again = run_experiment(ExperimentSettings(out=str(copy), profile="smoke", stop_after="grpo_both"))
+    (out / "stages" / "grpo_both.json").unlink()
+    again = run_experiment(ExperimentSettings(out=str(out), profile="smoke", stop_after="grpo_both"))
     ran = {o.name: o for o in again.stages if not o.skipped}
     assert list(ran) == ["grpo_both"] and ran["grpo_both"].result["resumed_from"].endswith("checkpoint-1")
     steps = [json.loads(line)["step"] for line in (arm / "sim_steps.jsonl").read_text().splitlines()]
     assert steps == [1, 2], steps
-    resumed, whole = _weights(arm), _weights(out / "arms" / "grpo_both")
+    resumed = _weights(arm)
     assert resumed.keys() == whole.keys()
     import torch
 
