@@ -66,3 +66,17 @@ def save_args(save_steps: int) -> dict:
     if int(save_steps) > 0:
         return {"save_strategy": "steps", "save_steps": int(save_steps), "save_total_limit": None}
     return {"save_strategy": "no"}
+
+
+def load_weights_from(model, checkpoint_dir: str) -> None:
+    """`model`'s weights replaced by a Trainer checkpoint's. The Trainer's own resume loads the state dict
+    by the in-memory names, which the hub layout it saved under does not match (nothing is loaded,
+    only a warning), so the weights are read the way from_pretrained reads them; the model keeps its
+    name (GRPO's reference model stays the starting checkpoint)."""
+    from transformers import AutoModelForImageTextToText
+
+    saved = AutoModelForImageTextToText.from_pretrained(checkpoint_dir, local_files_only=True, dtype=model.dtype)
+    missing, unexpected = model.load_state_dict(saved.state_dict(), strict=False)
+    if unexpected or [k for k in missing if not k.endswith("lm_head.weight")]:
+        raise ValueError(f"checkpoint {checkpoint_dir} does not fit the model (missing {missing[:3]}, unexpected "
+                         f"{unexpected[:3]})")

@@ -18,7 +18,7 @@ from typing import ClassVar
 
 from sim2d3d.config.load import int_at_least, non_negative, one_of, positive
 
-from sim2d3d.train.checkpoint import accelerator_present, checkpoint_step, last_checkpoint, save_args
+from sim2d3d.train.checkpoint import accelerator_present, checkpoint_step, last_checkpoint, load_weights_from, save_args
 from sim2d3d.train.result import TrainResult, last_loss
 
 OPEN_LOOP = {"format": "format_reward", "path": "path_reward", "affordance": "affordance_reward",
@@ -172,6 +172,8 @@ def train_grpo(s: GRPOSettings):
 
         resume = last_checkpoint(out) if int(s.save_steps) > 0 else None
         keep_steps_up_to(out / "sim_steps.jsonl", checkpoint_step(resume))
+        if resume:
+            load_weights_from(model, resume)
         trainer = GRPOTrainer(model=model, reward_funcs=funcs, args=grpo_config(s, weights), train_dataset=rows,
                               processing_class=processor, callbacks=[sim_share_callback(sim_reward, out / "sim_steps.jsonl")])
         t0 = time.perf_counter()

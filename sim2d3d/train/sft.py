@@ -42,7 +42,7 @@ class SFTSettings:
 
 def train_sft(s: SFTSettings) -> TrainResult:
     """Fine-tunes `s.model` on `s.dataset` for `s.steps` steps; writes the checkpoint to `s.out`."""
-    from sim2d3d.train.checkpoint import accelerator_present, last_checkpoint, load_model, save_args, save_run
+    from sim2d3d.train.checkpoint import accelerator_present, last_checkpoint, load_model, load_weights_from, save_args, save_run
     from sim2d3d.train.data import load_rows
 
     if int(s.steps) < 1:
@@ -58,6 +58,8 @@ def train_sft(s: SFTSettings) -> TrainResult:
                      dataloader_pin_memory=accelerator_present())
     trainer = SFTTrainer(model=model, args=args, train_dataset=rows, processing_class=processor)
     resume = last_checkpoint(s.out) if int(s.save_steps) > 0 else None
+    if resume:
+        load_weights_from(model, resume)
     t0 = time.perf_counter()
     trainer.train(resume_from_checkpoint=resume)
     train_s = time.perf_counter() - t0
