@@ -60,8 +60,9 @@ def test_each_rounds_box_is_the_object_its_step_acts_on(seed):
         ep = make_task(scene).build(seed)
         if scene == "put_both_in_bowl":  # library blocks: a block's centre is its body's centre of mass
             centre = {b: ep.data.xipos[ep.model.body(b).id] for b in (first, second)}
-        else:
-            centre = {g: ep.data.geom_xpos[ep.model.geom(g).id] for g in (first, second)}
+        else:  # the handle bar's geom; the library block's centre of mass
+            centre = {first: ep.data.geom_xpos[ep.model.geom(first).id],
+                      second: ep.data.xipos[ep.model.body(second).id]}
         b1, b2 = (np.asarray(rnd.ground_truth.box) for rnd in r.rounds)
         assert _inside(b1, _canonical(ep, centre[first])) and not _inside(b1, _canonical(ep, centre[second]))
         assert _inside(b2, _canonical(ep, centre[second])) and not _inside(b2, _canonical(ep, centre[first]))
@@ -114,8 +115,8 @@ def test_drawer_then_place_switches_skill_and_box_when_the_drawer_is_open():
             np.testing.assert_allclose(np.linalg.norm(trace[-1] - trace[0]), c.pull_fraction * c.travel - opening,
                                        atol=1e-9)
         else:  # the block from where it lies into the drawer's open part
-            assert task.affordance_for(ep) == (m.geom("block").id,)
-            np.testing.assert_allclose(trace[0, :2], ep.data.xpos[m.body("block").id][:2], atol=1e-9)
+            assert task.affordance_for(ep) == drawn_geom_ids(m, "block")  # the library block's drawn meshes
+            np.testing.assert_allclose(trace[0, :2], ep.data.xipos[m.body("block").id][:2], atol=1e-9)
             assert task.skill_params(ep)["place_height_m"] == c.release_height_m
 
 
@@ -133,7 +134,7 @@ def test_a_block_dropped_into_the_open_drawer_is_inside_and_one_beside_it_is_not
     assert out.success and out.details["block_in_drawer"]
     assert ep.data.xpos[m.body("block").id][2] > task.config.plinth[0]  # held by the floor, not on the table
     n = ep.state.cabinet.normal[:2]
-    _put(ep, "block", [*(centre + 0.2 * n), ep.state.block_half[2]])  # on the table in front of it
+    _put(ep, "block", [*(centre + 0.2 * n), TABLE_TOP_Z])  # on the table in front of it (its origin: its bottom)
     assert not task.evaluate(ep).success
 
 

@@ -1,8 +1,12 @@
-"""drawer_then_place: "Open the drawer and put the {color} block in it" (two steps, two skills).
+"""drawer_then_place: "Open the drawer of the {cabinet} and put the {color} block in it" (two steps,
+two skills).
 
 A one-drawer cabinet on the robot's -y side, its front turned towards the camera (as in
-open_drawer), whose drawer box collides (`add_drawer(solid=True)`), and a block of a palette colour
-on the +y side. One trace per round with the same instruction: first the drawer is pulled open
+open_drawer: built per seed by `sim2d3d.tasks.cabinet`, dressed in the object library's cabinet
+materials by `sim2d3d.tasks.cabinet_look`), whose drawer box collides (`add_drawer(solid=True)`), and
+a library wooden toy block tinted in a palette colour on the +y side (its body origin is its bottom;
+its centre is its centre of mass); the clutter is library objects. One trace per round with the same
+instruction: first the drawer is pulled open
 (skill `pull`, the box is the handle), then the block is carried into it (skill `pick_place`, the
 box is the block, released `release_height_m` above the table: over the cabinet's top, into the
 open part of the drawer). The step is read from the current state: the drawer open less than
@@ -27,10 +31,12 @@ import numpy as np
 from sim2d3d.skills.pull import PullParams, pull_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
-from sim2d3d.tasks.cabinet import (CARCASS_RGBA, FRONT_RGBA, FRONT_T, PANEL_T, CabinetSpec, DrawerSlot, HandleSpec,
-                                   add_carcass, add_drawer, draw_handle)
-from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
-from sim2d3d.tasks.objects import add_block, draw_block_half, touches_robot
+from sim2d3d.tasks.cabinet import (FRONT_T, PANEL_T, CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer,
+                                   draw_handle)
+from sim2d3d.tasks.cabinet_look import CabinetFinish, cabinet_name, dress_cabinet, draw_finish
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import add_object, check_objects, drawn_geom_ids, scatter
+from sim2d3d.tasks.objects import touches_robot
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.steps import block_grasp, body_point, joint_position, pick_place_expert, to_body_frame
 from sim2d3d.tasks.subgoals import handle_subgoals, pick_place_subgoals
@@ -43,7 +49,7 @@ DRAWER = "drawer"
 class DrawerThenPlaceConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and thresholds of drawer_then_place."""
 
-    instruction: str = "Open the drawer and put the {color} block in it"
+    instruction: str = "Open the drawer of the {cabinet} and put the {color} block in it"
     colors: tuple[str, ...] = ("yellow", "blue", "green", "red", "orange", "purple", "pink", "cyan")
     front_x: tuple[float, float] = (0.44, 0.52)  # cabinet front-centre position on the table
     front_y: tuple[float, float] = (-0.25, -0.21)
@@ -58,18 +64,19 @@ class DrawerThenPlaceConfig(TaskConfig):
     travel: float = 0.18
     pull_fraction: float = 0.85  # the expert pulls the drawer to this much of its travel
     open_fraction: float = 0.6  # open at least this much: the drawer step is done
-    block_half: tuple[float, float] = (0.018, 0.021)  # across the fingers
-    block_half_height: tuple[float, float] = (0.018, 0.021)
-    block_mass: float = 0.07
+    blocks: tuple[str, ...] = ("block_red", "block_natural")  # library toy cubes (4 and 4.5 cm), tinted
     block_x: tuple[float, float] = (0.38, 0.5)
     block_y: tuple[float, float] = (0.12, 0.24)
     block_yaw: tuple[float, float] = (-0.6, 0.6)
     release_height_m: float = 0.165  # the block's bottom at release above the table: over the cabinet
     carry_height_m: float = 0.24  # TCP above the table while carrying the block over the cabinet
     n_distractors: int = 1
+    distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "carrot", "sponge",
+                                           "mug_red", "mug_white", "cup_green")
 
     def __post_init__(self):
         super().__post_init__()
+        check_objects(self, "blocks", "distractor_objects")
         if not 0.0 < self.open_fraction <= self.pull_fraction <= 1.0:
             raise ValueError(f"need 0 < open_fraction <= pull_fraction <= 1, got {self.open_fraction}, "
                              f"{self.pull_fraction}")
@@ -81,18 +88,31 @@ class DrawerThenPlaceConfig(TaskConfig):
 
 @dataclass(frozen=True, kw_only=True)
 class DrawerThenPlaceState(TaskState):
-    """The cabinet and handle, the top of the handle bar's axis with the drawer closed [m] (world),
-    the inside of the drawer's box (centre and half extents [m], drawer frame), and the block (half
-    extents x, y, z [m], start xy [m], colour)."""
+    """The cabinet, its finish and handle, the top of the handle bar's axis with the drawer closed [m]
+    (world), the inside of the drawer's box (centre and half extents [m], drawer frame), and the block
+    (library object, half extents x, y, z [m], start xy [m], colour)."""
 
     cabinet: CabinetSpec
+    finish: CabinetFinish
     handle: HandleSpec
     bar_top_closed: np.ndarray
     drawer_inside_centre: np.ndarray
     drawer_inside_half: np.ndarray
+    block_object: str
     block_half: np.ndarray
     block_xy: np.ndarray
     color: str
+
+
+def _clutter(spec, rng: np.random.Generator, objects, n: int, keep: list) -> tuple:
+    """Up to `n` of the library `objects` as distractor0, ...: tried in a seeded order until `n` found
+    room (the cabinet, the block and both steps' paths leave little; a smaller item may fit)."""
+    placed = ()
+    for k in rng.permutation(len(objects)):
+        if len(placed) < n:
+            placed += scatter(spec, rng, [(objects[k], "")], [f"distractor{len(placed)}"], keep,
+                              ((0.3, 0.72), (-0.35, 0.35)))
+    return placed
 
 
 class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=DrawerThenPlaceConfig,
@@ -104,33 +124,36 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
         dh, plinth, width = draw.uniform(c.drawer_height), draw.uniform(c.plinth), draw.uniform(c.width)
         cab = CabinetSpec(pos_xy=(draw.uniform(c.front_x), draw.uniform(c.front_y)),
                           front_yaw_rad=draw.uniform(c.front_yaw), width=width, depth=draw.uniform(c.depth),
-                          height=plinth + dh + PANEL_T, plinth=plinth, carcass_rgba=draw.choice(CARCASS_RGBA),
-                          front_rgba=draw.choice(FRONT_RGBA))
+                          height=plinth + dh + PANEL_T, plinth=plinth)
         handle = draw_handle(draw, c.handle_length, c.handle_radius, c.handle_standoff)
+        finish = draw_finish(draw)
         color = palette.pick(draw.rng, c.colors)[0]
-        half = draw_block_half(draw, c.block_half, c.block_half_height)
+        block_obj = draw.choice(c.blocks)
         block_xy = np.array([draw.uniform(c.block_x), draw.uniform(c.block_y)])
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         body = add_carcass(spec, cab)
         slot = DrawerSlot(0.0, plinth, width - 2 * PANEL_T, dh)
         drawer = add_drawer(body, cab, slot, handle, DRAWER, c.travel, solid=True)
-        add_block(spec, "block", block_xy, draw.uniform(c.block_yaw), half, palette.rgba(color), c.block_mass)
+        dress_cabinet(spec, "cabinet", finish)
+        block = add_object(spec, "block", block_obj, block_xy, draw.uniform(c.block_yaw), color)
+        half = np.asarray(block.size) / 2
         bar_top = cab.to_world([0.0, handle.standoff, plinth + dh / 2 + handle.length / 2])
         n = cab.normal
         keep = [Keepout(*cab.to_world([0, -cab.depth / 2, 0])[:2], float(np.hypot(width, cab.depth)) / 2 + 0.03),
                 Keepout(*block_xy, 0.09)]
         keep += segment_keepouts(bar_top[:2], bar_top[:2] + 0.32 * n[:2], 0.13)
         keep += segment_keepouts(block_xy, bar_top[:2], 0.07)
-        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors, exclude_colors=(color,))
+        distractors = _clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         inside_centre, inside_half = (np.array(v, float) for v in drawer["inner"])
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction.format(color=color),
+            seed, model, data, robot, instruction=c.instruction.format(color=color, cabinet=cabinet_name()),
             affordance_geom_ids=tuple(model.geom(g).id for g in drawer["handle_geoms"]),
-            attributes={"block_color": color},
-            state=DrawerThenPlaceState(cabinet=cab, handle=handle, bar_top_closed=bar_top,
+            attributes={"block_color": color, "cabinet": cabinet_name()},
+            state=DrawerThenPlaceState(cabinet=cab, finish=finish, handle=handle, bar_top_closed=bar_top,
                                        drawer_inside_centre=inside_centre, drawer_inside_half=inside_half,
-                                       block_half=half, block_xy=block_xy, color=color, distractors=distractors),
+                                       block_object=block_obj, block_half=half, block_xy=block_xy, color=color,
+                                       distractors=distractors),
         )
 
     # --- the step the current state asks for -------------------------------------------------------
@@ -146,7 +169,7 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
         return "pick_place" if self._drawer_open(episode) else "pull"
 
     def affordance_for(self, episode: Episode) -> tuple[int, ...]:
-        return (episode.model.geom("block").id,) if self._drawer_open(episode) else episode.affordance_geom_ids
+        return drawn_geom_ids(episode.model, "block") if self._drawer_open(episode) else episode.affordance_geom_ids
 
     def skill_params(self, episode: Episode) -> dict:
         if not self._drawer_open(episode):
@@ -171,7 +194,7 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
 
     def expert(self, episode: Episode) -> Expert:
         if self._drawer_open(episode):
-            geom = block_grasp(episode, "block", episode.state.block_half)
+            geom = block_grasp(episode, "block", episode.state.block_half, at_com=True)
             return pick_place_expert(episode, geom, self._open_part_centre(episode), self.skill_params(episode))
         s, c = episode.state, self.config
         p = PullParams.resolve(self.skill_params(episode))
@@ -184,20 +207,20 @@ class DrawerThenPlace(Task, name="drawer_then_place", skill="pull", config=Drawe
     # --- goal tests ----------------------------------------------------------------------------------
 
     def _in_drawer(self, episode: Episode) -> bool:
-        """The block's centre inside the drawer's box (drawer frame)."""
+        """The block's centre (its centre of mass) inside the drawer's box (drawer frame)."""
         s = episode.state
-        p = to_body_frame(episode, DRAWER, episode.data.xpos[episode.model.body("block").id])
+        p = to_body_frame(episode, DRAWER, episode.data.xipos[episode.model.body("block").id])
         return bool(np.all(np.abs(p - s.drawer_inside_centre) <= s.drawer_inside_half))
 
     def _to_open_part(self, episode: Episode) -> float:
         """The block's xy distance to the middle of the drawer's open part [m]."""
-        pos = episode.data.xpos[episode.model.body("block").id]
+        pos = episode.data.xipos[episode.model.body("block").id]
         return float(np.hypot(*(pos[:2] - self._open_part_centre(episode))))
 
     subgoals = handle_subgoals(
         opened=lambda task, ep: task._opening(ep) / (task.config.travel * task.config.open_fraction)
     ) + pick_place_subgoals(
-        "block", rest_z=lambda task, ep: TABLE_TOP_Z + float(ep.state.block_half[2]),
+        "block", rest_z=lambda task, ep: TABLE_TOP_Z,  # the library block's origin is its bottom
         over_goal=lambda task, ep: task._drawer_open(ep) and task._to_open_part(ep) <= 0.05,
         placed=lambda task, ep: task._in_drawer(ep), prefix="block_")
 

@@ -1,8 +1,11 @@
-"""open_drawer: "Open the {which} drawer".
+"""open_drawer: "Open the {which} drawer of the {cabinet}", e.g. "Open the top drawer of the wooden cabinet".
 
 A cabinet on the robot's -y side, its front turned towards the camera, holds 2-3 drawers (stacked:
 top/bottom or top/middle/bottom; or side by side: left/right as seen facing the cabinet) on slide
-joints, each with a vertical bar handle. Skill `pull` (enclosure grasp + straight pull).
+joints, each with a vertical bar handle. Its geometry is drawn per seed by `sim2d3d.tasks.cabinet`;
+it is dressed in the object library's cabinet materials (`sim2d3d.tasks.cabinet_look`: wood-grain
+fronts, a wooden or painted carcass, a brushed-metal handle, tinted per seed) and named by the
+library's words; the clutter is library objects. Skill `pull` (enclosure grasp + straight pull).
 Success: the named drawer open >= `success_fraction` of its travel, every other one below
 `others_max_fraction`.
 Subgoals: reached, handle_grasped, opened_half (half the success opening), opened (the named drawer).
@@ -20,9 +23,10 @@ import numpy as np
 
 from sim2d3d.skills.pull import PullParams, pull_plan
 from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
-from sim2d3d.tasks.cabinet import (CARCASS_RGBA, FRONT_RGBA, CabinetSpec, DrawerSlot, HandleSpec, add_carcass,
-                                   add_drawer, draw_handle)
-from sim2d3d.tasks.distractors import Keepout, add_distractors, segment_keepouts
+from sim2d3d.tasks.cabinet import CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer, draw_handle
+from sim2d3d.tasks.cabinet_look import CabinetFinish, cabinet_name, dress_cabinet, draw_finish
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import check_objects, scatter_clutter
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import handle_subgoals
 
@@ -39,15 +43,17 @@ LAYOUTS = {  # name -> drawer names, in slot order (bottom-up for stacks, local 
 class OpenDrawerConfig(TaskConfig):
     """Randomization ranges (uniform, [m] / [rad]) and success thresholds of open_drawer."""
 
-    instruction: str = "Open the {which} drawer"
+    instruction: str = "Open the {which} drawer of the {cabinet}"
+    distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "carrot", "sponge",
+                                           "mug_red", "mug_white", "cup_green", "can_soda", "bottle_water")
     layouts: tuple[str, ...] = ("stack2", "stack3", "row2")
-    front_x: tuple[float, float] = (0.44, 0.54)  # cabinet front-centre position on the table
-    front_y: tuple[float, float] = (-0.25, -0.21)
+    front_x: tuple[float, float] = (0.42, 0.49)  # cabinet front-centre position on the table: the whole
+    front_y: tuple[float, float] = (-0.2, -0.16)  # cabinet in view of the near camera too
     front_yaw: tuple[float, float] = (0.2, 0.45)  # front normal from +y towards +x (the camera)
     depth: tuple[float, float] = (0.21, 0.24)
     plinth: tuple[float, float] = (0.035, 0.045)
     stack_width: tuple[float, float] = (0.26, 0.32)
-    row_width: tuple[float, float] = (0.4, 0.46)
+    row_width: tuple[float, float] = (0.38, 0.43)
     stack2_drawer_height: tuple[float, float] = (0.1, 0.12)  # front height per layout
     stack3_drawer_height: tuple[float, float] = (0.08, 0.09)
     row2_drawer_height: tuple[float, float] = (0.11, 0.13)
@@ -61,6 +67,7 @@ class OpenDrawerConfig(TaskConfig):
 
     def __post_init__(self):
         super().__post_init__()
+        check_objects(self, "distractor_objects")
         bad = [k for k in self.layouts if k not in LAYOUTS]
         if bad:
             raise ValueError(f"unknown layouts {bad}; valid: {tuple(LAYOUTS)}")
@@ -68,12 +75,13 @@ class OpenDrawerConfig(TaskConfig):
 
 @dataclass(frozen=True, kw_only=True)
 class OpenDrawerState(TaskState):
-    """The layout drawn and the named drawer (`which`), the cabinet and handle, and per drawer the top
-    of its handle bar's axis [m] (world) and its slide joint's name."""
+    """The layout drawn and the named drawer (`which`), the cabinet, its finish and handle, and per
+    drawer the top of its handle bar's axis [m] (world) and its slide joint's name."""
 
     layout: str
     which: str
     cabinet: CabinetSpec
+    finish: CabinetFinish
     handle: HandleSpec
     bar_top_world: Mapping[str, np.ndarray]
     joints: Mapping[str, str]
@@ -98,10 +106,9 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
             depth=draw.uniform(c.depth),
             height=height,
             plinth=plinth,
-            carcass_rgba=draw.choice(CARCASS_RGBA),
-            front_rgba=draw.choice(FRONT_RGBA),
         )
         handle = draw_handle(draw, c.handle_length, c.handle_radius, c.handle_standoff)
+        finish = draw_finish(draw)
         inner_w = width - 2 * 0.012
         if row:
             w = inner_w / len(names)
@@ -112,6 +119,7 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
         spec = mujoco.MjSpec.from_file(str(HERE / "scene.xml"))
         body = add_carcass(spec, cab)
         drawers = {n: add_drawer(body, cab, s, handle, f"drawer_{n}", c.travel) for n, s in zip(names, slots)}
+        dress_cabinet(spec, "cabinet", finish)
         bar_tops = {k: cab.to_world([sl.x, handle.standoff, sl.z + sl.height / 2 + handle.length / 2])
                     for k, sl in zip(names, slots)}
         handle_w = bar_tops[which]
@@ -119,14 +127,14 @@ class OpenDrawer(Task, name="open_drawer", skill="pull", config=OpenDrawerConfig
         centre = cab.to_world([0, -cab.depth / 2, 0])[:2]
         keep = [Keepout(*centre, float(np.hypot(width, cab.depth)) / 2 + 0.03)]
         keep += segment_keepouts(handle_w[:2], handle_w[:2] + 0.32 * n[:2], 0.13)
-        distractors = add_distractors(spec, draw.rng, keep, n=c.n_distractors)
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         target = drawers[which]
         return self.episode(
-            seed, model, data, robot, instruction=c.instruction.format(which=which),
+            seed, model, data, robot, instruction=c.instruction.format(which=which, cabinet=cabinet_name()),
             affordance_geom_ids=tuple(model.geom(g).id for g in target["handle_geoms"]),
-            attributes={"which": which},
-            state=OpenDrawerState(layout=layout, which=which, cabinet=cab, handle=handle,
+            attributes={"which": which, "cabinet": cabinet_name()},
+            state=OpenDrawerState(layout=layout, which=which, cabinet=cab, finish=finish, handle=handle,
                                   bar_top_world=MappingProxyType(bar_tops),
                                   joints=MappingProxyType({k: d["joint"] for k, d in drawers.items()}),
                                   distractors=distractors),

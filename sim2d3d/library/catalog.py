@@ -283,3 +283,9 @@ def object_meshes(obj: str | schema.ObjectDef) -> list[meshes.Mesh]:
     """Every generated mesh of an object (root first, then its parts), as its generators make them."""
     d = load(obj) if isinstance(obj, str) else obj
     return [schema.mesh_of(v) for v in (*d.visual, *(v for p in d.parts for v in p.visual)) if v.generator]
+
+
+def add_material(spec: mujoco.MjSpec, name: str, material: schema.Material) -> str:
+    """Add a library material (`schema.Material`: its generated texture, or its plain colour) to `spec`
+    as `name`, as `build` adds an object's; returns the material's name (for dressing geoms built in code)."""
+    return _material(spec, name, material)
