@@ -98,14 +98,15 @@ def finish_materials(f: CabinetFinish) -> dict[str, schema.Material]:
     check_finish(f)
     lib = _library_materials()
     color, dark = WOODS[f.wood]
-    out = {role: lib[role]._replace(rgba=(*color, 1.0), seed=f.seed + k, params=_params(lib[role], color=color, dark=dark))
+    out = {role: lib[role]._replace(rgba=(*color, 1.0), seed=f.seed + k,
+                                    params=_params(lib[role], color=color, dark=dark))
            for k, role in enumerate(("front", "carcass"))}
     if f.carcass != "wood":
         paint = PAINTS[f.carcass]
         out["carcass"] = schema.Material(rgba=(*paint, 1.0), specular=0.35, shininess=0.5, texture="plaster",
                                          seed=f.seed + 1, params=(("color", paint), ("roughness", 0.25)))
-    box = lib["box"]
-    tint = np.clip(np.asarray(box.rgba[:3]) * np.asarray(color) / 0.7, 0, 1)  # plywood a shade of the wood
+    box = lib["box"]  # the drawer box keeps the library's ratio to its front's colour (as `catalog.tinted`)
+    tint = np.clip(np.asarray(box.rgba[:3]) * np.asarray(color) / np.asarray(lib["front"].rgba[:3]), 0, 1)
     out["box"] = box._replace(rgba=(*(float(x) for x in tint), 1.0))
     metal = METALS[f.metal]
     out["handle"] = lib["handle"]._replace(rgba=(*metal, 1.0), params=_params(lib["handle"], color=metal))
