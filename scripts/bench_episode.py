@@ -2,7 +2,7 @@
 
 The floor is what the episode cannot avoid: bare `mj_step` replaying the episode's own actuator
 commands (same simulated time, same contacts),
-bare `mujoco.Renderer` renders of the same frames (RGB + depth + segmentation for the prompt, RGB
+bare `mujoco.Renderer` renders of the same frames (the same scene, camera and look, shadows as the run's) (RGB + depth + segmentation for the prompt, RGB
 for the final frame), and the same number of bare mink solves. Prints figures; asserts nothing.
 
     python3 scripts/bench_episode.py [scene=wipe_table] [seed=0] [repeats=3]
@@ -20,6 +20,7 @@ import numpy as np
 
 from sim2d3d.config import load_config
 from sim2d3d.pipeline import EpisodeHooks, make_task_for, run_episode
+from sim2d3d.pipeline.observe import build_for
 
 
 def record_controls(cfg) -> list[np.ndarray]:
@@ -31,7 +32,7 @@ def record_controls(cfg) -> list[np.ndarray]:
 
 def physics_floor(task, cfg, ctrls: list[np.ndarray]) -> float:
     """Seconds of bare `mj_step` replaying the episode's actuator commands on a fresh build."""
-    ep = task.build(int(cfg.seed))
+    ep = build_for(task, cfg)
     m, d = ep.model, ep.data
     nsub = int(round(float(cfg.execution.control_dt) / m.opt.timestep))
     t0 = time.perf_counter()
@@ -43,7 +44,7 @@ def physics_floor(task, cfg, ctrls: list[np.ndarray]) -> float:
 
 def ik_floor(task, cfg, n_ik: int) -> float:
     """Seconds of `n_ik` bare mink solves (frame + posture task, joint limits) on the scene model."""
-    ep = task.build(int(cfg.seed))
+    ep = build_for(task, cfg)
     m, d = ep.model, ep.data
     conf = mink.Configuration(m)
     conf.update(d.qpos)
@@ -66,9 +67,10 @@ def floor_seconds(cfg, ctrls: list[np.ndarray], n_ik: int, width: int, height: i
     physics = min(physics_floor(task, cfg, ctrls) for _ in range(max(1, repeats)))
     ik = min(ik_floor(task, cfg, n_ik) for _ in range(max(1, repeats)))
 
-    ep = task.build(int(cfg.seed))
+    ep = build_for(task, cfg)  # the episode's scene: its camera, look and robot
     m, d = ep.model, ep.data
     r = mujoco.Renderer(m, height, width)
+    r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = bool(cfg.render.shadows)  # as the episode draws it
     r.update_scene(d, ep.camera)
     r.render()  # warm-up (context, textures)
     t0 = time.perf_counter()

@@ -3,8 +3,8 @@
     python -m sim2d3d.scenes                          # name, skill, horizon, distractors, rounds, an instruction
     python -m sim2d3d.scenes sheet=scenes.png seeds=4 # one prompt image per scene, seeds side by side
     python -m sim2d3d.scenes sheet=bare.png scene.n_distractors=0   # scene fields, as in `run`
-    python -m sim2d3d.scenes sheet=near.png camera=near robot.look=shells   # a named camera, the shelled Panda
-    python -m sim2d3d.scenes sheet=studio.png style=studio shadows=true  # the look (render.style / .shadows)
+    python -m sim2d3d.scenes sheet=front.png camera=front robot.look=plain   # a named camera, the plain Panda
+    python -m sim2d3d.scenes sheet=flat.png style=flat shadows=false  # the look (render.style / .shadows; default studio, true)
 """
 
 from __future__ import annotations
@@ -38,11 +38,11 @@ MAX_SEEDS = 32
 
 
 def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, overrides=(), *,
-                  camera: str | None = None, look: str = "auto", style: str = "flat",
-                  shadows: bool = False) -> np.ndarray:
+                  camera: str | None = None, look: str = "auto", style: str = "studio",
+                  shadows: bool = True) -> np.ndarray:
     """Writes a grid of prompt images (rows: scenes, columns: seeds) with captions; returns it.
     camera: a named view (None: each scene's own); look: how the robot is drawn (`robot.look`);
-    style, shadows: as `render.style` / `render.shadows` of a run."""
+    style, shadows: as `render.style` / `render.shadows` of a run (the same defaults)."""
     import cv2
 
     from sim2d3d.render import SceneRenderer
@@ -89,12 +89,12 @@ def parse(argv: list[str]) -> tuple[dict, list[str]]:
     seeds = args.get("seeds", "4")
     if not (seeds.isascii() and seeds.isdigit() and 1 <= int(seeds) <= MAX_SEEDS):
         raise ConfigError(f"seeds: expected an integer in [1, {MAX_SEEDS}] (columns of the contact sheet), got {seeds[:40]!r}")
-    from sim2d3d.config.sections import RENDER_STYLES
+    from sim2d3d.config.sections import RENDER_STYLES, RenderConfig
 
-    style = args.get("style", "flat")
+    style = args.get("style", RenderConfig.style)
     if style not in RENDER_STYLES:
         raise ConfigError(f"style: expected one of {', '.join(RENDER_STYLES)}, got {style[:40]!r}")
-    shadows = args.get("shadows", "false").lower()
+    shadows = args.get("shadows", str(RenderConfig.shadows)).lower()
     if shadows not in ("true", "false"):
         raise ConfigError(f"shadows: expected true or false, got {shadows[:40]!r}")
     if "sheet" in args and not args["sheet"].strip():

@@ -133,9 +133,10 @@ class RenderConfig:
 
     width: int = 640
     height: int = 480
-    shadows: bool = False
-    style: str = "flat"  # RENDER_STYLES: "flat" the plain tabletop, "studio" wood table, tiled floor, walls,
-    # three lights (the key one casts shadows with render.shadows=true); what is drawn only, never the physics
+    shadows: bool = True  # the studio's key light casts shadows (sim2d3d.library.look.SHADOW_SIZE map)
+    style: str = "studio"  # RENDER_STYLES: "studio" wood table with legs, tiled floor, walls, three lights
+    # (the key one casts shadows with render.shadows=true); "flat" the plain tabletop (faster, untextured);
+    # what is drawn only, never the physics
 
 
 RENDER_STYLES = ("flat", "studio")
@@ -178,7 +179,7 @@ class RunConfig:
     task: Any = None  # the scene.<field>=value overrides, typed by load_config (None: the scene's defaults)
     policy: PolicyConfig = field(default_factory=OracleConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
-    camera: str = ""  # CAMERAS: the named view rendered (front, near, side); "" = the scene's own (front)
+    camera: str = ""  # CAMERAS: the named view rendered (front, near, side); "" = the scene's own (near)
     render: RenderConfig = field(default_factory=RenderConfig)
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
     lift: LiftConfig = field(default_factory=LiftConfig)

@@ -93,14 +93,16 @@ def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, co
 
     msaa: the renderer's multisampling (None: the model's). 0 renders in about half the time under
     llvmpipe with the same depth and segmentation, hence the same lift and ground truth
-    (tests/test_render.py). colour=False: no prompt image is drawn (see `observe`). Both are for a
+    (tests/test_render.py). colour=False: no prompt image is drawn (see `observe`) and the renderer has
+    no shadow map (`render.shadows` only changes the colour pass). Both are for a
     reward worker, whose answers come with the job: no one looks at its prompt image."""
     timer = timer or StageTimer()
     W, H = int(cfg.render.width), int(cfg.render.height)
     task = make_task_for(cfg)
     with timer("build"):
         ep = build_for(task, cfg)
-        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows), msaa=msaa)
+        # no colour pass, no shadow map: depth and segmentation never draw shadows
+        renderer = SceneRenderer(ep.model, width=W, height=H, shadows=bool(cfg.render.shadows) and colour, msaa=msaa)
     try:
         prep = observe(cfg, task, ep, renderer, timer, colour=colour)
         if prep.ground_truth is None:

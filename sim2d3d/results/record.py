@@ -23,7 +23,8 @@ from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ObjectInView, Parse
 from sim2d3d.results.round import RoundResult
 from sim2d3d.results.schema import check_episode
 
-SCHEMA = 4  # 4: `objects` (in view, boxes from segmentation); 3: `progress` from the subgoals, `measure`;
+SCHEMA = 5  # 5: the defaults are `camera=near` (the scene's own; before, config `camera: ""` meant front) and
+# `render.style=studio render.shadows=true` (records before 5 without those keys were flat, unshadowed); 4: `objects` (in view, boxes from segmentation); 3: `progress` from the subgoals, `measure`;
 # 2: `rounds` and `success_round` (older: one round)
 
 EXPERT_PLAN = "expert_plan"

@@ -61,6 +61,17 @@ def _frozen(v):
     return tuple(_frozen(x) for x in v) if isinstance(v, (list, tuple)) else v
 
 
+FRONT_DEFAULT_BEFORE_SCHEMA = 5
+"""Records older than this schema with no `camera` in their config were seen from `front` (every
+scene's own camera then; `near` since)."""
+
+
+def record_camera(record) -> str:
+    """The named camera `record` was seen from ("" = the scene's own as it is declared today)."""
+    camera = str((record.config or {}).get("camera") or "")
+    return camera or ("front" if int(record.schema) < FRONT_DEFAULT_BEFORE_SCHEMA else "")
+
+
 def record_mm_per_px(record) -> float:
     """The mm/px scale at one record's target (NaN when its scene cannot be rebuilt)."""
     from sim2d3d.tasks.base import TABLE_TOP_Z
@@ -70,7 +81,7 @@ def record_mm_per_px(record) -> float:
     W, H = int(render.get("width", 640)), int(render.get("height", 480))
     task_items = tuple(sorted((k, _frozen(v)) for k, v in (cfg.get("task") or {}).items()))
     K, T = _camera(record.scene, int(record.seed), task_items, W, H, (robot.get("kind", "ours"), robot.get("path")),
-                   str(cfg.get("camera") or ""))
+                   record_camera(record))
     return mm_per_px_at(K, T, _target_pixel(record, W, H), TABLE_TOP_Z)
 
 

@@ -15,7 +15,7 @@ from typing import Any, ClassVar, Mapping, NamedTuple, Sequence
 import mujoco
 import numpy as np
 
-from sim2d3d.camera.views import CAMERAS  # noqa: F401  (the named views; a task renders one)
+from sim2d3d.camera.views import CAMERAS, DEFAULT_CAMERA  # noqa: F401  (the named views; a task renders one)
 from sim2d3d.execute.plan import Plan
 from sim2d3d.tasks.scene_objects import SceneObject, check_scene_objects, common_objects, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, advance, as_flags, check_subgoals, subgoal_progress
@@ -153,14 +153,14 @@ class Task(abc.ABC):
     `skill` names a registered skill (a multi-step task may pick another one per step in
     `skill_for`, and declares `min_rounds`), `config` is the task's config, a `TaskConfig` subclass
     (instruction template, palette, randomization ranges, thresholds), `state` the frozen `TaskState`
-    subclass its episodes carry in `Episode.state`, and `camera` (default "front") one of `CAMERAS`.
+    subclass its episodes carry in `Episode.state`, and `camera` (default `DEFAULT_CAMERA`, "near") one of `CAMERAS`.
     They are read back as the class attributes `name`, `skill`, `camera`, `config_class` and
     `state_class`. A subclass without a `name` is an intermediate base, not a task.
     """
 
     name: str = ""
     skill: str = ""
-    camera: str = "front"
+    camera: str = DEFAULT_CAMERA
     config_class: type[TaskConfig] | None = None
     state_class: type[TaskState] | None = None
     subgoals: ClassVar[tuple[Subgoal, ...]] = ()
