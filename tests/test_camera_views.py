@@ -2,6 +2,7 @@
 
 import xml.etree.ElementTree as ET
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -10,7 +11,9 @@ from sim2d3d.config import ConfigError, load_config
 from sim2d3d.paths import assets_dir
 from sim2d3d.pipeline import run_episode
 from sim2d3d.render import SceneRenderer
+from sim2d3d.camera.views import DEFAULT_CAMERA
 from sim2d3d.tasks.registry import make_task, scene_names
+from sim2d3d.tasks.visible import objects_in_view
 
 W, H = 640, 480
 
@@ -49,8 +52,31 @@ def test_the_camera_model_matches_what_mujoco_renders(camera):
         assert depth[i, j] == pytest.approx(d, abs=3e-3)
 
 
+def _cut(seg, objects) -> list[str]:
+    """The named objects (all but the table and distractors) missing from `seg` or touching its border."""
+    shown = {v.name: v for v in objects_in_view(seg, objects, (W, H))}
+    return [o.name for o in objects if o.role != "distractor" and o.category != "table"
+            and (o.name not in shown or not (0 < shown[o.name].box_px[0] and 0 < shown[o.name].box_px[1]
+                                            and shown[o.name].box_px[2] < W and shown[o.name].box_px[3] < H))]
+
+
+def _opened(ep) -> mujoco.MjData:
+    """The episode's state with every scene joint (not the robot's) at its far limit: drawers out, doors open."""
+    m, d = ep.model, mujoco.MjData(ep.model)
+    d.qpos[:] = ep.data.qpos
+    for j in range(m.njnt):
+        if m.jnt_type[j] in (mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE) and m.jnt_limited[j] \
+                and not m.joint(j).name.startswith(ep.robot.prefix):
+            lo, hi = m.jnt_range[j]
+            d.qpos[m.jnt_qposadr[j]] = hi if abs(hi) >= abs(lo) else lo
+    mujoco.mj_forward(m, d)
+    return d
+
+
 @pytest.mark.parametrize("camera", CAMERAS)
 def test_every_scene_shows_its_task_objects_whole(camera):
+    """The task objects, the places named and the furniture are whole in view, also with every drawer
+    pulled out and door swung open to its limit, and so is where the expert moves things."""
     for scene in scene_names():
         task = make_task(scene)
         for seed in (0, 5):
@@ -58,12 +84,28 @@ def test_every_scene_shows_its_task_objects_whole(camera):
             assert ep.camera == camera
             with SceneRenderer(ep.model, W, H) as r:
                 seg = r.segmentation(ep.data, ep.camera)
+                seg_open = r.segmentation(_opened(ep), ep.camera)
             mask = np.isin(seg, task.affordance_for(ep))
             edge = mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any()
             assert mask.sum() > 50 and not edge, (scene, seed, int(mask.sum()))
+            objects = task.scene_objects(ep)
+            assert _cut(seg, objects) == [] and _cut(seg_open, objects) == [], (scene, seed)
             K, T = camera_intrinsics(ep.model, ep.camera, W, H), camera_pose(ep.model, ep.data, ep.camera)
             px, z = project(task.expert(ep).trace_world, K, T)  # where the task moves things: in view too
             assert np.all(z > 0) and np.all((px >= 0) & (px < [W, H])), (scene, seed)
+
+
+def test_near_shows_task_objects_larger_than_the_other_views():
+    """The default view is the one where the task objects are largest (each scene, seed 1)."""
+    assert DEFAULT_CAMERA == "near" and all(make_task(s).camera == DEFAULT_CAMERA for s in scene_names())
+    for scene in scene_names():
+        task, pixels = make_task(scene), {}
+        for camera in CAMERAS:
+            ep = task.build(1, camera=camera)
+            with SceneRenderer(ep.model, W, H) as r:
+                seg = r.segmentation(ep.data, ep.camera)
+            pixels[camera] = int(np.isin(seg, task.affordance_for(ep)).sum())
+        assert pixels["near"] > max(pixels["front"], pixels["side"]), (scene, pixels)
 
 
 @pytest.mark.parametrize("camera", ["near", "side"])
@@ -75,7 +117,7 @@ def test_an_oracle_episode_succeeds_from_each_camera(camera):
 
 def test_the_default_camera_is_the_scene_own():
     a = run_episode(load_config(["seed=3"])).result.to_dict()
-    b = run_episode(load_config(["seed=3", "camera=front"])).result.to_dict()
+    b = run_episode(load_config(["seed=3", f"camera={DEFAULT_CAMERA}"])).result.to_dict()
     for r in (a, b):
         r.pop("timings_s")
     assert a == b

@@ -1,10 +1,11 @@
 """The record's `objects`: every scene declares its objects (tasks.scene_objects), each box in view is
-the segmentation's own (checked by brute force with OpenCV), and the field reads back (schema 4)."""
+the segmentation's own (checked by brute force with OpenCV), and the field reads back (since schema 4)."""
 
 import cv2
 import numpy as np
 import pytest
 
+from sim2d3d.config.sections import RenderConfig
 from sim2d3d.render import SceneRenderer
 from sim2d3d.results import SCHEMA, EpisodeResult
 from sim2d3d.results.fields import FieldError
@@ -17,7 +18,7 @@ W, H = 320, 240
 SEEDS = (3, 11)
 
 
-def _render(scene: str, seed: int, camera: str | None = None, style: str = "flat"):
+def _render(scene: str, seed: int, camera: str | None = None, style: str = RenderConfig.style):
     task = make_task(scene)
     ep = task.build(seed, camera=camera, style=style)
     r = SceneRenderer(ep.model, width=W, height=H)
@@ -139,7 +140,7 @@ OBJ = {"name": "block", "category": "block", "role": "task_object", "box": [1.5,
 
 def test_objects_round_trip_and_old_records_read_with_none():
     rec = EpisodeResult("s", 1, objects=(OBJ,))
-    assert rec.schema == SCHEMA == 4 and rec.objects[0].pixels == 81
+    assert rec.schema == SCHEMA == 5 and rec.objects[0].pixels == 81
     back = EpisodeResult.from_json(rec.to_json())
     assert back == rec and back.to_dict()["objects"] == [OBJ]
     old = {k: v for k, v in rec.to_dict().items() if k != "objects"} | {"schema": 3}
