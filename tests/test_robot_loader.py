@@ -148,3 +148,20 @@ def test_home_pose_is_the_keyframe(tmp_path):
     (tmp_path / "nokey.xml").write_text(src[:start] + src[end:])
     with pytest.raises(ValueError, match="keyframe named 'home'"):
         load_robot("ours", tmp_path / "nokey.xml")
+
+
+def test_a_loaded_robot_is_a_fresh_copy_that_compiles_as_a_first_load():
+    """load_robot keeps our Panda's spec per process and hands out copies: changing one changes no other,
+    and a copy compiles to the model a first, uncached load gives (every array, bit for bit)."""
+    from sim2d3d.robot import loader
+
+    a, info_a = loader.load_robot("ours")
+    a.body(info_a.hand_body).pos = [9.0, 9.0, 9.0]
+    b, info_b = loader.load_robot("ours")
+    loader._LOADED.clear()
+    first, info_first = loader.load_robot("ours")
+    assert list(b.body(info_b.hand_body).pos) != [9.0, 9.0, 9.0] and not info_b.home_arm_qpos.flags.writeable
+    mb, mf = b.compile(), first.compile()
+    arrays = [k for k in dir(mf) if not k.startswith("_") and isinstance(getattr(mf, k), np.ndarray)]
+    assert len(arrays) > 100 and all(np.array_equal(getattr(mb, k), getattr(mf, k)) for k in arrays)
+    assert np.array_equal(info_b.home_arm_qpos, info_first.home_arm_qpos) and a is not b

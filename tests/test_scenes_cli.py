@@ -54,12 +54,23 @@ def test_studio_contact_sheet_renders_every_scene(tmp_path):
     img = cv2.imread(str(path))
     assert img.shape == (240 * len(scene_names()), 320, 3)
     flat_path = tmp_path / "flat.png"
-    assert main([f"sheet={flat_path}", "seeds=1"]) == 0
+    assert main([f"sheet={flat_path}", "seeds=1", "style=flat", "shadows=false"]) == 0
     flat = cv2.imread(str(flat_path))
     assert not np.array_equal(img, flat)
     for row in range(len(scene_names())):  # each tile re-dressed: walls, floor, table differ from flat's
         tile, tile_flat = img[240 * row + 34: 240 * (row + 1)], flat[240 * row + 34: 240 * (row + 1)]
         assert (np.abs(tile.astype(int) - tile_flat).max(axis=2) > 25).mean() > 0.3
+
+
+def test_the_sheet_defaults_are_the_runs():
+    """A contact sheet shows what a run renders by default: its style, shadows and each scene's camera."""
+    from sim2d3d.config import load_config
+    from sim2d3d.scenes import parse
+
+    args, _ = parse([])
+    cfg = load_config([])
+    assert (args["style"], args["shadows"], args["camera"]) == (cfg.render.style, cfg.render.shadows, None)
+    assert (cfg.render.style, cfg.render.shadows) == ("studio", True)
 
 
 def test_scene_fields_apply_to_every_listed_scene(capsys):
@@ -78,7 +89,7 @@ def test_scene_fields_apply_to_every_listed_scene(capsys):
 
 def test_a_sheet_from_a_named_camera_with_the_shelled_panda(tmp_path, capsys):
     paths = [tmp_path / "front.png", tmp_path / "near.png"]
-    assert main([f"sheet={paths[0]}", "seeds=1"]) == 0
+    assert main([f"sheet={paths[0]}", "seeds=1", "camera=front"]) == 0
     assert main([f"sheet={paths[1]}", "seeds=1", "camera=near", "robot.look=shells"]) == 0
     a, b = (cv2.imread(str(p)) for p in paths)
     assert a.shape == b.shape and not (a == b).all()

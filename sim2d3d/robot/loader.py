@@ -152,6 +152,29 @@ def load_robot(
     if kind != "ours" and look != "plain":
         raise ValueError(f"robot look {look!r} is for robot kind 'ours'; {kind!r} is drawn as it comes (plain)")
     xml = robot_xml_path(kind, path)
+    if kind != "ours":  # its meshes are files the spec refers to: parsed afresh each time
+        return _load(kind, xml, gravcomp, look)
+    stat = xml.stat()
+    key = (kind, str(xml.resolve()), stat.st_mtime_ns, stat.st_size, bool(gravcomp), look)
+    if key not in _LOADED:
+        while len(_LOADED) >= MAX_LOADED:
+            _LOADED.pop(next(iter(_LOADED)))
+        _LOADED[key] = _load(kind, xml, gravcomp, look)
+    spec, info = _LOADED[key]
+    return spec.copy(), info  # info is immutable (its home_arm_qpos read-only)
+
+
+MAX_LOADED = 8
+"""Robots (kind, file, gravcomp, look) whose loaded spec a process keeps."""
+
+_LOADED: dict[tuple, tuple[mujoco.MjSpec, RobotInfo]] = {}
+"""This process's loaded specs of our Panda (its shells are generated in code, no file assets), never handed
+out themselves: `load_robot` returns a copy (parsing the MJCF and generating the shells took ~45 ms a
+build, a copy takes ~0.3 ms and compiles to the same model)."""
+
+
+def _load(kind: str, xml: Path, gravcomp: bool, look: str) -> tuple[mujoco.MjSpec, RobotInfo]:
+    """The robot of `xml` parsed, checked, drawn with `look` and gravity compensated as asked."""
     spec = mujoco.MjSpec.from_file(str(xml))
     info = _base_info(kind, xml, home_qpos(spec, xml))
     try:
