@@ -186,6 +186,34 @@ def test_the_record_lists_round_ones_objects_and_the_ground_truth_is_a_task_obje
     assert EpisodeResult.from_json(rec.to_json()).objects == rec.objects
 
 
+def test_each_round_lists_the_objects_its_own_prompt_image_shows():
+    """Round 2 of a two-step episode (the drawer now open): its `objects` are those a fresh render of the
+    state it started in shows, its affordance's box is its ground truth's, and it reads back."""
+    from sim2d3d.config import load_config
+    from sim2d3d.pipeline import EpisodeSession
+
+    cfg = load_config(["scene=drawer_then_place", "seed=2", "policy=expert", "rounds=2", f"render.width={W}",
+                       f"render.height={H}"])
+    with EpisodeSession(cfg) as s:
+        first = s.step()
+        ep = s.episode
+        with SceneRenderer(ep.model, width=W, height=H) as r:
+            seg = r.render_all(ep.data, ep.camera, rgb=False).seg
+        want = objects_in_view(seg, make_task("drawer_then_place").scene_objects(ep), (W, H))
+        second = s.step()
+        rec = s.finish(pictures=False).result
+    got = [(o.name, o.box_px, o.pixels) for o in second.objects]
+    assert got == [(o.name, o.box_px.astype(int).tolist(), o.pixels) for o in want]
+    assert got != [(o.name, o.box_px, o.pixels) for o in first.objects]  # the drawer moved between them
+    assert rec.rounds[0].objects == rec.objects and rec.rounds[1].objects == second.objects
+    acted = [o for o in second.objects if o.box == second.ground_truth.box]
+    assert acted and all(o.role == "task_object" for o in acted)
+    assert EpisodeResult.from_json(rec.to_json()).rounds[1].objects == second.objects
+    old = rec.to_dict() | {"schema": 4}
+    old["rounds"] = [{k: v for k, v in r.items() if k != "objects"} for r in old["rounds"]]
+    assert [r.objects for r in EpisodeResult.from_dict(old).rounds] == [(), ()]
+
+
 def test_objects_survive_the_parquet_table(tmp_path):
     table = pytest.importorskip("sim2d3d.sweep.table")
     pytest.importorskip("pyarrow.parquet")

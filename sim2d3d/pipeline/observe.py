@@ -34,7 +34,7 @@ class Prepared(NamedTuple):
     preset: Any  # sim2d3d.prompts Preset
     prompts: tuple
     expert: Any = None  # sim2d3d.tasks.Expert: the privileged plan whose path the ground-truth trace shows
-    objects: tuple = ()  # sim2d3d.tasks.visible.VisibleObject: the scene objects in view (round 1's, see prepare)
+    objects: tuple = ()  # sim2d3d.tasks.visible.VisibleObject: the scene objects this observation's image shows
 
     @property
     def image_size(self) -> tuple[int, int]:
@@ -84,12 +84,13 @@ def observe(cfg, task, ep, renderer: SceneRenderer, timer: StageTimer, replan: b
         preset = get_preset(cfg.policy.preset)
         image = frames.rgb if colour else np.zeros((H, W, 3), np.uint8)
         prompts = preset.build(ep.instruction, image, history)
-    return Prepared(task, ep, renderer, frames, K, T_world_cam, gt, preset, tuple(prompts), expert)
+        objects = objects_in_view(frames.seg, task.scene_objects(ep), (W, H))  # as this image shows them
+    return Prepared(task, ep, renderer, frames, K, T_world_cam, gt, preset, tuple(prompts), expert, objects)
 
 
 def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, colour: bool = True) -> Prepared:
     """Builds the seeded scene, renders it and makes the prompts (shared by episodes, sweeps, export),
-    and finds the scene objects in view (`Prepared.objects`, the record's `objects`).
+    and finds the scene objects in view (`Prepared.objects`, the record's `objects`; `observe` finds each round's).
 
     msaa: the renderer's multisampling (None: the model's). 0 renders in about half the time under
     llvmpipe with the same depth and segmentation, hence the same lift and ground truth
@@ -107,8 +108,6 @@ def prepare(cfg, timer: StageTimer | None = None, *, msaa: int | None = None, co
         prep = observe(cfg, task, ep, renderer, timer, colour=colour)
         if prep.ground_truth is None:
             raise RuntimeError(f"{cfg.scene} seed {cfg.seed}: the affordance object is not visible")
-        with timer("other"):  # the record's `objects`: from this segmentation, before anything runs
-            prep = prep._replace(objects=objects_in_view(prep.frames.seg, task.scene_objects(ep), (W, H)))
     except BaseException:
         renderer.close()
         raise

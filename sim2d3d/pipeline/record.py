@@ -136,11 +136,11 @@ def round_result(played: Played, index: int) -> RoundResult:
         lift_depth=depth_report(steps.lift),
         skill_flags=tuple(steps.plan.flags) if steps.plan is not None else (),
         flags=_round_flags(steps, answer), execution=_execution_fields(steps.execution).get("execution"),
-        subgoals=dict(steps.outcome.subgoals), outcome=steps.outcome.details)
+        subgoals=dict(steps.outcome.subgoals), outcome=steps.outcome.details, objects=objects_record(prep))
 
 
 def objects_record(prep: Prepared) -> tuple[ObjectInView, ...]:
-    """What the record says of the scene objects `prep` found in view (`observe.prepare`: round 1's)."""
+    """What the record says of the scene objects `prep` found in view (its round's prompt image)."""
     return tuple(ObjectInView(o.name, o.category, o.role, rounded_list(o.box), [int(v) for v in o.box_px], o.pixels)
                  for o in prep.objects)
 

@@ -23,9 +23,11 @@ from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ObjectInView, Parse
 from sim2d3d.results.round import RoundResult
 from sim2d3d.results.schema import check_episode
 
-SCHEMA = 5  # 5: the defaults are `camera=near` (the scene's own; before, config `camera: ""` meant front) and
-# `render.style=studio render.shadows=true` (records before 5 without those keys were flat, unshadowed); 4: `objects` (in view, boxes from segmentation); 3: `progress` from the subgoals, `measure`;
-# 2: `rounds` and `success_round` (older: one round)
+SCHEMA = 5
+"""5: each round's `objects` (as its own prompt image shows them); the defaults became `camera=near` (a
+config `camera: ""`, the scene's own, meant front before) and `render.style=studio render.shadows=true`
+(records before without those config keys were flat, unshadowed); 4: `objects` (in view, boxes from
+segmentation); 3: `progress` from the subgoals, `measure`; 2: `rounds` and `success_round` (older: one round)."""
 
 EXPERT_PLAN = "expert_plan"
 """Record flag: the episode executed the task's privileged 3D plan (`policy=expert`); no answer was

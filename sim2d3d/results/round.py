@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from sim2d3d.results.failure import Failure
-from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ParseInfo, nested
+from sim2d3d.results.parts import ExecutionInfo, Geometry2D, ObjectInView, ParseInfo, nested
 from sim2d3d.results.schema import check_round
 
 
@@ -43,6 +43,7 @@ class RoundResult:
     execution: object = None  # ExecutionInfo | None (None: nothing was executed this round)
     subgoals: dict = field(default_factory=dict)
     outcome: dict = field(default_factory=dict)
+    objects: tuple = ()  # ObjectInView: what this round's prompt image shows (records before schema 5: none)
 
     def __post_init__(self):
         object.__setattr__(self, "index", int(self.index))
@@ -52,6 +53,7 @@ class RoundResult:
         for name, cls in (("parse", ParseInfo), ("ground_truth", Geometry2D), ("prediction", Geometry2D),
                           ("execution", ExecutionInfo)):
             object.__setattr__(self, name, nested(cls, getattr(self, name)))
+        object.__setattr__(self, "objects", tuple(nested(ObjectInView, o) for o in self.objects or ()))
 
     def as_raw(self) -> dict:
         """Its fields as a dict, the nested records as dicts (json_safe makes the rest plain)."""
@@ -59,6 +61,7 @@ class RoundResult:
         for name in ("parse", "ground_truth", "prediction", "execution"):
             if raw[name] is not None:
                 raw[name] = raw[name]._asdict()
+        raw["objects"] = [o._asdict() for o in self.objects]
         return raw
 
     @classmethod

@@ -58,7 +58,7 @@ ANSWER_FIELDS = {
 }
 """What an episode and each of its rounds both hold."""
 
-ROUND = {**ANSWER_FIELDS, "index": INDEX, "skill": text}
+ROUND = {**ANSWER_FIELDS, "index": INDEX, "skill": text, "objects": list_of(OBJECT, what="a list of objects in view")}
 
 EPISODE = {
     **ANSWER_FIELDS,
