@@ -34,9 +34,10 @@ from sim2d3d.rewards import SimReward
 from sim2d3d.sweep.store import iter_records
 
 
-def answers(scene: str, seed: int, n: int, noise_px: float, preset: str = "default") -> list[str]:
-    """`n` oracle-length answers for the episode: the ground truth with seeded pixel noise."""
-    prep = prepare(load_config([f"scene={scene}", f"seed={seed}", "policy=oracle", f"policy.preset={preset}"]))
+def answers(scene: str, seed: int, n: int, noise_px: float, preset: str = "default", overrides=()) -> list[str]:
+    """`n` oracle-length answers for the episode: the ground truth with seeded pixel noise, seen as the
+    reward's episodes see it (the same RunConfig `overrides`: camera, image size, ...)."""
+    prep = prepare(load_config([*overrides, f"scene={scene}", f"seed={seed}", "policy=oracle", f"policy.preset={preset}"]))
     prep.renderer.close()
     gt, p = prep.ground_truth, get_preset(preset)
     rng = np.random.default_rng([seed, n])
@@ -62,11 +63,11 @@ def stage_means(log_dir: str, skip: int = 0) -> dict:
     return means
 
 
-def batch(scenes: list[str], seed: int, gens: int, noise: float) -> tuple[list[str], dict]:
+def batch(scenes: list[str], seed: int, gens: int, noise: float, overrides=()) -> tuple[list[str], dict]:
     """A GRPO-like batch: per scene one prompt (`seed`) and `gens` different oracle-length answers."""
     comps, cols = [], {"scene": [], "seed": []}
     for s in scenes:
-        texts = answers(s, seed, gens, noise)
+        texts = answers(s, seed, gens, noise, overrides=overrides)
         comps += texts
         cols["scene"] += [s] * len(texts)
         cols["seed"] += [seed] * len(texts)
@@ -116,7 +117,7 @@ def parse(argv: list[str]) -> tuple:
 
 def main(argv: list[str]) -> None:
     scenes, seed, gens, workers, noise, calls, reuse, overrides = parse(argv)
-    batches = [batch(scenes, seed + k, gens, noise) for k in range(calls)]
+    batches = [batch(scenes, seed + k, gens, noise, overrides) for k in range(calls)]
     n = len(batches[0][0])
     print(f"{calls} calls of {n} completions ({len(scenes)} scenes x {gens} generations, a new prompt seed per call, "
           f"{np.mean([len(c) for c in batches[0][0]]):.0f} chars on average), workers={workers}, reuse_scenes={reuse}, "
