@@ -141,7 +141,13 @@ def make_texture(kind: str, seed: int = 0, size: int = 256, **params: Any) -> np
     return _cached(kind, seed, size, key).copy()
 
 
-@functools.lru_cache(maxsize=32)
+TEXTURE_CACHE_SIZE = 128
+"""Textures a process keeps (0.2 MB at 256 px, 0.8 MB at 512 px each). The studio look and the library's
+objects use ~75 different ones over 30 seeds of the ten scenes (colours vary per seed); 32 thrashed: 7 of
+10 builds regenerated one (50-200 ms each)."""
+
+
+@functools.lru_cache(maxsize=TEXTURE_CACHE_SIZE)
 def _cached(kind: str, seed: int, size: int, key: tuple) -> np.ndarray:
     rng = np.random.default_rng(np.random.SeedSequence([seed, TEXTURE_KINDS.index(kind)]))
     rgb = _MAKERS[kind](rng, size, **dict(key))
