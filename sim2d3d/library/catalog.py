@@ -18,6 +18,7 @@ slide without rubbing their carcass while everything collides with the robot, th
 from __future__ import annotations
 
 import functools
+import os
 from pathlib import Path
 from typing import NamedTuple
 
@@ -96,8 +97,10 @@ def objects_dir() -> Path:
 
 
 def names() -> tuple:
-    """Every library object's name, sorted."""
-    return tuple(sorted(p.parent.name for p in objects_dir().glob("*/object.yaml")))
+    """Every library object's name (a folder with an `object.yaml`), sorted. A scene build asks ~20 times:
+    `os.scandir` takes a third of the time `Path.glob` took."""
+    with os.scandir(objects_dir()) as entries:
+        return tuple(sorted(e.name for e in entries if e.is_dir() and os.path.isfile(os.path.join(e.path, "object.yaml"))))
 
 
 @functools.lru_cache(maxsize=None)
