@@ -57,11 +57,12 @@ def test_old_records_read_as_one_round():
 
 def test_recovery_with_a_noisy_oracle():
     """The oracle's noise is drawn afresh each round: success@3 >= success@1, and episodes failed in round
-    1 are done later (seeds 0-4 of two scenes with a mid success rate at 8 px; not chosen per seed)."""
+    1 are done later (seeds 0-4 of two scenes with a mid success rate at 8 px from `front`; not chosen per
+    seed; from the default `near`, ~1.6x finer pixels, 8 px is too little noise to fail)."""
     at1 = at3 = recovered = 0
     for scene in ("press_button", "put_in_bowl"):
         for seed in range(5):
-            r = _run(f"scene={scene}", f"seed={seed}", "policy.noise_px=8", "rounds=3").result
+            r = _run(f"scene={scene}", f"seed={seed}", "policy.noise_px=8", "rounds=3", "camera=front").result
             assert [x.index for x in r.rounds] == list(range(1, len(r.rounds) + 1))
             assert len(r.rounds) == (r.success_round or 3)  # stops at success, else plays all 3
             assert r.success == (r.success_round is not None) == r.rounds[-1].success
@@ -176,19 +177,19 @@ def test_history_prompt_shows_the_previous_answer():
 
 def test_replay_keys_answers_by_round(tmp_path):
     """Answers written per (episode, round) replay into the same record; a line without a round is round 1."""
-    direct = _run("scene=put_in_bowl", "seed=7", "policy.noise_px=16", "rounds=3").result
-    assert direct.success_round == 2  # seed 7 misses in round 1 at 16 px (the library bowls forgive 8 px)
+    direct = _run("scene=put_in_bowl", "seed=7", "camera=front", "policy.noise_px=16", "rounds=3").result
+    assert direct.success_round == 2  # seed 7 misses in round 1 at 16 px from front (the library bowls forgive 8 px)
     lines = [{"scene": "put_in_bowl", "seed": 7, "asks": "both", "round": x.index, "answer": x.answers[0]}
              for x in direct.rounds]
     del lines[0]["round"]  # an older line: round 1
     path = tmp_path / "answers.jsonl"
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
-    replayed = _run("scene=put_in_bowl", "seed=7", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
+    replayed = _run("scene=put_in_bowl", "seed=7", "camera=front", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
     keys = ("success", "success_round", "answers", "metrics", "progress", "measure", "failure")
     assert {k: getattr(replayed, k) for k in keys} == {k: getattr(direct, k) for k in keys}
     assert [x.answers for x in replayed.rounds] == [x.answers for x in direct.rounds]
     path.write_text(json.dumps(lines[0]) + "\n")  # no round-2 line: round 2 is a model_error
-    short = _run("scene=put_in_bowl", "seed=7", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
+    short = _run("scene=put_in_bowl", "seed=7", "camera=front", "rounds=3", "policy=replay", f"policy.replay_path={path}").result
     assert [x.failure for x in short.rounds] == [Failure.NONE, Failure.MODEL_ERROR, Failure.MODEL_ERROR]
 
 

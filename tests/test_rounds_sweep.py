@@ -67,15 +67,16 @@ def test_main_inference_serves_round_one_only(tmp_path):
 
 def test_export_answer_loop_over_rounds(tmp_path):
     """Export round 1, answer it, export again with those answers: round 2's prompts (those episodes not
-    done), answer, replay: the record of a direct run (seed 0 at 16 px: it fails round 1, as the test needs)."""
+    done), answer, replay: the record of a direct run (seed 0 at 16 px from `front`, whose pixels are ~1.6x
+    coarser than the default `near`'s: it fails round 1, as the test needs)."""
     oracle = make_policy(load_config(["policy.noise_px=16"]).policy)
-    direct = run_episode(load_config(["scene=put_in_bowl", "seed=0", "policy.noise_px=16", "rounds=2"]),
+    direct = run_episode(load_config(["scene=put_in_bowl", "seed=0", "policy.noise_px=16", "rounds=2", "camera=front"]),
                          pictures=False).result
     answers = tmp_path / "answers.jsonl"
     lines = []
     for r in (1, 2):
         d = tmp_path / f"r{r}"
-        args = ["scenes=[put_in_bowl]", "seeds=[0]", "rounds=2", f"out={d}"]
+        args = ["scenes=[put_in_bowl]", "seeds=[0]", "rounds=2", "camera=front", f"out={d}"]
         if lines:
             args += ["policy=replay", f"policy.replay_path={answers}"]
         assert export_main(args) == 0
@@ -86,7 +87,7 @@ def test_export_answer_loop_over_rounds(tmp_path):
         texts = oracle.respond([PolicyRequest(p, gt, EpisodeId("put_in_bowl", 0), rec["round"]) for rec, p in items])
         lines += [dict(rec, answer=t) for (rec, _), t in zip(items, texts)]
         answers.write_text("".join(json.dumps(x) + "\n" for x in lines))
-    replayed = run_episode(load_config(["scene=put_in_bowl", "seed=0", "rounds=2", "policy=replay",
+    replayed = run_episode(load_config(["scene=put_in_bowl", "seed=0", "rounds=2", "camera=front", "policy=replay",
                                         f"policy.replay_path={answers}"]), pictures=False).result
     assert replayed.success_round == direct.success_round == 2
     assert [x.answers for x in replayed.rounds] == [x.answers for x in direct.rounds]
