@@ -120,3 +120,18 @@ def test_jobs_go_out_by_prompt_group():
     assert queue.pop(("scene=c",)).name == "d0" and len(queue) == 0
     with pytest.raises(IndexError):
         queue.pop()
+
+
+def test_a_reward_workers_scene_has_no_colour_pass_and_no_shadow_map():
+    """The default look casts shadows; a reward worker's observe stage (no prompt image) draws no colour
+    pass and makes no shadow map, and its depth, segmentation and ground truth are a full prepare's."""
+    cfg = load_config(["scene=put_in_bowl", "seed=3"])
+    assert cfg.render.shadows and cfg.render.style == "studio"
+    full, bare = prepare(cfg), prepare(cfg, msaa=0, colour=False)
+    try:
+        assert full.renderer.shadows and not bare.renderer.shadows and bare.frames.rgb is None
+        assert np.array_equal(full.frames.seg, bare.frames.seg) and np.array_equal(full.frames.depth, bare.frames.depth)
+        assert np.array_equal(full.ground_truth.box, bare.ground_truth.box)
+        assert np.array_equal(full.ground_truth.trace, bare.ground_truth.trace)
+    finally:
+        full.renderer.close(), bare.renderer.close()
