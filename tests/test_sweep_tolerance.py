@@ -178,3 +178,19 @@ def test_summarize_a_tiny_real_sweep_writes_the_table_and_the_plot(tmp_path):
     assert float(row["mm_per_px"]) > 0
     if row["status"] == OK:
         assert float(row["crossing_mm"]) == pytest.approx(float(row["crossing_px"]) * float(row["mm_per_px"]), rel=1e-3)
+
+
+def test_a_records_scale_is_from_the_camera_it_was_seen_from():
+    """A record before schema 5 with no camera in its config was seen from front (then every scene's own);
+    since, from the scene's own (near): the mm/px of each is its camera's, near's finer than front's."""
+    from sim2d3d.results import EpisodeResult
+    from sim2d3d.sweep.table_scale import record_camera, record_mm_per_px
+
+    gt = {"box": [400, 400, 500, 500], "trace": [[450, 450], [600, 500], [650, 550]]}
+    old = EpisodeResult("put_in_bowl", 1, ground_truth=gt, config={"camera": ""}, schema=4)
+    new = old.replace(schema=5)
+    named = old.replace(config={"camera": "side"})
+    assert [record_camera(r) for r in (old, new, named)] == ["front", "", "side"]
+    front, near = record_mm_per_px(old), record_mm_per_px(new)
+    assert front == pytest.approx(record_mm_per_px(new.replace(config={"camera": "front"})))
+    assert 1.3 < front / near < 2.5
