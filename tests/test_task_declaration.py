@@ -37,8 +37,9 @@ def _declare(**keywords):
     return type("Bad", (Task,), {}, **keywords)
 
 
-def test_keywords_read_back_as_class_attributes_and_camera_defaults_to_front():
-    assert (_Drawn.name, _Drawn.skill, _Drawn.camera) == ("drawn_spot", "push", "front")
+def test_keywords_read_back_as_class_attributes_and_camera_defaults_to_near():
+    assert (_Drawn.name, _Drawn.skill, _Drawn.camera) == ("drawn_spot", "push", "near")
+    assert _declare(name="seen_from_side", skill="push", config=_Config, state=_State, camera="side").camera == "side"
     assert _Drawn.config_class is _Config and _Drawn.state_class is _State
     assert isinstance(_Drawn().config, _Config) and _Drawn().skill_params(None) == {}
 
