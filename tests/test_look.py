@@ -187,17 +187,18 @@ def _record(name, style):
     r = run_episode(cfg, config_dict=to_dict(cfg)).result.to_dict()
     r.pop("timings_s")
     r["config"]["render"].pop("style")
-    objects = r.pop("objects")
+    objects = [r.pop("objects")] + [rnd.pop("objects") for rnd in r["rounds"]]  # the record's, each round's
     return json.dumps(r, sort_keys=True), objects
 
 
 @pytest.mark.parametrize("name", SCENES)
 def test_oracle_record_is_the_same_in_studio(name):
     """An oracle episode's record is identical under either style (apart from its timings and the
-    style key itself); so are its objects in view, but for the table, whose studio legs and apron
-    count as the table's (more of it is seen)."""
-    (flat, flat_objects), (studio, studio_objects) = _record(name, "flat"), _record(name, "studio")
-    assert flat == studio
-    assert [o for o in flat_objects if o["name"] != "table"] == [o for o in studio_objects if o["name"] != "table"]
-    tables = [[o for o in objs if o["name"] == "table"] for objs in (flat_objects, studio_objects)]
-    assert all(len(t) == 1 for t in tables) and tables[1][0]["pixels"] >= tables[0][0]["pixels"]
+    style key itself); so are its objects in view (the record's and each round's), but for the table,
+    whose studio legs and apron count as the table's (more of it is seen)."""
+    (flat, flat_lists), (studio, studio_lists) = _record(name, "flat"), _record(name, "studio")
+    assert flat == studio and len(flat_lists) == len(studio_lists) >= 2
+    for flat_objects, studio_objects in zip(flat_lists, studio_lists):
+        assert [o for o in flat_objects if o["name"] != "table"] == [o for o in studio_objects if o["name"] != "table"]
+        tables = [[o for o in objs if o["name"] == "table"] for objs in (flat_objects, studio_objects)]
+        assert all(len(t) == 1 for t in tables) and tables[1][0]["pixels"] >= tables[0][0]["pixels"]
