@@ -88,7 +88,8 @@ SHIFTED = ["policy=oracle", "policy.error=shift_box", "policy.error_px=20"]
 
 
 def _succeeded(seed, assist):
-    cfg = load_config(["scene=push_to_target", f"seed={seed}", *SHIFTED, f"execution.assist={assist}"])
+    # the 20 px shift was calibrated on front's pixel scale (from near, ~1.6x finer, it is ~12 mm: too little to miss)
+    cfg = load_config(["scene=push_to_target", f"seed={seed}", "camera=front", *SHIFTED, f"execution.assist={assist}"])
     return run_episode(cfg, pictures=False).result.success
 
 

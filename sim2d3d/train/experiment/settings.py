@@ -46,7 +46,7 @@ class ExperimentSettings:
     val_seeds: str | None = None
     test_seeds: str | None = None
     ood_seeds: str | None = None  # test-split indices of the out-of-domain set
-    ood: Any = None  # RunConfig overrides making the OOD set, e.g. [camera=near]
+    ood: Any = None  # RunConfig overrides making the OOD set, e.g. [camera=front] (the default view is near)
     preset: str = "default"
     # model (random init, Qwen2.5-VL architecture)
     hidden: int | None = None
@@ -80,7 +80,7 @@ class ExperimentSettings:
 
 SMOKE = dict(
     scenes=["open_door", "push_to_target"], train_seeds="20000:20008", val_seeds="20000:20003",
-    test_seeds="20000:20003", ood_seeds="25000:25003", ood=["camera=near"],
+    test_seeds="20000:20003", ood_seeds="25000:25003", ood=["camera=front"],
     hidden=128, layers=2, vision_hidden=32, vision_depth=2, max_pixels=50176,
     sft_steps=200, sft_lr=3e-3, sft_batch=4, grpo_steps=2, grpo_prompts=2, num_generations=4, grpo_lr=1e-4,
     beta=0.0, temperature=1.0, grpo_max_completion=128, eval_max_new_tokens=128, curve_points=2)
@@ -89,7 +89,7 @@ are up to ~110 tokens (Qwen's tokenizer writes numbers digit by digit): the toke
 
 FULL = dict(
     scenes=list(SINGLE_STEP), train_seeds="10000:10050", val_seeds="10000:10010", test_seeds="10000:10025",
-    ood_seeds="15000:15025", ood=["camera=near"],
+    ood_seeds="15000:15025", ood=["camera=front"],
     hidden=256, layers=4, vision_hidden=64, vision_depth=2, max_pixels=50176,
     sft_steps=1500, sft_lr=1e-3, sft_batch=8, grpo_steps=60, grpo_prompts=2, num_generations=4, grpo_lr=1e-5,
     beta=0.0, temperature=1.0, grpo_max_completion=144, eval_max_new_tokens=144, curve_points=4)
