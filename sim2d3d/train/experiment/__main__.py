@@ -13,6 +13,7 @@ from __future__ import annotations
 import sys
 
 from sim2d3d.train.cli import main as script_main
+from sim2d3d.train.cli import parse as parse_settings
 from sim2d3d.train.experiment.run import run_experiment
 from sim2d3d.train.experiment.settings import ExperimentSettings
 
@@ -25,6 +26,11 @@ def _run(s: ExperimentSettings) -> str:
         raise SystemExit(1) from None
     ran = [o.name for o in result.stages if not o.skipped]
     return f"{result.out}: stages run {ran or 'none'}, {len(result.stages) - len(ran)} skipped"
+
+
+def parse(argv: list[str]) -> ExperimentSettings:
+    """The settings of a command line (what `main` runs; the docs' commands are checked with it)."""
+    return parse_settings([a for a in argv if a not in ("-h", "--help")], ExperimentSettings, ("out",))
 
 
 def main(argv: list[str] | None = None) -> int:
