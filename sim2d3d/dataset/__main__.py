@@ -17,11 +17,12 @@ absolute `seed`.
 format=hf: DIR/data/<split>-NNNNN-of-MMMMM.parquet, read by datasets.load_dataset(DIR)[split]
 (columns: id, image, prompt, completion, answer, instruction, scene, seed, index, split, preset, asks,
 task, call, convention, generation_suffix, box, trace, preset_box, preset_trace, gt_box, gt_trace,
-gt_convention, image_size, overrides). format=sharerobot: DIR/<split>_affordance.json, DIR/<split>_trajectory.json
+gt_convention, image_size, overrides, objects: the objects in view, each {name, category, role, box,
+preset_box, pixels}). format=sharerobot: DIR/<split>_affordance.json, DIR/<split>_trajectory.json
 and DIR/images/<split>/ in ShareRobot's layout (python -m sim2d3d.score reads them with --gt).
 
 The same command gives byte-identical files whatever workers=. Rerunning an interrupted command
-resumes it (staged episodes are kept); DIR/dataset.json records each split.
+resumes it (staged episodes are kept); DIR/dataset.json records each split (format=hf: its columns).
 Exit status: 0 done, 2 bad arguments (or DIR holds another dataset), 1 a failure, 130 interrupted.
 """
 

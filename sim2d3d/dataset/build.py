@@ -150,7 +150,7 @@ def _build(plan: DatasetPlan, out: Path) -> BuildResult:
         if bar is not None:
             bar.close()
     files = writer.finish()
-    summary = _summary(plan, staging, files)
+    summary = _summary(plan, staging, files) | ({"columns": writer.columns()} if writer.columns() else {})
     stg.finish(out, str(plan.cfg.split), summary)
     staging.clear()
     return BuildResult(len(plan.episodes), len(done), len(todo), summary["rows"], summary["skipped"], files,

@@ -30,13 +30,15 @@ def features():
                           "(or format=sharerobot)") from None
     text, f64, i64 = Value("string"), Value("float64"), Value("int64")
     messages = List({"role": text, "content": List({"type": text, "text": text})})
+    objects = List({"name": text, "category": text, "role": text, "box": List(f64), "preset_box": List(f64),
+                    "pixels": i64})
     return Features({
         "id": text, "image": Image(), "prompt": messages, "completion": messages, "answer": text,
         "instruction": text, "scene": text, "seed": i64, "index": i64, "split": text, "preset": text,
         "asks": text, "task": text, "call": i64, "convention": text, "generation_suffix": text,
         "box": List(f64), "trace": List(List(f64)), "preset_box": List(f64), "preset_trace": List(List(f64)),
         "gt_box": List(f64), "gt_trace": List(List(f64)), "gt_convention": text, "image_size": List(i64),
-        "overrides": List(text),
+        "overrides": List(text), "objects": objects,
     })
 
 
@@ -68,6 +70,9 @@ class HfWriter(Writer):
 
     def image_path(self, ep: Episode) -> Path:
         return self.staging.png_path(ep.index)
+
+    def columns(self) -> list[str]:
+        return list(self.features)
 
     def written(self) -> set[int]:
         return {i for k, r in enumerate(self.shards) if self.shard_path(k).exists() for i in r}

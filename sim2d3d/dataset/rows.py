@@ -7,7 +7,11 @@ trainers take one prompt per row. Geometry is the observe stage's ground truth: 
 asked: the columns `sim2d3d.rewards.trl` reads, with `gt_convention`, `convention`, `image_size`,
 `task`). `overrides` lists the RunConfig overrides the episode was made with besides scene, seed and
 preset (`render.width=320`, `scene.<field>=...`): `python -m sim2d3d.run scene=S seed=SEED
-policy.preset=P OVERRIDES` replays exactly the row's episode. `answer` is the oracle's answer text
+policy.preset=P OVERRIDES` replays exactly the row's episode. `objects` lists the scene objects the
+row's image shows (the episode record's `objects`, `sim2d3d.tasks.visible`): name, category, role,
+visible box from segmentation, canonical (`box`) and in the preset's convention (`preset_box`), and
+pixel count, so grounding can be scored; the part acted on has the ground truth's box. `answer` is
+the oracle's answer text
 (noise 0): what SFT trains on, and what every reward scores as perfect; `completion` is the same as
 the assistant message TRL's SFTTrainer takes.
 """
@@ -63,7 +67,15 @@ def row_id(scene: str, seed: int, asks: str) -> str:
     return f"{scene}-{seed}-{asks}"
 
 
-def _prompt_row(ep: Episode, split: str, call: int, prompt, answer: str, geo: dict) -> dict:
+def object_rows(objects, convention: str, image_size) -> list[dict]:
+    """The `objects` column of a row: each `tasks.visible.VisibleObject` (or a record's `ObjectInView`) as
+    {name, category, role, box (canonical), preset_box (in `convention`), pixels}."""
+    return [{"name": o.name, "category": o.category, "role": o.role, "box": _floats(o.box),
+             "preset_box": _floats(coords.from_canonical(o.box, convention, image_size)), "pixels": int(o.pixels)}
+            for o in objects]
+
+
+def _prompt_row(ep: Episode, split: str, call: int, prompt, answer: str, geo: dict, objects) -> dict:
     asks, conv, size = prompt.asks, prompt.convention, geo["image_size"]
     return {
         "id": row_id(ep.scene, ep.seed, asks), "prompt": prompt.to_dicts(),
@@ -76,6 +88,7 @@ def _prompt_row(ep: Episode, split: str, call: int, prompt, answer: str, geo: di
         "gt_box": geo["box"] if asks in ("box", "both") else None,
         "gt_trace": geo["trace"] if asks in ("trace", "both") else None,
         "gt_convention": coords.NORM1000, "image_size": list(size), "overrides": list(geo["overrides"]),
+        "objects": object_rows(objects, conv, size),
     }
 
 
@@ -86,7 +99,7 @@ def episode_record(ep: Episode, split: str, ready, overrides=()) -> dict:
     geo = {"instruction": ready.instruction, "image_size": [int(v) for v in ready.image_size],
            "box": _floats(gt.box), "trace": _floats(gt.trace), "overrides": list(overrides)}
     answers = oracle_answers(ready.prompts, gt, EpisodeId(ep.scene, ep.seed))
-    rows = [_prompt_row(ep, split, c, p, a, geo) for c, (p, a) in enumerate(zip(ready.prompts, answers))]
+    rows = [_prompt_row(ep, split, c, p, a, geo, ready.objects) for c, (p, a) in enumerate(zip(ready.prompts, answers))]
     return {**ep._asdict(), **geo, "rows": rows, "skipped": None}
 
 

@@ -29,6 +29,10 @@ class Writer(ABC):
     def flush(self, staged: set[int], new: Iterable[int]) -> None:
         """Writes the final files that staging the episodes `new` completed (`staged`: all staged so far)."""
 
+    def columns(self) -> list[str]:
+        """The columns of a row of the split's files, as the manifest lists them ([]: a layout of its own)."""
+        return []
+
     @abstractmethod
     def finish(self) -> list[str]:
         """Writes the rest once every episode is staged; the split's files, relative to out."""

@@ -141,8 +141,13 @@ def round_result(played: Played, index: int) -> RoundResult:
 
 def objects_record(prep: Prepared) -> tuple[ObjectInView, ...]:
     """What the record says of the scene objects `prep` found in view (its round's prompt image)."""
+    return visible_record(prep.objects)
+
+
+def visible_record(objects) -> tuple[ObjectInView, ...]:
+    """`tasks.visible.VisibleObject`s as a record lists them (canonical box rounded as the ground truth's)."""
     return tuple(ObjectInView(o.name, o.category, o.role, rounded_list(o.box), [int(v) for v in o.box_px], o.pixels)
-                 for o in prep.objects)
+                 for o in objects)
 
 
 def _merged_flags(rounds: Sequence[RoundResult]) -> tuple:

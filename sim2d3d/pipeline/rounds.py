@@ -40,12 +40,14 @@ UNSTABLE = "rounds_stopped:unstable_rehome"
 
 
 class RoundObservation(NamedTuple):
-    """What round `index` (from 1) shows: the image, the prompts built on it, its ground truth."""
+    """What round `index` (from 1) shows: the image, the prompts built on it, its ground truth, and the
+    scene objects the image shows (`tasks.visible.VisibleObject`, what this round's record lists)."""
 
     index: int
     rgb: np.ndarray  # (H, W, 3) uint8, the robot visible
     prompts: tuple  # sim2d3d.prompts Prompt, one per call of the preset
     ground_truth: Any  # sim2d3d.tasks.groundtruth.GroundTruth: the expert's plan from this state, in the image
+    objects: tuple = ()
 
 
 class RoundPictures(NamedTuple):
@@ -152,7 +154,7 @@ class EpisodeSession:
         """The round about to be played."""
         self._check_open()
         p = self._prep
-        return RoundObservation(len(self._played) + 1, p.frames.rgb, p.prompts, p.ground_truth)
+        return RoundObservation(len(self._played) + 1, p.frames.rgb, p.prompts, p.ground_truth, p.objects)
 
     def step(self, answer_texts: Sequence[Any] | None = None) -> RoundResult:
         """Plays one round with `answer_texts` (one per prompt; a None or ModelError item is a missing

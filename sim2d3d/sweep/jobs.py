@@ -66,3 +66,4 @@ class PromptsReady(NamedTuple):
     instruction: str
     image_size: tuple  # (W, H) [px]
     config: dict  # the episode's RunConfig as a dict
+    objects: tuple = ()  # sim2d3d.tasks.visible.VisibleObject: the scene objects the prompt image shows

@@ -242,7 +242,7 @@ def run_prompts(job: PromptJob) -> PromptsReady | EpisodeDone:
         return EpisodeDone(with_sweep_fields(spec, record, job.config_hash,
                                              worker_s=round(time.perf_counter() - t0, 4)))
     return PromptsReady(tuple(prep.prompts), prep.ground_truth, tuple(image_hash(p.image) for p in prep.prompts),
-                        prep.episode.instruction, prep.image_size, cfg_dict)
+                        prep.episode.instruction, prep.image_size, cfg_dict, tuple(prep.objects))
 
 
 _STAGES = {FullJob: run_full, PromptJob: run_prompts, AnswerJob: run_with_answers}
