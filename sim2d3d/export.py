@@ -2,12 +2,13 @@
 
 ``python -m sim2d3d.export scenes=[wipe_table] seeds=[0,1,2] policy.preset=default out=DIR``
 (``scenes=all|NAME|[a,b]``, ``seeds=N|a:b|a:b:step|[s1,s2]``, read as the sweep reads them; ``scene=`` /
-``seed=`` are not export keys) writes ``DIR/prompts.jsonl`` (one line per prompt: scene, seed, asks, preset, convention, messages
-with ``{"type": "image"}`` placeholders, generation_suffix, image path and size, prompt_hash,
-text_hash, ``"answer": null``) and ``DIR/images/<scene>_<seed>.png`` (exactly the image of the
-prompt; PNG is lossless, so the hash holds). The prompts are built by the pipeline's own
-``prepare`` step (the one a direct run and a sweep's prompt phase use), so they are exactly what a
-direct run asks; nothing is executed.
+``seed=`` are not export keys) writes ``DIR/prompts.jsonl`` (one line per prompt: scene, seed, asks,
+preset, convention, messages with ``{"type": "image"}`` placeholders, generation_suffix, image path
+and size, prompt_hash, text_hash, ``objects`` (the scene objects the line's image shows, as that
+round's result.json lists them: name, category, role, canonical box, box_px, pixels), ``"answer":
+null``) and ``DIR/images/<scene>_<seed>.png`` (exactly the image of the prompt; PNG is lossless, so the
+hash holds). The prompts are built by the pipeline's own ``prepare`` step (the one a direct run and a
+sweep's prompt phase use), so they are exactly what a direct run asks; nothing is executed.
 
 Answer it on another machine, with any policy (or your own code filling in ``answer``):
 ``python -m sim2d3d.export answer=DIR/prompts.jsonl policy=hf policy.model=Qwen/Qwen2.5-VL-3B-Instruct``
@@ -71,6 +72,13 @@ def episode_config(cfg, scene: str, seed: int):
 def episode_prompts(cfg) -> list[PolicyRequest]:
     """The requests (prompts, with the ground truth) a direct run of RunConfig `cfg` makes, from the
     pipeline's `prepare` step; with `rounds` > 1 and `policy=replay`, those of its first unanswered round."""
+
+    return episode_requests(cfg)[0]
+
+
+def episode_requests(cfg) -> tuple[list[PolicyRequest], tuple]:
+    """`episode_prompts` and the scene objects their image shows (`tasks.visible.VisibleObject`: what
+    that round's record lists)."""
     from sim2d3d.pipeline import prepare
 
     if int(cfg.rounds) > 1 and cfg.policy.name == "replay":
@@ -78,12 +86,12 @@ def episode_prompts(cfg) -> list[PolicyRequest]:
     prep = prepare(cfg)
     prep.renderer.close()
     episode = EpisodeId(cfg.scene, int(cfg.seed))
-    return [PolicyRequest(p, prep.ground_truth, episode) for p in prep.prompts]
+    return [PolicyRequest(p, prep.ground_truth, episode) for p in prep.prompts], tuple(prep.objects)
 
 
-def _next_round_prompts(cfg) -> list[PolicyRequest]:
+def _next_round_prompts(cfg) -> tuple[list[PolicyRequest], tuple]:
     """Plays the episode with the replay file's answers; the requests of the first round it has none for
-    ([] when the episode ends first: done, or its last round played)."""
+    ([] when the episode ends first: done, or its last round played), with that round's objects in view."""
     from sim2d3d.pipeline import EpisodeSession
     from sim2d3d.policies import make_policy
 
@@ -94,24 +102,26 @@ def _next_round_prompts(cfg) -> list[PolicyRequest]:
             reqs = [PolicyRequest(p, obs.ground_truth, session.episode_id, obs.index) for p in obs.prompts]
             answers = policy.respond(reqs)
             if any(isinstance(a, ModelError) and a.kind == "missing_answer" for a in answers):
-                return reqs
+                return reqs, tuple(obs.objects)
             session.step(answers)
-    return []
+    return [], ()
 
 
-def _record(req: PolicyRequest, image_rel: str) -> dict:
+def _record(req: PolicyRequest, image_rel: str, objects: list) -> dict:
     p = req.prompt
     scene, seed = req.episode
     return {
         "scene": scene, "seed": int(seed), "asks": p.asks, "preset": p.preset, "convention": p.convention,
         "image": image_rel, "image_size": list(p.image_size), "messages": p.to_dicts(),
         "generation_suffix": p.generation_suffix, "prompt_hash": p.prompt_hash(), "text_hash": p.text_hash(),
-        "round": int(req.round), "answer": None,
+        "round": int(req.round), "objects": objects, "answer": None,
     }
 
 
 def export_prompts(cfg) -> Path:
     """Writes prompts.jsonl + images/ for cfg.scenes x cfg.seeds into cfg.out; returns the jsonl path."""
+    from sim2d3d.pipeline.record import visible_record
+
     out = Path(cfg.out)
     (out / "images").mkdir(parents=True, exist_ok=True)
     path = out / "prompts.jsonl"
@@ -119,14 +129,15 @@ def export_prompts(cfg) -> Path:
     with open(tmp, "w", encoding="utf-8") as f:
         for scene in cfg.scenes:
             for seed in cfg.seeds:
-                reqs = episode_prompts(episode_config(cfg, scene, seed))
+                reqs, seen = episode_requests(episode_config(cfg, scene, seed))
                 if not reqs:
                     continue  # rounds: this episode is over, no round left to ask
                 later = f"_round{reqs[0].round}" if reqs[0].round > 1 else ""
                 rel = f"images/{scene}_{int(seed)}{later}.png"
                 write_image(out / rel, cv2.cvtColor(np.ascontiguousarray(reqs[0].prompt.image), cv2.COLOR_RGB2BGR))
+                objects = [o._asdict() for o in visible_record(seen)]
                 for r in reqs:
-                    f.write(json_line(_record(r, rel)))
+                    f.write(json_line(_record(r, rel, objects)))
     tmp.replace(path)
     return path
 

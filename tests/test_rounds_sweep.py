@@ -82,6 +82,8 @@ def test_export_answer_loop_over_rounds(tmp_path):
         assert export_main(args) == 0
         items = load_prompts(d / "prompts.jsonl")
         assert [rec["round"] for rec, _ in items] == [r]
+        want = [o._asdict() for o in direct.rounds[r - 1].objects]  # that round's own image, as its record says
+        assert want and [rec["objects"] for rec, _ in items] == [want]
         gt = direct.rounds[r - 1].ground_truth  # the ground truth of that round, as the direct run saw it
         gt = type("GT", (), {"box": gt.box, "trace": gt.trace, "image_size": (640, 480), "distractor_boxes": ()})
         texts = oracle.respond([PolicyRequest(p, gt, EpisodeId("put_in_bowl", 0), rec["round"]) for rec, p in items])
