@@ -13,10 +13,10 @@ from sim2d3d.pipeline.record import rounded_list
 
 datasets = pytest.importorskip("datasets")
 
-SCENES = ["open_drawer", "put_in_bowl"]
+SCENES = ["open_drawer", "put_in_bowl"]  # replayed by a direct run (the dataset has every scene)
 W, H = 160, 120
 SIZE = [f"render.width={W}", f"render.height={H}"]
-COMMAND = [f"scenes=[{','.join(SCENES)}]", "seeds=0:2", "preset=maniplvm_r1", *SIZE, "progress=false", "workers=1"]
+COMMAND = ["scenes=all", "seeds=0:2", "preset=maniplvm_r1", *SIZE, "progress=false", "workers=1"]
 
 
 @pytest.fixture(scope="module")
@@ -27,6 +27,12 @@ def rows(tmp_path_factory):
     return out, ds
 
 
+def registered() -> list[str]:
+    from sim2d3d.config.selection import parse_scenes
+
+    return parse_scenes("all")
+
+
 def _key(objects):
     return [(o["name"], o["category"], o["role"], o["pixels"]) for o in objects]
 
@@ -35,7 +41,7 @@ def test_a_rows_objects_are_its_episodes_record_objects(rows):
     from sim2d3d.pipeline import run_episode
 
     _, ds = rows
-    assert len(ds) == len(SCENES) * 2 * 2 and "objects" in ds.column_names
+    assert len(ds) == len(registered()) * 2 * 2 and "objects" in ds.column_names
     for scene in SCENES:
         seed = next(r["seed"] for r in ds if r["scene"] == scene)
         mine = [r for r in ds if (r["scene"], r["seed"]) == (scene, seed)]
@@ -61,7 +67,7 @@ def test_boxes_are_inside_the_image_and_in_the_rows_convention(rows):
 def test_the_part_acted_on_has_the_rows_gt_box(rows):
     _, ds = rows
     boxed = [r for r in ds if r["asks"] in ("box", "both")]
-    assert len(boxed) == len(SCENES) * 2
+    assert len(boxed) == len(registered()) * 2
     for r in boxed:
         acted = [o for o in r["objects"] if o["box"] == r["gt_box"]]
         assert acted and all(o["role"] == "task_object" for o in acted), (r["id"], r["objects"])
