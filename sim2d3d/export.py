@@ -72,7 +72,6 @@ def episode_config(cfg, scene: str, seed: int):
 def episode_prompts(cfg) -> list[PolicyRequest]:
     """The requests (prompts, with the ground truth) a direct run of RunConfig `cfg` makes, from the
     pipeline's `prepare` step; with `rounds` > 1 and `policy=replay`, those of its first unanswered round."""
-
     return episode_requests(cfg)[0]
 
 
