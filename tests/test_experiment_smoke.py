@@ -62,7 +62,11 @@ def test_smoke_runs_every_stage_and_sft_learns(smoke):
         assert has_sim == (name != "grpo_open"), log[0]
         steps = [json.loads(line) for line in (out / "arms" / name / "sim_steps.jsonl").read_text().splitlines()]
         assert [t["step"] for t in steps] == [1, 2] and all(0 <= t["sim_share"] <= 1 for t in steps)
-        assert all((t["sim_wait_s"] > 0) == has_sim for t in steps), steps
+        # a sim arm's every step scores its completions with SimReward: run in physics (the wait is
+        # measured), refused by the parser (no physics, no wait: a 200-step model's samples may all be) or cached
+        assert all((t["sim_completions"] > 0) == has_sim for t in steps), steps
+        assert all(t["sim_episodes"] + t["sim_invalid"] <= t["sim_completions"] for t in steps), steps
+        assert all((t["sim_wait_s"] > 0) == (t["sim_episodes"] > 0) for t in steps), steps
     # the table: both sets x every policy, the oracle's answers match the ground truth
     with open(out / "results.csv", newline="") as f:
         rows = list(csv.DictReader(f))

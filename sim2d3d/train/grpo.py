@@ -124,18 +124,24 @@ def plain_generation_config(model, processor):
 
 
 def sim_share_callback(sim_reward, path: Path):
-    """A TrainerCallback writing each step's wall time and simulator wait to `path` (JSONL)."""
+    """A TrainerCallback writing each step's wall time, simulator wait and what the simulator scored
+    (`sim_completions` it scored, of them `sim_episodes` run in physics and `sim_invalid` refused by the
+    parser; the rest came from its cache)
+    to `path` (JSONL)."""
     from transformers import TrainerCallback
 
     class SimShare(TrainerCallback):
         def on_step_begin(self, args, state, control, **kw):
-            self.t0, self.w0 = time.perf_counter(), _wait(sim_reward)
+            self.t0, self.c0 = time.perf_counter(), _counters(sim_reward)
 
         def on_step_end(self, args, state, control, **kw):
-            step_s, wait_s = time.perf_counter() - self.t0, _wait(sim_reward) - self.w0
+            step_s = time.perf_counter() - self.t0
+            wait_s, completions, episodes, invalid = (b - a for a, b in zip(self.c0, _counters(sim_reward)))
             with open(path, "a", encoding="utf-8") as f:
                 f.write(json.dumps({"step": state.global_step, "step_s": round(step_s, 3), "sim_wait_s": round(wait_s, 3),
-                                    "sim_share": round(wait_s / step_s, 4) if step_s > 0 else None}) + "\n")
+                                    "sim_share": round(wait_s / step_s, 4) if step_s > 0 else None,
+                                    "sim_completions": completions, "sim_episodes": episodes,
+                                    "sim_invalid": invalid}) + "\n")
 
     return SimShare()
 
@@ -149,8 +155,13 @@ def keep_steps_up_to(path: Path, step: int) -> None:
     path.write_text("".join(line + "\n" for line in kept), encoding="utf-8")
 
 
-def _wait(sim_reward) -> float:
-    return float(sim_reward.stats.sim_wait_s) if sim_reward is not None else 0.0
+def _counters(sim_reward) -> tuple[float, int, int, int]:
+    """The simulator's wait [s], completions scored, episodes run and parser-refused completions so far
+    (zeros without a SimReward)."""
+    if sim_reward is None:
+        return 0.0, 0, 0, 0
+    st = sim_reward.stats
+    return float(st.sim_wait_s), int(st.completions), int(st.episodes_run), int(st.invalid)
 
 
 def train_grpo(s: GRPOSettings):
