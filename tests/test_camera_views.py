@@ -108,6 +108,21 @@ def test_near_shows_task_objects_larger_than_the_other_views():
         assert pixels["near"] > max(pixels["front"], pixels["side"]), (scene, pixels)
 
 
+def test_near_shows_where_the_table_ends():
+    """A photograph of a table shows its edge: from the default view the top's near edge is above the
+    bottom of the picture across its middle half, and the studio table's apron and legs show below it."""
+    ep = make_task("put_in_bowl").build(1, camera=DEFAULT_CAMERA, style="studio")
+    m = ep.model
+    with SceneRenderer(m, W, H) as r:
+        seg = r.segmentation(ep.data, ep.camera)
+    on_top = seg[:, W // 4: 3 * W // 4] == m.geom("table_top").id
+    lowest = H - 1 - np.argmax(on_top[::-1], axis=0)  # the top's lowest pixel row in each column
+    assert on_top.any(axis=0).all() and lowest.max() < H - 20, int(lowest.max())
+    leg_wood = m.material("studio_leg_wood").id
+    legs = [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body("studio").id and m.geom_matid[g] == leg_wood]
+    assert np.isin(seg, legs).sum() > 0.01 * W * H
+
+
 @pytest.mark.parametrize("camera", ["near", "side"])
 def test_an_oracle_episode_succeeds_from_each_camera(camera):
     for scene in ("put_in_bowl", "open_drawer"):

@@ -4,9 +4,12 @@ Each view is a world-frame camera position, the point it looks at (world z up, n
 vertical field of view. `front` is the tabletop's authored camera (assets/tabletop/tabletop.xml keeps
 it as written, so existing renders stay bit for bit; tests/test_camera_views.py checks the two agree);
 the others are added to a scene's spec by `sim2d3d.tasks.scene.add_view` when asked for. `near` is every
-scene's default (`Task.camera`): its task objects are largest there (about 2.5x front's pixels) and none
+scene's default (`Task.camera`): its task objects are largest there (about 2.2x front's pixels) and none
 leaves the frame, nor a drawer pulled out or a door swung open to its limit (measured on 10 scenes x 40
-seeds; the view is panned 9 cm towards -y so the cabinets at the left edge stay whole).
+seeds). It stands 62 cm above the table and 73 cm in front of the point it looks at, tilted down enough
+that the arm's upper links leave the top of the picture and the table's near edge, apron and a front leg
+show across its bottom (a photo classifier names the table far more often so), and it is panned 10 cm
+towards -y so the cabinets at the left edge stay whole.
 """
 
 from __future__ import annotations
@@ -51,8 +54,8 @@ def checked(view: CameraView) -> CameraView:
 CAMERA_VIEWS: dict[str, CameraView] = {v.name: checked(v) for v in (
     CameraView("front", (1.45, 0.45, 1.0), (0.3282, -0.0089, 0.2045), 52.0,
                "oblique third-person view across the table, facing the robot (the tabletop's authored camera)"),
-    CameraView("near", (1.12, 0.17, 0.65), (0.42, -0.09, 0.04), 52.0,
-               "closer third-person view, ~0.96 m from the objects, as in common robot datasets (the default)"),
+    CameraView("near", (1.24, 0.04, 0.62), (0.52, -0.10, -0.05), 53.0,
+               "closer third-person view, ~0.99 m from the objects, the table's near edge in view (the default)"),
     CameraView("side", (0.55, 1.0, 0.7), (0.42, 0.0, 0.05), 52.0,
                "side view from the robot's left (+y, where the cabinets face), the robot to the right"),
 )}
