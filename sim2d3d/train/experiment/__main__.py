@@ -29,8 +29,11 @@ def _run(s: ExperimentSettings) -> str:
 
 
 def parse(argv: list[str]) -> ExperimentSettings:
-    """The settings of a command line (what `main` runs; the docs' commands are checked with it)."""
-    return parse_settings([a for a in argv if a not in ("-h", "--help")], ExperimentSettings, ("out",))
+    """The settings of a command line (what `main` runs; the docs' commands are checked with it);
+    `--help` prints the keys and exits 0, as `main` does."""
+    if any(a in ("-h", "--help") for a in argv):
+        raise SystemExit(main(list(argv)))
+    return parse_settings(list(argv), ExperimentSettings, ("out",))
 
 
 def main(argv: list[str] | None = None) -> int:
