@@ -12,8 +12,11 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_wheel_ships_the_data_and_a_scene_builds_from_the_installed_copy(tmp_path):
     src = tmp_path / "src"
-    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(".git", "build", "*.egg-info", "outputs", "__pycache__",
-                                                               ".pytest_cache", ".hypothesis"))
+    # the project's own files only: never the virtual environment (GBs, e.g. a CUDA torch) or build leftovers
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(".git", ".venv", "venv", "build", "*.egg-info", "outputs",
+                                                               "__pycache__", ".pytest_cache", ".hypothesis", ".mypy_cache",
+                                                               ".ruff_cache"))
+    assert sum(f.stat().st_size for f in src.rglob("*") if f.is_file()) < 200e6, "the copy holds more than the project"
     subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", str(src), "-w", str(tmp_path / "dist")],
                    check=True, capture_output=True)
     wheel = next((tmp_path / "dist").glob("sim2d3d-*.whl"))
