@@ -99,14 +99,15 @@ def reach_radius(obj: str) -> float:
         return float(np.hypot(*(np.abs(b.centre) + b.half)))
 
 
-def check_choices(entries: Sequence[str], field: str) -> None:
-    """ValueError unless every entry is "library name" or "library name:palette colour" (at least one)."""
+def check_choices(entries: Sequence[str], field: str, what: str = "library object") -> None:
+    """ValueError unless every entry is "library name" or "library name:palette colour" (at least one);
+    `what` names the kind in the message."""
     if not entries:
-        raise ValueError(f"{field} must name at least one library object")
+        raise ValueError(f"{field} must name at least one {what}")
     for entry in entries:
         obj, colour = bowl_choice(entry)
         if obj not in catalog.names() or (colour and colour not in palette.COLORS):
-            raise ValueError(f"{field}: {entry!r} is not a library object[:palette colour]")
+            raise ValueError(f"{field}: {entry!r} is not a {what}[:palette colour]")
 
 
 def footprint_radius(obj: str) -> float:
@@ -133,13 +134,9 @@ def check_objects(config, *fields: str) -> None:
 
 def check_bowls(entries: Sequence[str], field: str = "bowls") -> None:
     """ValueError unless every entry is a library bowl, "name" or "name:palette colour" (at least one)."""
-    if not entries:
-        raise ValueError(f"{field} must name at least one library bowl")
+    check_choices(entries, field, "library bowl")
     for entry in entries:
-        obj, colour = bowl_choice(entry)
-        if obj not in catalog.names() or (colour and colour not in palette.COLORS):
-            raise ValueError(f"{field}: {entry!r} is not a library bowl[:palette colour]")
-        bowl_shape(obj)  # a revolved container, or a ValueError saying so
+        bowl_shape(bowl_choice(entry)[0])  # a revolved container, or a ValueError saying so
 
 
 def describe(obj: str, color: str = "") -> str:
