@@ -74,7 +74,24 @@ def test_one_axis_list_sweeps_through_the_ordinary_list_sweep():
     assert {s.key.split("/")[-1] for s in plan.specs} == {f"perturb.sensor={k}" for k in range(4)}
 
 
+def test_a_level_subset_is_level_0_plus_those_levels_under_the_whole_suites_keys():
+    full = _plan("perturb=suite")
+    top = _plan("perturb=suite@3")
+    some = _plan(f"perturb=suite:{implemented()[0]}@2,1,2")
+    assert top.base_hash == full.base_hash == some.base_hash  # resumes as (and into) the whole suite
+    assert {s.key for s in top.specs} <= {s.key for s in full.specs}
+    values = sorted({dict(s.swept)["perturb"] for s in top.specs})
+    assert values == sorted(["none"] + [f"{a}:3" for a in implemented()])
+    assert len(top.specs) == 2 * 4 * (1 + len(implemented()))
+    assert sorted({dict(s.swept)["perturb"] for s in some.specs}) == sorted(
+        ["none", f"{implemented()[0]}:1", f"{implemented()[0]}:2"])
+
+
 @pytest.mark.parametrize("arg, says", [
+    ("perturb=suite@", "levels after @ are integers in 1..3"),
+    ("perturb=suite@0", "(level 0 is always run), got '0'"),
+    ("perturb=suite@4", "levels after @ are integers in 1..3"),
+    ("perturb=suite:sensor@x", "levels after @ are integers"),
     ("perturb=sute", "not a valid form; use perturb=suite"),
     ("perturb=3", "perturb.<axis>=[0,1,2,3]"),
     ("perturb=suite:", "an empty axis name"),

@@ -191,9 +191,17 @@ def _add_geoms(spec, body, prefix: str, visual, collision, *, mass: float, frict
 
 
 def _hull_volume(mesh: meshes.Mesh) -> float:
+    """The volume [m^3] of the mesh's convex hull (its collider's), once per distinct vertex set in this
+    process: a scene builds the same library meshes every episode, and qhull was ~12 ms of a build."""
+    v = np.ascontiguousarray(mesh.vertices, dtype=np.float64)
+    return _hull_volume_of(v.shape, v.tobytes())
+
+
+@functools.lru_cache(maxsize=1024)
+def _hull_volume_of(shape: tuple, data: bytes) -> float:
     from scipy.spatial import ConvexHull
 
-    return float(ConvexHull(mesh.vertices).volume)
+    return float(ConvexHull(np.frombuffer(data, dtype=np.float64).reshape(shape)).volume)
 
 
 def texture_args(m: schema.Material) -> dict:

@@ -68,6 +68,10 @@ AREA = ((0.3, 0.72), (-0.35, 0.35))
 NAME = "extra_distractor{}"
 """The body name of the k-th extra object (never one a scene uses)."""
 TRIES = 200
+HULL_VERTICES = 64
+"""At most this many vertices in an extra object's collision hull (MuJoCo's `maxhullvert`; its visual
+mesh is whole): qhull over a 1372-vertex apple was ~3.5 ms of each compile, and a welded object's
+collider is only there to stop the arm."""
 """Spots drawn for one extra object before it is left out (as `library_objects.scatter`)."""
 
 
@@ -197,11 +201,13 @@ def place(spec, rng: np.random.Generator, obj: str, colour: str, name: str, keep
     None when `TRIES` spots find no room (the draws are `library_objects.scatter`'s: x, y per try,
     then the yaw). It is welded where it stands (a fixed base, as push_to_target's targets): resting
     free bodies cost contacts every physics step (7 of them doubled the physics time), a static one
-    touches nothing but the robot, and the keepouts keep the robot off it."""
+    touches nothing but the robot, and the keepouts keep the robot off it (its collision hull has at most
+    `HULL_VERTICES`)."""
     r, top = footprint_radius(obj), footprint(obj)[2]
+    discs = np.array([(o.x, o.y, o.radius) for o in keep], dtype=np.float64).reshape(-1, 3)
     for _ in range(TRIES):
         xy = np.array([rng.uniform(*AREA[0]), rng.uniform(*AREA[1])])
-        if not all(np.hypot(*(xy - [o.x, o.y])) > o.radius + r + margin for o in keep):
+        if not np.all(np.hypot(xy[0] - discs[:, 0], xy[1] - discs[:, 1]) > discs[:, 2] + r + margin):
             continue
         me = [Occluder(*xy, r, top)]
         if not hidden(camera_xyz, (*xy, top), [*furniture, *items]) and not any(
@@ -212,6 +218,9 @@ def place(spec, rng: np.random.Generator, obj: str, colour: str, name: str, keep
     fixed = catalog.load(obj)._replace(base="fixed", parts=())  # welded where it stands
     catalog.build(spec, fixed, name=name, pos=(float(xy[0]), float(xy[1]), TABLE_TOP_Z),
                   yaw=float(rng.uniform(-np.pi, np.pi)), rgba=palette.rgba(colour) if colour else None)
+    for mesh in spec.meshes:  # a welded object's collider only stops the arm: a coarser hull will do
+        if mesh.name.startswith(f"{name}/"):
+            mesh.maxhullvert = HULL_VERTICES
     keep.append(Keepout(*xy, r))
     return Placed(name, obj, colour or colour_of(obj), tuple(xy.round(4).tolist()))
 

@@ -16,7 +16,8 @@ and episodes.jsonl keeps one record per episode. Sweep keys:
 Every other key=value is a RunConfig override (see `python -m sim2d3d.run --help`); a list value
 sweeps over its items, e.g. policy.noise_px=[0,5,10,20,40]. perturb=suite sweeps every implemented
 perturbation axis at levels 1-3 against level 0 on the same seeds (level 0 once per seed, shared);
-perturb=suite:camera,light a subset; perturb.<axis>=[0,1,2,3] one axis.
+perturb=suite:camera,light a subset of the axes, perturb=suite@3 (suite:camera@2,3) of the
+levels; perturb.<axis>=[0,1,2,3] one axis.
 
   python -m sim2d3d.sweep summarize DIR     remake summary.csv / summary.md / plots from DIR/episodes.jsonl
 

@@ -264,7 +264,7 @@ def make_plan(argv: Sequence[str]) -> SweepPlan:
     base_config = _base_config(_applicable(swept_keys)(fixed), scenes[0], popped)
     combos = _combos(fixed, swept_raw, swept_keys, scenes)
     if suite.axes is not None:  # each combination once per suite value (sweep.suite)
-        combos = expand(combos, suite.axes)
+        combos = expand(combos, suite.axes, suite.levels)
         swept_keys = tuple(sorted(swept_keys + (SUITE_KEY,)))
     specs = [s for scene in scenes for s in _scene_specs(cfg, scene, seeds, combos)]
     return SweepPlan(cfg, specs, swept_keys, tuple(fixed), base_config, stable_hash(base_config), tuple(argv))

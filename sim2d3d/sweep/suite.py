@@ -5,7 +5,8 @@ and `AXIS:LEVEL` (that one axis at LEVEL 1..MAX_LEVEL, every other at 0). Each v
 override `perturb.<axis>=LEVEL`, so level 0 is run once per seed and shared by every axis (1 + 3 x axes
 episodes per seed and other swept setting, not a cartesian product of the axes), and an episode's key
 reads `wipe_table/seed=3/perturb=sensor:2/policy.name=oracle`. `perturb=suite:camera,light` runs a
-subset. Which axes the suite holds never enters the base config (every `perturb.<axis>` is popped from
+subset of the axes, `perturb=suite@3` (or `suite:camera,light@2,3`) a subset of the levels (level 0 is
+always run): the same episodes, under the same keys, as the whole suite's. Which axes the suite holds never enters the base config (every `perturb.<axis>` is popped from
 it), so a folder swept with `suite:sensor` resumes as `suite` and reuses its level-0 and sensor episodes.
 """
 
@@ -26,12 +27,30 @@ NONE = "none"
 LEVEL_KEYS = tuple(f"{SUITE_KEY}.{a}" for a in AXES)
 """The per-axis level keys the suite sets (and which may not be given beside it)."""
 
-FORMS = ("perturb=suite (every implemented axis), perturb=suite:AXIS[,AXIS...] (a subset), "
+FORMS = ("perturb=suite (every implemented axis), perturb=suite:AXIS[,AXIS...] (a subset), either "
+         "with @LEVEL[,LEVEL...] (those levels only, e.g. perturb=suite@3), "
          "or perturb.<axis>=LEVEL / perturb.<axis>=[0,1,2,3] (one axis)")
 
 
 def _implemented_text() -> str:
     return ", ".join(implemented()) or "none yet"
+
+
+def parse_levels(value: str, text: str) -> tuple[int, ...]:
+    """The levels after `@` in `perturb=<value>` (ascending, each once, in 1..MAX_LEVEL); ConfigError."""
+    parts = [p.strip() for p in text.split(",")]
+    if not text.strip() or any(not p.isdigit() or not 1 <= int(p) <= MAX_LEVEL for p in parts):
+        raise ConfigError(f"perturb={value}: levels after @ are integers in 1..{MAX_LEVEL} "
+                          f"(level 0 is always run), got {text!r}; use {FORMS}")
+    return tuple(sorted({int(p) for p in parts}))
+
+
+def parse_suite_levels(value: str) -> tuple[tuple[str, ...], tuple[int, ...]]:
+    """(axes, levels) of `perturb=<value>`: `parse_suite` of the part before `@`, and the levels after
+    it (every level 1..MAX_LEVEL without one)."""
+    text, at, levels = str(value).strip().partition("@")
+    axes = parse_suite(text)
+    return axes, (parse_levels(value, levels) if at else tuple(range(1, MAX_LEVEL + 1)))
 
 
 def parse_suite(value: str) -> tuple[str, ...]:
@@ -56,9 +75,9 @@ def parse_suite(value: str) -> tuple[str, ...]:
     return tuple(a for a in AXES if a in names)
 
 
-def suite_values(axes: Sequence[str]) -> tuple[str, ...]:
-    """The suite's swept values: `none`, then `AXIS:LEVEL` for each axis and level 1..MAX_LEVEL."""
-    return (NONE,) + tuple(f"{a}:{k}" for a in axes for k in range(1, MAX_LEVEL + 1))
+def suite_values(axes: Sequence[str], levels: Sequence[int] = tuple(range(1, MAX_LEVEL + 1))) -> tuple[str, ...]:
+    """The suite's swept values: `none`, then `AXIS:LEVEL` for each axis and level (default 1..MAX_LEVEL)."""
+    return (NONE,) + tuple(f"{a}:{k}" for a in axes for k in levels)
 
 
 class Condition(NamedTuple):
@@ -87,6 +106,7 @@ class Suite(NamedTuple):
 
     axes: tuple[str, ...] | None
     run_items: list
+    levels: tuple[int, ...] = tuple(range(1, MAX_LEVEL + 1))
 
 
 def take_suite(run_items: Sequence[tuple[str, str]]) -> Suite:
@@ -96,20 +116,22 @@ def take_suite(run_items: Sequence[tuple[str, str]]) -> Suite:
     rest = [(k, v) for k, v in run_items if k != SUITE_KEY]
     if not mine:
         return Suite(None, rest)
-    axes = parse_suite(mine[-1])
+    axes, levels = parse_suite_levels(mine[-1])
     clash = [f"{k}={v}" for k, v in rest if k in LEVEL_KEYS]
     if clash:
         raise ConfigError(f"perturb={mine[-1]} sets every axis's level itself; leave out {', '.join(clash)} "
                           "(to sweep one axis alone: perturb.<axis>=[0,1,2,3] without perturb=suite)")
-    return Suite(axes, rest)
+    return Suite(axes, rest, levels)
 
 
-def expand(combos: Sequence[tuple[list, tuple]], axes: Sequence[str]) -> list[tuple[list, tuple]]:
-    """Every combination of the other swept keys (`sweep.config._combos`) times the suite's values: its
-    overrides plus the value's one `perturb.<axis>=LEVEL`, its swept values plus ("perturb", value)."""
+def expand(combos: Sequence[tuple[list, tuple]], axes: Sequence[str],
+           levels: Sequence[int] = tuple(range(1, MAX_LEVEL + 1))) -> list[tuple[list, tuple]]:
+    """Every combination of the other swept keys (`sweep.config._combos`) times the suite's values (of
+    `levels`): its overrides plus the value's one `perturb.<axis>=LEVEL`, its swept values plus
+    ("perturb", value)."""
     out = []
     for combo, swept in combos:
-        for value in suite_values(axes):
+        for value in suite_values(axes, levels):
             out.append((list(combo) + condition_of(value).overrides(),
                         tuple(sorted(tuple(swept) + ((SUITE_KEY, value),)))))
     return out
