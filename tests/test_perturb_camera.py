@@ -223,3 +223,38 @@ def test_a_jittered_camera_orbits_the_point_it_looks_at():
     finally:
         base.renderer.close()
         hit.renderer.close()
+
+
+def _ray_scene():
+    import mujoco
+
+    spec = mujoco.MjSpec()
+    body = spec.worldbody.add_body(name="target", pos=[1.0, 0, 0])
+    body.add_geom(name="target", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.05, 0, 0], group=2)
+    wall = spec.worldbody.add_body(name="wall", pos=[0.5, 0, 0])
+    wall.add_geom(name="wall", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.05, 0.05], group=2)
+    ghost = spec.worldbody.add_body(name="ghost", pos=[0.5, 0.3, 0])
+    ghost.add_geom(name="ghost", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.05, 0.05], group=3)  # collision only
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    return model, data, model.geom("target").id
+
+
+def test_hidden_points_are_those_behind_something_drawn_that_is_not_the_object_itself():
+    model, data, own = _ray_scene()
+    cam = np.zeros(3)
+    centre, beside, behind_ghost = [1.0, 0, 0], [1.0, 0.6, 0], [1.0, 0.6, 0]
+    assert camera.hidden_points(model, data, cam, [centre], [own]) == 1  # the wall stands in the way
+    assert camera.hidden_points(model, data, cam + [0, 0.2, 0], [centre], [own]) == 0  # seen past the wall
+    # a point inside the object is seen on its own surface, however deep inside
+    assert camera.hidden_points(model, data, cam + [0, 0.2, 0], [[1.03, 0.0, 0.0]], [own]) == 0
+    # a collision-only geom hides nothing (the image does not draw it); a point in the open is seen
+    assert camera.hidden_points(model, data, cam, [[1.0, 0.6, 0.0]], [own]) == 0
+    assert camera.hidden_points(model, data, cam, [beside, behind_ghost, centre], [own]) == 1
+    # brute force: a point is hidden exactly when the segment crosses the wall's box
+    rng = np.random.default_rng(0)
+    for p in rng.uniform([0.7, -0.3, -0.2], [1.3, 0.3, 0.2], size=(200, 3)):
+        t = (0.5 - 0.01) / p[0]  # where the segment enters the wall's front face (x = 0.49)
+        hit = abs(t * p[1]) <= 0.05 and abs(t * p[2]) <= 0.05
+        assert camera.hidden_points(model, data, cam, [p], [own]) == int(hit), p

@@ -14,7 +14,11 @@ of its geoms' bounding boxes must project inside the image, `IN_VIEW_MARGIN` fro
 default render aspect), put the camera outside the studio room or below `MIN_HEIGHT_M` above the
 table, or tilt it past `ELEVATION_LIMITS_DEG` (never straight down) is redrawn from the axis's own
 generator, up to `MAX_TRIES` draws in all; the record's `redraws` counts them, and `in_view` is false
-when none fitted (the last draw is kept).
+when none fitted (the last draw is kept). So is a draw from which a point of the expert's path (the
+ground-truth trace: where the answer's points lift from) or of the affordance object (the corners of
+its geoms' boxes shrunk by `INNER_SCALE`: its lower part too, where the lift finds what it stands on)
+is hidden behind anything but the affordance object itself (`hidden_points`: a low view that puts a
+peg behind its sorter box); the record's `hidden_redraws` counts those.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from sim2d3d.camera.views import camera_view
 from sim2d3d.config.sections import RenderConfig
 from sim2d3d.library.look import BACK_WALL_X, FLOOR_Z, SIDE_WALL_Y, WALL_HEIGHT
 from sim2d3d.perturb.axis import EPISODE, Axis, signed_band
+from sim2d3d.render.renderer import HIDDEN_GROUPS
 
 AZIMUTH_DEG = (3.0, 8.0, 15.0, 24.0)
 """Band edges of the azimuth offset about the look-at point's vertical [deg]: level k draws
@@ -58,6 +63,13 @@ ROOM_MARGIN_M = 0.3
 """...and this far inside the studio room's walls (x > BACK_WALL_X, y > SIDE_WALL_Y), below their top [m]."""
 IN_VIEW_MARGIN = 0.01
 """Task objects' box corners must project this fraction of the image's side inside its edges."""
+INNER_SCALE = 0.5
+"""The affordance object's sample points: its geoms' bounding-box corners shrunk about the centre by this."""
+HIDDEN_TOL_M = 0.01
+"""A path point counts as hidden when something other than the affordance object is hit on the way from
+the camera more than this [m] before the point."""
+DRAWN_GROUPS = tuple(int(g not in HIDDEN_GROUPS) for g in range(6))
+"""The geom groups the colour image draws (mj_ray's geomgroup): what can hide a point from the camera."""
 ASPECT = RenderConfig().width / RenderConfig().height
 """The image aspect (width / height) the in-view check assumes: the default render's (4:3)."""
 
@@ -118,12 +130,13 @@ def placement_ok(orbit: Orbit) -> bool:
                 and x > BACK_WALL_X + ROOM_MARGIN_M and y > SIDE_WALL_Y + ROOM_MARGIN_M and 0 < orbit.fovy_deg < 150)
 
 
-def box_corners_world(model: mujoco.MjModel, data: mujoco.MjData, geom_ids) -> np.ndarray:
-    """(8 N, 3) world corners of the geoms' bounding boxes (`model.geom_aabb`, in each geom's frame) [m]."""
+def box_corners_world(model: mujoco.MjModel, data: mujoco.MjData, geom_ids, scale: float = 1.0) -> np.ndarray:
+    """(8 N, 3) world corners of the geoms' bounding boxes (`model.geom_aabb`, in each geom's frame) [m];
+    `scale` < 1: the corners of the box shrunk about its centre (points inside a convex geom)."""
     ids = np.asarray(sorted({int(g) for g in geom_ids}), int)
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
     aabb = np.asarray(model.geom_aabb)[ids]  # (N, 6): centre, half sizes
-    local = aabb[:, None, :3] + signs[None] * aabb[:, None, 3:]  # (N, 8, 3)
+    local = aabb[:, None, :3] + signs[None] * (scale * aabb[:, None, 3:])  # (N, 8, 3)
     R = np.asarray(data.geom_xmat)[ids].reshape(-1, 3, 3)
     world = np.einsum("nij,nkj->nki", R, local) + np.asarray(data.geom_xpos)[ids][:, None]
     return world.reshape(-1, 3)
@@ -137,6 +150,31 @@ def in_view(orbit: Orbit, points_world: np.ndarray, height_px: int = 480) -> boo
     mx, my = IN_VIEW_MARGIN * width_px, IN_VIEW_MARGIN * height_px
     return bool(np.all(depth > 0) and np.all((uv[:, 0] >= mx) & (uv[:, 0] <= width_px - mx)
                                              & (uv[:, 1] >= my) & (uv[:, 1] <= height_px - my)))
+
+
+def hidden_points(model: mujoco.MjModel, data: mujoco.MjData, cam_pos_world, points_world,
+                       own_geoms) -> int:
+    """How many of `points_world` (N, 3) [m] the camera at `cam_pos_world` cannot see: the first drawn
+    geom on the segment to the point is hit more than `HIDDEN_TOL_M` before it and is not one of
+    `own_geoms` (a point inside the affordance object is seen on its surface)."""
+    c = np.asarray(cam_pos_world, np.float64)
+    own, geomid, hidden = {int(g) for g in own_geoms}, np.zeros(1, np.int32), 0
+    group = np.asarray(DRAWN_GROUPS, np.uint8)
+    for p in np.asarray(points_world, np.float64).reshape(-1, 3):
+        vec = p - c
+        length = float(np.linalg.norm(vec))
+        if length <= HIDDEN_TOL_M:
+            continue
+        x = mujoco.mj_ray(model, data, c, vec, group, 1, -1, geomid)  # hit at c + x vec; -1: none
+        if 0 <= x < 1.0 - HIDDEN_TOL_M / length and int(geomid[0]) not in own:
+            hidden += 1
+    return hidden
+
+
+def path_points(task, episode) -> np.ndarray:
+    """The expert's path as the ground truth draws it (`Expert.trace_world`, (N, 3) [m]); (0, 3) if none."""
+    trace = getattr(task.expert_now(episode), "trace_world", None)
+    return np.zeros((0, 3)) if trace is None else np.asarray(trace, np.float64).reshape(-1, 3)
 
 
 def task_object_geoms(task, episode) -> tuple[int, ...]:
@@ -156,11 +194,16 @@ def apply(task, episode, values: dict, rng: np.random.Generator) -> dict:
     base = orbit_of(model.cam_pos[cid], model.cam_quat[cid], float(model.cam_fovy[cid]),
                     camera_view(episode.camera).distance())
     corners = box_corners_world(model, data, task_object_geoms(task, episode))
+    own = tuple(task.affordance_for(episode))
+    sample = np.vstack([path_points(task, episode), box_corners_world(model, data, own, INNER_SCALE)])
     level = int(values["level"])
     offsets = {k: v for k, v in values.items() if k != "level"}
+    hidden_redraws = 0
     for tries in range(1, MAX_TRIES + 1):
         orbit = moved(base, offsets)
         fits = placement_ok(orbit) and in_view(orbit, corners)
+        if fits and hidden_points(model, data, orbit.pos_world(), sample, own):
+            fits, hidden_redraws = False, hidden_redraws + 1
         if fits or tries == MAX_TRIES:
             break
         offsets = {k: v for k, v in draw(level, rng).items() if k != "level"}
@@ -169,7 +212,7 @@ def apply(task, episode, values: dict, rng: np.random.Generator) -> dict:
     model.cam_quat[cid] = look_at_quat(pos, orbit.lookat_world)
     model.cam_fovy[cid] = orbit.fovy_deg
     mujoco.mj_forward(model, data)
-    return {**offsets, "redraws": tries - 1, "in_view": bool(fits),
+    return {**offsets, "redraws": tries - 1, "hidden_redraws": hidden_redraws, "in_view": bool(fits),
             "pos_m": [round(float(c), 4) for c in pos], "fovy_deg": round(orbit.fovy_deg, 3)}
 
 
