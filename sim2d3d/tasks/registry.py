@@ -1,14 +1,49 @@
-"""Registry of scenes: every `scenes/<name>/task.py` that defines `TASK` (a Task subclass)."""
+"""Registry of scenes: every `scenes/<name>/task.py` that defines `TASK` (a Task subclass), and every
+`<name>/task.yaml` (a task declared as data, `sim2d3d.families.declared`) in `scenes/` and in the extra
+scene folders (`SCENES_ENV`, `add_scene_dir`)."""
 
 from __future__ import annotations
 
 import dataclasses
 import importlib.util
+import os
 import sys
 from functools import lru_cache
+from pathlib import Path
 
 from sim2d3d.paths import scenes_dir
 from sim2d3d.tasks.base import Task, TaskConfig
+
+
+SCENES_ENV = "SIM2D3D_SCENE_DIRS"
+"""Extra folders of declared tasks (`<name>/task.yaml`), separated by os.pathsep; worker processes inherit it."""
+
+
+def extra_scene_dirs() -> tuple[Path, ...]:
+    """The extra scene folders named by `SCENES_ENV`, in order."""
+    return tuple(Path(p) for p in os.environ.get(SCENES_ENV, "").split(os.pathsep) if p)
+
+
+def add_scene_dir(path) -> None:
+    """Registers the declared tasks in folder `path` (each `<name>/task.yaml`) from now on, here and in
+    the worker processes started later (it joins `SCENES_ENV`)."""
+    path = Path(path).resolve()
+    if not path.is_dir():
+        raise ValueError(f"add_scene_dir: {path} is not a folder")
+    if path not in extra_scene_dirs():
+        os.environ[SCENES_ENV] = os.pathsep.join(str(p) for p in (*extra_scene_dirs(), path))
+    _task_classes.cache_clear()
+
+
+def _declared(found: dict[str, type[Task]]) -> None:
+    """Adds the tasks declared as data (`task.yaml`) in scenes/ and the extra folders to `found`."""
+    from sim2d3d.families.declared import TASK_FILE, declare
+
+    for folder in (scenes_dir(), *extra_scene_dirs()):
+        for path in sorted(Path(folder).glob(f"*/{TASK_FILE}")):
+            if path.parent.name in found:
+                raise ValueError(f"{path}: a scene {path.parent.name!r} is already registered")
+            found[path.parent.name] = declare(path)
 
 
 @lru_cache(maxsize=None)
@@ -26,7 +61,8 @@ def _task_classes() -> dict[str, type[Task]]:
         if cls.name != path.parent.name:
             raise ValueError(f"{path}: TASK.name {cls.name!r} must match its folder name")
         found[cls.name] = cls
-    return found
+    _declared(found)
+    return dict(sorted(found.items()))
 
 
 def scene_names() -> tuple[str, ...]:

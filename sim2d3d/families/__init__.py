@@ -1,0 +1,20 @@
+"""Task families: one module per family (its config, expert, success predicate and subgoals written
+against object roles), and tasks declared as data (`scenes/<task>/task.yaml`, see `declared`).
+
+`FAMILIES` names each family's base task class; docs/tasks.md lists the families and their tasks.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask"}
+"""Family name -> "module:class" of its base task (a Task subclass without a name)."""
+
+
+def family_base(name: str):
+    """The base task class of family `name`; the error names the valid families."""
+    if name not in FAMILIES:
+        raise ValueError(f"family {name!r} not one of {tuple(FAMILIES)}")
+    module, _, cls = FAMILIES[name].partition(":")
+    return getattr(importlib.import_module(module), cls)

@@ -1,0 +1,361 @@
+"""The pick_place family: put an item `in` / `on` / `next_to` / `left_of` / `right_of` / `in_front_of` /
+`behind` a reference, every object from the library. A task of it is data (scenes/<task>/task.yaml):
+its items, references, relations, instruction template and ranges, the fields of `PickPlaceConfig`.
+
+Roles: the `item` (the thing moved, picked at the library's grasp) and the `reference`. Per seed the
+task draws an item, a reference and a relation from its choices, lays them out so that the item does
+not start in the relation and its goal spot lies on the table, and scatters library clutter. The
+relation's test is `sim2d3d.families.relations` (bands documented there and in docs/tasks.md); success
+also needs the item released, resting (speed under `rest_speed_mps`) where the relation puts it (on
+the table beside the reference: it touches the table; on the support or inside the container: it
+touches the reference and not the table) and upright (but inside a container, or a round fruit). The expert is `pick_place_plan` to the relation's goal spot; the oracle follows
+from it as for every scene. Subgoals: reached, grasped, lifted, transported (near the goal), placed
+(the relation holds, at rest), released.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+import sim2d3d.skills.pick_place as _pp
+from sim2d3d.families import relations as rel
+from sim2d3d.families.supports import check_reference, region_of
+from sim2d3d.library import catalog
+from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named, extra_distractors
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects, colour_of,
+                                           describe, drawn_geom_ids, foot_box, reach_radius, scatter_clutter)
+from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
+from sim2d3d.tasks.contacts import contact_geoms
+from sim2d3d.tasks.subgoals import body_geoms, pick_place_subgoals
+
+TABLE_AREA = ((0.34, 0.68), (-0.3, 0.3))
+"""Where an item's goal spot may lie (x, y ranges [m]): on the table, in the arm's reach and in view."""
+
+
+@dataclass(frozen=True)
+class PickPlaceConfig(TaskConfig):
+    """A pick_place task: its choices (library names; "name:colour" re-glazes in a palette colour), the
+    instruction template ({item}, {relation}, {reference}), ranges (uniform, [m] / [rad]) and bands."""
+
+    instruction: str = "Put the {item} {relation} the {reference}"
+    relations: tuple[str, ...] = ("next_to",)  # of relations.RELATIONS, one drawn per seed
+    items: tuple[str, ...] = ("block_red",)
+    references: tuple[str, ...] = ("bowl_blue",)
+    distractor_objects: tuple[str, ...] = ("banana", "carrot", "block_natural", "apple", "orange", "sponge")
+    item_x: tuple[float, float] = (0.38, 0.55)
+    item_abs_y: tuple[float, float] = (0.12, 0.27)  # side (sign of y) drawn at random
+    grasp_yaw: tuple[float, float] = (-0.7, 0.7)  # the library grasp's closing axis vs world x
+    reference_x: tuple[float, float] = (0.45, 0.6)
+    reference_y: tuple[float, float] = (0.0, 0.15)  # on the side opposite the item
+    gap_band_m: tuple[float, float] = (0.01, 0.10)  # next_to: edge gap
+    side_angle_deg: float = 35.0  # left_of ... behind: direction within this of the view axis
+    side_band_m: tuple[float, float] = (0.02, 0.20)  # ... and centre distance beyond the reference's disc
+    expert_gap_m: float = 0.045  # the expert's edge gap (next_to and the side relations)
+    min_start_clear_m: float = 0.12  # the item starts at least this far from its goal spot
+    release_above_m: float = 0.02  # in: the item's bottom this far above the rim at release
+    upright_deg: float = 30.0
+    lying_objects: tuple[str, ...] = ("lemon", "carrot", "banana")  # rest on their side, long axis = body x
+    rolling_objects: tuple[str, ...] = ("apple", "apple_green", "orange")  # round: rest at any tilt
+    rest_speed_mps: float = 0.05  # resting: its centre slower than this
+    grasp_height_frac: float = 0.5  # the skill's grasp height (of the item's height) for a model's answer
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_objects(self, "distractor_objects", "lying_objects", "rolling_objects")
+        check_choices(self.items, "items")
+        check_choices(self.references, "references")
+        bad = [r for r in self.relations if r not in rel.RELATIONS]
+        if bad or not self.relations:
+            raise ValueError(f"relations must name some of {rel.RELATIONS}, got {self.relations}")
+        for item in self.items:
+            if catalog.load(bowl_choice(item)[0]).grasp is None:
+                raise ValueError(f"items: {item!r} has no library grasp")
+        for relation in self.relations:
+            refs = [r for r in self.references if _fits(r, relation)]
+            if not refs:
+                raise ValueError(f"relations: no reference of {self.references} can be {relation!r} "
+                                 "(in: a container, on: a low support)")
+            for r in refs:
+                if not any(_item_fits(i, r, relation) for i in self.items):
+                    raise ValueError(f"items: none of {self.items} fits {relation} {r!r} (its footprint wider "
+                                     "than the region)")
+        self.bands  # noqa: B018  (checks the bands)
+        try:
+            self.instruction.format(item="", relation="", reference="")
+        except (KeyError, IndexError) as e:
+            raise ValueError(f"instruction may use only {{item}}, {{relation}}, {{reference}}, got {e}") from None
+
+    @property
+    def bands(self) -> rel.Bands:
+        return rel.Bands(tuple(self.gap_band_m), float(self.side_angle_deg), tuple(self.side_band_m))
+
+
+def _fits(reference: str, relation: str) -> bool:
+    try:
+        check_reference(bowl_choice(reference)[0], relation)
+        return True
+    except ValueError:
+        return False
+
+
+def _item_fits(item: str, reference: str, relation: str) -> bool:
+    """`in` / `on`: the item's footprint disc within the reference's region (any item fits beside)."""
+    if relation not in ("in", "on"):
+        return True
+    region = region_of(bowl_choice(reference)[0])
+    r = float(np.hypot(*foot_box(bowl_choice(item)[0]).half))
+    return r <= (region.radius if region.radius > 0 else float(np.min(region.half)) + 0.01)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PickPlaceState(TaskState):
+    """The drawn roles: the item (library object, colour, start xy [m] and yaw [rad]; its footprint
+    rectangle's centre and half extents in its frame [m], height [m], library grasp angle [rad] and
+    point (x, y) in its frame [m]; lying on its side), the reference (library object, colour, xy, yaw,
+    disc radius [m], `in` / `on` region), the relation, its view axis (side relations; else zeros),
+    the goal spot of the item's footprint centre [m] and the item's support height [m]."""
+
+    item: str
+    item_colour: str
+    item_xy: np.ndarray
+    item_yaw: float
+    foot_centre: np.ndarray
+    foot_half: np.ndarray
+    height: float
+    grasp_angle: float
+    grasp_point: np.ndarray
+    lying: bool
+    reference: str
+    reference_colour: str
+    reference_xy: np.ndarray
+    reference_yaw: float
+    reference_radius: float
+    region: rel.Region
+    relation: str
+    axis: np.ndarray
+    goal_xy: np.ndarray
+    support_z: float = TABLE_TOP_Z
+
+
+def _words(obj: str, colour: str = "") -> str:
+    """What a person calls `obj` (`describe`), without a colour word its noun repeats ("orange", not
+    "orange orange")."""
+    words = describe(obj, colour).split()
+    return " ".join(words[1:]) if len(words) > 1 and words[0] == words[-1] else " ".join(words)
+
+
+def _foot(s: PickPlaceState, xy, yaw: float) -> np.ndarray:
+    """The world centre (x, y) [m] of the item's footprint with its body at `xy`, `yaw`."""
+    return np.asarray(xy, float) + rel.rot(yaw) @ s.foot_centre
+
+
+class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=PickPlaceState):
+    """The family's task; a declared task is a named subclass with its own config defaults."""
+
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+        c = self.config
+        relation = draw.choice(c.relations)
+        ref, ref_colour = bowl_choice(draw.choice([r for r in c.references if _fits(r, relation)]))
+        item, item_colour = bowl_choice(draw.choice([i for i in c.items if _item_fits(i, ref, relation)]))
+        g = catalog.load(item).grasp
+        grasp_angle = float(np.arctan2(g.axis[1], g.axis[0]))
+        box = foot_box(item)
+        axis = rel.view_axis(self.view_name, relation) if relation in rel.SIDE_RELATIONS else np.zeros(2)
+        state = PickPlaceState(
+            item=item, item_colour=item_colour, item_xy=np.zeros(2), item_yaw=0.0, foot_centre=box.centre,
+            foot_half=box.half, height=box.height, grasp_angle=grasp_angle, grasp_point=np.asarray(g.point[:2], float),
+            lying=item in c.lying_objects, reference=ref, reference_colour=ref_colour, reference_xy=np.zeros(2),
+            reference_yaw=0.0, reference_radius=reach_radius(ref), region=region_of(ref), relation=relation,
+            axis=axis, goal_xy=np.zeros(2), distractors=())
+        state = self._layout(draw, state)
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
+        add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
+        foot = _foot(state, state.item_xy, state.item_yaw)
+        keep = [Keepout(*foot, float(np.hypot(*box.half)) + 0.05),
+                Keepout(*state.reference_xy, state.reference_radius + 0.04),
+                Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
+        keep += segment_keepouts(foot, state.goal_xy, 0.08)
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
+        own = item_colour or colour_of(item)
+        named = Named.of([item], own if own in palette.COLORS else "", by_colour=False, references=[ref],
+                         named_colours=[ref_colour or colour_of(ref)])
+        distractors += extra_distractors(spec, keep, named, distractors, camera=self.view_name)
+        state = dataclasses.replace(state, distractors=distractors)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        words = {"item": _words(item, item_colour), "relation": rel.WORDS[relation],
+                 "reference": _words(ref, ref_colour)}
+        return self.episode(seed, model, data, robot, instruction=c.instruction.format(**words),
+                            affordance_geom_ids=drawn_geom_ids(model, "item"),
+                            attributes={**words, "relation_key": relation}, state=state)
+
+    def _layout(self, draw: Draw, s: PickPlaceState, tries: int = 200) -> PickPlaceState:
+        """The item's and the reference's poses: the goal spot on the table (`TABLE_AREA`), at least
+        `min_start_clear_m` from where the item starts, which is not already in the relation (the
+        layout farthest from its goal when no draw of `tries` passes)."""
+        c = self.config
+        best, best_clear = None, -np.inf
+        for _ in range(tries):
+            side = draw.sign()
+            item_xy = np.array([draw.uniform(c.item_x), side * draw.uniform(c.item_abs_y)])
+            item_yaw = draw.uniform(c.grasp_yaw) - s.grasp_angle  # the closing axis within grasp_yaw of world x
+            ref_xy = np.array([draw.uniform(c.reference_x), -side * draw.uniform(c.reference_y)])
+            cand = dataclasses.replace(s, item_xy=item_xy, item_yaw=item_yaw, reference_xy=ref_xy,
+                                       reference_yaw=draw.uniform((-np.pi, np.pi)))
+            goal = self._goal_xy(cand)
+            cand = dataclasses.replace(cand, goal_xy=goal)
+            (x0, x1), (y0, y1) = TABLE_AREA
+            on_table = x0 <= goal[0] <= x1 and y0 <= goal[1] <= y1
+            clear = float(np.hypot(*(_foot(cand, item_xy, item_yaw) - goal)))
+            ok = on_table and not self._relation_holds(cand, _foot(cand, item_xy, item_yaw), item_yaw, ref_xy,
+                                                       cand.reference_yaw)
+            if ok and clear >= c.min_start_clear_m:
+                return cand
+            if ok and clear > best_clear:
+                best, best_clear = cand, clear
+        return best if best is not None else cand
+
+    def _goal_xy(self, s: PickPlaceState, ref_xy=None, ref_yaw=None) -> np.ndarray:
+        """Where the expert puts the item's footprint centre: the region's centre (in / on); beside the
+        reference `expert_gap_m` from its disc, towards the item (next_to) or along the view axis."""
+        ref_xy = s.reference_xy if ref_xy is None else np.asarray(ref_xy, float)
+        ref_yaw = s.reference_yaw if ref_yaw is None else ref_yaw
+        if s.relation in ("in", "on"):
+            return ref_xy + rel.rot(ref_yaw) @ s.region.centre
+        if s.relation == "next_to":
+            d = _foot(s, s.item_xy, s.item_yaw) - ref_xy
+            dirn = d / max(float(np.linalg.norm(d)), 1e-9)
+        else:
+            dirn = s.axis
+        ext = float(np.abs(rel.rot(s.item_yaw).T @ dirn) @ s.foot_half)  # the item keeps its yaw while carried
+        return ref_xy + dirn * (s.reference_radius + self.config.expert_gap_m + ext)
+
+    def _relation_holds(self, s: PickPlaceState, foot_xy, yaw: float, ref_xy, ref_yaw: float) -> bool:
+        """The relation's band alone (sim2d3d.families.relations), for the item's footprint at `foot_xy`."""
+        b = self.config.bands
+        if s.relation in ("in", "on"):
+            return rel.in_region(foot_xy, s.region, ref_xy, ref_yaw)
+        if s.relation == "next_to":
+            lo, hi = b.gap_band_m
+            return lo <= rel.edge_gap(foot_xy, yaw, s.foot_half, ref_xy, s.reference_radius) <= hi
+        return rel.side_holds(rel.side_of(foot_xy, ref_xy, s.reference_radius, s.axis), b)
+
+    def _release_height(self, s: PickPlaceState) -> float:
+        """The item's bottom at release above the table [m]: over the rim (in), a little over the
+        support's top (on), a little over the table (beside)."""
+        if s.relation == "in":
+            return s.region.top_m + self.config.release_above_m
+        if s.relation == "on":
+            return s.region.floor_m + 0.012
+        return 0.012
+
+    def skill_params(self, episode: Episode) -> dict:
+        """The release height of this episode's relation and reference (a scene constant); the carry high
+        enough for the item (held at most its height above its bottom) to clear the reference."""
+        s = episode.state
+        place = self._release_height(s) + s.support_z - TABLE_TOP_Z
+        over_ref = s.region.top_m if s.relation in ("in", "on") else foot_box(s.reference).height
+        carry = max(0.15, place + 0.12, over_ref + s.height + 0.03)  # the item's bottom clears the reference
+        return {"mode": "place", "place_height_m": place, "carry_height_m": carry,
+                "grasp_height_frac": self.config.grasp_height_frac}
+
+    def expert(self, episode: Episode) -> Expert:
+        s = episode.state
+        R = rel.rot(s.item_yaw)
+        geom = _pp.GraspGeometry(s.item_xy + R @ s.grasp_point, s.item_yaw + s.grasp_angle, s.height, s.support_z)
+        at = float(catalog.load(s.item).grasp.point[2])  # the expert takes it at the library's grasp point
+        p = _pp.PickPlaceParams.resolve({**self.skill_params(episode), "grasp_from_top_m": s.height - at})
+        goal = self._goal_xy(s)
+        release_xy = goal + R @ (s.grasp_point - s.foot_centre)
+        plan, trace = _pp.pick_place_plan(geom, np.zeros((0, 2)), release_xy, p,
+                                          retreat_world=episode.robot.retreat_position)
+        return Expert(plan=plan, trace_world=trace)
+
+    def replan_state(self, episode: Episode) -> PickPlaceState:
+        """The item and the reference where they are now (the goal spot moves with the reference)."""
+        xy, yaw = body_xy_yaw(episode, "item")
+        ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
+        s = dataclasses.replace(episode.state, item_xy=xy, item_yaw=yaw, reference_xy=ref_xy, reference_yaw=ref_yaw,
+                                support_z=support_z(episode, "item", 0.0))  # its origin: its bottom
+        return dataclasses.replace(s, goal_xy=self._goal_xy(s))
+
+    def own_objects(self, episode: Episode) -> tuple:
+        """The item and its reference (library categories)."""
+        m, s = episode.model, episode.state
+        return (scene_object("item", catalog.load(s.item).category, "task_object", drawn_geoms(m, "item")),
+                scene_object("reference", catalog.load(s.reference).category, "reference",
+                             drawn_geoms(m, "reference")))
+
+    def _now(self, episode: Episode):
+        """The item's footprint centre (x, y) [m], yaw, tilt [deg] and speed [m/s]; the reference's xy
+        and yaw, all read now."""
+        s, m, d = episode.state, episode.model, episode.data
+        bid = m.body("item").id
+        pos, R = d.xpos[bid], d.xmat[bid].reshape(3, 3)
+        yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+        if s.lying:  # long axis (body x) vs horizontal: a lemon may roll on its side
+            tilt = float(np.degrees(np.arcsin(min(1.0, abs(R[2, 0])))))
+        else:
+            tilt = float(np.degrees(np.arccos(np.clip(R[2, 2], -1, 1))))
+        speed = float(np.linalg.norm(d.cvel[bid, 3:]))
+        ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
+        return _foot(s, pos[:2], yaw), yaw, tilt, speed, ref_xy, ref_yaw
+
+    def _touches(self, episode: Episode) -> tuple[bool, bool]:
+        """Whether the item touches the table, and the reference, now."""
+        m = episode.model
+        item, ref = set(body_geoms(episode, "item")), set(body_geoms(episode, "reference"))
+        table = m.geom("table_top").id
+        on_table = on_ref = False
+        for g1, g2 in contact_geoms(episode.data):
+            other = g2 if g1 in item else g1 if g2 in item else None
+            on_table |= other == table
+            on_ref |= other in ref
+        return on_table, on_ref
+
+    def _placed(self, episode: Episode) -> tuple[bool, dict]:
+        """The relation holds, the item rests where it puts it (and upright, but inside a container):
+        success but for the release; with the details."""
+        c, s = self.config, episode.state
+        foot, yaw, tilt, speed, ref_xy, ref_yaw = self._now(episode)
+        holds = self._relation_holds(s, foot, yaw, ref_xy, ref_yaw)
+        on_table, on_ref = self._touches(episode)
+        rests = (on_ref and not on_table) if s.relation in ("in", "on") else on_table
+        upright = s.relation == "in" or s.item in c.rolling_objects or tilt <= c.upright_deg
+        still = speed <= c.rest_speed_mps
+        ok = bool(holds and rests and upright and still)
+        return ok, {"relation_holds": bool(holds), "rests": bool(rests), "tilt_deg": round(tilt, 2),
+                    "speed_mps": round(speed, 4), "to_goal_m": round(float(np.hypot(*(foot - self._goal_xy(
+                        s, ref_xy, ref_yaw)))), 4)}
+
+    subgoals = pick_place_subgoals(
+        "item", rest_z=lambda task, ep: ep.state.support_z,  # the item's origin is its bottom
+        over_goal=lambda task, ep: task._near_goal(ep),
+        placed=lambda task, ep: task._placed(ep)[0])
+
+    def _near_goal(self, episode: Episode) -> bool:
+        """Carried over the goal: the item's footprint centre within the reference's disc plus the band's
+        outer edge of the goal spot (read with the reference where it is now)."""
+        foot, _, _, _, ref_xy, ref_yaw = self._now(episode)
+        s, b = episode.state, self.config.bands
+        reach = {"in": s.region.radius or float(np.hypot(*s.region.half)), "on": s.region.radius or
+                 float(np.hypot(*s.region.half)), "next_to": b.gap_band_m[1]}.get(s.relation, b.side_band_m[1] / 2)
+        return float(np.hypot(*(foot - self._goal_xy(s, ref_xy, ref_yaw)))) <= reach
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        s, m, d = episode.state, episode.model, episode.data
+        placed, details = self._placed(episode)
+        released = not touches_robot(m, d, m.body("item").id, episode.robot.root_body)
+        start = float(np.hypot(*(_foot(s, s.item_xy, s.item_yaw) - s.goal_xy)))
+        measure = 1.0 if placed else float(np.clip(1.0 - details["to_goal_m"] / max(start, 1e-6), 0.0, 1.0))
+        return Outcome(success=bool(placed and released), measure=measure,
+                       details={**details, "relation": s.relation, "released": released})
