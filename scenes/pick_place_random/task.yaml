@@ -3,5 +3,5 @@
 family: pick_place
 instruction: "Place the {item} {relation} the {reference}"
 relations: [in, on, next_to, left_of, right_of, in_front_of, behind]
-items: [block_red, block_natural, apple, orange, lemon, mug_red, can_soda, cup_green, sponge]
+items: [block_red, block_natural, block_blue, apple, orange, lemon, mug_red, cup_green, sponge]
 references: [bowl_blue, bowl_white, bowl_wood, basket, plate_white, plate_green, coaster_felt, mug_white, box_tea]

@@ -161,6 +161,12 @@ def _foot(s: PickPlaceState, xy, yaw: float) -> np.ndarray:
 class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=PickPlaceState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
+    family = "pick_place"
+
+    def sentence_template(self, episode: Episode) -> str:
+        """The instruction template with this episode's relation words (what perturb.language reads)."""
+        return self.config.instruction.replace("{relation}", rel.WORDS[episode.state.relation])
+
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         relation = draw.choice(c.relations)

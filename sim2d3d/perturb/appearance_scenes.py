@@ -13,6 +13,7 @@ episode's attributes for the new colours. What appearance means per scene:
 - open_drawer: the cabinet's drawer fronts (one material: all of them) and its carcass when wooden, in
   the tinted wood grain; the instruction names the drawer's colour ("the left teal drawer").
 - open_door: the door (frame and panel); the instruction names it ("the teal door").
+- a pick_place family task (sim2d3d.families): the item; the instruction names its new colour.
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -254,9 +255,26 @@ PLANS = {"push_to_target": _push_to_target, "put_in_bowl": _put_in_bowl, "put_bo
 """Each scene's plan (scene name -> plan(task, episode))."""
 
 
+def _pick_place(task, ep) -> Plan:
+    s, a, c = ep.state, dict(ep.attributes), task.config
+    cat = catalog.load(s.item).category
+    avoid = placed_avoid(s.distractors, cat) + reference_avoid(a["reference"], s.reference)
+
+    def reword(ch):
+        thing = phrase(s.item, ch[0].colour)
+        ep.instruction = c.instruction.format(item=thing, relation=a["relation"], reference=a["reference"])
+        ep.attributes = {**a, "item": thing, "color": ch[0].colour}
+    return Plan((library_target("item", s.item, s.item_colour, avoid, cat),), _colours(task), reword)
+
+
+FAMILY_PLANS = {"pick_place": _pick_place}
+"""Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
+
+
 def plan_for(task, episode) -> Plan:
-    """The appearance plan of `task`'s episode; ValueError for a scene without one."""
-    make = PLANS.get(task.name)
+    """The appearance plan of `task`'s episode (its scene's, else its family's); ValueError for a scene
+    without one."""
+    make = PLANS.get(task.name) or FAMILY_PLANS.get(getattr(task, "family", ""))
     if make is None:
         raise ValueError(f"perturb.appearance: scene {task.name!r} has no appearance target ({', '.join(PLANS)})")
     return make(task, episode)

@@ -153,8 +153,13 @@ def paraphrase(frame: Frame, refs, level: int, split: str, u, b: Bank, relations
     return sentence, record
 
 
-def frame_of(task) -> Frame:
-    """The bank's entry of `task`'s scene; ValueError when it has none or its template is not the scene's."""
+def frame_of(task, episode=None) -> Frame:
+    """The bank's entry of `task`'s scene (a family task's: made from its episode's sentence template,
+    `language_family`); ValueError when it has none or its template is not the scene's."""
+    if episode is not None and hasattr(task, "sentence_template"):
+        from sim2d3d.perturb.language_family import family_frame
+
+        return family_frame(task.sentence_template(episode), episode.state.relation)
     frame = bank().scenes.get(task.name)
     if frame is None:
         raise ValueError(f"perturb.language: the bank has no paraphrases for scene {task.name!r}")
@@ -185,7 +190,7 @@ def apply(task, episode, values: dict, rng: np.random.Generator) -> dict:
     """Replaces `episode.instruction` by its paraphrase; returns the recorded values (what was chosen,
     the original instruction, the split)."""
     level, split, u = int(values["_level"]), str(values["split"]), list(values["_u"])
-    frame = frame_of(task)
+    frame = frame_of(task, episode)
     said, dropped = recolourless(episode, frame.template)
     slots = slots_of(frame.template, said)
     if slots is None:

@@ -1,5 +1,0 @@
-# The lemon in front of a mug: nearer the viewer than the mug.
-family: pick_place
-relations: [in_front_of]
-items: [lemon]
-references: [mug_red, mug_white]
