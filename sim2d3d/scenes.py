@@ -5,6 +5,7 @@
     python -m sim2d3d.scenes sheet=bare.png scene.n_distractors=0   # scene fields, as in `run`
     python -m sim2d3d.scenes sheet=front.png camera=front robot.look=plain   # a named camera, the plain Panda
     python -m sim2d3d.scenes sheet=flat.png style=flat shadows=false  # the look (render.style / .shadows; default studio, true)
+    python -m sim2d3d.scenes "scenes=[put_in_bowl,put_mug_left_of_bowl]" sheet=two.png   # some scenes (default all)
 """
 
 from __future__ import annotations
@@ -22,10 +23,11 @@ def make_tasks(scenes=None, overrides=()) -> list:
     return [make_task(n, task_config(load_config([f"scene={n}", *overrides]))) for n in scenes or scene_names()]
 
 
-def describe(overrides=()) -> list[dict]:
-    """One row per scene: name, skill, horizon, distractor count, rounds needed and the seed-0 instruction."""
+def describe(overrides=(), scenes=None) -> list[dict]:
+    """One row per scene of `scenes` (default: all): name, skill, horizon, distractor count, rounds needed
+    and the seed-0 instruction."""
     rows = []
-    for task in make_tasks(overrides=overrides):
+    for task in make_tasks(scenes, overrides):
         ep = task.build(0)
         rows.append({"scene": task.name, "skill": task.skill, "horizon_s": task.horizon_s,
                      "n_distractors": task.config.n_distractors, "min_rounds": task.min_rounds,
@@ -68,11 +70,11 @@ def contact_sheet(path: str, seeds: int = 4, thumb_w: int = 320, scenes=None, ov
     return sheet
 
 
-KEYS = ("sheet", "seeds", "camera", "robot.look", "style", "shadows")
+KEYS = ("sheet", "seeds", "camera", "robot.look", "style", "shadows", "scenes")
 
 
 def parse(argv: list[str]) -> tuple[dict, list[str]]:
-    """({sheet, seeds, camera, robot.look, style, shadows}, the scene.<field> overrides) of a command line, checked against every scene,
+    """({sheet, seeds, camera, robot.look, style, shadows, scenes}, the scene.<field> overrides) of a command line, checked against every scene,
     nothing rendered; a ConfigError says in one line what is wrong (`main` runs what it returns)."""
     from sim2d3d.config import SCENE_PREFIX, ConfigError, load_config
     from sim2d3d.config.keys import check_keys
@@ -85,7 +87,10 @@ def parse(argv: list[str]) -> tuple[dict, list[str]]:
     overrides = [a for a in argv if a.startswith(SCENE_PREFIX)]
     args = dict(a.split("=", 1) for a in argv if not a.startswith(SCENE_PREFIX))
     check_keys(args, KEYS, "scenes", f"valid: sheet=PATH, seeds=N, camera=NAME, robot.look=LOOK, style=STYLE, "
-               f"shadows=BOOL, {SCENE_PREFIX}<field>=V")
+               f"shadows=BOOL, scenes=all|[A,B], {SCENE_PREFIX}<field>=V")
+    from sim2d3d.config.selection import parse_scenes
+
+    chosen = parse_scenes(args.get("scenes"))
     seeds = args.get("seeds", "4")
     if not (seeds.isascii() and seeds.isdigit() and 1 <= int(seeds) <= MAX_SEEDS):
         raise ConfigError(f"seeds: expected an integer in [1, {MAX_SEEDS}] (columns of the contact sheet), got {seeds[:40]!r}")
@@ -111,7 +116,8 @@ def parse(argv: list[str]) -> tuple[dict, list[str]]:
             raise ConfigError(f"{key}: {e}") from None
     for name in scene_names():
         load_config([f"scene={name}", *overrides], tool="scenes")
-    return {**args, "seeds": int(seeds), "style": style, "shadows": shadows == "true", **picked}, overrides
+    return {**args, "seeds": int(seeds), "style": style, "shadows": shadows == "true", "scenes": chosen,
+            **picked}, overrides
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -127,7 +133,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     try:
-        rows = describe(overrides)
+        rows = describe(overrides, args["scenes"])
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -136,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
               f"distractors={r['n_distractors']}  rounds={r['min_rounds']}  {r['instruction']!r}")
     if "sheet" in args:
-        contact_sheet(args["sheet"], seeds=args["seeds"], overrides=overrides, camera=args["camera"],
+        contact_sheet(args["sheet"], seeds=args["seeds"], scenes=args["scenes"], overrides=overrides, camera=args["camera"],
                       look=args["robot.look"], style=args["style"], shadows=args["shadows"])
         print(f"contact sheet: {args['sheet']}")
     return 0

@@ -14,6 +14,7 @@ import pytest
 from sim2d3d.config import ConfigError, load_config
 from sim2d3d.config.selection import MAX_SEEDS, parse_scenes, parse_seeds
 from sim2d3d.tasks.registry import scene_names, task_class
+from scene_sample import SCENES as SCENE_SAMPLE
 
 from answers import FixedAnswer
 
@@ -237,7 +238,7 @@ def test_some_scene_needs_more_than_one_round():
     assert MULTI, "no multi-step scene registered: the rounds=auto tests below test nothing"
 
 
-@pytest.mark.parametrize("scene", scene_names())
+@pytest.mark.parametrize("scene", SCENE_SAMPLE)
 def test_rounds_default_to_the_scenes_min_rounds(scene):
     assert load_config([f"scene={scene}"]).rounds == task_class(scene).min_rounds
     assert load_config([f"scene={scene}", "rounds=auto"]).rounds == task_class(scene).min_rounds

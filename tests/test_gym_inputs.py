@@ -11,14 +11,14 @@ import sim2d3d.gym  # noqa: E402,F401  (registers the scenes)
 
 from sim2d3d.gym import env_id  # noqa: E402
 from sim2d3d.gym.env import INSTRUCTION_MAX_CHARS  # noqa: E402
-from sim2d3d.tasks.registry import scene_names  # noqa: E402
+from scene_sample import SCENES  # noqa: E402
 
 SMALL = {"width": 96, "height": 72}
 GARBAGE = "I cannot see a table in this picture."
 LONG = ("Wipe the table, " * 400).strip()  # 6,399 characters: over the space's 4,096
 
 
-@pytest.mark.parametrize("scene", scene_names())
+@pytest.mark.parametrize("scene", SCENES)
 def test_every_scene_observation_is_in_the_space(scene):
     env = gymnasium.make(env_id(scene), rounds=2, **SMALL)
     obs, info = env.reset(seed=0)

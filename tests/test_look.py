@@ -13,11 +13,11 @@ from sim2d3d.library import look
 from sim2d3d.pipeline import run_episode
 from sim2d3d.render import SceneRenderer
 from sim2d3d.tasks.compiled import ModelCache
-from sim2d3d.tasks.registry import make_task, scene_names
+from sim2d3d.tasks.registry import make_task
+from scene_sample import SCENES
 
 from shared_paths import MENAGERIE_DIR, needs_menagerie
 
-SCENES = scene_names()
 
 # model arrays that define the physics (sized by the flat model's counts: studio adds only at the end)
 PHYSICS = {

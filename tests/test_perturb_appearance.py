@@ -16,11 +16,12 @@ from sim2d3d.library import catalog
 from sim2d3d.perturb import appearance
 from sim2d3d.perturb.appearance_colours import EXTRA, HELD_OUT, MIN_DELTA_E, NEAREST_K, delta_e, lab, lightness
 from sim2d3d.perturb.appearance_paint import Paint, repaint, texture_id, texture_rgb
-from sim2d3d.perturb.appearance_scenes import PLANS, plan_for
+from sim2d3d.perturb.appearance_scenes import FAMILY_PLANS, PLANS, plan_for
 from sim2d3d.perturb.axis import axis_rng
 from sim2d3d.pipeline.episode import run_episode
 from sim2d3d.pipeline.observe import build_for, make_task_for, prepare
-from sim2d3d.tasks.registry import scene_names
+from sim2d3d.tasks.registry import make_task, scene_names
+from scene_sample import HAND_WRITTEN, SCENES
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.scene_objects import CATEGORIES
 
@@ -47,7 +48,9 @@ def _words(s: str) -> list[str]:
 
 
 def test_every_scene_has_a_plan():
-    assert set(PLANS) == set(scene_names())
+    """A hand-written scene has its own; a declared task its family's."""
+    assert set(PLANS) == set(HAND_WRITTEN)
+    assert all(make_task(n).family in FAMILY_PLANS for n in scene_names() if n not in HAND_WRITTEN)
 
 
 def _changed_materials(m0, m) -> set[str]:
@@ -106,7 +109,7 @@ def _check_level(scene: str, split: str) -> None:
 def test_a_level_changes_the_targets_colour_and_words_only(split):
     """Every scene at level 3: same poses, segmentation, depth, ground truth; only the target's materials
     and the image on it change; the instruction names the recorded new colour and loses only the old words."""
-    for scene in scene_names():
+    for scene in SCENES:
         _check_level(scene, split)
 
 
@@ -133,7 +136,7 @@ def test_the_new_colour_avoids_same_category_objects_and_the_reference():
 def test_each_plan_rebuilds_the_materials_the_scene_built():
     """A plan's materials are those the scene built: the texture each generates is the model's bytes
     (a plain one: the model's rgba), for every scene's targets."""
-    for scene in scene_names():
+    for scene in SCENES:
         cfg = load_config([f"scene={scene}", "seed=5003"])
         task = make_task_for(cfg)
         ep = build_for(task, cfg)

@@ -19,7 +19,8 @@ from sim2d3d.pipeline.episode import run_episode
 from sim2d3d.pipeline.observe import prepare
 from sim2d3d.render import SceneRenderer
 from sim2d3d.tasks.library_objects import COLOUR_WORDS
-from sim2d3d.tasks.registry import make_task, scene_names
+from sim2d3d.tasks.registry import make_task
+from scene_sample import HAND_WRITTEN
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 SMALL = ["render.width=160", "render.height=120"]
@@ -65,7 +66,7 @@ def test_the_images_and_the_truth_are_those_of_the_unperturbed_scene():
 
 def test_every_scene_has_a_bank_entry_whose_first_plain_template_is_the_scene_sentence():
     b = bank()
-    assert set(b.scenes) == set(scene_names())
+    assert set(b.scenes) == set(HAND_WRITTEN)  # a declared task's frames: language_family (test_families)
     for scene, frame in b.scenes.items():
         assert make_task(scene).config.instruction == frame.template
         fills = {k: t.phrase for k, t in frame.things.items()}

@@ -10,7 +10,7 @@ from sim2d3d.config import load_config
 from sim2d3d.perturb.levels import AXES
 from sim2d3d.perturb.registry import implemented
 from sim2d3d.pipeline.episode import run_episode
-from sim2d3d.tasks.registry import scene_names
+from scene_sample import SCENES
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -19,7 +19,7 @@ def _all_axes(level: int) -> list[str]:
     return [f"perturb.{a}={level}" for a in implemented()]
 
 
-@pytest.mark.parametrize("scene", scene_names())
+@pytest.mark.parametrize("scene", SCENES)
 def test_every_axis_at_once_composes_and_the_oracle_succeeds(scene):
     cfg = load_config([f"scene={scene}", "seed=5061", "policy=oracle", "render.width=320", "render.height=240",
                        *_all_axes(2)])

@@ -7,7 +7,8 @@ import pytest
 from sim2d3d.config import load_config
 from sim2d3d.pipeline.rounds import EpisodeSession
 from sim2d3d.results import EpisodeResult
-from sim2d3d.tasks.registry import make_task, scene_names, task_class
+from sim2d3d.tasks.registry import make_task, task_class
+from scene_sample import SCENES
 from sim2d3d.tasks.subgoals import subgoal_progress
 
 
@@ -43,7 +44,7 @@ def _play(scene: str, overrides: list[str]):
     return out.result, rounds, final
 
 
-@pytest.mark.parametrize("scene", scene_names())
+@pytest.mark.parametrize("scene", SCENES)
 @pytest.mark.parametrize("overrides", [["seed=0"], ["seed=1", "policy.error=offset", "policy.error_px=20"]],
                          ids=["oracle", "offset20"])
 def test_progress_is_the_subgoal_formula_and_measure_the_scenes_own(scene, overrides):

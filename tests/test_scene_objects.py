@@ -9,7 +9,8 @@ from sim2d3d.config.sections import RenderConfig
 from sim2d3d.render import SceneRenderer
 from sim2d3d.results import SCHEMA, EpisodeResult
 from sim2d3d.results.fields import FieldError
-from sim2d3d.tasks.registry import make_task, scene_names
+from sim2d3d.tasks.registry import make_task
+from scene_sample import SCENES
 from sim2d3d.tasks.scene_objects import (CATEGORIES, ROLES, SceneObject, check_scene_objects, drawn_geoms,
                                          scene_object)
 from sim2d3d.tasks.visible import objects_in_view
@@ -40,7 +41,7 @@ def _brute_force(seg: np.ndarray, geom_ids) -> tuple[list[int] | None, int]:
     return [x, y, x + w, y + h], int(mask.sum())
 
 
-CASES = [(s, seed, None, "flat") for s in scene_names() for seed in SEEDS] + \
+CASES = [(s, seed, None, "flat") for s in SCENES for seed in SEEDS] + \
         [(s, 5, "near", "flat") for s in ("open_drawer", "place_next_to", "press_button")] + \
         [(s, 6, None, "studio") for s in ("open_door", "wipe_table")]
 
@@ -63,7 +64,7 @@ def test_every_box_in_view_is_the_segmentations_own(scene, seed, camera, style):
         assert (v.category, v.role) == (o.category, o.role)
 
 
-@pytest.mark.parametrize("scene", scene_names())
+@pytest.mark.parametrize("scene", SCENES)
 def test_every_scene_declares_a_visible_task_object_and_plain_nouns(scene):
     for seed in SEEDS:
         task, ep, seg = _render(scene, seed)
@@ -93,7 +94,7 @@ def test_the_studio_tables_legs_and_apron_are_the_tables():
 
 def test_the_affordance_is_inside_a_task_object():
     """The ground truth's geoms belong to a declared task object (the handle, the block, the button)."""
-    for scene in scene_names():
+    for scene in SCENES:
         task, ep, _ = _render(scene, SEEDS[0])
         tasks = [set(o.geom_ids) for o in task.scene_objects(ep) if o.role == "task_object"]
         assert any(set(ep.affordance_geom_ids) <= t for t in tasks), scene

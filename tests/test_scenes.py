@@ -14,9 +14,9 @@ from sim2d3d.config import load_config, to_dict
 from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.pipeline import make_task_for, run_episode
 from sim2d3d.tasks.base import TaskConfig, TaskState
-from sim2d3d.tasks.registry import make_task, scene_names, task_class
+from sim2d3d.tasks.registry import make_task, task_class
+from scene_sample import SCENES, SEEDED
 
-SCENES = scene_names()
 SEEDS = range(20)
 NEGATIVE_SEEDS = range(5)  # a do-nothing answer must fail: a few seeds show it (each a full episode)
 
@@ -82,7 +82,7 @@ def _rounds(scene) -> str:
     return f"rounds={task_class(scene).min_rounds}"
 
 
-@pytest.mark.parametrize("scene", SCENES)
+@pytest.mark.parametrize("scene", SEEDED)
 def test_expert_succeeds_on_19_of_20_seeds(scene):
     task = make_task(scene)
     wins = {}
@@ -97,7 +97,7 @@ def test_expert_succeeds_on_19_of_20_seeds(scene):
     assert sum(wins.values()) >= 19, wins
 
 
-@pytest.mark.parametrize("scene", SCENES)
+@pytest.mark.parametrize("scene", SEEDED)
 def test_oracle_succeeds_on_18_of_20_seeds_with_valid_ground_truth(scene):
     seeds, needed = _oracle_seeds(scene)
     results = [run_episode(load_config([f"scene={scene}", f"seed={s}", _rounds(scene)])).result for s in seeds]
@@ -112,7 +112,7 @@ def test_oracle_succeeds_on_18_of_20_seeds_with_valid_ground_truth(scene):
     assert sum(wins) >= needed, [(r.seed, r.failure, r.progress) for r in results]
 
 
-@pytest.mark.parametrize("scene", SCENES)
+@pytest.mark.parametrize("scene", SEEDED)
 def test_a_trace_that_stays_at_the_start_fails_on_every_seed(scene):
     def stay(req):
         gt = req.ground_truth
@@ -167,7 +167,8 @@ def _matches(value, hint) -> bool:
 def test_state_is_the_tasks_frozen_typed_state(scene):
     task = make_task(scene)
     assert issubclass(task.state_class, TaskState) and task.state_class is not TaskState
-    assert type(task.config).__mro__[1] is TaskConfig  # the shared base, one level deep
+    base = type(task.config).__mro__[1]  # the shared base, one level deep (a declared task: its family's config)
+    assert base is TaskConfig or (getattr(task, "declared_in", None) and base.__mro__[1] is TaskConfig), base
     hints = typing.get_type_hints(task.state_class)
     for seed in range(3):
         state = task.build(seed).state

@@ -3,7 +3,10 @@ import numpy as np
 import pytest
 
 from sim2d3d.scenes import main
+from scene_sample import SCENES
 from sim2d3d.tasks.registry import scene_names
+
+SAMPLE = f"scenes=[{','.join(SCENES)}]"  # the sheets render the per-scene tests' sample
 
 
 def test_lists_every_scene_with_skill_and_instruction(capsys):
@@ -14,11 +17,19 @@ def test_lists_every_scene_with_skill_and_instruction(capsys):
     assert any(line.startswith("drawer_then_place") and "rounds=2 " in line and "drawer" in line for line in out)
 
 
+def test_scenes_picks_the_scenes_listed_in_the_order_given(capsys):
+    assert main(["scenes=[wipe_table,put_mug_left_of_bowl]"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert [ln.split()[0] for ln in out] == ["wipe_table", "put_mug_left_of_bowl"]
+    assert main(["scenes=[wipe_table,nope]"]) == 2
+    assert "unknown scene(s) nope" in capsys.readouterr().err
+
+
 def test_contact_sheet_has_a_tile_per_scene_and_seed(tmp_path):
     path = tmp_path / "sheet.png"
-    assert main([f"sheet={path}", "seeds=2"]) == 0
+    assert main([f"sheet={path}", "seeds=2", SAMPLE]) == 0
     img = cv2.imread(str(path))
-    assert img.shape == (240 * len(scene_names()), 2 * 320, 3)
+    assert img.shape == (240 * len(SCENES), 2 * 320, 3)
     assert img.std() > 10  # not a blank image
 
 
@@ -50,14 +61,14 @@ def test_bad_sheet_options_are_one_line(tmp_path, capsys, arg, message):
 def test_studio_contact_sheet_renders_every_scene(tmp_path):
     """`style=studio shadows=true`: one tile per scene, dressed (more colour variety than flat's grey)."""
     path = tmp_path / "studio.png"
-    assert main([f"sheet={path}", "seeds=1", "style=studio", "shadows=true"]) == 0
+    assert main([f"sheet={path}", "seeds=1", "style=studio", "shadows=true", SAMPLE]) == 0
     img = cv2.imread(str(path))
-    assert img.shape == (240 * len(scene_names()), 320, 3)
+    assert img.shape == (240 * len(SCENES), 320, 3)
     flat_path = tmp_path / "flat.png"
-    assert main([f"sheet={flat_path}", "seeds=1", "style=flat", "shadows=false"]) == 0
+    assert main([f"sheet={flat_path}", "seeds=1", "style=flat", "shadows=false", SAMPLE]) == 0
     flat = cv2.imread(str(flat_path))
     assert not np.array_equal(img, flat)
-    for row in range(len(scene_names())):  # each tile re-dressed: walls, floor, table differ from flat's
+    for row in range(len(SCENES)):  # each tile re-dressed: walls, floor, table differ from flat's
         tile, tile_flat = img[240 * row + 34: 240 * (row + 1)], flat[240 * row + 34: 240 * (row + 1)]
         assert (np.abs(tile.astype(int) - tile_flat).max(axis=2) > 25).mean() > 0.3
 
@@ -89,8 +100,8 @@ def test_scene_fields_apply_to_every_listed_scene(capsys):
 
 def test_a_sheet_from_a_named_camera_with_the_shelled_panda(tmp_path, capsys):
     paths = [tmp_path / "front.png", tmp_path / "near.png"]
-    assert main([f"sheet={paths[0]}", "seeds=1", "camera=front"]) == 0
-    assert main([f"sheet={paths[1]}", "seeds=1", "camera=near", "robot.look=shells"]) == 0
+    assert main([f"sheet={paths[0]}", "seeds=1", "camera=front", SAMPLE]) == 0
+    assert main([f"sheet={paths[1]}", "seeds=1", "camera=near", "robot.look=shells", SAMPLE]) == 0
     a, b = (cv2.imread(str(p)) for p in paths)
     assert a.shape == b.shape and not (a == b).all()
     for bad, what in (("camera=top", "not one of front, near, side"), ("robot.look=shiny", "not one of auto, plain, shells")):

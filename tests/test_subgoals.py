@@ -12,7 +12,8 @@ from sim2d3d.results import EpisodeResult
 from sim2d3d.sweep.summary import subgoal_rows, write_summaries
 from sim2d3d.tasks import subgoals as sg
 from sim2d3d.tasks.base import TABLE_TOP_Z
-from sim2d3d.tasks.registry import make_task, scene_names
+from sim2d3d.tasks.registry import make_task
+from scene_sample import SCENES
 
 
 def _stay(req):
@@ -20,7 +21,7 @@ def _stay(req):
     return default_answer(gt.box, [gt.trace[0]] * 3)
 
 
-@pytest.mark.parametrize("scene", scene_names())
+@pytest.mark.parametrize("scene", SCENES)
 def test_every_scene_declares_ordered_subgoals_the_expert_reaches_and_a_stay_answer_does_not(scene):
     task = make_task(scene)
     names = [g.name for g in task.subgoals]

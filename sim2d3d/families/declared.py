@@ -55,7 +55,10 @@ def declare(path: Path) -> type:
     path = Path(path)
     name = path.parent.name
     family, values = load(path)
-    base = family_base(family)
+    try:
+        base = family_base(family)
+    except ValueError as e:
+        raise ValueError(f"{path}: {e}") from None
     cfg_base = base.config_class
     fields = {f.name: f for f in dataclasses.fields(cfg_base)}
     unknown = sorted(set(values) - set(fields))
@@ -69,5 +72,5 @@ def declare(path: Path) -> type:
         config()
     except (TypeError, ValueError) as e:
         raise ValueError(f"{path}: {e}") from None
-    return type(camel, (base,), {"__module__": base.__module__, "__doc__": f"{name} ({family}, declared in {path})"},
-                name=name, config=config)
+    return type(camel, (base,), {"__module__": base.__module__, "__doc__": f"{name} ({family}, declared in {path})",
+                                 "declared_in": path}, name=name, config=config)

@@ -75,7 +75,9 @@ class PickPlaceConfig(TaskConfig):
         check_choices(self.references, "references")
         bad = [r for r in self.relations if r not in rel.RELATIONS]
         if bad or not self.relations:
-            raise ValueError(f"relations must name some of {rel.RELATIONS}, got {self.relations}")
+            hint = " (on the command line YAML reads on as True: quote it, scene.relations=\"['on']\")" if any(
+                str(r) == "True" for r in bad) else ""
+            raise ValueError(f"relations must name some of {rel.RELATIONS}, got {self.relations}{hint}")
         for item in self.items:
             if catalog.load(bowl_choice(item)[0]).grasp is None:
                 raise ValueError(f"items: {item!r} has no library grasp")
@@ -202,7 +204,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
                  "reference": _words(ref, ref_colour)}
         return self.episode(seed, model, data, robot, instruction=c.instruction.format(**words),
                             affordance_geom_ids=drawn_geom_ids(model, "item"),
-                            attributes={**words, "relation_key": relation}, state=state)
+                            attributes=words, state=state)
 
     def _layout(self, draw: Draw, s: PickPlaceState, tries: int = 200) -> PickPlaceState:
         """The item's and the reference's poses: the goal spot on the table (`TABLE_AREA`), at least

@@ -70,6 +70,11 @@ def scene_names() -> tuple[str, ...]:
     return tuple(_task_classes())
 
 
+def declared_names() -> tuple[str, ...]:
+    """Names of the registered tasks declared as data (`task.yaml`), sorted."""
+    return tuple(n for n, cls in _task_classes().items() if getattr(cls, "declared_in", None))
+
+
 def task_class(name: str) -> type[Task]:
     """The Task subclass of scene `name`; the error names the valid scenes."""
     classes = _task_classes()

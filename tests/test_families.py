@@ -1,0 +1,199 @@
+"""Task families and tasks declared as data (sim2d3d.families): the relation predicates against
+independent geometry, every declared task once (cheap: small renders, one seed), the registry's data
+path (a task added from a folder outside the repo, the docs' example), and a declared config's checks."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from answers import FixedAnswer, default_answer
+from sim2d3d.camera.views import CAMERA_VIEWS
+from sim2d3d.config import load_config
+from sim2d3d.families import relations as rel
+from sim2d3d.families.declared import declare
+from sim2d3d.families.supports import region_of
+from sim2d3d.pipeline import run_episode
+from sim2d3d.tasks import registry
+from sim2d3d.tasks.registry import declared_names, make_task, scene_names
+
+SMALL = ["render.width=160", "render.height=120"]
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "tasks.md"
+
+
+# --- the relations, against independent geometry -----------------------------------------------------
+
+def test_edge_gap_is_the_brute_force_distance_from_the_disc_to_the_rectangle():
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        c, half, yaw = rng.uniform(-0.2, 0.2, 2), rng.uniform(0.01, 0.08, 2), rng.uniform(-np.pi, np.pi)
+        ref, r = rng.uniform(-0.3, 0.3, 2), rng.uniform(0.02, 0.1)
+        u, v = np.meshgrid(np.linspace(-1, 1, 81), np.linspace(-1, 1, 81))
+        pts = c + np.stack([u.ravel() * half[0], v.ravel() * half[1]], 1) @ rel.rot(yaw).T  # the filled rectangle
+        brute = float(np.min(np.hypot(*(pts - ref).T))) - r
+        assert rel.edge_gap(c, yaw, half, ref, r) == pytest.approx(brute, abs=2 * max(half) / 80 + 1e-9)
+
+
+def test_in_region_agrees_with_the_region_drawn_in_the_reference_frame():
+    rng = np.random.default_rng(1)
+    for obj in ("bowl_white", "basket", "tray", "coaster_felt"):
+        region = region_of(obj)
+        ref, yaw = rng.uniform(-0.2, 0.2, 2), rng.uniform(-np.pi, np.pi)
+        for p in rng.uniform(-0.35, 0.35, (300, 2)):
+            d = p - ref
+            local = np.array([np.cos(yaw) * d[0] + np.sin(yaw) * d[1], -np.sin(yaw) * d[0] + np.cos(yaw) * d[1]])
+            local -= region.centre
+            inside = (np.hypot(*local) <= region.radius) if region.radius > 0 else bool(
+                np.all(np.abs(local) <= region.half))
+            assert rel.in_region(p, region, ref, yaw) == inside
+
+
+def _pixel(camera: str, xyz) -> tuple[float, float]:
+    """Where a world point lands in the named camera's image (pinhole; u right, and its depth)."""
+    view = CAMERA_VIEWS[camera]
+    x = np.asarray(view.xyaxes()[:3], float)
+    y = np.asarray(view.xyaxes()[3:], float)
+    z = np.cross(x, y)  # the camera looks along -z
+    d = np.asarray(xyz, float) - np.asarray(view.pos, float)
+    return float(d @ x) / float(-(d @ z)), float(np.linalg.norm(d))
+
+
+@pytest.mark.parametrize("camera", ["near", "front"])
+def test_side_relations_read_as_the_picture_shows_them(camera):
+    """An item the band calls left of / right of the reference is left / right of it in the image;
+    in front of / behind: nearer / farther from the camera; the four bands never overlap."""
+    rng = np.random.default_rng(2)
+    bands, n = rel.Bands(), {r: 0 for r in rel.SIDE_RELATIONS}
+    axes = {r: rel.view_axis(camera, r) for r in rel.SIDE_RELATIONS}
+    for _ in range(4000):
+        ref = np.array([rng.uniform(0.42, 0.62), rng.uniform(-0.2, 0.2)])
+        item = ref + rng.uniform(-0.3, 0.3, 2)
+        radius = rng.uniform(0.03, 0.1)
+        held = [r for r in rel.SIDE_RELATIONS if rel.side_holds(rel.side_of(item, ref, radius, axes[r]), bands)]
+        assert len(held) <= 1
+        if not held:
+            continue
+        n[held[0]] += 1
+        (u_i, d_i), (u_r, d_r) = _pixel(camera, [*item, 0.0]), _pixel(camera, [*ref, 0.0])
+        expect = {"left_of": u_i < u_r, "right_of": u_i > u_r, "in_front_of": d_i < d_r, "behind": d_i > d_r}
+        assert expect[held[0]], (held[0], item, ref)
+    assert min(n.values()) > 50  # each band was tried
+
+
+# --- every declared task ----------------------------------------------------------------------------
+
+def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_unique():
+    names = declared_names()
+    named = [n for n in names if n != "pick_place_random"]
+    assert "pick_place_random" in names and len(named) >= 8
+    relations = {r for n in named for r in make_task(n).config.relations}
+    assert relations == set(rel.RELATIONS)
+    said: dict[str, str] = {}
+    for name in names:
+        for seed in range(5000, 5003):
+            ep = make_task(name).build(seed)
+            assert said.setdefault(ep.instruction, name) == name, (ep.instruction, name, said[ep.instruction])
+            assert re.fullmatch(r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to the right of|in front of|"
+                                r"behind) the [a-z ]+", ep.instruction), ep.instruction
+
+
+def _stay(req):
+    gt = req.ground_truth
+    return default_answer(gt.box, [gt.trace[0]] * 3)
+
+
+@pytest.mark.parametrize("scene", [pytest.param(n, id=n) for n in scene_names() if n in declared_names()])
+def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(scene):
+    task = make_task(scene)
+    ep = task.build(5001)
+    assert not task.evaluate(ep).success  # the item does not start in the relation
+    r = run_episode(load_config([f"scene={scene}", "seed=5001", "policy=expert", *SMALL]), pictures=False).result
+    assert r.success and list(r.subgoals) == [g.name for g in task.subgoals] and all(r.subgoals.values()), r.outcome
+    assert {o.name: o.role for o in r.objects}.items() >= {"item": "task_object", "reference": "reference"}.items()
+    stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
+                       pictures=False).result
+    flags = list(stay.subgoals.values())
+    assert not stay.success and not flags[-2] and flags == sorted(flags, reverse=True)
+
+
+# --- the data path ----------------------------------------------------------------------------------
+
+def _docs_example() -> tuple[str, str]:
+    """The "Add a task" example of docs/tasks.md: (its folder name, its task.yaml)."""
+    text = DOCS.read_text()
+    found = re.search(r"`scenes/(\w+)/task\.yaml`:\s*\n+```yaml\n(.*?)```", text, re.S)
+    assert found, "docs/tasks.md: no `scenes/<name>/task.yaml` example followed by a ```yaml block"
+    return found.group(1), found.group(2)
+
+
+@pytest.fixture
+def extra_dir(tmp_path, monkeypatch):
+    monkeypatch.delenv(registry.SCENES_ENV, raising=False)
+    yield tmp_path
+    monkeypatch.delenv(registry.SCENES_ENV, raising=False)
+    registry._task_classes.cache_clear()
+
+
+def test_the_docs_example_task_added_from_a_folder_outside_the_repo_runs(extra_dir):
+    name, text = _docs_example()
+    assert name not in scene_names()
+    (extra_dir / name).mkdir()
+    (extra_dir / name / "task.yaml").write_text(text)
+    registry.add_scene_dir(extra_dir)
+    assert name in scene_names() and name in declared_names()
+    r = run_episode(load_config([f"scene={name}", "seed=5002", "policy=expert", *SMALL]), pictures=False).result
+    assert r.success, r.outcome
+
+
+@pytest.mark.parametrize("text, says", [
+    ("family: stack\n", "family 'stack' not one of"),
+    ("family: pick_place\nrelation: [on]\n", "not fields of PickPlaceConfig"),
+    ("family: pick_place\nrelations: [under]\n", "relations must name some of"),
+    ("family: pick_place\nrelations: [in]\nreferences: [plate_white, mug_red]\nitems: [block_red]\n", None),
+    ("family: pick_place\nrelations: [in]\nreferences: [mug_red]\n", "no reference of"),
+    ("family: pick_place\nrelations: [on]\nreferences: [coaster_felt]\nitems: [mug_red]\n", "none of"),
+    ("family: pick_place\nitems: [bowl_blue]\n", "has no library grasp"),
+])
+def test_a_declared_task_is_checked_when_it_is_loaded(tmp_path, text, says):
+    (tmp_path / "my_task").mkdir()
+    path = tmp_path / "my_task" / "task.yaml"
+    path.write_text(text)
+    if says is None:
+        cls = declare(path)
+        assert cls.name == "my_task" and cls().config.relations == ("in",)  # YAML's `on` / `in` stay words
+        return
+    with pytest.raises(ValueError, match=re.escape(says)) as e:
+        declare(path)
+    assert str(path) in str(e.value)
+
+
+def test_a_declared_task_takes_scene_overrides_like_a_hand_written_one():
+    from sim2d3d.config.scene import task_config
+    from sim2d3d.config.sections import ConfigError
+
+    with pytest.raises(ConfigError, match="quote it"):  # the command line's YAML reads a bare `on` as True
+        task_config(load_config(["scene=pick_place_random", "scene.relations=[on]"]))
+    config = task_config(load_config(["scene=pick_place_random", "scene.relations=['on']", "seed=5003"]))
+    assert config.relations == ("on",) and config.items == make_task("pick_place_random").config.items
+    ep = make_task("pick_place_random", config).build(5003)
+    assert ep.state.relation == "on" and " on the " in ep.instruction
+
+
+def test_replan_state_reads_the_item_and_the_reference_where_they_are_now():
+    task = make_task("put_mug_left_of_bowl")
+    ep = task.build(5004)
+    m, d = ep.model, ep.data
+    for body, shift in (("item", [0.03, -0.02]), ("reference", [-0.02, 0.04])):
+        adr = m.jnt_qposadr[m.body(body).jntadr[0]]  # its free joint: x, y, z, quaternion
+        d.qpos[adr:adr + 2] += shift
+    mujoco.mj_forward(m, d)
+    s = task.replan_state(ep)
+    assert np.allclose(s.item_xy, ep.state.item_xy + [0.03, -0.02], atol=1e-9)
+    assert np.allclose(s.reference_xy, ep.state.reference_xy + [-0.02, 0.04], atol=1e-9)
+    assert np.allclose(s.goal_xy, ep.state.goal_xy + [-0.02, 0.04], atol=1e-9)  # the goal moves with the reference
+    plan = task.expert_now(ep, replan=True).trace_world
+    assert np.allclose(plan[0, :2], task.expert(ep).trace_world[0, :2] + [0.03, -0.02], atol=1e-9)
