@@ -7,16 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from scene_sample import SCENES as SAMPLE
 from sim2d3d.config import load_config
 from sim2d3d.dataset.__main__ import main
 from sim2d3d.pipeline.record import rounded_list
 
 datasets = pytest.importorskip("datasets")
 
-SCENES = ["open_drawer", "put_in_bowl"]  # replayed by a direct run (the dataset has every scene)
+SCENES = ["open_drawer", "put_in_bowl"]  # replayed by a direct run (the dataset has every sampled scene)
 W, H = 160, 120
 SIZE = [f"render.width={W}", f"render.height={H}"]
-COMMAND = ["scenes=all", "seeds=0:2", "preset=maniplvm_r1", *SIZE, "progress=false", "workers=1"]
+COMMAND = [f"scenes=[{','.join(SAMPLE)}]", "seeds=0:2", "preset=maniplvm_r1", *SIZE, "progress=false", "workers=1"]
 
 
 @pytest.fixture(scope="module")
@@ -28,9 +29,8 @@ def rows(tmp_path_factory):
 
 
 def registered() -> list[str]:
-    from sim2d3d.config.selection import parse_scenes
-
-    return parse_scenes("all")
+    """The scenes of the dataset: the per-scene tests' sample (tests/scene_sample.py)."""
+    return list(SAMPLE)
 
 
 def _key(objects):
