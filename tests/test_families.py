@@ -197,3 +197,24 @@ def test_replan_state_reads_the_item_and_the_reference_where_they_are_now():
     assert np.allclose(s.goal_xy, ep.state.goal_xy + [-0.02, 0.04], atol=1e-9)  # the goal moves with the reference
     plan = task.expert_now(ep, replan=True).trace_world
     assert np.allclose(plan[0, :2], task.expert(ep).trace_world[0, :2] + [0.03, -0.02], atol=1e-9)
+
+
+def test_suites_are_rules_over_the_registry():
+    from sim2d3d.config.sections import ConfigError
+    from sim2d3d.config.selection import parse_scenes
+    from sim2d3d.families.suites import SUITES
+    from sim2d3d.sweep.config import make_plan
+
+    got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
+    assert set(got["scenes"]) | set(got["pick_place"]) == set(scene_names())
+    assert not set(got["scenes"]) & set(got["pick_place"]) and set(got["pick_place"]) == set(declared_names())
+    assert not set(got["spatial"]) & set(got["containers"])
+    for name in got["spatial"]:
+        assert set(make_task(name).config.relations) <= {"next_to", *rel.SIDE_RELATIONS}
+    for name in got["containers"]:
+        assert set(make_task(name).config.relations) <= {"in", "on"}
+    assert len(got["spatial"]) >= 4 and len(got["containers"]) >= 3
+    plan = make_plan(["scenes=suite:spatial", "seeds=0:2"])
+    assert sorted({s.scene for s in plan.specs}) == got["spatial"]
+    with pytest.raises(ConfigError, match="suite 'nope' not one of scenes, pick_place"):
+        parse_scenes("suite:nope")

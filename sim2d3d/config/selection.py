@@ -15,7 +15,7 @@ from omegaconf import OmegaConf
 from sim2d3d.config.sections import ConfigError
 
 SEEDS_FORMS = "N, a:b (a..b-1), a:b:step, or a list [s1,s2] of non-negative integers"
-SCENES_FORMS = "all, a scene name, or a non-empty list [a,b] of them"
+SCENES_FORMS = "all, suite:NAME (sim2d3d.families.suites), a scene name, or a non-empty list [a,b] of them"
 MAX_SEEDS = 10_000_000
 """Most seeds one selection may list (a range is counted before it is made: `0:10**12` is refused, not built)."""
 
@@ -79,14 +79,22 @@ def parse_seeds(spec: Any, key: str = "seeds") -> list[int]:
 
 
 def parse_scenes(spec: Any, key: str = "scenes") -> list[str]:
-    """`all` (or None) -> every registered scene; a name, `"a,b"` or a list of names -> those, in the
-    order given, duplicates dropped. An unknown name is an error naming the registered scenes."""
+    """`all` (or None) -> every registered scene; `suite:NAME` -> the scenes of that suite
+    (sim2d3d.families.suites); a name, `"a,b"` or a list of names -> those, in the order given,
+    duplicates dropped. An unknown name is an error naming the registered scenes."""
     from sim2d3d.tasks.registry import scene_names
 
     known = scene_names()
     spec = _items(_plain(spec))
     if spec is None or spec == "all":
         return list(known)
+    if isinstance(spec, str) and spec.strip().startswith("suite:"):
+        from sim2d3d.families.suites import suite_scenes
+
+        try:
+            return suite_scenes(spec.strip()[len("suite:"):])
+        except ValueError as e:
+            raise ConfigError(f"{key}: {e}") from None
     if isinstance(spec, str) and spec.strip():
         names = [spec.strip()]
     elif isinstance(spec, (list, tuple)) and spec and all(isinstance(s, str) and s.strip() for s in spec):

@@ -1,0 +1,41 @@
+"""Named suites of scenes a user sweeps at once (`scenes=suite:<name>`), each a rule over the registry,
+so a task declared later joins the suites its data puts it in:
+
+- `scenes`: the hand-written scenes (scenes/<name>/task.py);
+- `pick_place`: every task declared from the pick_place family;
+- `spatial`: the declared pick_place tasks whose relations all place the item beside the reference
+  (next_to, left_of, right_of, in_front_of, behind);
+- `containers`: those whose relations all put it in or on the reference.
+"""
+
+from __future__ import annotations
+
+from sim2d3d.families.relations import SIDE_RELATIONS
+
+BESIDE = frozenset({"next_to", *SIDE_RELATIONS})
+
+
+def _family(cls) -> str:
+    return getattr(cls, "family", "") if getattr(cls, "declared_in", None) else ""
+
+
+def _relations(cls) -> frozenset:
+    return frozenset(cls.config_class().relations)
+
+
+SUITES = {
+    "scenes": lambda cls: not getattr(cls, "declared_in", None),
+    "pick_place": lambda cls: _family(cls) == "pick_place",
+    "spatial": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= BESIDE,
+    "containers": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= {"in", "on"},
+}
+"""Suite name -> its rule on a registered task class."""
+
+
+def suite_scenes(name: str) -> list[str]:
+    """The registered scenes of suite `name`, sorted; ValueError naming the suites for another name."""
+    from sim2d3d.tasks.registry import scene_names, task_class
+
+    if name not in SUITES:
+        raise ValueError(f"suite {name!r} not one of {', '.join(SUITES)}")
+    return [n for n in scene_names() if SUITES[name](task_class(n))]
