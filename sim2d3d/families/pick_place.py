@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -146,6 +147,18 @@ class PickPlaceState(TaskState):
     axis: np.ndarray
     goal_xy: np.ndarray
     support_z: float = TABLE_TOP_Z
+
+
+class Now(NamedTuple):
+    """The item and the reference as they are now: the item's footprint centre (x, y) [m], yaw [rad],
+    tilt from upright [deg] and speed [m/s]; the reference's xy [m] and yaw [rad]."""
+
+    foot_xy: np.ndarray
+    yaw: float
+    tilt_deg: float
+    speed_mps: float
+    ref_xy: np.ndarray
+    ref_yaw: float
 
 
 def _words(obj: str, colour: str = "") -> str:
@@ -303,9 +316,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
                 scene_object("reference", catalog.load(s.reference).category, "reference",
                              drawn_geoms(m, "reference")))
 
-    def _now(self, episode: Episode):
-        """The item's footprint centre (x, y) [m], yaw, tilt [deg] and speed [m/s]; the reference's xy
-        and yaw, all read now."""
+    def _now(self, episode: Episode) -> Now:
+        """The item and the reference read from the simulation now."""
         s, m, d = episode.state, episode.model, episode.data
         bid = m.body("item").id
         pos, R = d.xpos[bid], d.xmat[bid].reshape(3, 3)
@@ -316,7 +328,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             tilt = float(np.degrees(np.arccos(np.clip(R[2, 2], -1, 1))))
         speed = float(np.linalg.norm(d.cvel[bid, 3:]))
         ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
-        return _foot(s, pos[:2], yaw), yaw, tilt, speed, ref_xy, ref_yaw
+        return Now(_foot(s, pos[:2], yaw), yaw, tilt, speed, ref_xy, ref_yaw)
 
     def _touches(self, episode: Episode) -> tuple[bool, bool]:
         """Whether the item touches the table, and the reference, now."""
@@ -331,19 +343,19 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         return on_table, on_ref
 
     def _placed(self, episode: Episode) -> tuple[bool, dict]:
-        """The relation holds, the item rests where it puts it (and upright, but inside a container):
-        success but for the release; with the details."""
+        """The relation holds, the item rests where it puts it (and upright, but inside a container or
+        for a round fruit): success but for the release; with the details."""
         c, s = self.config, episode.state
-        foot, yaw, tilt, speed, ref_xy, ref_yaw = self._now(episode)
-        holds = self._relation_holds(s, foot, yaw, ref_xy, ref_yaw)
+        now = self._now(episode)
+        holds = self._relation_holds(s, now.foot_xy, now.yaw, now.ref_xy, now.ref_yaw)
         on_table, on_ref = self._touches(episode)
         rests = (on_ref and not on_table) if s.relation in ("in", "on") else on_table
-        upright = s.relation == "in" or s.item in c.rolling_objects or tilt <= c.upright_deg
-        still = speed <= c.rest_speed_mps
-        ok = bool(holds and rests and upright and still)
-        return ok, {"relation_holds": bool(holds), "rests": bool(rests), "tilt_deg": round(tilt, 2),
-                    "speed_mps": round(speed, 4), "to_goal_m": round(float(np.hypot(*(foot - self._goal_xy(
-                        s, ref_xy, ref_yaw)))), 4)}
+        upright = s.relation == "in" or s.item in c.rolling_objects or now.tilt_deg <= c.upright_deg
+        still = now.speed_mps <= c.rest_speed_mps
+        to_goal = float(np.hypot(*(now.foot_xy - self._goal_xy(s, now.ref_xy, now.ref_yaw))))
+        return bool(holds and rests and upright and still), {
+            "relation_holds": bool(holds), "rests": bool(rests), "tilt_deg": round(now.tilt_deg, 2),
+            "speed_mps": round(now.speed_mps, 4), "to_goal_m": round(to_goal, 4)}
 
     subgoals = pick_place_subgoals(
         "item", rest_z=lambda task, ep: ep.state.support_z,  # the item's origin is its bottom
@@ -353,7 +365,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
     def _near_goal(self, episode: Episode) -> bool:
         """Carried over the goal: the item's footprint centre within the reference's disc plus the band's
         outer edge of the goal spot (read with the reference where it is now)."""
-        foot, _, _, _, ref_xy, ref_yaw = self._now(episode)
+        now = self._now(episode)
+        foot, ref_xy, ref_yaw = now.foot_xy, now.ref_xy, now.ref_yaw
         s, b = episode.state, self.config.bands
         reach = {"in": s.region.radius or float(np.hypot(*s.region.half)), "on": s.region.radius or
                  float(np.hypot(*s.region.half)), "next_to": b.gap_band_m[1]}.get(s.relation, b.side_band_m[1] / 2)
