@@ -4,6 +4,7 @@ path (a task added from a folder outside the repo, the docs' example), and a dec
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -23,6 +24,7 @@ from sim2d3d.tasks.registry import declared_names, make_task, scene_names
 
 SMALL = ["render.width=160", "render.height=120"]
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "tasks.md"
+ENV_AT_START = os.environ.get(registry.SCENES_ENV)
 
 
 # --- the relations, against independent geometry -----------------------------------------------------
@@ -131,10 +133,15 @@ def _docs_example() -> tuple[str, str]:
 
 
 @pytest.fixture
-def extra_dir(tmp_path, monkeypatch):
-    monkeypatch.delenv(registry.SCENES_ENV, raising=False)
+def extra_dir(tmp_path):
+    """A folder for extra scenes; the registry as it was afterwards (add_scene_dir sets os.environ
+    itself, so monkeypatch, which would restore what it set, is not used)."""
+    before = os.environ.pop(registry.SCENES_ENV, None)
+    registry._task_classes.cache_clear()
     yield tmp_path
-    monkeypatch.delenv(registry.SCENES_ENV, raising=False)
+    os.environ.pop(registry.SCENES_ENV, None)
+    if before is not None:
+        os.environ[registry.SCENES_ENV] = before
     registry._task_classes.cache_clear()
 
 
@@ -147,6 +154,11 @@ def test_the_docs_example_task_added_from_a_folder_outside_the_repo_runs(extra_d
     assert name in scene_names() and name in declared_names()
     r = run_episode(load_config([f"scene={name}", "seed=5002", "policy=expert", *SMALL]), pictures=False).result
     assert r.success, r.outcome
+
+
+def test_the_extra_folder_is_gone_after_the_test_that_added_it():
+    """Runs after the one above (file order): the registry holds the repository's tasks only."""
+    assert _docs_example()[0] not in scene_names() and os.environ.get(registry.SCENES_ENV) == ENV_AT_START
 
 
 @pytest.mark.parametrize("text, says", [
