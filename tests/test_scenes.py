@@ -15,7 +15,7 @@ from sim2d3d.execute import ExecConfig, execute
 from sim2d3d.pipeline import make_task_for, run_episode
 from sim2d3d.tasks.base import TaskConfig, TaskState
 from sim2d3d.tasks.registry import make_task, task_class
-from scene_sample import SCENES, SEEDED
+from scene_sample import HAND_WRITTEN, SCENES, SEEDED
 
 SEEDS = range(20)
 NEGATIVE_SEEDS = range(5)  # a do-nothing answer must fail: a few seeds show it (each a full episode)
@@ -97,7 +97,7 @@ def test_expert_succeeds_on_19_of_20_seeds(scene):
     assert sum(wins.values()) >= 19, wins
 
 
-@pytest.mark.parametrize("scene", SEEDED)
+@pytest.mark.parametrize("scene", HAND_WRITTEN)  # a declared task's oracle rate: the sweep in docs/tasks.md
 def test_oracle_succeeds_on_18_of_20_seeds_with_valid_ground_truth(scene):
     seeds, needed = _oracle_seeds(scene)
     results = [run_episode(load_config([f"scene={scene}", f"seed={s}", _rounds(scene)])).result for s in seeds]
