@@ -62,3 +62,33 @@ def test_a_thin_cap_over_a_panel_is_found_by_its_top_band():
     assert abs(frac.top_z - 0.03) < 1e-12 and np.linalg.norm(frac.centre_xy - cap_xy) > 0.01
     low = estimate_object_in_box(_lift([panel], 0.0), min_height_m=None, min_top_height_m=0.05)
     assert not low.found and "no_object_in_box" in low.flags
+
+
+def test_stray_points_behind_the_object_leave_its_top_face_with_top_cluster_m():
+    centre, table, h = np.array([0.43, 0.18]), 0.0, 0.07
+    top = _grid(centre, (0.014, 0.014), 0.0, table + h)
+    rng = np.random.default_rng(3)  # a few points of something behind, 10-20 cm off, at the top's height
+    stray = np.column_stack([centre + rng.uniform(0.10, 0.20, (6, 2)) * [1, -1], np.full(6, table + h - 0.003)])
+    lift = _lift([top, stray], table)
+    plain = estimate_object_in_box(lift)
+    patch = estimate_object_in_box(lift, top_cluster_m=0.03)
+    assert np.linalg.norm(plain.centre_xy - centre) > 0.005  # the mean follows the strays
+    assert np.allclose(patch.centre_xy, centre, atol=1e-9) and len(patch.footprint_xy) == len(top)
+    assert patch.n_points == plain.n_points and patch.top_z == plain.top_z  # only the top face changes
+
+
+def test_largest_patch_is_single_linkage_against_brute_force():
+    from scipy.cluster.hierarchy import fcluster, linkage
+
+    from sim2d3d.lift.object_estimate import largest_patch
+
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        xy = np.vstack([rng.normal(c, 0.01, (rng.integers(3, 30), 2)) for c in rng.uniform(-0.1, 0.1, (3, 2))])
+        link = float(rng.uniform(0.005, 0.03))
+        labels = fcluster(linkage(xy, "single"), t=link, criterion="distance")  # merged below `link`
+        sizes = np.bincount(labels)
+        mask = largest_patch(xy, link)
+        assert mask.sum() == sizes.max()
+        assert len(set(labels[mask])) == 1
+    assert largest_patch(np.zeros((1, 2)), 0.01).tolist() == [True]

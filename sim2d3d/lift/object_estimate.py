@@ -58,6 +58,7 @@ def estimate_object_in_box(
     min_points: int = 5,
     min_top_points: int = 5,
     min_top_height_m: float | None = None,
+    top_cluster_m: float | None = None,
 ) -> ObjectInBox:
     """Support, top height, top-face centre and footprint of the object seen inside the box.
 
@@ -70,6 +71,10 @@ def estimate_object_in_box(
     - top face: object points above ``support + top_fraction * height``, or, with `top_band_m`
       set, within `top_band_m` of top_z (a thin cap over a panel, where a fraction of the height
       above the table would take in the panel);
+    - with `top_cluster_m` set, the top face is its largest patch whose points link in xy at that
+      spacing (`largest_patch`): stray points of whatever stands behind the object, in the box's
+      corners at its top's height, leave it (from a low view a few such points 10-20 cm away moved a
+      grasp centre 4-6 cm);
     - footprint: the top face when it has at least `min_top_points` points, else all object
       points; its mean is the centre, its covariance the footprint's spread and orientation.
     """
@@ -90,9 +95,27 @@ def estimate_object_in_box(
         top = obj[obj[:, 2] > support + top_fraction * height]
     else:
         top = obj[obj[:, 2] > top_z - top_band_m]
+    if top_cluster_m is not None and len(top) >= min_top_points:
+        top = top[largest_patch(top[:, :2], top_cluster_m)]
     from_top = len(top) >= min_top_points
     xy = top[:, :2] if from_top else obj[:, :2]
     centre = xy.mean(axis=0)
     cov = np.cov((xy - centre).T) if len(xy) > 2 else np.zeros((2, 2))
     evals, evecs = np.linalg.eigh(cov)
     return ObjectInBox(True, centre, top_z, height, support, xy, from_top, cov, evals, evecs, len(obj), tuple(flags))
+
+
+def largest_patch(xy: np.ndarray, link_m: float) -> np.ndarray:
+    """Mask of the largest set of points (N, 2) [m] joined by links shorter than `link_m` (single
+    linkage; the first such set on a tie)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    xy = np.asarray(xy, np.float64).reshape(-1, 2)
+    if len(xy) < 2:
+        return np.ones(len(xy), bool)
+    pairs = cKDTree(xy).query_pairs(float(link_m), output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(xy), len(xy)))
+    _, label = connected_components(graph, directed=False)
+    return label == np.bincount(label).argmax()

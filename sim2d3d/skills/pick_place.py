@@ -173,6 +173,12 @@ def grasp_geometry(obj: ObjectInBox) -> GraspGeometry:
     return GraspGeometry(center, wrap_yaw(float(yaw)), obj.height, obj.support_z)
 
 
+TOP_PATCH_LINK_M = 0.03
+"""The top face of a picked object is one patch: its points link within this [m] (the depth points
+are ~2-4 mm apart on it; a cup's rim, seen as arcs, links at 2.5 cm, not at 1.5); stray points farther
+off are something behind it (`estimate_object_in_box`)."""
+
+
 class PickPlaceSkill(Skill):
     name = "pick_place"
     params_class = PickPlaceParams
@@ -186,7 +192,8 @@ class PickPlaceSkill(Skill):
     def plan_with(self, lift: LiftResult, p: PickPlaceParams, robot, guarded: bool = False,
                   top_fraction: float = 0.75) -> SkillPlan:
         obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m,
-                                     min_height_m=p.min_object_height_m, top_fraction=top_fraction)
+                                     min_height_m=p.min_object_height_m, top_fraction=top_fraction,
+                                     top_cluster_m=TOP_PATCH_LINK_M)
         flags = obj.flags
         if not obj.found:
             return SkillPlan.failed(Failure.INVALID_OUTPUT, flags)
