@@ -24,15 +24,15 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.families import relations as rel
+from sim2d3d.families.items import clutter
+from sim2d3d.families.items import words as _words
 from sim2d3d.families.supports import check_reference, region_of
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
-from sim2d3d.perturb.distractors import Named, extra_distractors
-from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
 from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects, colour_of,
-                                           describe, drawn_geom_ids, foot_box, reach_radius, scatter_clutter)
+                                           drawn_geom_ids, foot_box, reach_radius)
 from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.contacts import contact_geoms
@@ -88,7 +88,7 @@ class PickPlaceConfig(TaskConfig):
                 raise ValueError(f"relations: no reference of {self.references} can be {relation!r} "
                                  "(in: a container, on: a low support)")
             for r in refs:
-                if not any(_item_fits(i, r, relation) for i in self.items):
+                if not any(self.item_fits(i, r, relation) for i in self.items):
                     raise ValueError(f"items: none of {self.items} fits {relation} {r!r} (its footprint wider "
                                      "than the region)")
         self.bands  # noqa: B018  (checks the bands)
@@ -96,6 +96,10 @@ class PickPlaceConfig(TaskConfig):
             self.instruction.format(item="", relation="", reference="")
         except (KeyError, IndexError) as e:
             raise ValueError(f"instruction may use only {{item}}, {{relation}}, {{reference}}, got {e}") from None
+
+    def item_fits(self, item: str, reference: str, relation: str) -> bool:
+        """Whether `item` may be put `relation` `reference` (`_item_fits`)."""
+        return _item_fits(item, reference, relation)
 
     @property
     def bands(self) -> rel.Bands:
@@ -161,13 +165,6 @@ class Now(NamedTuple):
     ref_yaw: float
 
 
-def _words(obj: str, colour: str = "") -> str:
-    """What a person calls `obj` (`describe`), without a colour word its noun repeats ("orange", not
-    "orange orange")."""
-    words = describe(obj, colour).split()
-    return " ".join(words[1:]) if len(words) > 1 and words[0] == words[-1] else " ".join(words)
-
-
 def _foot(s: PickPlaceState, xy, yaw: float) -> np.ndarray:
     """The world centre (x, y) [m] of the item's footprint with its body at `xy`, `yaw`."""
     return np.asarray(xy, float) + rel.rot(yaw) @ s.foot_centre
@@ -186,7 +183,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         c = self.config
         relation = draw.choice(c.relations)
         ref, ref_colour = bowl_choice(draw.choice([r for r in c.references if _fits(r, relation)]))
-        item, item_colour = bowl_choice(draw.choice([i for i in c.items if _item_fits(i, ref, relation)]))
+        item, item_colour = bowl_choice(draw.choice([i for i in c.items if c.item_fits(i, ref, relation)]))
         g = catalog.load(item).grasp
         grasp_angle = float(np.arctan2(g.axis[1], g.axis[0]))
         box = foot_box(item)
@@ -206,11 +203,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
                 Keepout(*state.reference_xy, state.reference_radius + 0.04),
                 Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
         keep += segment_keepouts(foot, state.goal_xy, 0.08)
-        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
-        own = item_colour or colour_of(item)
-        named = Named.of([item], own if own in palette.COLORS else "", by_colour=False, references=[ref],
-                         named_colours=[ref_colour or colour_of(ref)])
-        distractors += extra_distractors(spec, keep, named, distractors, camera=self.view_name)
+        distractors = clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep, item, item_colour,
+                              self.view_name, [ref], [ref_colour or colour_of(ref)])
         state = dataclasses.replace(state, distractors=distractors)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         words = {"item": _words(item, item_colour), "relation": rel.WORDS[relation],

@@ -1,0 +1,50 @@
+"""What the families share about the item they move: its words in an instruction, its library grasp,
+and the clutter scattered around it (library distractors, then the perturbation's extra ones)."""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Sequence
+
+import numpy as np
+
+from sim2d3d.library import catalog
+from sim2d3d.perturb.distractors import Named, extra_distractors
+from sim2d3d.tasks import palette
+from sim2d3d.tasks.library_objects import FootBox, colour_of, describe, foot_box, scatter_clutter
+
+
+def words(obj: str, colour: str = "") -> str:
+    """What a person calls `obj` (`describe`), without a colour word its noun repeats ("orange", not
+    "orange orange")."""
+    w = describe(obj, colour).split()
+    return " ".join(w[1:]) if len(w) > 1 and w[0] == w[-1] else " ".join(w)
+
+
+class Grip(NamedTuple):
+    """An item's library grasp: the closing axis's angle in its frame [rad], the grasp point (x, y) in
+    its frame [m], its height above the bottom [m]; and its footprint box."""
+
+    angle: float
+    point: np.ndarray
+    at_m: float
+    box: FootBox
+
+
+def grip_of(item: str) -> Grip:
+    """The library grasp and footprint of `item` (ValueError for an object without a grasp)."""
+    g = catalog.load(item).grasp
+    if g is None:
+        raise ValueError(f"{item!r} has no library grasp")
+    return Grip(float(np.arctan2(g.axis[1], g.axis[0])), np.asarray(g.point[:2], float), float(g.point[2]),
+                foot_box(item))
+
+
+def clutter(spec, rng, objects: Sequence[str], n: int, keep, item: str, item_colour: str, camera: str,
+            references: Sequence[str] = (), reference_colours: Sequence[str] = ()) -> tuple:
+    """The scene's distractors: `n` of library `objects` outside the keepouts, then the extra ones the
+    perturbation adds (none look like the named item or references)."""
+    distractors = scatter_clutter(spec, rng, objects, n, keep)
+    own = item_colour or colour_of(item)
+    named = Named.of([item], own if own in palette.COLORS else "", by_colour=False, references=list(references),
+                     named_colours=list(reference_colours))
+    return distractors + extra_distractors(spec, keep, named, distractors, camera=camera)
