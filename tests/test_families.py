@@ -88,10 +88,18 @@ def test_side_relations_read_as_the_picture_shows_them(camera):
 
 # --- every declared task ----------------------------------------------------------------------------
 
+SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to the right of|in front of|behind) "
+                      r"the [a-z ]+",
+        "stack": r"Stack the [a-z ]+ on the [a-z ]+", "pick_up": r"Pick up the [a-z ]+"}
+"""What each family's instructions read as."""
+
+
 def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_unique():
     names = declared_names()
-    named = [n for n in names if n != "pick_place_random"]
+    family = {n: make_task(n).family for n in names}
+    named = [n for n in names if n != "pick_place_random" and family[n] == "pick_place"]
     assert "pick_place_random" in names and len(named) >= 8
+    assert sum(f == "pick_up" for f in family.values()) >= 3 and sum(f == "stack" for f in family.values()) >= 2
     relations = {r for n in named for r in make_task(n).config.relations}
     assert relations == set(rel.RELATIONS)
     said: dict[str, str] = {}
@@ -99,8 +107,7 @@ def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_u
         for seed in range(5000, 5003):
             ep = make_task(name).build(seed)
             assert said.setdefault(ep.instruction, name) == name, (ep.instruction, name, said[ep.instruction])
-            assert re.fullmatch(r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to the right of|in front of|"
-                                r"behind) the [a-z ]+", ep.instruction), ep.instruction
+            assert re.fullmatch(SAYS[family[name]], ep.instruction), ep.instruction
 
 
 def _stay(req):
@@ -115,11 +122,13 @@ def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(
     assert not task.evaluate(ep).success  # the item does not start in the relation
     r = run_episode(load_config([f"scene={scene}", "seed=5001", "policy=expert", *SMALL]), pictures=False).result
     assert r.success and list(r.subgoals) == [g.name for g in task.subgoals] and all(r.subgoals.values()), r.outcome
-    assert {o.name: o.role for o in r.objects}.items() >= {"item": "task_object", "reference": "reference"}.items()
+    roles = {"item": "task_object"} if task.family == "pick_up" else {"item": "task_object", "reference": "reference"}
+    assert {o.name: o.role for o in r.objects}.items() >= roles.items()
     stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
                        pictures=False).result
     flags = list(stay.subgoals.values())
-    assert not stay.success and not flags[-2] and flags == sorted(flags, reverse=True)
+    goal = "held" if task.family == "pick_up" else "placed"  # a stay answer may lift a pick_up item a little
+    assert not stay.success and not stay.subgoals[goal] and flags == sorted(flags, reverse=True)
 
 
 # --- the data path ----------------------------------------------------------------------------------
@@ -162,7 +171,12 @@ def test_the_extra_folder_is_gone_after_the_test_that_added_it():
 
 
 @pytest.mark.parametrize("text, says", [
-    ("family: stack\n", "family 'stack' not one of"),
+    ("family: stacking\n", "family 'stacking' not one of"),
+    ("family: stack\nrelations: [in]\n", "relations must be ['on']"),
+    ("family: stack\nreferences: [mug_red]\n", "no reference of"),
+    ("family: pick_up\nlift_height_m: 0.5\n", "lift_height_m must be in"),
+    ("family: pick_up\nitems: [bowl_blue]\n", "has no library grasp"),
+    ("family: pick_up\ninstruction: \"Pick up the {reference}\"\n", "may use only {item}"),
     ("family: pick_place\nrelation: [on]\n", "not fields of PickPlaceConfig"),
     ("family: pick_place\nrelations: [under]\n", "relations must name some of"),
     ("family: pick_place\nrelations: [in]\nreferences: [plate_white, mug_red]\nitems: [block_red]\n", None),
@@ -218,8 +232,11 @@ def test_suites_are_rules_over_the_registry():
     from sim2d3d.sweep.config import make_plan
 
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
-    assert set(got["scenes"]) | set(got["pick_place"]) == set(scene_names())
-    assert not set(got["scenes"]) & set(got["pick_place"]) and set(got["pick_place"]) == set(declared_names())
+    assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
+    assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
+    by_family = [got[f] for f in ("pick_place", "pick_up", "stack")]
+    assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
+    assert all(make_task(n).family == f for f in ("pick_place", "pick_up", "stack") for n in got[f])
     assert not set(got["spatial"]) & set(got["containers"])
     for name in got["spatial"]:
         assert set(make_task(name).config.relations) <= {"next_to", *rel.SIDE_RELATIONS}
@@ -230,3 +247,57 @@ def test_suites_are_rules_over_the_registry():
     assert sorted({s.scene for s in plan.specs}) == got["spatial"]
     with pytest.raises(ConfigError, match="suite 'nope' not one of scenes, pick_place"):
         parse_scenes("suite:nope")
+
+
+# --- the pick_up and stack families ------------------------------------------------------------------
+
+def test_the_hold_height_is_where_the_last_ray_passes_nearest_the_vertical_through_the_grasp():
+    from sim2d3d.lift.depth import LiftResult
+    from sim2d3d.skills.pick_up import hold_lift_m
+
+    rng = np.random.default_rng(0)
+    origin = np.array([1.45, 0.0, 1.25])
+    for _ in range(20):
+        grasp = np.array([rng.uniform(0.35, 0.6), rng.uniform(-0.2, 0.2), rng.uniform(0.76, 0.8)])
+        aim = grasp + [*rng.normal(0, 0.02, 2), rng.uniform(-0.02, 0.25)]  # a pixel off the vertical
+        dirs = np.array([grasp - origin, aim - origin])
+        dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+        lift = LiftResult(None, np.zeros((0, 3)), 0.75, np.zeros((2, 2)), np.zeros((2, 3)), origin, dirs, ())
+        s = np.linspace(0.0, 3.0, 300001)[:, None]  # brute force: the ray's point nearest the vertical
+        pts = origin + s * dirs[1]
+        best = pts[np.argmin(np.hypot(*(pts[:, :2] - grasp[:2]).T))]
+        assert hold_lift_m(lift, grasp) == pytest.approx(best[2] - grasp[2], abs=2e-4)
+
+
+def _free_pose(ep, body: str, pos=None, quat=None):
+    m, d = ep.model, ep.data
+    adr = m.jnt_qposadr[m.body(body).jntadr[0]]
+    if pos is not None:
+        d.qpos[adr:adr + 3] = pos
+    if quat is not None:
+        d.qpos[adr + 3:adr + 7] = quat
+    mujoco.mj_forward(m, d)
+
+
+def test_pick_up_needs_the_item_held_up_not_just_up():
+    task = make_task("pick_up_block")
+    ep = task.build(5005)
+    mujoco.mj_step(ep.model, ep.data, 50)  # settled: contacts with the table
+    assert not task.evaluate(ep).success and task.evaluate(ep).details["on_table"]
+    up = [*ep.state.item_xy, ep.data.xpos[ep.model.body("item").id][2] + task.config.lift_height_m + 0.01]
+    _free_pose(ep, "item", pos=up)  # above the height, in no hand
+    out = task.evaluate(ep)
+    assert out.details["bottom_m"] >= task.config.lift_height_m and not out.details["held"] and not out.success
+    assert [g.name for g in task.subgoals] == ["reached", "grasped", "lifted", "held"]
+
+
+def test_stack_needs_the_base_standing():
+    task = make_task("stack_red_block_on_blue_block")
+    ep = task.build(5006)
+    mujoco.mj_step(ep.model, ep.data, 50)  # settled: contacts with the table
+    assert task._base_standing(ep)[0]
+    tip = np.radians(task.config.base_upright_deg + 5) / 2
+    z = ep.data.xpos[ep.model.body("reference").id][2] + 0.02
+    _free_pose(ep, "reference", pos=[*ep.state.reference_xy, z], quat=[np.cos(tip), np.sin(tip), 0, 0])
+    standing, tilt = task._base_standing(ep)
+    assert not standing and tilt == pytest.approx(task.config.base_upright_deg + 5, abs=1e-6)

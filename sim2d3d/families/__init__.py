@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import importlib
 
-FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask"}
+FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask",
+            "pick_up": "sim2d3d.families.pick_up:PickUpTask",
+            "stack": "sim2d3d.families.stack:StackTask"}
 """Family name -> "module:class" of its base task (a Task subclass without a name)."""
 
 

@@ -5,7 +5,9 @@ so a task declared later joins the suites its data puts it in:
 - `pick_place`: every task declared from the pick_place family;
 - `spatial`: the declared pick_place tasks whose relations all place the item beside the reference
   (next_to, left_of, right_of, in_front_of, behind);
-- `containers`: those whose relations all put it in or on the reference.
+- `containers`: those whose relations all put it in or on the reference;
+- `pick_up`, `stack`: every task declared from that family;
+- `families`: every declared task, of any family.
 """
 
 from __future__ import annotations
@@ -28,6 +30,9 @@ SUITES = {
     "pick_place": lambda cls: _family(cls) == "pick_place",
     "spatial": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= BESIDE,
     "containers": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= {"in", "on"},
+    "pick_up": lambda cls: _family(cls) == "pick_up",
+    "stack": lambda cls: _family(cls) == "stack",
+    "families": lambda cls: bool(_family(cls)),
 }
 """Suite name -> its rule on a registered task class."""
 

@@ -267,7 +267,19 @@ def _pick_place(task, ep) -> Plan:
     return Plan((library_target("item", s.item, s.item_colour, avoid, cat),), _colours(task), reword)
 
 
-FAMILY_PLANS = {"pick_place": _pick_place}
+def _pick_up(task, ep) -> Plan:
+    s, a, c = ep.state, dict(ep.attributes), task.config
+    cat = catalog.load(s.item).category
+
+    def reword(ch):
+        thing = phrase(s.item, ch[0].colour)
+        ep.instruction = c.instruction.format(item=thing)
+        ep.attributes = {**a, "item": thing, "color": ch[0].colour}
+    return Plan((library_target("item", s.item, s.item_colour, placed_avoid(s.distractors, cat), cat),),
+                _colours(task), reword)
+
+
+FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
