@@ -301,3 +301,14 @@ def test_stack_needs_the_base_standing():
     _free_pose(ep, "reference", pos=[*ep.state.reference_xy, z], quat=[np.cos(tip), np.sin(tip), 0, 0])
     standing, tilt = task._base_standing(ep)
     assert not standing and tilt == pytest.approx(task.config.base_upright_deg + 5, abs=1e-6)
+
+
+def test_no_pick_up_or_stack_clutter_is_called_what_the_item_is():
+    from sim2d3d.families.items import words
+
+    for name in ("pick_up_apple", "pick_up_block", "stack_block_on_tea_box"):
+        task = make_task(name)
+        for seed in range(5000, 5010):
+            s = task.build(seed).state
+            said = words(s.item, s.item_colour)
+            assert all(words(d.shape) != said for d in s.distractors if not d.name.startswith("extra")), (name, seed)

@@ -39,6 +39,13 @@ def grip_of(item: str) -> Grip:
                 foot_box(item))
 
 
+def unlike(objects: Sequence[str], item: str, item_colour: str = "") -> list[str]:
+    """The library `objects` (in their own colours) a person would not call what the item is called
+    (`words`): clutter that leaves the instruction's item unambiguous."""
+    said = words(item, item_colour)
+    return [o for o in objects if words(o) != said]
+
+
 def clutter(spec, rng, objects: Sequence[str], n: int, keep, item: str, item_colour: str, camera: str,
             references: Sequence[str] = (), reference_colours: Sequence[str] = ()) -> tuple:
     """The scene's distractors: `n` of library `objects` outside the keepouts, then the extra ones the

@@ -3,10 +3,11 @@ data (scenes/<task>/task.yaml): its items, instruction template ({item}), ranges
 the fields of `PickUpConfig`.
 
 Role: the `item` (picked at the library's grasp). Per seed the task draws an item and its pose and
-scatters library clutter around it. Success at the end: the item's bottom (its body origin, which the
-library puts at the bottom centre) at least `lift_height_m` above the table, both fingers holding it,
-and it not touching the table. The expert (skill `pick_up`) grasps it and lifts it straight up to
-`lift_height_m + expert_margin_m`; the oracle follows from it as for every scene. Subgoals: reached,
+scatters library clutter around it (none called what the item is, `items.unlike`). Success at the
+end: the item's bottom (its body origin, which the library puts at the bottom centre) at least
+`lift_height_m` above the table, both fingers holding it, and it not touching the table.
+The expert (skill `pick_up`) grasps it and lifts it straight up to `lift_height_m + expert_margin_m`;
+the oracle follows from it as for every scene. Subgoals: reached,
 grasped, lifted (off the table by `subgoals.LIFT_M`), held (the success condition).
 """
 
@@ -19,7 +20,7 @@ import mujoco
 import numpy as np
 
 import sim2d3d.skills.pick_up as _pu
-from sim2d3d.families.items import clutter, grip_of, words
+from sim2d3d.families.items import clutter, grip_of, unlike, words
 from sim2d3d.families.relations import rot
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
@@ -98,8 +99,8 @@ class PickUpTask(Task, skill="pick_up", config=PickUpConfig, state=PickUpState):
         add_object(spec, "item", item, xy, yaw, item_colour)
         foot = xy + rot(yaw) @ grip.box.centre
         keep = [Keepout(*foot, float(np.hypot(*grip.box.half)) + 0.06)]
-        distractors = clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep, item, item_colour,
-                              self.view_name)
+        distractors = clutter(spec, draw.rng, unlike(c.distractor_objects, item, item_colour), c.n_distractors, keep,
+                              item, item_colour, self.view_name)
         state = dataclasses.replace(state, distractors=distractors)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         said = {"item": words(item, item_colour)}

@@ -30,6 +30,8 @@ class StackConfig(PickPlaceConfig):
     relations: tuple[str, ...] = ("on",)
     items: tuple[str, ...] = ("block_red",)
     references: tuple[str, ...] = ("block_blue",)
+    distractor_objects: tuple[str, ...] = ("banana", "carrot", "apple", "orange", "sponge", "lemon")  # no blocks:
+    # the instruction's block stays the only one so called
     base_upright_deg: float = 10.0
 
     def __post_init__(self):
