@@ -304,11 +304,16 @@ def test_stack_needs_the_base_standing():
 
 
 def test_no_pick_up_or_stack_clutter_is_called_what_the_item_is():
+    """With every clutter object drawn (n_distractors = the list's length), none reads as the item."""
+    import dataclasses
+
     from sim2d3d.families.items import words
 
-    for name in ("pick_up_apple", "pick_up_block", "stack_block_on_tea_box"):
+    for name, seed in (("pick_up_apple", 5000), ("pick_up_apple", 5001), ("pick_up_block", 5000),
+                       ("stack_block_on_tea_box", 5000)):
         task = make_task(name)
-        for seed in range(5000, 5010):
-            s = task.build(seed).state
-            said = words(s.item, s.item_colour)
-            assert all(words(d.shape) != said for d in s.distractors if not d.name.startswith("extra")), (name, seed)
+        c = task.config
+        task = make_task(name, dataclasses.replace(c, n_distractors=min(len(c.distractor_objects), 6)))
+        s = task.build(seed).state
+        said = words(s.item, s.item_colour)
+        assert s.distractors and all(words(d.shape) != said for d in s.distractors), (name, seed)
