@@ -317,3 +317,17 @@ def test_no_pick_up_or_stack_clutter_is_called_what_the_item_is():
         s = task.build(seed).state
         said = words(s.item, s.item_colour)
         assert s.distractors and all(words(d.shape) != said for d in s.distractors), (name, seed)
+
+
+def test_the_pick_up_skill_holds_where_the_trace_ends_and_a_stay_trace_does_not_lift():
+    from skill_lifts import ROBOT, synthetic_lift
+    from sim2d3d.skills import get_skill
+
+    skill = get_skill("pick_up")
+    grasp_z = 0.02  # a 4 cm cube's middle (grasp_height_frac 0.5)
+    for up in (0.0, 0.08, 0.15):
+        lift = synthetic_lift((0.5, 0.05), 0.04, (0.02, 0.02), [[0.5, 0.05, grasp_z], [0.5, 0.05, grasp_z + up]])
+        sp = skill.plan(lift, {}, ROBOT)
+        assert sp.failure == "none" and len(sp.plan) == 4
+        hold = sp.plan[-1].position
+        assert hold == pytest.approx([0.5, 0.05, grasp_z + up], abs=0.004) and sp.plan[-1].gripper == 0.0
