@@ -221,3 +221,17 @@ def test_a_scene_with_its_own_template_is_refused_in_one_line():
     with pytest.raises(ValueError) as e:
         language.apply(task, ep, language.draw(1, axis_rng(5000, "language")), None)
     assert "perturb.language" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_task_the_bank_cannot_paraphrase_keeps_its_instruction_and_is_excluded():
+    from sim2d3d.tasks.registry import make_task, scene_names
+
+    no_frame = [s for s in scene_names() if s.startswith("pick_up")
+                and not language.has_frame(make_task(s), make_task(s).build(5000))]
+    if not no_frame:
+        pytest.skip("every pick_up task has a paraphrase frame")
+    rec = _record(no_frame[0], ["perturb.language=2"])
+    assert rec["failure"] != "error"  # an episode, not a crash: a robustness table leaves it out and counts it
+    (p,) = rec["perturbation"]
+    assert p["axis"] == "language" and p["values"]["excluded"] is True and "no paraphrases" in p["values"]["reason"]
+    assert rec["instruction"] == p["values"]["original"] == _record(no_frame[0], [])["instruction"]

@@ -153,6 +153,11 @@ def paraphrase(frame: Frame, refs, level: int, split: str, u, b: Bank, relations
     return sentence, record
 
 
+def has_frame(task, episode=None) -> bool:
+    """Whether the bank (or, for a family task, its sentence template) can paraphrase `task`'s scene."""
+    return (episode is not None and hasattr(task, "sentence_template")) or task.name in bank().scenes
+
+
 def frame_of(task, episode=None) -> Frame:
     """The bank's entry of `task`'s scene (a family task's: made from its episode's sentence template,
     `language_family`); ValueError when it has none or its template is not the scene's."""
@@ -190,6 +195,9 @@ def apply(task, episode, values: dict, rng: np.random.Generator) -> dict:
     """Replaces `episode.instruction` by its paraphrase; returns the recorded values (what was chosen,
     the original instruction, the split)."""
     level, split, u = int(values["_level"]), str(values["split"]), list(values["_u"])
+    if not has_frame(task, episode):  # nothing to paraphrase: recorded and left out of a robustness table
+        return {"split": split, "original": episode.instruction, "excluded": True,
+                "reason": f"the bank has no paraphrases for scene {task.name!r}"}
     frame = frame_of(task, episode)
     said, dropped = recolourless(episode, frame.template)
     slots = slots_of(frame.template, said)
