@@ -14,7 +14,7 @@ import pytest
 
 from answers import FixedAnswer, default_answer
 from sim2d3d.camera.views import CAMERA_VIEWS
-from sim2d3d.config import load_config
+from sim2d3d.config import ConfigError, load_config
 from sim2d3d.families import relations as rel
 from sim2d3d.families.declared import declare
 from sim2d3d.families.supports import region_of
@@ -163,6 +163,21 @@ def test_the_docs_example_task_added_from_a_folder_outside_the_repo_runs(extra_d
     assert name in scene_names() and name in declared_names()
     r = run_episode(load_config([f"scene={name}", "seed=5002", "policy=expert", *SMALL]), pictures=False).result
     assert r.success, r.outcome
+
+
+def test_a_bad_declared_task_is_listed_and_fails_naming_its_file_when_used(extra_dir):
+    """The registry reads a task file's form at once and its config's checks when the task is used."""
+    (extra_dir / "my_bad_task").mkdir()
+    path = extra_dir / "my_bad_task" / "task.yaml"
+    path.write_text("family: pick_place\nrelations: [in]\nreferences: [mug_red]\n")
+    registry.add_scene_dir(extra_dir)
+    assert "my_bad_task" in scene_names()
+    assert load_config(["scene=wipe_table"]).scene == "wipe_table"  # every other scene still loads
+    with pytest.raises(ValueError, match="no reference of") as e:
+        registry.task_class("my_bad_task")
+    assert str(path) in str(e.value)
+    with pytest.raises(ConfigError, match=re.escape(str(path))):
+        load_config(["scene=my_bad_task"])
 
 
 def test_the_extra_folder_is_gone_after_the_test_that_added_it():

@@ -21,7 +21,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from sim2d3d.config.selection import SEED_END
 from sim2d3d.config.keys import unknown_key
-from sim2d3d.config.scene import cli_key, config_key, scene_fields, scene_overrides, task_config
+from sim2d3d.config.scene import cli_key, config_key, scene_field_keys, scene_fields, scene_overrides, task_config
 from sim2d3d.config.sections import (ASSIST_MODES, GROUPS, LIFT_DEPTHS, MAX_IMAGE_PX, MIN_IMAGE_PX, ORACLE_ERRORS,
                                      POLICY_SECTIONS, RENDER_STYLES, TASK_SECTION, ConfigError, PolicyConfig, RunConfig,
                                      policy_section)
@@ -183,7 +183,7 @@ def run_keys(schema: type = RunConfig, policy_name: str | None = None) -> list[s
 def _all_scene_fields() -> tuple[str, ...]:
     from sim2d3d.tasks.registry import scene_names
 
-    return tuple(dict.fromkeys(f.key for n in scene_names() for f in scene_fields(n)))
+    return tuple(dict.fromkeys(k for n in scene_names() for k in scene_field_keys(n)))
 
 
 def _given_keys(node: dict, prefix: str = "") -> list[str]:

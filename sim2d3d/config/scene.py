@@ -102,6 +102,13 @@ class SceneField(NamedTuple):
     type: str
 
 
+def scene_field_keys(scene: str) -> list[str]:
+    """Every field's command-line key of `scene`'s config (its class only: nothing is made or checked)."""
+    from sim2d3d.tasks.registry import task_class
+
+    return [SCENE_PREFIX + f.name for f in dataclasses.fields(task_class(str(scene), check=False).config_class)]
+
+
 def scene_fields(scene: str) -> list[SceneField]:
     """Every field of `scene`'s config, in order (what `--help` lists)."""
     cls = _scene_config_class(scene)

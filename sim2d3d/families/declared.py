@@ -20,17 +20,18 @@ from pathlib import Path
 
 import yaml
 
+from sim2d3d import yaml_io
 from sim2d3d.families import family_base
 
 TASK_FILE = "task.yaml"
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(yaml_io.SafeLoader):
     """YAML with YAML 1.2's booleans (true / false only): `relations: [on]` reads "on", not True."""
 
 
 _Loader.yaml_implicit_resolvers = {k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-                                   for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+                                   for k, v in yaml_io.SafeLoader.yaml_implicit_resolvers.items()}
 _Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
                               list("tTfF"))
 
@@ -49,9 +50,13 @@ def load(path: Path) -> tuple[str, dict]:
     return family, {k: _as_field(v) for k, v in data.items()}
 
 
-def declare(path: Path) -> type:
-    """The task class of the task file at `path` (its folder's name is the task's name); the config's
-    own checks run once here, so a bad entry fails when the registry loads it, naming the file."""
+def declare(path: Path, check: bool = True) -> type:
+    """The task class of the task file at `path` (its folder's name is the task's name). The file's
+    form (its family, its field names) is checked here; `check`: the config's own checks too (library
+    geometry: which references take which relation, which items fit), on the file's values, the error
+    naming the file. The registry passes False and runs them when the task is first looked up
+    (`registry.task_class`): a process that runs one scene checks only its own (~0.4 s less at every
+    worker's start)."""
     path = Path(path)
     name = path.parent.name
     family, values = load(path)
@@ -68,9 +73,15 @@ def declare(path: Path) -> type:
     body = {"__annotations__": {k: fields[k].type for k in values}, "__module__": cfg_base.__module__,
             "__doc__": f"{name}: {cfg_base.__name__} with the defaults of {path.name}.", **values}
     config = dataclasses.dataclass(frozen=True)(type(f"{camel}Config", (cfg_base,), body))
+    if check:
+        check_defaults(path, config)
+    return type(camel, (base,), {"__module__": base.__module__, "__doc__": f"{name} ({family}, declared in {path})",
+                                 "declared_in": path}, name=name, config=config)
+
+
+def check_defaults(path: Path, config: type) -> None:
+    """Make the config with the file's values: its own checks' error (ValueError) names the file."""
     try:
         config()
     except (TypeError, ValueError) as e:
         raise ValueError(f"{path}: {e}") from None
-    return type(camel, (base,), {"__module__": base.__module__, "__doc__": f"{name} ({family}, declared in {path})",
-                                 "declared_in": path}, name=name, config=config)

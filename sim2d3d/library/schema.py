@@ -17,6 +17,7 @@ from typing import Any, NamedTuple
 
 import yaml
 
+from sim2d3d import yaml_io
 from sim2d3d.library import meshes, textures
 
 GENERATORS = {"revolve": meshes.revolve, "extrude": meshes.extrude, "loft": meshes.loft,
@@ -380,7 +381,7 @@ def load(path: Path) -> ObjectDef:
         text = path.read_text(encoding="utf-8")
         if len(text) > 1_000_000:
             raise ObjectFileError(f"{path.parent.name}/{path.name}: (file): larger than 1 MB")
-        data = yaml.safe_load(text)
+        data = yaml_io.safe_load(text)
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
         raise ObjectFileError(f"{path.parent.name}/{path.name}: (file): {type(e).__name__}: {e}") from None
     return parse(data, path)

@@ -14,7 +14,7 @@ import string
 from pathlib import Path
 from typing import Mapping, NamedTuple
 
-import yaml
+from sim2d3d import yaml_io
 
 from sim2d3d.library import catalog
 
@@ -184,4 +184,4 @@ def parse_bank(raw: Mapping) -> Bank:
 @functools.lru_cache(maxsize=1)
 def bank() -> Bank:
     """The project's bank (language_bank.yaml), read and checked once."""
-    return parse_bank(yaml.safe_load(BANK_PATH.read_text(encoding="utf-8")))
+    return parse_bank(yaml_io.safe_load(BANK_PATH.read_text(encoding="utf-8")))

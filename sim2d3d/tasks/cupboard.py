@@ -29,7 +29,7 @@ from typing import NamedTuple
 
 import mujoco
 import numpy as np
-import yaml
+from sim2d3d import yaml_io
 
 from sim2d3d.library import catalog, schema, textures
 from sim2d3d.tasks.base import TABLE_TOP_Z
@@ -110,7 +110,7 @@ class Cupboard(NamedTuple):
 @functools.lru_cache(maxsize=None)
 def _library_data() -> dict:
     path = catalog.objects_dir() / LIBRARY_OBJECT / "object.yaml"
-    return yaml.safe_load(path.read_text(encoding="utf-8"))
+    return yaml_io.safe_load(path.read_text(encoding="utf-8"))
 
 
 def library_words() -> tuple[tuple, tuple]:

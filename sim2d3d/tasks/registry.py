@@ -43,7 +43,7 @@ def _declared(found: dict[str, type[Task]]) -> None:
         for path in sorted(Path(folder).glob(f"*/{TASK_FILE}")):
             if path.parent.name in found:
                 raise ValueError(f"{path}: a scene {path.parent.name!r} is already registered")
-            found[path.parent.name] = declare(path)
+            found[path.parent.name] = declare(path, check=False)  # checked when made
 
 
 @lru_cache(maxsize=None)
@@ -75,12 +75,23 @@ def declared_names() -> tuple[str, ...]:
     return tuple(n for n, cls in _task_classes().items() if getattr(cls, "declared_in", None))
 
 
-def task_class(name: str) -> type[Task]:
-    """The Task subclass of scene `name`; the error names the valid scenes."""
+def task_class(name: str, check: bool = True) -> type[Task]:
+    """The Task subclass of scene `name`; the error names the valid scenes. `check`: a task declared as
+    data has its file's values checked by its config (once per process; ValueError naming the file);
+    False only reads the class (its field names: the command line's keys)."""
     classes = _task_classes()
     if name not in classes:
         raise ValueError(f"scene {name!r} not one of {scene_names()}")
+    if check and getattr(classes[name], "declared_in", None):
+        _checked(classes[name])
     return classes[name]
+
+
+@lru_cache(maxsize=None)
+def _checked(cls: type[Task]) -> None:
+    from sim2d3d.families.declared import check_defaults
+
+    check_defaults(cls.declared_in, cls.config_class)
 
 
 def make_task(name: str, config: TaskConfig | None = None, **config_overrides) -> Task:
