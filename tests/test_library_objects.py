@@ -230,3 +230,19 @@ def test_build_rejects_bad_arguments():
     two = catalog.build(spec, "bowl_blue", name="b2", pos=(0.3, 0.2, 0.0), yaw=np.pi / 2)
     model = spec.compile()
     assert model.body("b2").pos == pytest.approx([0.3, 0.2, 0.0]) and len(two.geom_ids(model)) > 2
+
+
+def test_names_follows_the_folder_as_objects_are_added(tmp_path, monkeypatch):
+    """The cached listing sees a new object folder, and a folder whose object.yaml comes later."""
+    monkeypatch.setattr(catalog, "objects_dir", lambda: tmp_path)
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "object.yaml").write_text("x")
+    assert catalog.names() == ("a",) == catalog.names()
+    (tmp_path / "b").mkdir()  # being written: its object.yaml not there yet
+    assert catalog.names() == ("a",)
+    (tmp_path / "b" / "object.yaml").write_text("x")
+    assert catalog.names() == ("a", "b")
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "object.yaml").write_text("x")
+    assert catalog.names() == ("a", "b", "c")
+    assert sorted(p.parent.name for p in tmp_path.glob("*/object.yaml")) == list(catalog.names())

@@ -97,10 +97,25 @@ def objects_dir() -> Path:
 
 
 def names() -> tuple:
-    """Every library object's name (a folder with an `object.yaml`), sorted. A scene build asks ~20 times:
-    `os.scandir` takes a third of the time `Path.glob` took."""
-    with os.scandir(objects_dir()) as entries:
-        return tuple(sorted(e.name for e in entries if e.is_dir() and os.path.isfile(os.path.join(e.path, "object.yaml"))))
+    """Every library object's name (a folder with an `object.yaml`), sorted. A scene build asks ~20 times
+    (a perturbed one ~40, ~0.3 ms each as a listing): the listing is kept while the folder's own mtime
+    stays (one `stat`: its mtime and link count, which a new sub-folder changes even within the
+    clock's tick), unless a sub-folder lacked its object.yaml (one may be being written)."""
+    folder = str(objects_dir())
+    st = os.stat(folder)
+    key = (folder, st.st_mtime_ns, st.st_nlink)
+    if _names_cache.get("key") != key:
+        with os.scandir(folder) as entries:
+            dirs = [e for e in entries if e.is_dir()]
+        found = tuple(sorted(e.name for e in dirs if os.path.isfile(os.path.join(e.path, "object.yaml"))))
+        if len(found) < len(dirs):
+            return found
+        _names_cache.update(key=key, names=found)
+    return _names_cache["names"]
+
+
+_names_cache: dict = {}
+"""`names()`' last listing and the (folder, mtime) it was made at."""
 
 
 @functools.lru_cache(maxsize=None)
