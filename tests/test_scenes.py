@@ -100,7 +100,8 @@ def test_expert_succeeds_on_19_of_20_seeds(scene):
 @pytest.mark.parametrize("scene", HAND_WRITTEN)  # a declared task's oracle rate: the sweep in docs/tasks.md
 def test_oracle_succeeds_on_18_of_20_seeds_with_valid_ground_truth(scene):
     seeds, needed = _oracle_seeds(scene)
-    results = [run_episode(load_config([f"scene={scene}", f"seed={s}", _rounds(scene)])).result for s in seeds]
+    results = [run_episode(load_config([f"scene={scene}", f"seed={s}", _rounds(scene)]), pictures=False).result
+               for s in seeds]
     for r in results:
         for gt in [r.ground_truth] + [rnd.ground_truth for rnd in r.rounds]:  # every round's, from its state
             x0, y0, x1, y1 = gt.box
@@ -120,7 +121,7 @@ def test_a_trace_that_stays_at_the_start_fails_on_every_seed(scene):
 
     for seed in NEGATIVE_SEEDS:
         cfg = load_config([f"scene={scene}", f"seed={seed}", _rounds(scene)])
-        r = run_episode(cfg, policy=FixedAnswer(stay)).result
+        r = run_episode(cfg, policy=FixedAnswer(stay), pictures=False).result
         assert not r.success, (seed, r.progress)
 
 
