@@ -90,7 +90,9 @@ def test_side_relations_read_as_the_picture_shows_them(camera):
 
 SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to the right of|in front of|behind) "
                       r"the [a-z ]+",
-        "stack": r"Stack the [a-z ]+ on the [a-z ]+", "pick_up": r"Pick up the [a-z ]+"}
+        "stack": r"Stack the [a-z ]+ on the [a-z ]+", "pick_up": r"Pick up the [a-z ]+",
+        "push_to": r"Push the [a-z ]+ (onto|next to|to the left of|to the right of|in front of|behind) the [a-z ]+",
+        "press": r"Press the (red|green|blue|left|middle|right) button"}
 """What each family's instructions read as."""
 
 
@@ -100,6 +102,7 @@ def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_u
     named = [n for n in names if n != "pick_place_random" and family[n] == "pick_place"]
     assert "pick_place_random" in names and len(named) >= 8
     assert sum(f == "pick_up" for f in family.values()) >= 3 and sum(f == "stack" for f in family.values()) >= 2
+    assert sum(f == "push_to" for f in family.values()) >= 2 and sum(f == "press" for f in family.values()) >= 2
     relations = {r for n in named for r in make_task(n).config.relations}
     assert relations == set(rel.RELATIONS)
     said: dict[str, str] = {}
@@ -122,12 +125,15 @@ def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(
     assert not task.evaluate(ep).success  # the item does not start in the relation
     r = run_episode(load_config([f"scene={scene}", "seed=5001", "policy=expert", *SMALL]), pictures=False).result
     assert r.success and list(r.subgoals) == [g.name for g in task.subgoals] and all(r.subgoals.values()), r.outcome
-    roles = {"item": "task_object"} if task.family == "pick_up" else {"item": "task_object", "reference": "reference"}
+    roles = ({"item": "task_object"} if task.family == "pick_up" else
+             {ep.state.parts[ep.state.target]: "task_object", "panel": "furniture"} if task.family == "press" else
+             {"item": "task_object", "reference": "reference"})
     assert {o.name: o.role for o in r.objects}.items() >= roles.items()
     stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
                        pictures=False).result
     flags = list(stay.subgoals.values())
-    goal = "held" if task.family == "pick_up" else "placed"  # a stay answer may lift a pick_up item a little
+    goal = {"pick_up": "held", "push_to": "at_target", "press": "pressed"}.get(task.family, "placed")  # a stay
+    # answer may lift a pick_up item a little
     assert not stay.success and not stay.subgoals[goal] and flags == sorted(flags, reverse=True)
 
 
@@ -183,6 +189,14 @@ def test_the_extra_folder_is_gone_after_the_test_that_added_it():
     ("family: pick_place\nrelations: [in]\nreferences: [mug_red]\n", "no reference of"),
     ("family: pick_place\nrelations: [on]\nreferences: [coaster_felt]\nitems: [mug_red]\n", "none of"),
     ("family: pick_place\nitems: [bowl_blue]\n", "has no library grasp"),
+    ("family: push_to\nitems: [apple]\n", "does not slide"),
+    ("family: push_to\nrelations: [on]\nreferences: [bowl_white]\n", "no reference of"),
+    ("family: push_to\nrelations: [in]\n", "relations must name some of"),
+    ("family: push_to\napproach_deg: [40, 120]\n", "approach_deg must lie in"),
+    ("family: press\nnaming: size\n", "naming must be one of"),
+    ("family: press\ntargets: [button_pink]\n", "not buttons of 'button_panel'"),
+    ("family: press\npanel: block_red\n", "is not a button panel"),
+    ("family: press\nthreshold_m: 0.03\n", "threshold_m must be in"),
 ])
 def test_a_declared_task_is_checked_when_it_is_loaded(tmp_path, text, says):
     (tmp_path / "my_task").mkdir()
@@ -234,9 +248,13 @@ def test_suites_are_rules_over_the_registry():
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
     assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
     assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
-    by_family = [got[f] for f in ("pick_place", "pick_up", "stack")]
+    families = ("pick_place", "pick_up", "stack", "push_to", "press")
+    by_family = [got[f] for f in families]
     assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
-    assert all(make_task(n).family == f for f in ("pick_place", "pick_up", "stack") for n in got[f])
+    assert all(make_task(n).family == f for f in families for n in got[f])
+    assert set(got["press"]) < set(got["articulated"]) and "press_button" in got["articulated"]
+    assert all(make_task(n).skill in ("press", "pull") for n in got["articulated"]) and not set(got["push_to"]) & set(
+        got["articulated"])
     assert not set(got["spatial"]) & set(got["containers"])
     for name in got["spatial"]:
         assert set(make_task(name).config.relations) <= {"next_to", *rel.SIDE_RELATIONS}
@@ -331,3 +349,76 @@ def test_the_pick_up_skill_holds_where_the_trace_ends_and_a_stay_trace_does_not_
         assert sp.failure == "none" and len(sp.plan) == 4
         hold = sp.plan[-1].position
         assert hold == pytest.approx([0.5, 0.05, grasp_z + up], abs=0.004) and sp.plan[-1].gripper == 0.0
+
+
+# --- the push_to and press families ------------------------------------------------------------------
+
+def test_push_to_layouts_head_for_the_reference_from_outside_the_relation():
+    """Every drawn push: the item starts clear of the reference and not in the relation, the goal spot is
+    in it, and the push nears the reference all the way (its distance to the reference's axis falls
+    monotonically, checked along the line); left_of's goal is left of the reference in the picture."""
+    from sim2d3d.families.push_to import _foot
+
+    for name in ("push_block_next_to_bowl", "push_box_left_of_plate", "push_block_onto_mat"):
+        task = make_task(name)
+        for seed in range(5000, 5006):
+            s = task.build(seed).state
+            start = _foot(s, s.item_xy, s.item_yaw)
+            assert not task._holds(s, start, s.item_yaw, s.reference_xy, s.reference_yaw)
+            assert task._holds(s, s.goal_xy, s.item_yaw, s.reference_xy, s.reference_yaw), (name, seed)
+            d = np.array([np.cos(s.push_angle), np.sin(s.push_angle)])
+            assert np.allclose((s.goal_xy - start) / np.linalg.norm(s.goal_xy - start), d, atol=1e-9)
+            line = start + np.linspace(0, 1, 50)[:, None] * (s.goal_xy - start)
+            dist = np.hypot(*(line - s.reference_xy).T)
+            if s.relation != "on":
+                assert np.all(np.diff(dist) <= 1e-12), (name, seed)
+                gap = rel.edge_gap(start, s.item_yaw, s.foot_half, s.reference_xy, s.reference_radius)
+                assert gap >= task.config.start_gap_m
+            if s.relation == "left_of":
+                assert _pixel(task.view_name, [*s.goal_xy, 0])[0] < _pixel(task.view_name, [*s.reference_xy, 0])[0]
+
+
+def test_push_to_needs_the_item_there_upright_and_never_lifted():
+    task = make_task("push_block_next_to_bowl")
+    ep = task.build(5007)
+    s = ep.state
+    mujoco.mj_step(ep.model, ep.data, 20)
+    body = s.goal_xy - rel.rot(s.item_yaw) @ s.foot_centre
+    _free_pose(ep, "item", pos=[*body, ep.data.xpos[ep.model.body("item").id][2]],
+               quat=[np.cos(s.item_yaw / 2), 0, 0, np.sin(s.item_yaw / 2)])
+    task.on_control_step(ep)
+    assert task.evaluate(ep).success  # slid there on the table
+    _free_pose(ep, "item", pos=[*body, ep.data.xpos[ep.model.body("item").id][2] + task.config.lift_tol_m + 0.01])
+    task.on_control_step(ep)  # carried over the table a moment
+    _free_pose(ep, "item", pos=[*body, ep.data.xpos[ep.model.body("item").id][2] - task.config.lift_tol_m - 0.01])
+    out = task.evaluate(ep)
+    assert out.details["relation_holds"] and not out.details["never_lifted"] and not out.success
+    tip = np.radians(task.config.upright_deg + 5) / 2
+    ep = task.build(5007)
+    _free_pose(ep, "item", pos=[*body, 0.8], quat=[np.cos(tip), np.sin(tip), 0, 0])
+    assert not task.evaluate(ep).success and task.evaluate(ep).details["tilt_deg"] > task.config.upright_deg
+
+
+def test_press_names_buttons_as_the_picture_shows_them_and_fails_on_a_decoy():
+    """The button called left / middle / right is so in the image (pinhole projection); pressing the
+    named one alone succeeds, a decoy as well fails."""
+    task = make_task("press_button_by_place")
+    seen = set()
+    for seed in range(5000, 5006):
+        ep = task.build(seed)
+        s = ep.state
+        u = [_pixel(task.view_name, ep.data.xpos[b])[0] for b in s.body_ids]
+        assert [s.places[k] for k in np.argsort(u)] == ["left", "middle", "right"]
+        assert ep.instruction == f"Press the {s.places[s.target]} button"
+        seen.add(s.places[s.target])
+        thr = task.config.threshold_m
+        s.deepest.travel_m[:] = 0.0
+        s.deepest.travel_m[s.target] = thr
+        assert task.evaluate(ep).success
+        s.deepest.travel_m[(s.target + 1) % 3] = thr
+        out = task.evaluate(ep)
+        assert not out.success and out.details["decoy_pressed"]
+    assert len(seen) >= 2
+    colour = make_task("press_button_by_colour").build(5000)
+    assert colour.instruction == f"Press the {colour.state.colours[colour.state.target]} button"
+    assert colour.state.colours == ("red", "green", "blue")  # the library panel's caps, nearest palette colours

@@ -10,7 +10,9 @@ import importlib
 
 FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask",
             "pick_up": "sim2d3d.families.pick_up:PickUpTask",
-            "stack": "sim2d3d.families.stack:StackTask"}
+            "stack": "sim2d3d.families.stack:StackTask",
+            "push_to": "sim2d3d.families.push_to:PushToTask",
+            "press": "sim2d3d.families.press:PressTask"}
 """Family name -> "module:class" of its base task (a Task subclass without a name)."""
 
 

@@ -6,7 +6,9 @@ so a task declared later joins the suites its data puts it in:
 - `spatial`: the declared pick_place tasks whose relations all place the item beside the reference
   (next_to, left_of, right_of, in_front_of, behind);
 - `containers`: those whose relations all put it in or on the reference;
-- `pick_up`, `stack`: every task declared from that family;
+- `pick_up`, `stack`, `push_to`, `press`: every task declared from that family;
+- `articulated`: every task, hand-written or declared, whose skill moves an articulated part (press a
+  button, pull a drawer or a door: `ARTICULATED_SKILLS`);
 - `families`: every declared task, of any family.
 """
 
@@ -15,6 +17,8 @@ from __future__ import annotations
 from sim2d3d.families.relations import SIDE_RELATIONS
 
 BESIDE = frozenset({"next_to", *SIDE_RELATIONS})
+ARTICULATED_SKILLS = ("press", "pull")
+"""The skills that move a part on a joint (a button's slide, a drawer's slide, a door's hinge)."""
 
 
 def _family(cls) -> str:
@@ -32,6 +36,9 @@ SUITES = {
     "containers": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= {"in", "on"},
     "pick_up": lambda cls: _family(cls) == "pick_up",
     "stack": lambda cls: _family(cls) == "stack",
+    "push_to": lambda cls: _family(cls) == "push_to",
+    "press": lambda cls: _family(cls) == "press",
+    "articulated": lambda cls: cls.skill in ARTICULATED_SKILLS,
     "families": lambda cls: bool(_family(cls)),
 }
 """Suite name -> its rule on a registered task class."""

@@ -13,7 +13,10 @@ episode's attributes for the new colours. What appearance means per scene:
 - open_drawer: the cabinet's drawer fronts (one material: all of them) and its carcass when wooden, in
   the tinted wood grain; the instruction names the drawer's colour ("the left teal drawer").
 - open_door: the door (frame and panel); the instruction names it ("the teal door").
-- a pick_place family task (sim2d3d.families): the item; the instruction names its new colour.
+- a pick_place family task (sim2d3d.families): the item; the instruction names its new colour (the
+  stack, pick_up and push_to families' too).
+- a press family task: the named button's cap; "the red button" becomes "the teal button", "the left
+  button" "the left teal button" (no other cap has the new colour).
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -279,7 +282,27 @@ def _pick_up(task, ep) -> Plan:
                 _colours(task), reword)
 
 
-FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up}
+def _press(task, ep) -> Plan:
+    s, a, c = ep.state, dict(ep.attributes), task.config
+    t, old, part = s.target, s.colours[s.target], s.parts[s.target]
+    caps = {p.name: p.visual[0].material for p in catalog.load(c.panel).parts}
+    cap = caps[part]
+    others = tuple((col, tuple(float(x) for x in caps[n].rgba[:3])) for n, col in zip(s.parts, s.colours) if n != part)
+    target = Target(part, "button", old, tuple(float(x) for x in cap.rgba[:3]), (Paint(f"panel/{part}/material0", cap),),
+                    False, others)
+
+    def reword(ch):
+        new = ch[0].colour
+        button = f"{new} button" if c.naming == "colour" else f"{s.places[t]} {new} button"
+        ep.instruction = c.instruction.format(button=button)
+        ep.attributes = {**a, "color": new, "button": button}
+        ep.state = dataclasses.replace(ep.state, colours=tuple(new if k == t else col for k, col in enumerate(s.colours)),
+                                       phrase=button)
+    return Plan((target,), _colours(task), reword)
+
+
+FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
+                "press": _press}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
