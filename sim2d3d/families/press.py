@@ -10,12 +10,12 @@ way to it. A button's colour word is the palette colour nearest its cap's; its p
 along the camera's image-right axis (left, middle, right). Success: the named button's slide travelled
 at least `threshold_m` down and no other button's did, at any control step (the deepest travel of
 each is tracked). The expert is `press_plan` onto the named cap's top; the oracle follows from it as for
-every scene. Subgoals: reached (the named cap), touched, pressed (past `threshold_m`).
+every scene (the panel is fixed: a later round's expert reads the cap where it is, the default
+`replan_state`). Subgoals: reached (the named cap), touched, pressed (past `threshold_m`).
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import mujoco
@@ -192,13 +192,10 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
         """The named button, the other buttons, the panel holding them."""
         m, s = episode.model, episode.state
         buttons = tuple(scene_object(p, "button", "task_object" if k == s.target else "distractor",
-                                     drawn_geoms(m, m.body(b).name)) for k, (p, b) in enumerate(zip(s.parts, s.body_ids)))
+                                     drawn_geoms(m, m.body(b).name))
+                        for k, (p, b) in enumerate(zip(s.parts, s.body_ids)))
         return (*buttons, scene_object("panel", catalog.load(self.config.panel).category, "furniture",
                                        drawn_geoms(m, "panel", subtree=False)))
-
-    def replan_state(self, episode: Episode) -> PressState:
-        """The panel is fixed: the state as drawn (the expert reads the cap where the simulation has it)."""
-        return dataclasses.replace(episode.state)
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config

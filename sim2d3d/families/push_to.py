@@ -98,7 +98,8 @@ class PushToConfig(TaskConfig):
             if not lo <= hi:
                 raise ValueError(f"{name} must be (lo, hi) with lo <= hi, got {getattr(self, name)}")
         if not (0 <= self.approach_deg[0] and self.approach_deg[1] <= 90):
-            raise ValueError(f"approach_deg must lie in [0, 90] (the push nears the reference), got {self.approach_deg}")
+            raise ValueError(f"approach_deg must lie in [0, 90] (the push nears the reference), "
+                             f"got {self.approach_deg}")
         if not 0 < self.lift_tol_m <= 0.03 or not 0 < self.upright_deg < 90:
             raise ValueError("lift_tol_m must be in (0, 0.03] [m] and upright_deg in (0, 90)")
         self.bands  # noqa: B018  (checks the bands)
@@ -122,6 +123,18 @@ def _fits(reference: str, relation: str) -> bool:
 def half_along(half, yaw: float, direction) -> float:
     """Half extent [m] along the unit `direction` of a rectangle of half extents `half` turned by `yaw`."""
     return float(np.abs(rel.rot(yaw).T @ np.asarray(direction, float)) @ np.asarray(half, float))
+
+
+class Highest:
+    """Mutable: the highest the item's bottom (body origin) has been above the table so far [m], updated
+    every control step (a push lifts nothing)."""
+
+    def __init__(self, body: int):
+        self.body = body
+        self.bottom_m = 0.0
+
+    def update(self, data: mujoco.MjData) -> None:
+        self.bottom_m = max(self.bottom_m, float(data.xpos[self.body][2]) - TABLE_TOP_Z)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -150,19 +163,7 @@ class PushToState(TaskState):
     axis: np.ndarray
     push_angle: float
     goal_xy: np.ndarray
-    highest: "Highest"
-
-
-class Highest:
-    """Mutable: the highest the item's bottom (body origin) has been above the table so far [m], updated
-    every control step (a push lifts nothing)."""
-
-    def __init__(self, body: int):
-        self.body = body
-        self.bottom_m = 0.0
-
-    def update(self, data: mujoco.MjData) -> None:
-        self.bottom_m = max(self.bottom_m, float(data.xpos[self.body][2]) - TABLE_TOP_Z)
+    highest: Highest
 
 
 class Now(NamedTuple):

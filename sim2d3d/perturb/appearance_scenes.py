@@ -288,16 +288,16 @@ def _press(task, ep) -> Plan:
     caps = {p.name: p.visual[0].material for p in catalog.load(c.panel).parts}
     cap = caps[part]
     others = tuple((col, tuple(float(x) for x in caps[n].rgba[:3])) for n, col in zip(s.parts, s.colours) if n != part)
-    target = Target(part, "button", old, tuple(float(x) for x in cap.rgba[:3]), (Paint(f"panel/{part}/material0", cap),),
-                    False, others)
+    rgb = tuple(float(x) for x in cap.rgba[:3])
+    target = Target(part, "button", old, rgb, (Paint(f"panel/{part}/material0", cap),), False, others)
 
     def reword(ch):
         new = ch[0].colour
         button = f"{new} button" if c.naming == "colour" else f"{s.places[t]} {new} button"
         ep.instruction = c.instruction.format(button=button)
         ep.attributes = {**a, "color": new, "button": button}
-        ep.state = dataclasses.replace(ep.state, colours=tuple(new if k == t else col for k, col in enumerate(s.colours)),
-                                       phrase=button)
+        colours = tuple(new if k == t else col for k, col in enumerate(s.colours))
+        ep.state = dataclasses.replace(ep.state, colours=colours, phrase=button)
     return Plan((target,), _colours(task), reword)
 
 
