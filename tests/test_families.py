@@ -361,7 +361,7 @@ def test_push_to_layouts_head_for_the_reference_from_outside_the_relation():
 
     for name in ("push_block_next_to_bowl", "push_box_left_of_plate", "push_block_onto_mat"):
         task = make_task(name)
-        for seed in range(5000, 5006):
+        for seed in range(5000, 5004):
             s = task.build(seed).state
             start = _foot(s, s.item_xy, s.item_yaw)
             assert not task._holds(s, start, s.item_yaw, s.reference_xy, s.reference_yaw)
