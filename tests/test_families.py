@@ -422,3 +422,23 @@ def test_press_names_buttons_as_the_picture_shows_them_and_fails_on_a_decoy():
     colour = make_task("press_button_by_colour").build(5000)
     assert colour.instruction == f"Press the {colour.state.colours[colour.state.target]} button"
     assert colour.state.colours == ("red", "green", "blue")  # the library panel's caps, nearest palette colours
+
+
+def test_appearance_recolours_the_named_cap_alone_and_the_instruction_names_it():
+    """perturb.appearance on a press task: the named cap's material, none other, takes the recorded new
+    colour, and the instruction names it ("the left teal button"); the plan's material is the built one."""
+    from sim2d3d.perturb.appearance_scenes import plan_for
+    from sim2d3d.pipeline.observe import build_for, make_task_for
+
+    cfg = load_config(["scene=press_button_by_place", "seed=5008"])
+    task = make_task_for(cfg)
+    ep0 = build_for(task, cfg)
+    (target,) = plan_for(task, ep0).targets
+    cap = ep0.model.material(target.paints[0].material).id
+    assert np.allclose(ep0.model.mat_rgba[cap], target.paints[0].built.rgba)
+    ep = build_for(task, load_config(["scene=press_button_by_place", "seed=5008", "perturb.appearance=3"]))
+    (o,) = ep.perturbation[0].values["objects"]
+    changed = np.flatnonzero(np.any(ep.model.mat_rgba != ep0.model.mat_rgba, axis=1))
+    assert list(changed) == [cap] and np.allclose(ep.model.mat_rgba[cap, :3], o["rgb"], atol=1e-4)
+    s = ep0.state
+    assert ep.instruction == f"Press the {s.places[s.target]} {o['to']} button" and o["to"] not in s.colours
