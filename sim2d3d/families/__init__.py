@@ -12,7 +12,9 @@ FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask",
             "pick_up": "sim2d3d.families.pick_up:PickUpTask",
             "stack": "sim2d3d.families.stack:StackTask",
             "push_to": "sim2d3d.families.push_to:PushToTask",
-            "press": "sim2d3d.families.press:PressTask"}
+            "press": "sim2d3d.families.press:PressTask",
+            "open": "sim2d3d.families.open_close:OpenTask",
+            "close": "sim2d3d.families.open_close:CloseTask"}
 """Family name -> "module:class" of its base task (a Task subclass without a name)."""
 
 

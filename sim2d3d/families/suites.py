@@ -7,8 +7,9 @@ so a task declared later joins the suites its data puts it in:
   (next_to, left_of, right_of, in_front_of, behind);
 - `containers`: those whose relations all put it in or on the reference;
 - `pick_up`, `stack`, `push_to`, `press`: every task declared from that family;
+- `open_close`: every task declared from the open or the close family (a drawer or a door);
 - `articulated`: every task, hand-written or declared, whose skill moves an articulated part (press a
-  button, pull a drawer or a door: `ARTICULATED_SKILLS`);
+  button, pull a drawer or a door open, push one closed: `ARTICULATED_SKILLS`);
 - `families`: every declared task, of any family.
 """
 
@@ -17,7 +18,7 @@ from __future__ import annotations
 from sim2d3d.families.relations import SIDE_RELATIONS
 
 BESIDE = frozenset({"next_to", *SIDE_RELATIONS})
-ARTICULATED_SKILLS = ("press", "pull")
+ARTICULATED_SKILLS = ("press", "pull", "close")
 """The skills that move a part on a joint (a button's slide, a drawer's slide, a door's hinge)."""
 
 
@@ -38,6 +39,7 @@ SUITES = {
     "stack": lambda cls: _family(cls) == "stack",
     "push_to": lambda cls: _family(cls) == "push_to",
     "press": lambda cls: _family(cls) == "press",
+    "open_close": lambda cls: _family(cls) in ("open", "close"),
     "articulated": lambda cls: cls.skill in ARTICULATED_SKILLS,
     "families": lambda cls: bool(_family(cls)),
 }
