@@ -92,7 +92,9 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
                       r"the [a-z ]+",
         "stack": r"Stack the [a-z ]+ on the [a-z ]+", "pick_up": r"Pick up the [a-z ]+",
         "push_to": r"Push the [a-z ]+ (onto|next to|to the left of|to the right of|in front of|behind) the [a-z ]+",
-        "press": r"Press the (red|green|blue|left|middle|right) button"}
+        "press": r"Press the (red|green|blue|left|middle|right) button",
+        "open": r"(Open|Pull out) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
+        "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+"}
 """What each family's instructions read as."""
 
 
@@ -103,6 +105,7 @@ def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_u
     assert "pick_place_random" in names and len(named) >= 8
     assert sum(f == "pick_up" for f in family.values()) >= 3 and sum(f == "stack" for f in family.values()) >= 2
     assert sum(f == "push_to" for f in family.values()) >= 2 and sum(f == "press" for f in family.values()) >= 2
+    assert sum(f == "open" for f in family.values()) >= 2 and sum(f == "close" for f in family.values()) >= 2
     relations = {r for n in named for r in make_task(n).config.relations}
     assert relations == set(rel.RELATIONS)
     said: dict[str, str] = {}
@@ -127,12 +130,14 @@ def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(
     assert r.success and list(r.subgoals) == [g.name for g in task.subgoals] and all(r.subgoals.values()), r.outcome
     roles = ({"item": "task_object"} if task.family == "pick_up" else
              {ep.state.parts[ep.state.target]: "task_object", "panel": "furniture"} if task.family == "press" else
+             {"handle": "task_object", "cabinet": "furniture"} if task.family in ("open", "close") else
              {"item": "task_object", "reference": "reference"})
     assert {o.name: o.role for o in r.objects}.items() >= roles.items()
     stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
                        pictures=False).result
     flags = list(stay.subgoals.values())
-    goal = {"pick_up": "held", "push_to": "at_target", "press": "pressed"}.get(task.family, "placed")  # a stay
+    goal = {"pick_up": "held", "push_to": "at_target", "press": "pressed", "open": "opened",
+            "close": "closed"}.get(task.family, "placed")  # a stay
     # answer may lift a pick_up item a little
     assert not stay.success and not stay.subgoals[goal] and flags == sorted(flags, reverse=True)
 
@@ -263,12 +268,14 @@ def test_suites_are_rules_over_the_registry():
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
     assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
     assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
-    families = ("pick_place", "pick_up", "stack", "push_to", "press")
+    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close")
     by_family = [got[f] for f in families]
     assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
     assert all(make_task(n).family == f for f in families for n in got[f])
     assert set(got["press"]) < set(got["articulated"]) and "press_button" in got["articulated"]
-    assert all(make_task(n).skill in ("press", "pull") for n in got["articulated"]) and not set(got["push_to"]) & set(
+    assert set(got["open_close"]) == set(got["open"]) | set(got["close"]) and set(got["open_close"]) < set(
+        got["articulated"]) and {"open_drawer", "open_door"} < set(got["articulated"]) - set(got["open_close"])
+    assert all(make_task(n).skill in ("press", "pull", "close") for n in got["articulated"]) and not set(got["push_to"]) & set(
         got["articulated"])
     assert not set(got["spatial"]) & set(got["containers"])
     for name in got["spatial"]:
@@ -457,3 +464,59 @@ def test_appearance_recolours_the_named_cap_alone_and_the_instruction_names_it()
     assert list(changed) == [cap] and np.allclose(ep.model.mat_rgba[cap, :3], o["rgb"], atol=1e-4)
     s = ep0.state
     assert ep.instruction == f"Press the {s.places[s.target]} {o['to']} button" and o["to"] not in s.colours
+
+
+# --- the open / close family -------------------------------------------------------------------------
+
+def test_close_path_pushes_home_round_the_hinge_facing_out_of_the_front():
+    """A door's handle from open to closed: the close path is the arc (every point at the radius from
+    the hinge), it ends `push_past_m` round past the trace's end, and it faces the door's outward
+    normal (the radial turned by the standoff's angle), not the way it moves; a drawer's: a line
+    facing against the push."""
+    from sim2d3d.skills.close import CloseParams, close_path
+
+    p = CloseParams(handle_standoff_m=0.04)
+    hinge, r = np.array([0.5, -0.3]), 0.28
+    phi = np.arcsin(0.04 / r)  # the bar's angle ahead of the door's plane, seen from the hinge
+    door = np.radians(np.linspace(40.0, 0.0, 6))  # the door's angle, open to closed
+    pts = np.column_stack([hinge[0] + r * np.cos(door + phi), hinge[1] + r * np.sin(door + phi), np.full(6, 0.2)])
+    path, facing, kind = close_path(pts, p)
+    assert kind == "arc" and np.allclose(np.hypot(*(path[:, :2] - hinge).T), r, atol=1e-6)
+    assert np.allclose(path[0], pts[0], atol=1e-6)
+    past = np.arctan2(*(path[-1, :2] - hinge)[::-1]) - np.arctan2(*(pts[-1, :2] - hinge)[::-1])
+    assert past * r == pytest.approx(-p.push_past_m, abs=1e-6)
+    ang = np.arctan2(path[:, 1] - hinge[1], path[:, 0] - hinge[0]) - phi  # the door's angle at each point
+    normal = np.column_stack([-np.sin(ang), np.cos(ang)])
+    assert np.allclose(facing[:, :2], normal, atol=1e-6)
+    line = np.array([[0.4, -0.1, 0.2], [0.37, -0.05, 0.2], [0.34, 0.0, 0.2]])
+    path, facing, kind = close_path(line, p)
+    move = (line[-1] - line[0]) / np.linalg.norm(line[-1] - line[0])
+    assert kind == "line" and np.allclose(facing, -move) and np.allclose(path[-1], line[-1] + p.push_past_m * move)
+
+
+def test_open_close_band_and_the_other_drawers():
+    """The drawer called top / bottom is the highest / lowest; a close task's part starts open within
+    its band; success is the band, and another drawer moved past `others_max_m` fails it."""
+    for name in ("open_top_drawer", "close_drawer"):
+        task = make_task(name)
+        c = task.config
+        for seed in range(5000, 5004):
+            ep = task.build(seed)
+            s = ep.state
+            z = [ep.data.xpos[ep.model.body(f"drawer_{w}").id][2] for w in s.unit.places]
+            if s.layout.startswith("stack"):
+                assert s.unit.places[int(np.argmax(z))] == "top" and s.unit.places[int(np.argmin(z))] == "bottom"
+            q, adr = s.start_q[s.target], s.qpos_adr[s.target]
+            if task.family == "close":
+                assert c.start_fraction[0] * c.travel_m <= q <= c.start_fraction[1] * c.travel_m
+                done = c.closed_m * 0.9
+            else:
+                assert name == "open_top_drawer" and s.phrase == "top drawer" and q == 0.0
+                done = c.open_fraction * c.travel_m * 1.05
+            assert not task.evaluate(ep).success
+            ep.data.qpos[adr] = done
+            mujoco.mj_forward(ep.model, ep.data)
+            assert task.evaluate(ep).success
+            s.largest.moved[(s.target + 1) % len(s.unit.places)] = c.others_max_m * 1.1
+            out = task.evaluate(ep)
+            assert not out.success and out.details["others_moved"]
