@@ -20,7 +20,7 @@ from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Occluder
 from sim2d3d.tasks.base import TABLE_TOP_Z
 from sim2d3d.tasks.cabinet import CabinetSpec, DrawerSlot, HandleSpec, add_carcass, add_drawer, draw_handle
-from sim2d3d.tasks.cabinet_look import PAINTS, dress_cabinet, draw_finish
+from sim2d3d.tasks.cabinet_look import PAINTS, CabinetFinish, dress_cabinet, draw_finish
 from sim2d3d.tasks.cupboard import (CARCASS_FINISHES, DOOR_FINISHES, HANDLE_FINISHES, CupboardLook, add_cupboard,
                                     library_words)
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
@@ -40,7 +40,7 @@ LAYOUTS = {  # name -> drawer place words, in slot order (bottom-up for stacks, 
 class Unit(NamedTuple):
     """What `build_unit` built: the part kind, its place words (drawers; ("",) a door), their joints
     and their handle geoms (names), the colliders a grasp touches, the unit's words ("oak dresser"),
-    the cabinet spec, each part's bar-axis top with the part closed (world [m]; a drawer's), a door's
+    its look (a drawer unit's `CabinetFinish`, a cupboard's `CupboardLook`), the cabinet spec, each part's bar-axis top with the part closed (world [m]; a drawer's), a door's
     hinge (world [m]) and bar-axis middle in the door frame [m], the handle, and the clutter's keepouts
     and the unit as an occluder."""
 
@@ -50,6 +50,7 @@ class Unit(NamedTuple):
     handle_geoms: tuple[tuple[str, ...], ...]
     handle_colliders: tuple[tuple[str, ...], ...]
     words: str
+    look: CabinetFinish | CupboardLook
     cabinet: CabinetSpec
     bar_top_closed: tuple[np.ndarray, ...]
     hinge_world: np.ndarray | None
@@ -118,7 +119,7 @@ def build_drawers(spec: mujoco.MjSpec, draw, c, layout: str, travel_m: float) ->
     for top in tops:  # the way out of every drawer, where the arm reaches in
         keep += segment_keepouts(top[:2], top[:2] + (travel_m + 0.17) * n[:2], 0.13)
     handles = tuple(tuple(d["handle_geoms"]) for d in drawers)
-    return Unit("drawer", names, tuple(d["joint"] for d in drawers), handles, handles, words, cab, tops, None, None,
+    return Unit("drawer", names, tuple(d["joint"] for d in drawers), handles, handles, words, finish, cab, tops, None, None,
                 handle, tuple(keep), Occluder(*centre, radius, cab.height))
 
 
@@ -139,4 +140,4 @@ def build_door(spec: mujoco.MjSpec, draw, c) -> Unit:
     reach = float(np.hypot(*cup.handle_in_door[:2]))
     keep = (Keepout(*centre, r + 0.03), Keepout(*cup.hinge_world[:2], reach + 0.12))  # the door's swing
     return Unit("door", ("",), (cup.joint,), (tuple(cup.handle_geoms),), (tuple(cup.handle_colliders),), look.words,
-                cab, (), cup.hinge_world, cup.handle_in_door, handle, keep, Occluder(*centre, r, cab.height))
+                look, cab, (), cup.hinge_world, cup.handle_in_door, handle, keep, Occluder(*centre, r, cab.height))

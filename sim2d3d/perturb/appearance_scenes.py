@@ -17,6 +17,8 @@ episode's attributes for the new colours. What appearance means per scene:
   stack, pick_up and push_to families' too).
 - a press family task: the named button's cap; "the red button" becomes "the teal button", "the left
   button" "the left teal button" (no other cap has the new colour).
+- an open / close family task: a drawer unit's fronts, as open_drawer's ("the top teal drawer"), or the
+  cupboard's door, as open_door's ("the teal door").
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -301,8 +303,32 @@ def _press(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
+def _open_close(task, ep) -> Plan:
+    """The open / close family: a drawer unit's fronts (one material: all of them; "the top teal
+    drawer"; the carcass keeps the wood or paint the unit is named by), or the cupboard's door ("the teal door"), as open_drawer and open_door recolour theirs."""
+    s, a, c = ep.state, dict(ep.attributes), task.config
+    u = s.unit
+    if u.part == "drawer":
+        # the fronts alone: the unit's name says its carcass' wood or paint, which stays
+        paints = (Paint("cabinet/front", finish_materials(u.look)["front"]),)
+        place = u.places[s.target]
+        target = Target(f"drawer_{place}", "drawer", u.look.wood, WOODS[u.look.wood][0], paints, False, ())
+        said = lambda colour: f"{place} {colour} drawer"  # noqa: E731
+    else:
+        door = u.look.door
+        target = Target("door", "door", door.word, tuple(door.color),
+                        (Paint("cabinet/door/material0", _material_from_data(finish_material("door", door))),),
+                        False, ())
+        said = lambda colour: f"{colour} door"  # noqa: E731
+
+    def reword(ch):
+        ep.instruction = c.instruction.format(part=said(ch[0].colour), cabinet=u.words)
+        ep.attributes = {**a, "part": said(ch[0].colour), "part_color": ch[0].colour}
+    return Plan((target,), _colours(task), reword)
+
+
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press}
+                "press": _press, "open": _open_close, "close": _open_close}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
