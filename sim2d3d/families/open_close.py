@@ -34,11 +34,6 @@ from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
 
 
-DOOR_TOP_HIGH_M = 0.02
-"""How much higher than an open door's bar the depth in its box reads (the door's face beside the bar,
-receding; ~1.5-3 cm on dev seeds): the close grasps that much lower."""
-
-
 def _range(cfg, name: str, lo: float, hi: float) -> None:
     a, b = getattr(cfg, name)
     if not lo <= a <= b <= hi:
@@ -285,8 +280,7 @@ class CloseTask(OpenCloseTask, skill="close"):
         range's middle, not this seed's): the pads clear of its posts."""
         c = self.config
         length = c.drawer_handle_length if c.part == "drawer" else c.door_handle_length
-        high = 0.0 if c.part == "drawer" else DOOR_TOP_HIGH_M
-        return {**super().skill_params(episode), "grasp_below_top_m": float(np.mean(length)) / 2 + high}
+        return {**super().skill_params(episode), "grasp_below_top_m": float(np.mean(length)) / 2}
 
     def tolerance(self) -> float:
         return self.config.closed_m if self.config.part == "drawer" else np.radians(self.config.closed_deg)

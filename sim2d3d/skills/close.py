@@ -19,27 +19,31 @@ import numpy as np
 
 from sim2d3d.lift.depth import LiftResult
 from sim2d3d.skills.base import SkillPlan, register
-from sim2d3d.skills.pull import PullParams, PullSkill, fit_circle_xy, pull_path
+from sim2d3d.skills.pull import PullParams, PullSkill, fit_circle_xy, handle_top_z, pull_path
 
 
 @dataclass(frozen=True)
 class CloseParams(PullParams):
-    """The pull's parameters with five changed, and how far past the trace's end the push goes:
+    """The pull's parameters with five changed, one added, and how far past the trace's end the push goes:
     - the grasp lower on the bar, clear of its top post (a pad on the post hooks it as the gripper
       backs off and drags the part open again);
     - the TCP nearer the bar: the pads close on it, not behind it, where the fingertips would meet the
       front first and push it without ever holding the handle;
     - the gripper opened wide to let go and to approach;
-    - a trace bends into an arc sooner: a door closes from 30-45 deg, arcs a pull takes for a line."""
+    - a trace bends into an arc sooner: a door closes from 30-45 deg, arcs a pull takes for a line;
+    - the handle's top is the 90th percentile height in the box, not the 98th: beside an open door's
+      bar the box holds a little of the door's receding face, 1-3 cm higher (within 5 mm at the
+      90th, 1 mm on a drawer; dev seeds)."""
 
     grasp_below_top_m: float = 0.03
     grasp_depth_m: float = 0.008
     approach_opening: float = 1.0
     straight_sagitta_m: float = 0.005
     straight_sagitta_ratio: float = 0.04
+    top_percentile: float = 90.0
     push_past_m: float = 0.02  # past the trace's end: the part's stop holds it, an answer a little short still shuts it
 
-    positive = (*PullParams.positive, "push_past_m")
+    positive = (*PullParams.positive, "push_past_m", "top_percentile")
 
 
 def _turn(v: np.ndarray, angle: float, about=np.zeros(2)) -> np.ndarray:
@@ -68,6 +72,9 @@ def close_path(points: np.ndarray, p: CloseParams) -> tuple[np.ndarray, np.ndarr
 class CloseSkill(PullSkill):
     name = "close"
     params_class = CloseParams
+
+    def handle_top(self, lift: LiftResult, p: CloseParams) -> float:
+        return handle_top_z(lift, p.top_percentile)
 
     def plan_refined(self, lift: LiftResult, p: CloseParams, robot) -> SkillPlan:
         """`execution.assist=refined`: the box snapped to the bar (as for a pull); the trace is moved to

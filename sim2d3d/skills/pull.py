@@ -191,10 +191,10 @@ def pull_plan(path: np.ndarray, tangents: np.ndarray, p: PullParams, *, retreat_
     return tuple(plan)
 
 
-def handle_top_z(lift: LiftResult) -> float:
-    """Height of the handle's top: the 98th percentile z of all depth points inside the box (the
-    front around a handle is no support), NaN with fewer than 5 points."""
-    return estimate_object_in_box(lift, min_height_m=None, top_percentile=98).top_z
+def handle_top_z(lift: LiftResult, percentile: float = 98) -> float:
+    """Height of the handle's top: the `percentile` z of all depth points inside the box (the front
+    around a handle is no support), NaN with fewer than 5 points."""
+    return estimate_object_in_box(lift, min_height_m=None, top_percentile=percentile).top_z
 
 
 class PullSkill(Skill):
@@ -221,8 +221,12 @@ class PullSkill(Skill):
 
         return self.plan_with(lift, p, robot, shape=shape)
 
+    def handle_top(self, lift: LiftResult, p: PullParams) -> float:
+        """The handle's top [m], the grasp `grasp_below_top_m` below it: `handle_top_z`."""
+        return handle_top_z(lift)
+
     def plan_with(self, lift: LiftResult, p: PullParams, robot, shape=None) -> SkillPlan:
-        top = handle_top_z(lift)
+        top = self.handle_top(lift, p)
         if not np.isfinite(top):
             return SkillPlan.failed(Failure.INVALID_OUTPUT, ("no_handle_in_box",))
         z = top - p.grasp_below_top_m
