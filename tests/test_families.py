@@ -520,3 +520,27 @@ def test_open_close_band_and_the_other_drawers():
             s.largest.moved[(s.target + 1) % len(s.unit.places)] = c.others_max_m * 1.1
             out = task.evaluate(ep)
             assert not out.success and out.details["others_moved"]
+
+
+def test_appearance_on_a_close_task_recolours_the_door_alone_and_the_instruction_names_it():
+    """perturb.appearance on a close task: the door's material (its colour or texture), none other,
+    changes, and the instruction names the new colour ("Shut the navy door of the white cupboard")."""
+    from sim2d3d.perturb.appearance_paint import texture_id
+    from sim2d3d.pipeline.observe import build_for, make_task_for
+
+    cfg = load_config(["scene=close_door", "seed=5008"])
+    task = make_task_for(cfg)
+    ep0 = build_for(task, cfg)
+    ep = build_for(task, load_config(["scene=close_door", "seed=5008", "perturb.appearance=3"]))
+    (o,) = ep.perturbation[0].values["objects"]
+    m0, m = ep0.model, ep.model
+
+    def texels(model, k):
+        t = texture_id(model, k)
+        lo = int(model.tex_adr[t]) if t >= 0 else 0
+        return model.tex_data[lo:lo + int(model.tex_height[t] * model.tex_width[t] * model.tex_nchannel[t])] if t >= 0 else None
+
+    changed = {m.material(k).name for k in range(m.nmat)
+               if not np.array_equal(m0.mat_rgba[k], m.mat_rgba[k]) or not np.array_equal(texels(m0, k), texels(m, k))}
+    assert o["object"] == "door" and changed == {"cabinet/door/material0"}
+    assert ep.instruction == f"Shut the {o['to']} door of the {ep0.state.unit.words}" and o["from"] in ep0.state.unit.look.door.word

@@ -18,6 +18,7 @@ Subgoals: reached (the handle), handle_grasped, moved_half (half the way to the 
 
 from __future__ import annotations
 
+import abc
 from dataclasses import dataclass
 
 import mujoco
@@ -167,8 +168,8 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
             layout, unit, target, phrase = "", build_door(spec, draw, c), 0, "door"
         q0 = self.start_opening(draw)
         distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, list(unit.keepouts))
-        named_ = Named.of(categories=["cabinet", "drawer", "door", "handle"])
-        distractors += extra_distractors(spec, list(unit.keepouts), named_, distractors, [unit.occluder],
+        furniture = Named.of(categories=["cabinet", "drawer", "door", "handle"])  # no extra clutter looks like it
+        distractors += extra_distractors(spec, list(unit.keepouts), furniture, distractors, [unit.occluder],
                                          camera=self.view_name)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         qadr = np.array([model.joint(j).qposadr[0] for j in unit.joints])
@@ -197,9 +198,9 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
         return (*parts, scene_object("handle", "handle", "task_object", episode.affordance_geom_ids),
                 scene_object("cabinet", "cabinet", "furniture", drawn_geoms(m, "cabinet", subtree=False)))
 
+    @abc.abstractmethod
     def goal_opening(self, now: float) -> float:
         """Where the expert takes the named part from opening `now` [m or rad]."""
-        raise NotImplementedError
 
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config
@@ -216,9 +217,9 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
     def on_control_step(self, episode: Episode) -> None:
         episode.state.largest.update(episode.data)
 
+    @abc.abstractmethod
     def progress(self, episode: Episode) -> float:
         """How far the named part has gone towards its band (1: in it)."""
-        raise NotImplementedError
 
     def others_moved(self, episode: Episode) -> bool:
         """Another drawer has been moved more than `others_max_m` (ever)."""
@@ -251,6 +252,7 @@ class OpenTask(OpenCloseTask, skill="pull"):
     subgoals = _subgoals("opened")
 
     def band(self) -> float:
+        """The opening that counts as open [m or rad]."""
         c = self.config
         return c.open_fraction * c.travel_m if c.part == "drawer" else np.radians(c.open_deg)
 
@@ -283,6 +285,7 @@ class CloseTask(OpenCloseTask, skill="close"):
         return {**super().skill_params(episode), "grasp_below_top_m": float(np.mean(length)) / 2}
 
     def tolerance(self) -> float:
+        """The opening that still counts as closed [m or rad]."""
         return self.config.closed_m if self.config.part == "drawer" else np.radians(self.config.closed_deg)
 
     def goal_opening(self, now: float) -> float:
