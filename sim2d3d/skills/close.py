@@ -70,24 +70,16 @@ def close_path(points: np.ndarray, p: CloseParams) -> tuple[np.ndarray, np.ndarr
 
 
 class CloseSkill(PullSkill):
+    """The pull's plan on `close_path`; `execution.assist=refined` snaps no box for it (an open drawer
+    stands out of the unit as far as its bar does: the snap found the drawer, and the push missed the
+    handle), so refined plans as literal does."""
+
     name = "close"
     params_class = CloseParams
+    refine_box_min_height_m = None
 
     def handle_top(self, lift: LiftResult, p: CloseParams) -> float:
         return handle_top_z(lift, p.top_percentile)
-
-    def plan_refined(self, lift: LiftResult, p: CloseParams, robot) -> SkillPlan:
-        """`execution.assist=refined`: the box snapped to the bar (as for a pull); the trace is moved to
-        start at the bar (its points' median) and shaped by `close_path`."""
-        if "refined_box" not in lift.flags:
-            return self.plan_with(lift, p, robot)
-        bar_xy = np.median(lift.box_points_world[:, :2], axis=0)
-
-        def shape(pts):
-            pts[:, :2] += bar_xy - pts[0, :2]
-            return (*close_path(pts, p), "bar_start")
-
-        return self.plan_with(lift, p, robot, shape=shape)
 
     def plan_with(self, lift: LiftResult, p: CloseParams, robot, shape=None) -> SkillPlan:
         return super().plan_with(lift, p, robot, shape=shape or (lambda pts: close_path(pts, p)))
