@@ -123,3 +123,13 @@ def test_an_interrupted_grpo_arm_resumes_from_its_last_checkpoint(smoke):
 
     assert all(torch.allclose(resumed[k], whole[k], atol=1e-6) for k in whole)
     assert ARM_NAMES[-1] == "grpo_both"
+
+
+def test_the_grounding_check_reads_the_runs_records(smoke):
+    from sim2d3d.train.experiment.grounding import grounding, write
+
+    out, _ = smoke
+    found = grounding(out, "test")
+    assert [x.arm for x in found] == list(ARM_NAMES) and all(x.episodes == 6 for x in found)
+    assert all(0 <= x.prior_iou[0] <= 1 and 0 <= x.iou[0] <= 1 for x in found)
+    assert write(out, "ood").read_text().count("\n| ") == 1 + len(ARM_NAMES)
