@@ -23,6 +23,7 @@ HOOKS = {
     "report": "sim2d3d.html_report.__main__", "html_report": "sim2d3d.html_report.__main__",
     "score": "sim2d3d.score.cli", "scenes": "sim2d3d.scenes", "doctor": "sim2d3d.doctor",
     "library": "sim2d3d.library.__main__", "perturb": "sim2d3d.perturb.__main__", "train.experiment": "sim2d3d.train.experiment.__main__",
+    "train.experiment.grounding": "sim2d3d.train.experiment.grounding",
 }
 """The module holding each tool's `parse` (`python -m sim2d3d.score` runs on import: its parser is in score.cli)."""
 

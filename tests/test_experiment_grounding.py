@@ -4,6 +4,7 @@ checked on records made here against independent computations (scipy, a brute-fo
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -79,5 +80,6 @@ def test_pearson_and_the_bootstrap_interval_against_scipy():
 
 
 def test_the_cli_names_its_keys(capsys):
-    assert g.main(["set=nope", "out=x"]) == 2 and g.main(["oops"]) == 2
+    assert g.main(["set=nope", "out=x"]) == 2 and g.main(["oops"]) == 2 and g.main(["set=ood"]) == 2
     assert "usage" in capsys.readouterr().err
+    assert g.parse(["out=x", "set=ood"]) == (Path("x"), "ood")

@@ -140,14 +140,30 @@ def write(out: Path, set_name: str = "test") -> Path:
     return out / "grounding.md"
 
 
+USAGE = f"usage: python -m sim2d3d.train.experiment.grounding out=DIR [set={'|'.join(EVAL_SETS)}]"
+
+
+def parse(argv: list[str]) -> tuple[Path, str]:
+    """(experiment folder, set name) of a command line; ValueError naming the problem (nothing runs)."""
+    bad = [a for a in argv if "=" not in a]
+    args = dict(a.split("=", 1) for a in argv if "=" in a)
+    unknown = [k for k in args if k not in ("out", "set")]
+    if bad or unknown:
+        raise ValueError(f"{(bad + unknown)[0]!r} is not a key=value of out, set; {USAGE}")
+    if "out" not in args:
+        raise ValueError(f"out= is required; {USAGE}")
+    if args.get("set", "test") not in EVAL_SETS:
+        raise ValueError(f"set must be one of {', '.join(EVAL_SETS)}, got {args['set']!r}")
+    return Path(args["out"]), args.get("set", "test")
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = dict(a.split("=", 1) for a in (sys.argv[1:] if argv is None else argv) if "=" in a)
-    bad = [a for a in (sys.argv[1:] if argv is None else argv) if "=" not in a] + [k for k in args if k not in ("out", "set")]
-    set_name = args.get("set", "test")
-    if bad or "out" not in args or set_name not in EVAL_SETS:
-        print(f"usage: python -m sim2d3d.train.experiment.grounding out=DIR [set={'|'.join(EVAL_SETS)}]", file=sys.stderr)
+    try:
+        out, set_name = parse(sys.argv[1:] if argv is None else list(argv))
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
-    print(write(Path(args["out"]), set_name).read_text(encoding="utf-8"))
+    print(write(out, set_name).read_text(encoding="utf-8"))
     return 0
 
 
