@@ -68,11 +68,14 @@ AREA = ((0.3, 0.72), (-0.35, 0.35))
 NAME = "extra_distractor{}"
 """The body name of the k-th extra object (never one a scene uses)."""
 TRIES = 200
+"""Spots drawn for one extra object before it is left out (as `library_objects.scatter`)."""
 HULL_VERTICES = 64
 """At most this many vertices in an extra object's collision hull (MuJoCo's `maxhullvert`; its visual
 mesh is whole): qhull over a 1372-vertex apple was ~3.5 ms of each compile, and a welded object's
 collider is only there to stop the arm."""
-"""Spots drawn for one extra object before it is left out (as `library_objects.scatter`)."""
+TEXTURE_PX = 128
+"""An extra object's textures are made at most this many pixels a side (the library's are 256): it
+covers a few dozen pixels of the picture, and each texture is uploaded and sampled every episode."""
 
 
 class Occluder(NamedTuple):
@@ -215,7 +218,9 @@ def place(spec, rng: np.random.Generator, obj: str, colour: str, name: str, keep
             break
     else:
         return None
-    fixed = catalog.load(obj)._replace(base="fixed", parts=())  # welded where it stands
+    d = catalog.load(obj)
+    fixed = d._replace(base="fixed", parts=(), visual=tuple(  # welded where it stands, textures at TEXTURE_PX
+        v._replace(material=v.material._replace(size=min(v.material.size, TEXTURE_PX))) for v in d.visual))
     catalog.build(spec, fixed, name=name, pos=(float(xy[0]), float(xy[1]), TABLE_TOP_Z),
                   yaw=float(rng.uniform(-np.pi, np.pi)), rgba=palette.rgba(colour) if colour else None)
     for mesh in spec.meshes:  # a welded object's collider only stops the arm: a coarser hull will do
