@@ -379,15 +379,14 @@ def test_push_to_layouts_head_for_the_reference_from_outside_the_relation():
     """Every drawn push: the item starts clear of the reference and not in the relation, the goal spot is
     in it, and the push nears the reference all the way (its distance to the reference's axis falls
     monotonically, checked along the line); left_of's goal is left of the reference in the picture."""
-    from sim2d3d.families.push_to import _foot
-
     for name in ("push_block_next_to_bowl", "push_box_left_of_plate", "push_block_onto_mat"):
         task = make_task(name)
         for seed in range(5000, 5004):
             s = task.build(seed).state
-            start = _foot(s, s.item_xy, s.item_yaw)
-            assert not task._holds(s, start, s.item_yaw, s.reference_xy, s.reference_yaw)
-            assert task._holds(s, s.goal_xy, s.item_yaw, s.reference_xy, s.reference_yaw), (name, seed)
+            start = rel.foot_at(s.foot_centre, s.item_xy, s.item_yaw)
+            bands = task.config.bands
+            assert not rel.holds(s, start, s.item_yaw, s.reference_xy, s.reference_yaw, bands)
+            assert rel.holds(s, s.goal_xy, s.item_yaw, s.reference_xy, s.reference_yaw, bands), (name, seed)
             d = np.array([np.cos(s.push_angle), np.sin(s.push_angle)])
             assert np.allclose((s.goal_xy - start) / np.linalg.norm(s.goal_xy - start), d, atol=1e-9)
             line = start + np.linspace(0, 1, 50)[:, None] * (s.goal_xy - start)

@@ -165,11 +165,6 @@ class Now(NamedTuple):
     ref_yaw: float
 
 
-def _foot(s: PickPlaceState, xy, yaw: float) -> np.ndarray:
-    """The world centre (x, y) [m] of the item's footprint with its body at `xy`, `yaw`."""
-    return np.asarray(xy, float) + rel.rot(yaw) @ s.foot_centre
-
-
 class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=PickPlaceState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
@@ -198,7 +193,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
         add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
-        foot = _foot(state, state.item_xy, state.item_yaw)
+        foot = rel.foot_at(state.foot_centre, state.item_xy, state.item_yaw)
         keep = [Keepout(*foot, float(np.hypot(*box.half)) + 0.05),
                 Keepout(*state.reference_xy, state.reference_radius + 0.04),
                 Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
@@ -230,9 +225,9 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             cand = dataclasses.replace(cand, goal_xy=goal)
             (x0, x1), (y0, y1) = TABLE_AREA
             on_table = x0 <= goal[0] <= x1 and y0 <= goal[1] <= y1
-            clear = float(np.hypot(*(_foot(cand, item_xy, item_yaw) - goal)))
-            ok = on_table and not self._relation_holds(cand, _foot(cand, item_xy, item_yaw), item_yaw, ref_xy,
-                                                       cand.reference_yaw)
+            clear = float(np.hypot(*(rel.foot_at(cand.foot_centre, item_xy, item_yaw) - goal)))
+            ok = on_table and not rel.holds(cand, rel.foot_at(cand.foot_centre, item_xy, item_yaw), item_yaw, ref_xy,
+                                            cand.reference_yaw, c.bands)
             if ok and clear >= c.min_start_clear_m:
                 return cand
             if ok and clear > best_clear:
@@ -247,22 +242,12 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         if s.relation in ("in", "on"):
             return ref_xy + rel.rot(ref_yaw) @ s.region.centre
         if s.relation == "next_to":
-            d = _foot(s, s.item_xy, s.item_yaw) - ref_xy
+            d = rel.foot_at(s.foot_centre, s.item_xy, s.item_yaw) - ref_xy
             dirn = d / max(float(np.linalg.norm(d)), 1e-9)
         else:
             dirn = s.axis
         ext = float(np.abs(rel.rot(s.item_yaw).T @ dirn) @ s.foot_half)  # the item keeps its yaw while carried
         return ref_xy + dirn * (s.reference_radius + self.config.expert_gap_m + ext)
-
-    def _relation_holds(self, s: PickPlaceState, foot_xy, yaw: float, ref_xy, ref_yaw: float) -> bool:
-        """The relation's band alone (sim2d3d.families.relations), for the item's footprint at `foot_xy`."""
-        b = self.config.bands
-        if s.relation in ("in", "on"):
-            return rel.in_region(foot_xy, s.region, ref_xy, ref_yaw)
-        if s.relation == "next_to":
-            lo, hi = b.gap_band_m
-            return lo <= rel.edge_gap(foot_xy, yaw, s.foot_half, ref_xy, s.reference_radius) <= hi
-        return rel.side_holds(rel.side_of(foot_xy, ref_xy, s.reference_radius, s.axis), b)
 
     def _release_height(self, s: PickPlaceState) -> float:
         """The item's bottom at release above the table [m]: over the rim (in), a little over the
@@ -322,7 +307,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             tilt = float(np.degrees(np.arccos(np.clip(R[2, 2], -1, 1))))
         speed = float(np.linalg.norm(d.cvel[bid, 3:]))
         ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
-        return Now(_foot(s, pos[:2], yaw), yaw, tilt, speed, ref_xy, ref_yaw)
+        return Now(rel.foot_at(s.foot_centre, pos[:2], yaw), yaw, tilt, speed, ref_xy, ref_yaw)
 
     def _touches(self, episode: Episode) -> tuple[bool, bool]:
         """Whether the item touches the table, and the reference, now."""
@@ -341,7 +326,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         for a round fruit): success but for the release; with the details."""
         c, s = self.config, episode.state
         now = self._now(episode)
-        holds = self._relation_holds(s, now.foot_xy, now.yaw, now.ref_xy, now.ref_yaw)
+        holds = rel.holds(s, now.foot_xy, now.yaw, now.ref_xy, now.ref_yaw, self.config.bands)
         on_table, on_ref = self._touches(episode)
         rests = (on_ref and not on_table) if s.relation in ("in", "on") else on_table
         upright = s.relation == "in" or s.item in c.rolling_objects or now.tilt_deg <= c.upright_deg
@@ -370,7 +355,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         s, m, d = episode.state, episode.model, episode.data
         placed, details = self._placed(episode)
         released = not touches_robot(m, d, m.body("item").id, episode.robot.root_body)
-        start = float(np.hypot(*(_foot(s, s.item_xy, s.item_yaw) - s.goal_xy)))
+        start = float(np.hypot(*(rel.foot_at(s.foot_centre, s.item_xy, s.item_yaw) - s.goal_xy)))
         measure = 1.0 if placed else float(np.clip(1.0 - details["to_goal_m"] / max(start, 1e-6), 0.0, 1.0))
         return Outcome(success=bool(placed and released), measure=measure,
                        details={**details, "relation": s.relation, "released": released})

@@ -177,11 +177,6 @@ class Now(NamedTuple):
     ref_yaw: float
 
 
-def _foot(s: PushToState, xy, yaw: float) -> np.ndarray:
-    """The world centre (x, y) [m] of the item's footprint with its body at `xy`, `yaw`."""
-    return np.asarray(xy, float) + rel.rot(yaw) @ s.foot_centre
-
-
 class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
@@ -208,7 +203,7 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
         add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
-        foot = _foot(state, state.item_xy, state.item_yaw)
+        foot = rel.foot_at(state.foot_centre, state.item_xy, state.item_yaw)
         d = np.array([np.cos(state.push_angle), np.sin(state.push_angle)])
         tcp = push_start_xy(foot, d, half_along(box.half, state.item_yaw, d), self.push)
         r_item = float(np.hypot(*box.half))
@@ -257,19 +252,9 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
             tcp = push_start_xy(foot, d, half_along(s.foot_half, yaw, d), self.push)
             clear = rel.edge_gap(foot, yaw, s.foot_half, ref_xy, s.reference_radius) >= c.start_gap_m
             if (x0 <= goal[0] <= x1 and y0 <= goal[1] <= y1 and c.start_x[0] <= tcp[0] <= c.start_x[1]
-                    and abs(tcp[1]) <= 0.3 and clear and not self._holds(cand, foot, yaw, ref_xy, ref_yaw)):
+                    and abs(tcp[1]) <= 0.3 and clear and not rel.holds(cand, foot, yaw, ref_xy, ref_yaw, c.bands)):
                 return cand
         raise RuntimeError("push_to: no layout found in the config's ranges (reference_x, push_m, start_x ...)")
-
-    def _holds(self, s: PushToState, foot_xy, yaw: float, ref_xy, ref_yaw: float) -> bool:
-        """The relation's band alone (sim2d3d.families.relations) for the item's footprint at `foot_xy`."""
-        b = self.config.bands
-        if s.relation == "on":
-            return rel.in_region(foot_xy, s.region, ref_xy, ref_yaw)
-        if s.relation == "next_to":
-            lo, hi = b.gap_band_m
-            return lo <= rel.edge_gap(foot_xy, yaw, s.foot_half, ref_xy, s.reference_radius) <= hi
-        return rel.side_holds(rel.side_of(foot_xy, ref_xy, s.reference_radius, s.axis), b)
 
     def _goal_now(self, s: PushToState, ref_xy) -> np.ndarray:
         """The goal spot with the reference where it is now (it moves with the reference)."""
@@ -279,7 +264,7 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         s, p = episode.state, self.push
         d = np.array([np.cos(s.push_angle), np.sin(s.push_angle)])
         half = half_along(s.foot_half, s.item_yaw, d)
-        start = push_start_xy(_foot(s, s.item_xy, s.item_yaw), d, half, p)
+        start = push_start_xy(rel.foot_at(s.foot_centre, s.item_xy, s.item_yaw), d, half, p)
         end = push_stop_xy(s.goal_xy, d, half, p)
         plan, trace = push_plan(start, end, TABLE_TOP_Z + s.height, TABLE_TOP_Z, p,
                                 retreat_world=episode.robot.retreat_position)
@@ -291,7 +276,7 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         xy, yaw = body_xy_yaw(episode, "item")
         ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
         goal = self._goal_now(s, ref_xy)
-        v = goal - _foot(s, xy, yaw)
+        v = goal - rel.foot_at(s.foot_centre, xy, yaw)
         return dataclasses.replace(s, item_xy=xy, item_yaw=yaw, reference_xy=ref_xy, reference_yaw=ref_yaw,
                                    goal_xy=goal, push_angle=float(np.arctan2(v[1], v[0])))
 
@@ -312,18 +297,18 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         yaw = float(np.arctan2(R[1, 0], R[0, 0]))
         tilt = float(np.degrees(np.arccos(np.clip(R[2, 2], -1, 1))))
         ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
-        return Now(_foot(s, d.xpos[bid][:2], yaw), yaw, tilt, ref_xy, ref_yaw)
+        return Now(rel.foot_at(s.foot_centre, d.xpos[bid][:2], yaw), yaw, tilt, ref_xy, ref_yaw)
 
     def _to_goal(self, episode: Episode) -> float:
         """The item's footprint centre's distance to the goal spot now, over the start's (1 at the start)."""
         s, now = episode.state, self._now(episode)
-        start = float(np.hypot(*(_foot(s, s.item_xy, s.item_yaw) - s.goal_xy)))
+        start = float(np.hypot(*(rel.foot_at(s.foot_centre, s.item_xy, s.item_yaw) - s.goal_xy)))
         return float(np.hypot(*(now.foot_xy - self._goal_now(s, now.ref_xy)))) / max(start, 1e-6)
 
     def _pushed_there(self, episode: Episode) -> tuple[bool, dict]:
         """Success: the relation holds, the item upright and never lifted; with the details."""
         c, s, now = self.config, episode.state, self._now(episode)
-        holds = self._holds(s, now.foot_xy, now.yaw, now.ref_xy, now.ref_yaw)
+        holds = rel.holds(s, now.foot_xy, now.yaw, now.ref_xy, now.ref_yaw, self.config.bands)
         upright = now.tilt_deg <= c.upright_deg
         lifted_m = s.highest.bottom_m - s.zone_top_m
         grounded = lifted_m <= c.lift_tol_m
@@ -334,8 +319,8 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
     subgoals = (
         Subgoal("reached", lambda t, ep: tcp_near_body(ep, "item")),
         Subgoal("contacted", lambda t, ep: robot_touches_geoms(ep, body_geoms(ep, "item"))),
-        Subgoal("moved", lambda t, ep: float(np.hypot(*(t._now(ep).foot_xy - _foot(
-            ep.state, ep.state.item_xy, ep.state.item_yaw)))) >= MOVED_M),
+        Subgoal("moved", lambda t, ep: float(np.hypot(*(t._now(ep).foot_xy - rel.foot_at(
+            ep.state.foot_centre, ep.state.item_xy, ep.state.item_yaw)))) >= MOVED_M),
         Subgoal("halfway", lambda t, ep: t._to_goal(ep) <= 0.5),
         Subgoal("at_target", lambda t, ep: t._pushed_there(ep)[0]),
     )

@@ -118,3 +118,22 @@ def side_holds(side: Side, bands: Bands) -> bool:
     """A side relation's band: within `side_angle_deg` of the axis, `side_band_m` beyond the disc."""
     lo, hi = bands.side_band_m
     return bool(side.angle_deg <= bands.side_angle_deg and lo <= side.beyond_m <= hi)
+
+
+def foot_at(foot_centre, xy, yaw: float) -> np.ndarray:
+    """The world centre (x, y) [m] of a footprint whose centre is `foot_centre` in the body's frame,
+    with the body at `xy`, turned by `yaw` [rad] (a mug's handle puts it off the body origin)."""
+    return np.asarray(xy, float) + rot(yaw) @ np.asarray(foot_centre, float)
+
+
+def holds(s, foot_xy, yaw: float, ref_xy, ref_yaw: float, bands: Bands) -> bool:
+    """Whether relation `s.relation` holds for an item footprint centred at `foot_xy`, turned by `yaw`,
+    about the reference at `ref_xy`, `ref_yaw`: `in` / `on` inside `s.region`, `next_to` an edge gap in
+    the band, a side within its angle and band. `s`: a family's state (relation, region, foot_half,
+    reference_radius, axis)."""
+    if s.relation in ("in", "on"):
+        return in_region(foot_xy, s.region, ref_xy, ref_yaw)
+    if s.relation == "next_to":
+        lo, hi = bands.gap_band_m
+        return lo <= edge_gap(foot_xy, yaw, s.foot_half, ref_xy, s.reference_radius) <= hi
+    return side_holds(side_of(foot_xy, ref_xy, s.reference_radius, s.axis), bands)
