@@ -51,7 +51,14 @@ def clutter(spec, rng, objects: Sequence[str], n: int, keep, item: str, item_col
     """The scene's distractors: `n` of library `objects` outside the keepouts, then the extra ones the
     perturbation adds (none look like the named item or references)."""
     distractors = scatter_clutter(spec, rng, objects, n, keep)
-    own = item_colour or colour_of(item)
-    named = Named.of([item], own if own in palette.COLORS else "", by_colour=False, references=list(references),
-                     named_colours=list(reference_colours))
+    named = named_item(item, item_colour, references, reference_colours)
     return distractors + extra_distractors(spec, keep, named, distractors, camera=camera)
+
+
+def named_item(item: str, item_colour: str = "", references: Sequence[str] = (),
+               reference_colours: Sequence[str] = ()) -> Named:
+    """What an instruction naming the item (not by its colour) and its references names: the extra
+    distractors none may look like."""
+    own = item_colour or colour_of(item)
+    return Named.of([item], own if own in palette.COLORS else "", by_colour=False, references=list(references),
+                    named_colours=list(reference_colours))

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families.furniture import LAYOUTS, PARTS, Unit, build_door, build_drawers
+from sim2d3d.families.step import Made, Roles
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.skills.base import get_skill
@@ -159,6 +160,22 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        distractors = scatter_clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts))
+        distractors += extra_distractors(spec, list(roles.keepouts), roles.named, distractors, roles.occluders,
+                                         camera=self.view_name)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("cabinet",)
+    """The bodies its roles add (`families.step`): the unit, its parts inside it."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The unit and the named part drawn and added to `spec`, the part's opening at the start drawn
+        (`families.step`); the draft: (unit, layout, part index, phrase, opening)."""
+        c = self.config
         if c.part == "drawer":
             layout = draw.choice([k for k in c.layouts if c.places(k)])
             named = draw.choice(c.places(layout))
@@ -167,20 +184,22 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
         else:
             layout, unit, target, phrase = "", build_door(spec, draw, c), 0, "door"
         q0 = self.start_opening(draw)
-        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, list(unit.keepouts))
         furniture = Named.of(categories=["cabinet", "drawer", "door", "handle"])  # no extra clutter looks like it
-        distractors += extra_distractors(spec, list(unit.keepouts), furniture, distractors, [unit.occluder],
-                                         camera=self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        return Roles(unit.keepouts[:1], unit.keepouts, furniture, (unit.occluder,), tuple(c.distractor_objects),
+                     (unit, layout, target, phrase, q0))
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The named part set to its opening at the start, the parts' joints and the trackers, the
+        instruction and the part's handle as the affordance (`families.step`)."""
+        unit, layout, target, phrase, q0 = roles.draft
         qadr = np.array([model.joint(j).qposadr[0] for j in unit.joints])
         data.qpos[qadr[target]] = q0
         mujoco.mj_forward(model, data)
         state = OpenCloseState(unit=unit, layout=layout, target=target, phrase=phrase, qpos_adr=qadr,
                                start_q=data.qpos[qadr].copy(), largest=LargestMove(qadr, data.qpos[qadr]),
                                distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=c.instruction.format(part=phrase, cabinet=unit.words),
-                            affordance_geom_ids=tuple(model.geom(g).id for g in unit.handle_geoms[target]),
-                            attributes={"part": phrase, "cabinet": unit.words}, state=state)
+        return Made(state, self.config.instruction.format(part=phrase, cabinet=unit.words),
+                    tuple(model.geom(g).id for g in unit.handle_geoms[target]), {"part": phrase, "cabinet": unit.words})
 
     def opening(self, episode: Episode) -> float:
         """The named part's opening now [m or rad]."""

@@ -24,8 +24,9 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.families import relations as rel
-from sim2d3d.families.items import clutter
+from sim2d3d.families.items import clutter, named_item, unlike
 from sim2d3d.families.items import words as _words
+from sim2d3d.families.step import Made, Roles
 from sim2d3d.families.supports import check_reference, region_of
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
@@ -176,6 +177,22 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        s = roles.draft
+        distractors = clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, list(roles.keepouts), s.item,
+                              s.item_colour, self.view_name, [s.reference], [s.reference_colour or colour_of(s.reference)])
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("item", "reference")
+    """The bodies its roles add (`families.step`)."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The item, the reference and the relation drawn and laid out, both added to `spec` (`families.step`)."""
+        c = self.config
         relation = draw.choice(c.relations)
         ref, ref_colour = bowl_choice(draw.choice([r for r in c.references if _fits(r, relation)]))
         item, item_colour = bowl_choice(draw.choice([i for i in c.items if c.item_fits(i, ref, relation)]))
@@ -190,23 +207,23 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             reference_yaw=0.0, reference_radius=reach_radius(ref), region=region_of(ref), relation=relation,
             axis=axis, goal_xy=np.zeros(2), distractors=())
         state = self._layout(draw, state)
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
         add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
         foot = rel.foot_at(state.foot_centre, state.item_xy, state.item_yaw)
-        keep = [Keepout(*foot, float(np.hypot(*box.half)) + 0.05),
-                Keepout(*state.reference_xy, state.reference_radius + 0.04),
-                Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
+        stand = [Keepout(*foot, float(np.hypot(*box.half)) + 0.05),
+                 Keepout(*state.reference_xy, state.reference_radius + 0.04)]
+        keep = stand + [Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
         keep += segment_keepouts(foot, state.goal_xy, 0.08)
-        distractors = clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep, item, item_colour,
-                              self.view_name, [ref], [ref_colour or colour_of(ref)])
-        state = dataclasses.replace(state, distractors=distractors)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        words = {"item": _words(item, item_colour), "relation": rel.WORDS[relation],
-                 "reference": _words(ref, ref_colour)}
-        return self.episode(seed, model, data, robot, instruction=c.instruction.format(**words),
-                            affordance_geom_ids=drawn_geom_ids(model, "item"),
-                            attributes=words, state=state)
+        named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
+        return Roles(tuple(stand), tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)),
+                     state)
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The drawn state with its clutter, the instruction and the item as the affordance (`families.step`)."""
+        s = dataclasses.replace(roles.draft, distractors=distractors)
+        words = {"item": _words(s.item, s.item_colour), "relation": rel.WORDS[s.relation],
+                 "reference": _words(s.reference, s.reference_colour)}
+        return Made(s, self.config.instruction.format(**words), drawn_geom_ids(model, "item"), words)
 
     def _layout(self, draw: Draw, s: PickPlaceState, tries: int = 200) -> PickPlaceState:
         """The item's and the reference's poses: the goal spot on the table (`TABLE_AREA`), at least

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families.relations import view_axis
+from sim2d3d.families.step import Made, Roles
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import Named, extra_distractors
@@ -155,26 +156,46 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        keep = list(roles.keepouts)
+        distractors = scatter_clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, keep)
+        distractors += extra_distractors(spec, keep, roles.named, distractors, camera=self.view_name)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("panel",)
+    """The bodies its roles add (`families.step`)."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The named button and the panel's pose drawn, the panel added to `spec` (`families.step`); the
+        draft: (the panel built, its xy, yaw, the named button's part name)."""
+        c = self.config
         named = draw.choice(c.choices)
         xy = np.array([draw.uniform(c.panel_x), draw.uniform(c.panel_y)])
         yaw = draw.uniform(c.panel_yaw)
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         # the library panel's row runs along its local x, its front faces local -y: turned a quarter
         # more, the row runs across the table and the front faces the cameras (+x)
         panel = catalog.build(spec, c.panel, name="panel", pos=(*xy, TABLE_TOP_Z), yaw=yaw + np.pi / 2)
         for part in panel.parts:
             spec.joint(part.joint).springref = c.preload_m
-        keep = [Keepout(*xy, footprint_radius(c.panel) + 0.05),
-                *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
-        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
+        stand = Keepout(*xy, footprint_radius(c.panel) + 0.05)
+        keep = (stand, *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
+        said = dict(buttons_of(c.panel))[named] if c.naming == "colour" else ""
+        extra = Named.of(colour=said, by_colour=False, named_colours=[said] if said else [],
+                         categories=["button", catalog.load(c.panel).category])
+        return Roles((stand,), keep, extra, (), tuple(c.distractor_objects), (panel, xy, yaw, named))
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The buttons' ids and places in the picture, the phrase naming the button, its cap as the
+        affordance (`families.step`)."""
+        c = self.config
+        panel, xy, yaw, named = roles.draft
         colours = dict(buttons_of(c.panel))
         parts = tuple(p.name for p in panel.parts)
         target = parts.index(named)
-        said = colours[named] if c.naming == "colour" else ""
-        extra = Named.of(colour=said, by_colour=False, named_colours=[said] if said else [],
-                         categories=["button", catalog.load(c.panel).category])
-        distractors += extra_distractors(spec, keep, extra, distractors, camera=self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
         mujoco.mj_kinematics(model, data)
         bodies = tuple(model.body(p.body).id for p in panel.parts)
         places = places_in_view(data.xpos[list(bodies), :2], self.view_name)
@@ -183,10 +204,9 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
         state = PressState(panel_xy=xy, panel_yaw=yaw, parts=parts, colours=tuple(colours[p] for p in parts),
                            places=places, body_ids=bodies, qpos_adr=qadr, target=target, phrase=phrase,
                            deepest=DeepestTravel(qadr), distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=c.instruction.format(button=phrase),
-                            affordance_geom_ids=tuple(model.geom(g).id for g in panel.parts[target].visual_geoms),
-                            attributes={"button": phrase, "color": colours[named], "place": places[target]},
-                            state=state)
+        return Made(state, c.instruction.format(button=phrase),
+                    tuple(model.geom(g).id for g in panel.parts[target].visual_geoms),
+                    {"button": phrase, "color": colours[named], "place": places[target]})
 
     def own_objects(self, episode: Episode) -> tuple:
         """The named button, the other buttons, the panel holding them."""

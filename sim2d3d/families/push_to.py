@@ -25,8 +25,9 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families import relations as rel
-from sim2d3d.families.items import clutter, unlike, words
+from sim2d3d.families.items import clutter, named_item, unlike, words
 from sim2d3d.families.pick_place import TABLE_AREA
+from sim2d3d.families.step import Made, Roles
 from sim2d3d.families.supports import region_of
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
@@ -188,6 +189,22 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        s = roles.draft
+        distractors = clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts), s.item,
+                              s.item_colour, self.view_name, [s.reference], [s.reference_colour or colour_of(s.reference)])
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("item", "reference")
+    """The bodies its roles add (`families.step`)."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The relation, the reference and the item drawn, the push laid out, both added to `spec` (`families.step`)."""
+        c = self.config
         relation = draw.choice(c.relations)
         ref, ref_colour = bowl_choice(draw.choice([r for r in c.references if _fits(r, relation)]))
         item, item_colour = bowl_choice(draw.choice(c.items))
@@ -200,23 +217,26 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
             zone_top_m=float(foot_box(ref).height) if relation == "on" else 0.0, relation=relation, axis=axis,
             push_angle=0.0, goal_xy=np.zeros(2), highest=Highest(-1), distractors=())
         state = self._layout(draw, state)
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
         add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
         foot = rel.foot_at(state.foot_centre, state.item_xy, state.item_yaw)
         d = np.array([np.cos(state.push_angle), np.sin(state.push_angle)])
         tcp = push_start_xy(foot, d, half_along(box.half, state.item_yaw, d), self.push)
         r_item = float(np.hypot(*box.half))
-        keep = [Keepout(*foot, r_item + 0.04), Keepout(*state.reference_xy, state.reference_radius + 0.04),
-                Keepout(*state.goal_xy, r_item + 0.04), Keepout(*tcp, 0.06)]
+        stand = [Keepout(*foot, r_item + 0.04), Keepout(*state.reference_xy, state.reference_radius + 0.04)]
+        keep = stand + [Keepout(*state.goal_xy, r_item + 0.04), Keepout(*tcp, 0.06)]
         keep += segment_keepouts(tcp, state.goal_xy, c.path_lane_m)
-        distractors = clutter(spec, draw.rng, unlike(c.distractor_objects, item, item_colour), c.n_distractors, keep,
-                              item, item_colour, self.view_name, [ref], [ref_colour or colour_of(ref)])
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        state = dataclasses.replace(state, distractors=distractors, highest=Highest(model.body("item").id))
-        said = {"item": words(item, item_colour), "relation": WORDS[relation], "reference": words(ref, ref_colour)}
-        return self.episode(seed, model, data, robot, instruction=c.instruction.format(**said),
-                            affordance_geom_ids=drawn_geom_ids(model, "item"), attributes=said, state=state)
+        named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
+        return Roles(tuple(stand), tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)),
+                     state)
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The drawn state with its clutter and the item's lift tracker, the instruction and the item as the
+        affordance (`families.step`)."""
+        s = dataclasses.replace(roles.draft, distractors=distractors, highest=Highest(model.body("item").id))
+        said = {"item": words(s.item, s.item_colour), "relation": WORDS[s.relation],
+                "reference": words(s.reference, s.reference_colour)}
+        return Made(s, self.config.instruction.format(**said), drawn_geom_ids(model, "item"), said)
 
     def _layout(self, draw: Draw, s: PushToState, tries: int = 500) -> PushToState:
         """The reference's pose, the goal spot and the push ending there (module docstring): the goal on

@@ -1,0 +1,74 @@
+"""How a family exposes one step of a longer task (`families.sequence`), so that a sequence task reuses
+the family's own code on one shared layout instead of copying it.
+
+A family's task builds its episode in three parts, which its own `make_episode` runs in a row and a
+sequence runs once per step on one spec:
+
+1. `roles(draw, spec) -> Roles`: draws its roles and adds its objects to the spec (the table), saying
+   where its objects stand (`footprints`), where clutter and the other steps' objects must stay away
+   (`keepouts`: its objects and the arm's way), what its instruction names (`named`: extra
+   distractors must not look like it), its furniture (`occluders`) and the clutter that suits it
+   (`clutter_objects`);
+2. the clutter (the family's own call: a sequence scatters one set for all its steps);
+3. `made(roles, model, data, distractors) -> Made`: after compiling, its state (with ids read from the
+   model), its instruction, its affordance geoms and its instruction words.
+
+The rest is the family's usual task interface, run on a view of the shared episode whose `state` and
+`affordance_geom_ids` are the step's (`step_view`): its expert (from the live state, `replan_state`),
+`skill_for`, `skill_params`, `affordance_for`, `own_objects`, `on_control_step`, its `subgoals` and
+its `evaluate` (the done-predicate: `success`, and a `measure` for partial credit). Each family also
+names the bodies its roles add (`role_bodies`: two steps of one sequence must not share one).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Mapping, NamedTuple, Sequence
+
+from sim2d3d.perturb.distractors import Named, Occluder
+from sim2d3d.tasks.base import Episode, TaskState
+from sim2d3d.tasks.distractors import Keepout
+
+
+class Roles(NamedTuple):
+    """What a step put in the spec before the clutter: its footprints (discs its objects stand on), its
+    keepouts (every disc clutter and other steps' objects keep out of, the footprints' included), what its
+    instruction names, its furniture as occluders, the library clutter that suits it, and `draft`: what its
+    own `made` reads (family-specific)."""
+
+    footprints: tuple[Keepout, ...]
+    keepouts: tuple[Keepout, ...]
+    named: Named
+    occluders: tuple[Occluder, ...]
+    clutter_objects: tuple[str, ...]
+    draft: Any
+
+
+class Made(NamedTuple):
+    """A step's part of the compiled episode: its state (distractors included), instruction, affordance
+    geoms (its ground-truth box) and instruction words."""
+
+    state: TaskState
+    instruction: str
+    affordance_geom_ids: tuple[int, ...]
+    attributes: Mapping[str, str]
+
+
+def step_view(episode: Episode, state: TaskState, affordance_geom_ids: Sequence[int]) -> Episode:
+    """The shared episode as one step's task sees it: the same model and data, the step's state and affordance."""
+    return dataclasses.replace(episode, state=state, affordance_geom_ids=tuple(affordance_geom_ids))
+
+
+def merge_named(parts: Sequence[Named]) -> Named:
+    """What several steps' instructions name together: every look-alike, colour word and noun of each
+    (the first step's task-object colour as the colour same-colour extras avoid)."""
+    colour = next((p.colour for p in parts if p.colour), "")
+    return Named(tuple(dict.fromkeys(o for p in parts for o in p.look_alikes)), colour,
+                 tuple(dict.fromkeys(c for p in parts for c in (p.colour, *p.named_colours) if c)),
+                 tuple(dict.fromkeys(w for p in parts for w in p.words))).check()
+
+
+def clear_of(footprints: Sequence[Keepout], keepouts: Sequence[Keepout], margin_m: float = 0.0) -> bool:
+    """Every footprint disc clears every keepout disc by `margin_m` [m]."""
+    return all(((f.x - k.x) ** 2 + (f.y - k.y) ** 2) ** 0.5 > f.radius + k.radius + margin_m
+               for f in footprints for k in keepouts)
