@@ -25,12 +25,13 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families.furniture import LAYOUTS, PARTS, Unit, build_door, build_drawers
-from sim2d3d.families.step import Made, Roles
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.skills.base import get_skill
 from sim2d3d.skills.pull import pull_plan
 from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
 from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, scatter_clutter
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
@@ -121,6 +122,17 @@ class OpenCloseConfig(TaskConfig):
         return tuple(w for w in LAYOUTS[layout] if not self.targets or w in self.targets)
 
 
+def sweep_of(unit: Unit, travel_m: float) -> tuple[Keepout, ...]:
+    """What a unit occupies near the table (`families.step`): its carcass' disc, and each drawer's travel
+    out of it with the hand at its handle (or the door's swing about its hinge)."""
+    carcass = unit.keepouts[0]
+    if unit.part == "door":
+        return carcass, Keepout(*unit.hinge_world[:2], float(np.hypot(*unit.handle_in_door[:2])) + HAND_HALF_WIDTH_M)
+    n = unit.cabinet.normal[:2]
+    return (carcass, *(k for top in unit.bar_top_closed
+                       for k in segment_keepouts(top[:2], top[:2] + travel_m * n, HAND_HALF_WIDTH_M)))
+
+
 class LargestMove:
     """Mutable: how far [m or rad] each part has been from where it started, at most, so far."""
 
@@ -185,8 +197,8 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
             layout, unit, target, phrase = "", build_door(spec, draw, c), 0, "door"
         q0 = self.start_opening(draw)
         furniture = Named.of(categories=["cabinet", "drawer", "door", "handle"])  # no extra clutter looks like it
-        return Roles(unit.keepouts[:1], unit.keepouts, furniture, (unit.occluder,), tuple(c.distractor_objects),
-                     (unit, layout, target, phrase, q0))
+        return Roles(sweep_of(unit, c.travel_m), unit.keepouts, furniture, (unit.occluder,),
+                     tuple(c.distractor_objects), (unit, layout, target, phrase, q0))
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The named part set to its opening at the start, the parts' joints and the trackers, the

@@ -210,13 +210,13 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
         add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
         foot = rel.foot_at(state.foot_centre, state.item_xy, state.item_yaw)
-        stand = [Keepout(*foot, float(np.hypot(*box.half)) + 0.05),
-                 Keepout(*state.reference_xy, state.reference_radius + 0.04)]
-        keep = stand + [Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
+        r = float(np.hypot(*box.half))
+        keep = [Keepout(*foot, r + 0.05), Keepout(*state.reference_xy, state.reference_radius + 0.04),
+                Keepout(*state.goal_xy, r + 0.05)]
         keep += segment_keepouts(foot, state.goal_xy, 0.08)
+        sweep = (Keepout(*state.reference_xy, state.reference_radius), *segment_keepouts(foot, state.goal_xy, r))
         named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
-        return Roles(tuple(stand), tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)),
-                     state)
+        return Roles(sweep, tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)), state)
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The drawn state with its clutter, the instruction and the item as the affordance (`families.step`)."""

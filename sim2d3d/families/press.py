@@ -181,12 +181,11 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
         panel = catalog.build(spec, c.panel, name="panel", pos=(*xy, TABLE_TOP_Z), yaw=yaw + np.pi / 2)
         for part in panel.parts:
             spec.joint(part.joint).springref = c.preload_m
-        stand = Keepout(*xy, footprint_radius(c.panel) + 0.05)
-        keep = (stand, *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
+        keep = (Keepout(*xy, footprint_radius(c.panel) + 0.05), *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
         said = dict(buttons_of(c.panel))[named] if c.naming == "colour" else ""
         extra = Named.of(colour=said, by_colour=False, named_colours=[said] if said else [],
                          categories=["button", catalog.load(c.panel).category])
-        return Roles((stand,), keep, extra, (), tuple(c.distractor_objects), (panel, xy, yaw, named))
+        return Roles((Keepout(*xy, footprint_radius(c.panel)),), keep, extra, (), tuple(c.distractor_objects), (panel, xy, yaw, named))
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The buttons' ids and places in the picture, the phrase naming the button, its cap as the

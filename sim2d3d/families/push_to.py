@@ -27,7 +27,7 @@ import numpy as np
 from sim2d3d.families import relations as rel
 from sim2d3d.families.items import clutter, named_item, unlike, words
 from sim2d3d.families.pick_place import TABLE_AREA
-from sim2d3d.families.step import Made, Roles
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
 from sim2d3d.families.supports import region_of
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
@@ -223,12 +223,13 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         d = np.array([np.cos(state.push_angle), np.sin(state.push_angle)])
         tcp = push_start_xy(foot, d, half_along(box.half, state.item_yaw, d), self.push)
         r_item = float(np.hypot(*box.half))
-        stand = [Keepout(*foot, r_item + 0.04), Keepout(*state.reference_xy, state.reference_radius + 0.04)]
-        keep = stand + [Keepout(*state.goal_xy, r_item + 0.04), Keepout(*tcp, 0.06)]
+        keep = [Keepout(*foot, r_item + 0.04), Keepout(*state.reference_xy, state.reference_radius + 0.04),
+                Keepout(*state.goal_xy, r_item + 0.04), Keepout(*tcp, 0.06)]
         keep += segment_keepouts(tcp, state.goal_xy, c.path_lane_m)
+        sweep = (Keepout(*state.reference_xy, state.reference_radius),
+                 *segment_keepouts(tcp, state.goal_xy, max(r_item, HAND_HALF_WIDTH_M)))
         named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
-        return Roles(tuple(stand), tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)),
-                     state)
+        return Roles(sweep, tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)), state)
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The drawn state with its clutter and the item's lift tracker, the instruction and the item as the

@@ -5,8 +5,8 @@ A family's task builds its episode in three parts, which its own `make_episode` 
 sequence runs once per step on one spec:
 
 1. `roles(draw, spec) -> Roles`: draws its roles and adds its objects to the spec (the table), saying
-   where its objects stand (`footprints`), where clutter and the other steps' objects must stay away
-   (`keepouts`: its objects and the arm's way), what its instruction names (`named`: extra
+   what its objects and its motion occupy near the table (`footprints`: the discs another step's
+   must clear), where clutter must stay away (`keepouts`: wider, the arm's way), what its instruction names (`named`: extra
    distractors must not look like it), its furniture (`occluders`) and the clutter that suits it
    (`clutter_objects`);
 2. the clutter (the family's own call: a sequence scatters one set for all its steps);
@@ -29,10 +29,16 @@ from sim2d3d.perturb.distractors import Named, Occluder
 from sim2d3d.tasks.base import Episode, TaskState
 from sim2d3d.tasks.distractors import Keepout
 
+HAND_HALF_WIDTH_M = 0.05
+"""The gripper's half width across its motion near the table [m] (a push, a drawer's handle pulled or pushed)."""
+STEP_GAP_M = 0.02
+"""Two steps' footprints keep at least this gap [m]."""
+
 
 class Roles(NamedTuple):
-    """What a step put in the spec before the clutter: its footprints (discs its objects stand on), its
-    keepouts (every disc clutter and other steps' objects keep out of, the footprints' included), what its
+    """What a step put in the spec before the clutter: its footprints (the discs its objects stand on and
+    its motion sweeps near the table, e.g. an item carried to its goal, a drawer's travel: another step's
+    footprints must clear them), its keepouts (every disc the clutter keeps out of), what its
     instruction names, its furniture as occluders, the library clutter that suits it, and `draft`: what its
     own `made` reads (family-specific)."""
 
