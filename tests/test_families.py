@@ -20,7 +20,7 @@ from sim2d3d.families.declared import declare
 from sim2d3d.families.supports import region_of
 from sim2d3d.pipeline import run_episode
 from sim2d3d.tasks import registry
-from sim2d3d.tasks.registry import declared_names, make_task, scene_names
+from sim2d3d.tasks.registry import declared_names, make_task, scene_names, task_class
 
 SMALL = ["render.width=160", "render.height=120"]
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "tasks.md"
@@ -94,7 +94,8 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
         "push_to": r"Push the [a-z ]+ (onto|next to|to the left of|to the right of|in front of|behind) the [a-z ]+",
         "press": r"Press the (red|green|blue|left|middle|right) button",
         "open": r"(Open|Pull out) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
-        "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+"}
+        "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
+        "sequence": r"(Put|Push|Open|Press|Close) the [a-z ]+((, then |, | and )(put|push|open|press|close) the [a-z ]+){1,2}"}
 """What each family's instructions read as."""
 
 
@@ -121,7 +122,8 @@ def _stay(req):
     return default_answer(gt.box, [gt.trace[0]] * 3)
 
 
-@pytest.mark.parametrize("scene", [pytest.param(n, id=n) for n in scene_names() if n in declared_names()])
+@pytest.mark.parametrize("scene", [pytest.param(n, id=n) for n in scene_names() if n in declared_names()
+                                   and task_class(n, check=False).family != "sequence"])  # tests/test_sequence.py
 def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(scene):
     task = make_task(scene)
     ep = task.build(5001)
@@ -268,7 +270,7 @@ def test_suites_are_rules_over_the_registry():
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
     assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
     assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
-    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close")
+    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close", "sequence")
     by_family = [got[f] for f in families]
     assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
     assert all(make_task(n).family == f for f in families for n in got[f])

@@ -18,7 +18,10 @@ MULTI = ("put_both_in_bowl", "drawer_then_place")
 
 
 def test_multi_step_scenes_need_two_rounds_and_the_others_one():
-    assert {s: task_class(s).min_rounds for s in scene_names()} == {s: 2 if s in MULTI else 1 for s in scene_names()}
+    steps = {s: len(task_class(s).config_class.steps) for s in scene_names()
+             if getattr(task_class(s), "family", "") == "sequence"}
+    assert {s: task_class(s).min_rounds for s in scene_names()} == {s: 2 if s in MULTI else steps.get(s, 1)
+                                                                    for s in scene_names()}
     with pytest.raises(ValueError, match="min_rounds"):
         type("Bad", (task_class("put_in_bowl"),), {"min_rounds": 0}, name="bad_rounds")
 

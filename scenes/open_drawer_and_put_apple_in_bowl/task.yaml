@@ -1,5 +1,6 @@
 # The top or bottom drawer of a library drawer unit (two stacked, on the robot's -y side) pulled out past
-# 60 % of its travel, then an apple (red or green) put into a bowl on the +y side.
+# 60 % of its travel, then an apple (red or green) put into a bowl on the +y side (the apple the farther
+# from the robot, in full view; the bowl the nearer).
 family: sequence
 instruction: "{step1} and {step2}"
 steps:
@@ -12,7 +13,7 @@ steps:
     relations: [in]
     items: [apple, apple_green]
     references: [bowl_white, bowl_wood]
-    item_x: [0.34, 0.44]
+    item_x: [0.48, 0.6]
     item_abs_y: [0.2, 0.3]
-    reference_x: [0.5, 0.6]
+    reference_x: [0.36, 0.46]
     reference_y: [-0.3, -0.22]

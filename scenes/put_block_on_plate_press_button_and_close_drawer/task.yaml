@@ -1,5 +1,5 @@
 # Three steps: a toy block put on a plate on the robot's +y side, one button of the library panel
-# (far along the table's middle, named by its colour) pressed, then an open drawer of a library drawer unit
+# (near the robot, between the two, named by its colour) pressed, then an open drawer of a library drawer unit
 # (the top one of two stacked, on the -y side) pushed shut.
 family: sequence
 instruction: "{step1}, {step2} and {step3}"
@@ -10,14 +10,14 @@ steps:
     items: [block_red, block_natural, block_blue]
     references: [plate_white, plate_green]
     item_x: [0.34, 0.42]
-    item_abs_y: [0.22, 0.3]
+    item_abs_y: [0.24, 0.3]
     reference_x: [0.5, 0.6]
     reference_y: [-0.3, -0.24]
   - family: press
     instruction: "press the {button}"
     naming: colour
-    panel_x: [0.6, 0.66]
-    panel_y: [0.0, 0.06]
+    panel_x: [0.34, 0.4]
+    panel_y: [0.04, 0.1]
   - family: close
     instruction: "close the {part} of the {cabinet}"
     layouts: [stack2]

@@ -36,9 +36,9 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|Tr
                               list("tTfF"))
 
 
-def _as_field(value):
+def as_field(value):
     """YAML lists as the tuples a frozen config holds (nested for ranges)."""
-    return tuple(_as_field(v) for v in value) if isinstance(value, list) else value
+    return tuple(as_field(v) for v in value) if isinstance(value, list) else value
 
 
 def load(path: Path) -> tuple[str, dict]:
@@ -47,7 +47,7 @@ def load(path: Path) -> tuple[str, dict]:
     if not isinstance(data, dict) or "family" not in data:
         raise ValueError(f"{path}: a task file is a mapping with a `family:` key, got {data!r}")
     family = data.pop("family")
-    return family, {k: _as_field(v) for k, v in data.items()}
+    return family, {k: as_field(v) for k, v in data.items()}
 
 
 def declare(path: Path, check: bool = True) -> type:

@@ -183,6 +183,8 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
 
     role_bodies = ("cabinet",)
     """The bodies its roles add (`families.step`): the unit, its parts inside it."""
+    lays_out_first = True
+    """A sequence lays the unit out before the other steps' objects (`families.sequence`): the largest footprint."""
 
     def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
         """The unit and the named part drawn and added to `spec`, the part's opening at the start drawn
@@ -197,7 +199,7 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
             layout, unit, target, phrase = "", build_door(spec, draw, c), 0, "door"
         q0 = self.start_opening(draw)
         furniture = Named.of(categories=["cabinet", "drawer", "door", "handle"])  # no extra clutter looks like it
-        return Roles(sweep_of(unit, c.travel_m), unit.keepouts, furniture, (unit.occluder,),
+        return Roles(sweep_of(unit, c.travel_m), unit.keepouts[:1], unit.keepouts, furniture, (unit.occluder,),
                      tuple(c.distractor_objects), (unit, layout, target, phrase, q0))
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:

@@ -216,7 +216,9 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         keep += segment_keepouts(foot, state.goal_xy, 0.08)
         sweep = (Keepout(*state.reference_xy, state.reference_radius), *segment_keepouts(foot, state.goal_xy, r))
         named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
-        return Roles(sweep, tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)), state)
+        starts = (Keepout(*foot, r), Keepout(*state.reference_xy, state.reference_radius))
+        return Roles(sweep, starts, tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)),
+                     state)
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The drawn state with its clutter, the instruction and the item as the affordance (`families.step`)."""

@@ -185,7 +185,8 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
         said = dict(buttons_of(c.panel))[named] if c.naming == "colour" else ""
         extra = Named.of(colour=said, by_colour=False, named_colours=[said] if said else [],
                          categories=["button", catalog.load(c.panel).category])
-        return Roles((Keepout(*xy, footprint_radius(c.panel)),), keep, extra, (), tuple(c.distractor_objects), (panel, xy, yaw, named))
+        panel_disc = (Keepout(*xy, footprint_radius(c.panel)),)
+        return Roles(panel_disc, panel_disc, keep, extra, (), tuple(c.distractor_objects), (panel, xy, yaw, named))
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The buttons' ids and places in the picture, the phrase naming the button, its cap as the

@@ -229,7 +229,9 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         sweep = (Keepout(*state.reference_xy, state.reference_radius),
                  *segment_keepouts(tcp, state.goal_xy, max(r_item, HAND_HALF_WIDTH_M)))
         named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
-        return Roles(sweep, tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)), state)
+        starts = (Keepout(*foot, r_item), Keepout(*state.reference_xy, state.reference_radius))
+        return Roles(sweep, starts, tuple(keep), named, (), tuple(unlike(c.distractor_objects, item, item_colour)),
+                     state)
 
     def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
         """The drawn state with its clutter and the item's lift tracker, the instruction and the item as the

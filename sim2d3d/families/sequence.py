@@ -12,7 +12,9 @@ and parameters (that family's config fields), and an instruction joining the ste
 
 Layout: every step adds its objects to one spec (`families.step`: `roles`, in step order, each from
 its own config's ranges); a draw in which two steps' footprints (what their objects and motions occupy
-near the table) come within `step.STEP_GAP_M` is drawn again, up to `layout_tries` times. One set of
+near the table), or two objects where they start (an item and its own reference too: a family lays them
+out on opposite sides, a sequence's ranges may put them on one), come within `step.STEP_GAP_M` is drawn
+again, up to `layout_tries` times. One set of
 library clutter is scattered clear of every step's keepouts, none going by a name an instruction uses.
 Play: `min_rounds` = the number of steps, one trace per round with the same instruction; each round's
 step is the first one whose own success does not hold now, and its expert, skill, skill parameters
@@ -35,7 +37,8 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families import family_base
-from sim2d3d.families.step import STEP_GAP_M, Made, clear_of, merge_named, step_view
+from sim2d3d.families.declared import as_field
+from sim2d3d.families.step import STEP_GAP_M, Roles, clear_of, merge_named, step_view
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import clutter_bank, extra_distractors
 from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
@@ -46,11 +49,6 @@ STEP_FAMILIES = ("pick_place", "stack", "push_to", "press", "open", "close")
 """The families a step may be of (pick_up is none: its success holds the item up, which a next step undoes)."""
 STEPS = (2, 3)
 """How many steps a sequence has."""
-
-
-def _as_field(value):
-    """YAML lists as the tuples a frozen config holds (nested for ranges)."""
-    return tuple(_as_field(v) for v in value) if isinstance(value, (list, tuple)) else value
 
 
 def step_families(steps) -> tuple[str, ...]:
@@ -121,16 +119,29 @@ def _cached_configs(key: tuple) -> tuple[TaskConfig, ...]:
 
 def _step_configs(steps) -> tuple[TaskConfig, ...]:
     step_families(steps)
-    return _cached_configs(tuple(tuple((k, _as_field(v)) for k, v in s.items()) for s in steps))
+    return _cached_configs(tuple(tuple((k, as_field(v)) for k, v in s.items()) for s in steps))
 
 
 @dataclass(frozen=True, kw_only=True)
 class SequenceState(TaskState):
-    """Each step's own state (its family's, without clutter) and affordance geoms, in step order; the
-    sequence's clutter in `distractors`."""
+    """Each step's own state (its family's; its `distractors` the sequence's), affordance geoms and
+    instruction, in step order; the sequence's clutter in `distractors`."""
 
     steps: tuple[TaskState, ...]
     affordances: tuple[tuple[int, ...], ...]
+    sentences: tuple[str, ...]
+
+
+STEP_TRIES = 8
+"""A step's roles drawn again this many times on the layout so far before the whole layout is."""
+
+
+def _fits(roles: Roles, placed) -> bool:
+    """`roles` clear of the steps `placed` already: its footprints of theirs, each object where it starts
+    of every other (its own too), by `STEP_GAP_M`."""
+    starts = [d for r in placed for d in r.starts]
+    return all(clear_of(roles.footprints, r.footprints, STEP_GAP_M) for r in placed) and all(
+        clear_of([a], [b], STEP_GAP_M) for a, b in itertools.combinations([*roles.starts, *starts], 2))
 
 
 def _on_step(k: int, holds):
@@ -189,30 +200,42 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
                                           c.n_distractors, keep)
             distractors += extra_distractors(spec, keep, named, distractors, occluders, camera=self.view_name)
             model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-            made = [step.made(r, model, data, ()) for step, r in zip(self.steps, roles)]
+            made = [step.made(r, model, data, distractors) for step, r in zip(self.steps, roles)]
         finally:
             for step in self.steps:
                 step._view = None
         state = SequenceState(steps=tuple(m.state for m in made), affordances=tuple(m.affordance_geom_ids for m in made),
-                              distractors=distractors)
+                              sentences=tuple(m.instruction for m in made), distractors=distractors)
         attributes = {f"step{k}_{key}": v for k, m in enumerate(made, 1) for key, v in m.attributes.items()}
-        return self.episode(seed, model, data, robot, instruction=self._sentence(made),
+        return self.episode(seed, model, data, robot, instruction=self.sentence(state.sentences),
                             affordance_geom_ids=made[0].affordance_geom_ids, attributes=attributes, state=state)
 
     def _layout(self, draw: Draw):
-        """A spec holding every step's roles, none standing in another's keepouts (drawn again until so)."""
+        """A spec holding every step's roles, no two steps' footprints and no two objects' starting discs
+        within `STEP_GAP_M`. The steps are laid out furniture first (`lays_out_first`: the largest
+        footprint), each drawn again on a copy of the spec so far up to `STEP_TRIES` times, the whole
+        layout again up to `layout_tries` times."""
+        order = sorted(range(len(self.steps)), key=lambda k: not getattr(self.steps[k], "lays_out_first", False))
         for _ in range(self.config.layout_tries):
             spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-            roles = [step.roles(draw, spec) for step in self.steps]
-            if all(clear_of(roles[j].footprints, roles[i].footprints, STEP_GAP_M)
-                   for i, j in itertools.combinations(range(len(roles)), 2)):
-                return spec, roles
+            roles: dict[int, Roles] = {}
+            for k in order:
+                for _ in range(STEP_TRIES):
+                    trial = spec.copy()
+                    r = self.steps[k].roles(draw, trial)
+                    if _fits(r, list(roles.values())):
+                        spec, roles[k] = trial, r
+                        break
+                else:
+                    break
+            else:
+                return spec, [roles[k] for k in range(len(self.steps))]
         raise RuntimeError(f"{self.name}: no layout of its steps without overlap in {self.config.layout_tries} "
                            "draws (narrow the steps' ranges apart)")
 
-    def _sentence(self, made: list[Made]) -> str:
-        """The instruction: the steps' own, joined by the template, the first letter upper case."""
-        said = {f"step{k}": m.instruction[:1].lower() + m.instruction[1:] for k, m in enumerate(made, 1)}
+    def sentence(self, sentences) -> str:
+        """The instruction: the steps' own `sentences`, joined by the template, the first letter upper case."""
+        said = {f"step{k}": m[:1].lower() + m[1:] for k, m in enumerate(sentences, 1)}
         text = self.config.instruction.format(**said)
         return text[:1].upper() + text[1:]
 
@@ -263,11 +286,6 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
     def on_control_step(self, episode: Episode) -> None:
         for k, step in enumerate(self.steps):
             step.on_control_step(self.view(episode, k))
-
-    @property
-    def horizon_s(self) -> float:
-        """One round's budget [s]: the longest of the steps' and the sequence's own."""
-        return float(max(self.config.horizon_s, *(s.horizon_s for s in self.steps)))
 
     def evaluate(self, episode: Episode) -> Outcome:
         outs = [step.evaluate(self.view(episode, k)) for k, step in enumerate(self.steps)]

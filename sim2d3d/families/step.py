@@ -6,7 +6,7 @@ sequence runs once per step on one spec:
 
 1. `roles(draw, spec) -> Roles`: draws its roles and adds its objects to the spec (the table), saying
    what its objects and its motion occupy near the table (`footprints`: the discs another step's
-   must clear), where clutter must stay away (`keepouts`: wider, the arm's way), what its instruction names (`named`: extra
+   must clear), its objects' discs where they start (`starts`: none may touch another), where clutter must stay away (`keepouts`: wider, the arm's way), what its instruction names (`named`: extra
    distractors must not look like it), its furniture (`occluders`) and the clutter that suits it
    (`clutter_objects`);
 2. the clutter (the family's own call: a sequence scatters one set for all its steps);
@@ -38,11 +38,13 @@ STEP_GAP_M = 0.02
 class Roles(NamedTuple):
     """What a step put in the spec before the clutter: its footprints (the discs its objects stand on and
     its motion sweeps near the table, e.g. an item carried to its goal, a drawer's travel: another step's
-    footprints must clear them), its keepouts (every disc the clutter keeps out of), what its
+    footprints must clear them), its objects' discs where they start (no two of them may touch), its
+    keepouts (every disc the clutter keeps out of), what its
     instruction names, its furniture as occluders, the library clutter that suits it, and `draft`: what its
     own `made` reads (family-specific)."""
 
     footprints: tuple[Keepout, ...]
+    starts: tuple[Keepout, ...]
     keepouts: tuple[Keepout, ...]
     named: Named
     occluders: tuple[Occluder, ...]

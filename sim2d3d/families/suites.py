@@ -10,6 +10,8 @@ so a task declared later joins the suites its data puts it in:
 - `open_close`: every task declared from the open or the close family (a drawer or a door);
 - `articulated`: every task, hand-written or declared, whose skill moves an articulated part (press a
   button, pull a drawer or a door open, push one closed: `ARTICULATED_SKILLS`);
+- `sequence`: every task declared from the sequence family (two or three steps in a row);
+- `long_horizon`: every task, hand-written or declared, of more than one step (`min_rounds` > 1);
 - `families`: every declared task, of any family.
 """
 
@@ -43,6 +45,8 @@ SUITES = {
     "close": lambda cls: _family(cls) == "close",
     "open_close": lambda cls: _family(cls) in ("open", "close"),
     "articulated": lambda cls: cls.skill in ARTICULATED_SKILLS,
+    "sequence": lambda cls: _family(cls) == "sequence",
+    "long_horizon": lambda cls: cls.min_rounds > 1,
     "families": lambda cls: bool(_family(cls)),
 }
 """Suite name -> its rule on a registered task class."""

@@ -327,8 +327,24 @@ def _open_close(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
+def _sequence(task, ep) -> Plan:
+    """The sequence family: its first step's family plan on that step (`families.sequence`), the step's
+    sentence reworded inside the whole instruction."""
+    s, a = ep.state, dict(ep.attributes)
+    step, view = task.steps[0], task.view(ep, 0)
+    inner = FAMILY_PLANS[step.family](step, view)
+
+    def reword(ch):
+        inner.reword(ch)
+        ep.instruction = task.sentence((view.instruction, *s.sentences[1:]))
+        ep.attributes = {**a, **{f"step1_{k}": v for k, v in view.attributes.items()}}
+        ep.state = dataclasses.replace(s, steps=(view.state, *s.steps[1:]),
+                                       sentences=(view.instruction, *s.sentences[1:]))
+    return Plan(inner.targets, inner.colours, reword)
+
+
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press, "open": _open_close, "close": _open_close}
+                "press": _press, "open": _open_close, "close": _open_close, "sequence": _sequence}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
