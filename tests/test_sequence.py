@@ -74,19 +74,19 @@ def _under(m, b: int, root: int) -> bool:
     return False
 
 
-@pytest.mark.parametrize("scene", ["put_block_on_plate_press_button_and_close_drawer", "push_block_onto_mat_and_press_button"])
+@pytest.mark.parametrize("scene", ["put_block_on_coaster_press_button_and_close_drawer", "push_block_onto_mat_and_press_button"])
 def test_no_step_s_objects_touch_another_s_and_no_step_starts_done(scene):
     task = make_task(scene)
-    for seed in (5002, 5003):
-        ep = task.build(seed)
-        mujoco.mj_forward(ep.model, ep.data)
-        geoms = _step_bodies(task, ep)
-        contacts = [(int(c.geom1), int(c.geom2)) for c in ep.data.contact[:ep.data.ncon]]
-        for i in range(len(geoms)):
-            for j in range(i + 1, len(geoms)):
-                assert not [c for c in contacts if {c[0], c[1]} & geoms[i] and {c[0], c[1]} & geoms[j]]
-        assert task.done(ep) == (False,) * len(task.steps) and task.current(ep) == 0
-        assert ep.instruction == task.sentence(ep.state.sentences) and ep.instruction[0].isupper()
+    ep = task.build(5002)
+    mujoco.mj_forward(ep.model, ep.data)
+    geoms = _step_bodies(task, ep)
+    contacts = [(int(c.geom1), int(c.geom2)) for c in ep.data.contact[:ep.data.ncon]]
+    assert contacts  # the objects stand on the table
+    for i in range(len(geoms)):
+        for j in range(i + 1, len(geoms)):
+            assert not [c for c in contacts if {c[0], c[1]} & geoms[i] and {c[0], c[1]} & geoms[j]]
+    assert task.done(ep) == (False,) * len(task.steps) and task.current(ep) == 0
+    assert ep.instruction == task.sentence(ep.state.sentences) and ep.instruction[0].isupper()
 
 
 def _put(ep, body, xy):

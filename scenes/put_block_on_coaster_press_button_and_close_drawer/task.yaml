@@ -1,4 +1,4 @@
-# Three steps: a toy block put on a plate on the robot's +y side, one button of the library panel
+# Three steps: a toy cube put on the felt coaster on the robot's +y side, one button of the library panel
 # (near the robot, between the two, named by its colour) pressed, then an open drawer of a library drawer unit
 # (the top one of two stacked, on the -y side) pushed shut.
 family: sequence
@@ -7,8 +7,8 @@ steps:
   - family: pick_place
     instruction: "Put the {item} {relation} the {reference}"
     relations: [on]
-    items: [block_red, block_natural, block_blue]
-    references: [plate_white, plate_green]
+    items: [block_red, block_natural]
+    references: [coaster_felt]
     item_x: [0.34, 0.42]
     item_abs_y: [0.24, 0.3]
     reference_x: [0.5, 0.6]
