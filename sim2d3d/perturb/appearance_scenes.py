@@ -331,7 +331,8 @@ def _sequence(task, ep) -> Plan:
     """The sequence family: its first step's family plan on that step (`families.sequence`), the step's
     sentence reworded inside the whole instruction."""
     s, a = ep.state, dict(ep.attributes)
-    step, view = task.steps[0], task.view(ep, 0)
+    own = {k[len("step1_"):]: v for k, v in a.items() if k.startswith("step1_")}  # the step's own words
+    step, view = task.steps[0], dataclasses.replace(task.view(ep, 0), instruction=s.sentences[0], attributes=own)
     inner = FAMILY_PLANS[step.family](step, view)
 
     def reword(ch):
