@@ -6,7 +6,8 @@ sequence runs once per step on one spec:
 
 1. `roles(draw, spec) -> Roles`: draws its roles and adds its objects to the spec (the table), saying
    what its objects and its motion occupy near the table (`footprints`: the discs another step's
-   must clear), its objects' discs where they start (`starts`: none may touch another), where clutter must stay away (`keepouts`: wider, the arm's way), what its instruction names (`named`: extra
+   must clear), its objects' discs where they start (`starts`: none may touch another), where clutter
+   must stay away (`keepouts`: wider, the arm's way), what its instruction names (`named`: extra
    distractors must not look like it), its furniture (`occluders`) and the clutter that suits it
    (`clutter_objects`);
 2. the clutter (the family's own call: a sequence scatters one set for all its steps);
@@ -32,7 +33,7 @@ from sim2d3d.tasks.distractors import Keepout
 HAND_HALF_WIDTH_M = 0.05
 """The gripper's half width across its motion near the table [m] (a push, a drawer's handle pulled or pushed)."""
 STEP_GAP_M = 0.02
-"""Two steps' footprints keep at least this gap [m]."""
+"""Two steps' footprints, and two objects where they start, keep at least this gap [m]."""
 
 
 class Roles(NamedTuple):
