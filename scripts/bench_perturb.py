@@ -3,10 +3,12 @@
     python3 scripts/bench_perturb.py [scenes=all] [seeds=0:3] [level=3] [axes=all] [repeats=3] [any RunConfig key=value]
 
 Per scene and seed the same episode runs at level 0 and with one axis at `level` (every implemented
-axis, or `axes=[camera,light]`), each `repeats` times in this process after a warm-up (imports, GL
-context); the best time of each is kept (the machine may be shared; the load average is printed). The
-ratio per axis is the sum over episodes of the perturbed best times over the sum of the level-0 ones
-(issue 24's target: <= 1.1). Prints figures; asserts nothing.
+axis, or `axes=[camera,light]`), `repeats` times each in this process after a warm-up (imports, GL
+context). The runs are interleaved (level 0, then each axis, then level 0 again, ...) so that a load
+that comes and goes on a shared machine falls on every arm alike; the best time of each is kept (the
+load average is printed). The ratio per axis is the sum over episodes of the perturbed best times over
+the sum of the level-0 ones (issue 24's target: <= 1.1), with a 95 % bootstrap interval over the
+episodes (`boot` resamples, seeded). Prints figures; asserts nothing.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from __future__ import annotations
 import os
 import sys
 import time
+
+import numpy as np
 
 import sim2d3d  # noqa: F401  (selects the GL backend before mujoco is imported)
 from sim2d3d.config import load_config
@@ -51,30 +55,49 @@ def parse(argv: list[str]):
     return scenes, seeds, int(level), axes, int(repeats), overrides
 
 
-def best_s(overrides: list[str], repeats: int) -> float:
-    """The best wall time [s] of `repeats` runs of the episode (pictures off, as a sweep runs it)."""
+def episode_s(overrides: list[str]) -> float:
+    """The wall time [s] of one run of the episode (pictures off, as a sweep runs it)."""
     cfg = load_config(overrides)
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        run_episode(cfg, pictures=False)
-        times.append(time.perf_counter() - t0)
-    return min(times)
+    t0 = time.perf_counter()
+    run_episode(cfg, pictures=False)
+    return time.perf_counter() - t0
+
+
+def best_times(episodes: list[list[str]], axes: tuple[str, ...], level: int, repeats: int) -> dict[str, np.ndarray]:
+    """Per arm ("level0" and each axis) the best of `repeats` wall times [s] of each episode, the arms'
+    runs of an episode interleaved (level 0, axis 1, ..., level 0, axis 1, ...)."""
+    arms = {"level0": []} | {a: [f"perturb.{a}={level}"] for a in axes}
+    best = {arm: np.full(len(episodes), np.inf) for arm in arms}
+    for i, e in enumerate(episodes):
+        for _ in range(repeats):
+            for arm, extra in arms.items():
+                best[arm][i] = min(best[arm][i], episode_s(e + extra))
+    return best
+
+
+def ratio_interval(hit: np.ndarray, base: np.ndarray, boot: int = 2000, seed: int = 0) -> tuple[float, float, float]:
+    """sum(hit) / sum(base) and its 95 % bootstrap interval, episodes resampled with replacement."""
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, len(base), size=(boot, len(base)))
+    r = hit[idx].sum(axis=1) / base[idx].sum(axis=1)
+    lo, hi = np.quantile(r, [0.025, 0.975])
+    return float(hit.sum() / base.sum()), float(lo), float(hi)
 
 
 def main(argv: list[str]) -> None:
     scenes, seeds, level, axes, repeats, overrides = parse(argv)
     run_episode(load_config(overrides + [f"scene={scenes[0]}", f"seed={seeds[0]}"]), pictures=False)  # warm-up
     episodes = [overrides + [f"scene={s}", f"seed={k}"] for s in scenes for k in seeds]
-    base = [best_s(e, repeats) for e in episodes]
-    print(f"{len(episodes)} episodes ({len(scenes)} scenes x {len(seeds)} seeds), best of {repeats}, level {level}; "
-          f"load average {os.getloadavg()[0]:.2f}")
-    print(f"{'axis':12s} {'level 0 [s]':>12s} {'perturbed [s]':>14s} {'ratio':>6s}")
+    load0 = os.getloadavg()[0]
+    best = best_times(episodes, axes, level, repeats)
+    base = best["level0"]
+    print(f"{len(episodes)} episodes ({len(scenes)} scenes x {len(seeds)} seeds), best of {repeats} interleaved, "
+          f"level {level}; load average {load0:.2f} before, {os.getloadavg()[0]:.2f} after")
+    print(f"{'axis':12s} {'level 0 [s]':>12s} {'perturbed [s]':>14s} {'ratio':>6s} {'95% interval':>16s}")
     for axis in axes:
-        hit = [best_s(e + [f"perturb.{axis}={level}"], repeats) for e in episodes]
-        ratio = sum(hit) / sum(base)
-        print(f"{axis:12s} {sum(base):12.2f} {sum(hit):14.2f} {ratio:6.3f}  {'met' if ratio <= 1.1 else 'NOT met'} (<= 1.1)")
-    print(f"load average after: {os.getloadavg()[0]:.2f}")
+        ratio, lo, hi = ratio_interval(best[axis], base)
+        print(f"{axis:12s} {base.sum():12.2f} {best[axis].sum():14.2f} {ratio:6.3f} [{lo:6.3f}, {hi:6.3f}]  "
+              f"{'met' if ratio <= 1.1 else 'NOT met'} (<= 1.1)")
 
 
 if __name__ == "__main__":

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 _PKG = Path(__file__).resolve().parent
 
 
+@functools.lru_cache(maxsize=None)
 def _data_dir(name: str) -> Path:
+    """The shipped folder `name` (found once per process: a scene build asks ~800 times)."""
     installed = _PKG / "_data" / name  # wheel layout: sim2d3d/_data/{assets,scenes}
     if installed.is_dir():
         return installed

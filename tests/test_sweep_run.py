@@ -14,6 +14,7 @@ import pytest
 
 from sim2d3d.results import EpisodeResult, Failure
 from sim2d3d.sweep import run_sweep
+from sim2d3d.sweep.pool import keep_pools
 from sim2d3d.sweep.store import iter_records, load_records
 
 BASE = ["scenes=[wipe_table]", "progress=false", "plots=false", "sample_images=0"]
@@ -41,15 +42,20 @@ def test_deterministic_across_workers_and_modes(one_worker, tmp_path):
     ref = _stable(one_worker)
     assert len(ref) == 4 and sum(r["success"] for r in ref.values()) >= 2
     assert ref["wipe_table/seed=0/policy.noise_px=20.0"]["sweep"] == {"policy.noise_px": 20.0}
-    two = tmp_path / "w2"
-    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[20,0]", "workers=2", f"out={two}"])
-    assert res.workers == 2 and res.mode == "worker"
-    assert _stable(two) == ref
-    # two phases (prompts in a worker, oracle answers in the main process, episode in a worker)
-    main = tmp_path / "main"
-    res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=2", "inference=main", f"out={main}"])
-    assert res.mode == "main"
-    assert _stable(main) == ref
+    two, main = tmp_path / "w2", tmp_path / "main"
+    with keep_pools():  # the second sweep runs on the first one's warm workers, with the same records
+        res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[20,0]", "workers=2", f"out={two}"])
+        assert res.workers == 2 and res.mode == "worker"
+        assert _stable(two) == ref
+        # two phases (prompts in a worker, oracle answers in the main process, episode in a worker)
+        res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=2", "inference=main", f"out={main}"])
+        assert res.mode == "main"
+        assert _stable(main) == ref
+    pids = [{int(r.run["worker"].rsplit(":", 1)[1]) for r in iter_records(o / "episodes.jsonl")} for o in (two, main)]
+    assert pids[1] <= pids[0] and pids[0], pids  # the kept pool's workers ran the second sweep
+    for pid in pids[0]:  # and the block's end closed them
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
     # rerun: nothing to do; summaries and the sample written
     res = run_sweep(BASE + ["seeds=0:2", "policy.noise_px=[0,20]", "workers=2", f"out={two}"])
     assert res.ran == 0 and res.skipped == 4

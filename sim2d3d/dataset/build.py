@@ -72,11 +72,11 @@ class _Stager:
 def _render(plan: DatasetPlan, todo: list, on_ready, n_workers: int) -> None:
     """Runs the observe stage of `todo` in `n_workers` processes; `on_ready(ep, PromptsReady | EpisodeDone)`."""
     from sim2d3d.sweep.jobs import PromptJob
-    from sim2d3d.sweep.pool import EventKind, LocalPool
+    from sim2d3d.sweep.pool import EventKind, local_pool
 
     by_key = {_spec(plan, ep).key: ep for ep in todo}
     queue, attempts = deque(todo), Counter()
-    pool = LocalPool(n_workers, start_method=str(plan.cfg.start_method))
+    pool = local_pool(n_workers, start_method=str(plan.cfg.start_method))
     try:
         while queue or pool.busy():
             while queue and pool.idle():
@@ -93,7 +93,7 @@ def _render(plan: DatasetPlan, todo: list, on_ready, n_workers: int) -> None:
                         raise RuntimeError(f"{ev.job.spec.key}: {ev.kind.value} {MAX_ATTEMPTS} times ({ev.value})")
                     queue.appendleft(ep)
     finally:
-        pool.close()
+        pool.release()
 
 
 def _progress(plan: DatasetPlan, done: int):

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import functools
 import os
+import stat
 from pathlib import Path
 from typing import NamedTuple
 
@@ -130,12 +131,12 @@ def load(name: str) -> schema.ObjectDef:
     plain = isinstance(name, str) and name not in ("", ".", "..") and os.path.basename(name) == name
     path = objects_dir() / name / "object.yaml" if plain else None
     try:
-        mtime_ns = path.stat().st_mtime_ns if path is not None else None
+        st = path.stat() if path is not None else None
     except OSError:
-        mtime_ns = None
-    if mtime_ns is None or not path.is_file():
+        st = None
+    if st is None or not stat.S_ISREG(st.st_mode):
         raise ValueError(f"unknown library object {name!r}; valid: {', '.join(names())}")
-    return _load(str(path), mtime_ns)
+    return _load(str(path), st.st_mtime_ns)
 
 
 def listing() -> list[tuple[str, str, tuple]]:

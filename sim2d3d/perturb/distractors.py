@@ -76,6 +76,23 @@ collider is only there to stop the arm."""
 TEXTURE_PX = 128
 """An extra object's textures are made at most this many pixels a side (the library's are 256): it
 covers a few dozen pixels of the picture, and each texture is uploaded and sampled every episode."""
+REVOLVE_SEGMENTS = 24
+"""An extra object's revolved meshes go round in at most this many segments (the library's 36-72):
+under llvmpipe every vertex is processed on the CPU in each of a picture's passes (shadow maps,
+reflections, colour, depth, segmentation) and compiled once per episode, and an extra object a few
+dozen pixels wide looks the same with half of them."""
+
+
+def coarse(d):
+    """Library definition `d` as an extra object is built: welded where it stands (no parts), its
+    textures at most `TEXTURE_PX` a side, its revolved meshes at most `REVOLVE_SEGMENTS` round."""
+    def piece(v):
+        args = v.args
+        if v.generator == "revolve" and int(args.get("segments", 48)) > REVOLVE_SEGMENTS:
+            args = {**args, "segments": REVOLVE_SEGMENTS}
+        return v._replace(args=args, material=v.material._replace(size=min(v.material.size, TEXTURE_PX)))
+
+    return d._replace(base="fixed", parts=(), visual=tuple(piece(v) for v in d.visual))
 
 
 class Occluder(NamedTuple):
@@ -218,10 +235,7 @@ def place(spec, rng: np.random.Generator, obj: str, colour: str, name: str, keep
             break
     else:
         return None
-    d = catalog.load(obj)
-    fixed = d._replace(base="fixed", parts=(), visual=tuple(  # welded where it stands, textures at TEXTURE_PX
-        v._replace(material=v.material._replace(size=min(v.material.size, TEXTURE_PX))) for v in d.visual))
-    catalog.build(spec, fixed, name=name, pos=(float(xy[0]), float(xy[1]), TABLE_TOP_Z),
+    catalog.build(spec, coarse(catalog.load(obj)), name=name, pos=(float(xy[0]), float(xy[1]), TABLE_TOP_Z),
                   yaw=float(rng.uniform(-np.pi, np.pi)), rgba=palette.rgba(colour) if colour else None)
     for mesh in spec.meshes:  # a welded object's collider only stops the arm: a coarser hull will do
         if mesh.name.startswith(f"{name}/"):

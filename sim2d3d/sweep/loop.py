@@ -32,10 +32,10 @@ def _make_backend(plan: SweepPlan, n_jobs: int):
         from sim2d3d.sweep.ray_backend import RayBackend
 
         return RayBackend(int(cfg.workers), cfg.ray.address, cfg.ray.num_cpus, imports)
-    from sim2d3d.sweep.pool import LocalPool
+    from sim2d3d.sweep.pool import local_pool
 
     n = int(cfg.workers) if int(cfg.workers) > 0 else default_workers(n_jobs)
-    return LocalPool(min(n, max(n_jobs, 1)), imports, str(cfg.start_method))
+    return local_pool(min(n, max(n_jobs, 1)), imports, str(cfg.start_method))
 
 
 class _Scheduler:
@@ -109,7 +109,7 @@ class EventLoop:
         finally:
             signal.signal(signal.SIGTERM, prev_term)
             self.result.respawns = getattr(self.backend, "respawns", 0)
-            self.backend.close()
+            getattr(self.backend, "release", self.backend.close)()  # a local pool may be kept (keep_pools)
             self.infer.close()
             self.progress.close()
         self.result.inference = {"max_in_flight": self.infer.max_in_flight_seen,

@@ -4,6 +4,12 @@ Each worker has its own pipe, so the parent knows which job runs where: a job pa
 limit gets its worker SIGKILLed and replaced (the job becomes a `timeout` event), a worker that
 dies becomes a `died` event. Each worker is single-threaded (:data:`WORKER_ENV`). Workers ignore SIGINT (the parent handles Ctrl-C) and exit when the
 parent goes away (EOF on the pipe).
+
+A process that runs many short sweeps one after another (the RLVR experiment: ~30 of them) wraps them
+in `keep_pools()`: a sweep then takes its pool from `local_pool` and hands it back with `release`, and
+the next sweep of the same size, imports and start method gets the same warm workers instead of
+spawning new ones (~1.5-2.5 s a worker: imports, the GL context, the first draw). A worker holds no
+episode state between jobs (each job builds its scene from its spec), so records do not change.
 """
 
 from __future__ import annotations
@@ -204,6 +210,16 @@ class LocalPool:
                 self._replace(w)
         return events
 
+    def release(self) -> None:
+        """Done with the pool: kept for the next `local_pool` of its kind inside `keep_pools()` when
+        every worker is alive and idle; closed otherwise."""
+        key = getattr(self, "_keep_key", None)
+        if _kept is not None and key is not None and key not in _kept and self.busy() == 0 and all(
+                w.proc.is_alive() for w in self.workers):
+            _kept[key] = self
+            return
+        self.close()
+
     def close(self) -> None:
         for w in self.workers:
             try:
@@ -220,3 +236,36 @@ class LocalPool:
                 if w.proc.is_alive():
                     w.kill()
         self.workers = []
+
+
+_kept: dict | None = None
+"""Inside `keep_pools()`: idle pools by (workers, imports, start method); None outside."""
+
+
+@contextlib.contextmanager
+def keep_pools():
+    """Within the block, pools handed back with `LocalPool.release` are kept for the next `local_pool`
+    of their kind; all are closed when the outermost block ends."""
+    global _kept
+    outer = _kept is None
+    if outer:
+        _kept = {}
+    try:
+        yield
+    finally:
+        if outer:
+            pools, _kept = _kept, None
+            for pool in pools.values():
+                pool.close()
+
+
+def local_pool(n_workers: int, imports: Sequence[str] = (), start_method: str = "spawn") -> LocalPool:
+    """A pool of `n_workers`: inside `keep_pools()` the one an earlier sweep released (its counters
+    reset), else a new one. Hand it back with `release()`."""
+    key = (max(1, int(n_workers)), tuple(imports), str(start_method))
+    pool = _kept.pop(key, None) if _kept is not None else None
+    if pool is None:
+        pool = LocalPool(n_workers, imports, start_method)
+    pool.respawns = pool.start_failures = 0
+    pool._keep_key = key
+    return pool

@@ -15,6 +15,8 @@ import time
 from pathlib import Path
 from typing import Callable, NamedTuple
 
+from sim2d3d.sweep.pool import keep_pools
+
 
 class Stage(NamedTuple):
     name: str
@@ -65,7 +67,8 @@ def run_stages(ctx, stages: list[Stage], stop_after: str = "", log: Callable = p
         else:
             log(f"[{stage.name}] running")
             t0, c0 = time.perf_counter(), cpu_time()
-            result = stage.run(ctx)
+            with keep_pools():  # the stage's sets and sweeps share warm workers, closed (and counted) at its end
+                result = stage.run(ctx)
             wall_s, cpu_s = time.perf_counter() - t0, cpu_time() - c0
             write_json(marker(ctx.out, stage.name), {"stage": stage.name, "wall_s": round(wall_s, 2),
                                                      "cpu_s": round(cpu_s, 2), "result": result})
