@@ -243,6 +243,20 @@ def test_a_declared_task_takes_scene_overrides_like_a_hand_written_one():
     assert ep.state.relation == "on" and " on the " in ep.instruction
 
 
+def test_the_item_starts_clear_of_the_reference_by_the_start_gap():
+    """MuJoCo's distance between the item's and the reference's colliders at the start is at least
+    `start_gap_m` (the layout's discs bound the shapes, so the true gap is no smaller)."""
+    for name in ("put_block_right_of_plate", "put_apple_on_plate", "put_sponge_next_to_bowl"):
+        task = make_task(name)
+        for seed in range(5000, 5004):
+            ep = task.build(seed)
+            m, d = ep.model, ep.data
+            geoms = {b: [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body(b).id and m.geom_contype[g]]
+                     for b in ("item", "reference")}
+            gap = min(mujoco.mj_geomDistance(m, d, a, b, 1.0, None) for a in geoms["item"] for b in geoms["reference"])
+            assert gap >= task.config.start_gap_m - 1e-3, (name, seed, gap)
+
+
 def test_replan_state_reads_the_item_and_the_reference_where_they_are_now():
     task = make_task("put_mug_left_of_bowl")
     ep = task.build(5004)
@@ -278,7 +292,9 @@ def test_suites_are_rules_over_the_registry():
     assert all(make_task(n).skill in ("press", "pull", "close") for n in got["articulated"]) and not set(got["push_to"]) & set(
         got["articulated"])
     assert not set(got["spatial"]) & set(got["containers"])
+    assert {"push_block_next_to_bowl", "push_box_left_of_plate"} <= set(got["spatial"])  # a push says a relation too
     for name in got["spatial"]:
+        assert make_task(name).family in ("pick_place", "push_to")
         assert set(make_task(name).config.relations) <= {"next_to", *rel.SIDE_RELATIONS}
     for name in got["containers"]:
         assert set(make_task(name).config.relations) <= {"in", "on"}
@@ -343,20 +359,24 @@ def test_stack_needs_the_base_standing():
     assert not standing and tilt == pytest.approx(task.config.base_upright_deg + 5, abs=1e-6)
 
 
-def test_no_pick_up_or_stack_clutter_is_called_what_the_item_is():
-    """With every clutter object drawn (n_distractors = the list's length), none reads as the item."""
+def test_no_clutter_is_called_what_the_item_or_the_reference_is():
+    """With every clutter object drawn (n_distractors = the list's length), none reads as the item, nor
+    (pick_place) as the reference: "the apple" stays one apple."""
     import dataclasses
 
     from sim2d3d.families.items import words
 
     for name, seed in (("pick_up_apple", 5000), ("pick_up_apple", 5001), ("pick_up_block", 5000),
-                       ("stack_block_on_tea_box", 5000)):
+                       ("stack_block_on_tea_box", 5000), ("put_apple_on_plate", 5000),
+                       ("put_orange_in_front_of_mug", 5001), ("pick_place_random", 5002)):
         task = make_task(name)
         c = task.config
         task = make_task(name, dataclasses.replace(c, n_distractors=min(len(c.distractor_objects), 6)))
         s = task.build(seed).state
-        said = words(s.item, s.item_colour)
-        assert s.distractors and all(words(d.shape) != said for d in s.distractors), (name, seed)
+        said = {words(s.item, s.item_colour)}
+        if hasattr(s, "reference") and task.family == "pick_place":
+            said.add(words(s.reference, s.reference_colour))
+        assert s.distractors and all(words(d.shape) not in said for d in s.distractors), (name, seed)
 
 
 def test_the_pick_up_skill_holds_where_the_trace_ends_and_a_stay_trace_does_not_lift():

@@ -117,12 +117,17 @@ def _paraphrases(scene):
         ep.instruction = original
 
 
-@pytest.mark.parametrize("scene", sorted(bank().scenes))
+FAMILY_TASKS = ("put_apple_on_plate", "push_block_next_to_bowl", "push_block_onto_mat", "pick_up_mug",
+                "press_button_by_place", "open_top_drawer", "close_drawer", "close_door")
+"""Family tasks whose frames the family makes (language_family): each verb, a zone and a side relation."""
+
+
+@pytest.mark.parametrize("scene", [*sorted(bank().scenes), *FAMILY_TASKS])
 def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
     b = bank()
-    frame = b.scenes[scene]
     out_words = {w for p in (b.politeness, b.lead, b.trail, b.on_table) for w in p.held_out}
     for ep, task, level, split, text, v in _paraphrases(scene):
+        frame = language.frame_of(task, ep)
         original = v["original"]
         assert text != original and len(text) <= language.MAX_CHARS and '"' not in text
         placed = (v["position"] or {}).get("thing")
@@ -157,6 +162,10 @@ def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
             assert (not held if split == "in" else held) or _has(original, noun), (key, noun, split)
         if split == "in":
             assert not any(w.strip() in text for w in out_words if len(w.strip()) > 8)
+        if getattr(task, "language_verb", "put") == "push":  # a push never lifts: no "pick up", no "put"
+            assert not _has(text, "pick up") and not _has(text, "put") and not _has(text, "place"), text
+        # a particle verb takes no pronoun after its particle ("pick up it")
+        assert not re.search(r"\b(pick|take|lift|push|pull|swing|slide) (up|in|down|shut|open|out) it\b", text), text
 
 
 def _centroid_x(seg, geom_ids):
@@ -223,13 +232,14 @@ def test_a_scene_with_its_own_template_is_refused_in_one_line():
     assert "perturb.language" in str(e.value) and "\n" not in str(e.value)
 
 
-def test_a_task_the_bank_cannot_paraphrase_keeps_its_instruction_and_is_excluded():
+def test_a_task_the_bank_cannot_paraphrase_keeps_its_instruction_and_is_excluded(monkeypatch):
+    from sim2d3d.families.pick_up import PickUpTask
     from sim2d3d.tasks.registry import make_task, scene_names
 
+    monkeypatch.delattr(PickUpTask, "language_frame")  # a family that gives no frame (a new one, say)
     no_frame = [s for s in scene_names() if s.startswith("pick_up")
                 and not language.has_frame(make_task(s), make_task(s).build(5000))]
-    if not no_frame:
-        pytest.skip("every pick_up task has a paraphrase frame")
+    assert no_frame
     rec = _record(no_frame[0], ["perturb.language=2"])
     assert rec["failure"] != "error"  # an episode, not a crash: a robustness table leaves it out and counts it
     (p,) = rec["perturbation"]

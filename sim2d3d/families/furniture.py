@@ -29,6 +29,8 @@ PARTS = ("drawer", "door")
 """What moves: a drawer of a drawer unit, or a cupboard's door."""
 DRAWER_UNIT = "cabinet_drawers"
 """The library object whose nouns name a drawer unit (its materials dress it, `tasks.cabinet_look`)."""
+DOOR_UNIT = "cabinet_door"
+"""The library object whose nouns name the cupboard (`tasks.cupboard.LIBRARY_OBJECT`)."""
 LAYOUTS = {  # name -> drawer place words, in slot order (bottom-up for stacks, local -x to +x for rows)
     "stack2": ("bottom", "top"),
     "stack3": ("bottom", "middle", "top"),

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim2d3d.families.furniture import LAYOUTS, PARTS, Unit, build_door, build_drawers
+from sim2d3d.families.furniture import DOOR_UNIT, DRAWER_UNIT, LAYOUTS, PARTS, Unit, build_door, build_drawers
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.skills.base import get_skill
@@ -186,6 +186,14 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
         """The named part's opening now [m or rad]."""
         s = episode.state
         return float(episode.data.qpos[s.qpos_adr[s.target]])
+
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: the sentence said other ways, the part and the unit named
+        by their nouns (the cupboard's by `cabinet_door`'s, a drawer unit's by `cabinet_drawers`')."""
+        from sim2d3d.perturb.language_family import part_frame
+
+        unit = DOOR_UNIT if episode.state.unit.part == "door" else DRAWER_UNIT
+        return part_frame(self.config.instruction, self.family, episode.state.unit.part, unit)
 
     def own_objects(self, episode: Episode) -> tuple:
         """The parts (the named one the task object, other drawers decoys), its handle, the unit."""

@@ -24,7 +24,7 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.families import relations as rel
-from sim2d3d.families.items import clutter
+from sim2d3d.families.items import clutter, unlike
 from sim2d3d.families.items import words as _words
 from sim2d3d.families.supports import check_reference, region_of
 from sim2d3d.library import catalog
@@ -62,6 +62,7 @@ class PickPlaceConfig(TaskConfig):
     side_band_m: tuple[float, float] = (0.02, 0.20)  # ... and centre distance beyond the reference's disc
     expert_gap_m: float = 0.045  # the expert's edge gap (next_to and the side relations)
     min_start_clear_m: float = 0.12  # the item starts at least this far from its goal spot
+    start_gap_m: float = 0.04  # ... and its footprint disc this far from the reference's (the fingers clear a rim)
     release_above_m: float = 0.02  # in: the item's bottom this far above the rim at release
     upright_deg: float = 30.0
     lying_objects: tuple[str, ...] = ("lemon", "carrot", "banana")  # rest on their side, long axis = body x
@@ -92,6 +93,9 @@ class PickPlaceConfig(TaskConfig):
                     raise ValueError(f"items: none of {self.items} fits {relation} {r!r} (its footprint wider "
                                      "than the region)")
         self.bands  # noqa: B018  (checks the bands)
+        for name in ("min_start_clear_m", "start_gap_m"):
+            if not 0.0 <= float(getattr(self, name)) <= 0.5:
+                raise ValueError(f"{name} must be a distance in [0, 0.5] m, got {getattr(self, name)!r}")
         try:
             self.instruction.format(item="", relation="", reference="")
         except (KeyError, IndexError) as e:
@@ -198,7 +202,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
                 Keepout(*state.reference_xy, state.reference_radius + 0.04),
                 Keepout(*state.goal_xy, float(np.hypot(*box.half)) + 0.05)]
         keep += segment_keepouts(foot, state.goal_xy, 0.08)
-        distractors = clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep, item, item_colour,
+        others = unlike(unlike(c.distractor_objects, item, item_colour), ref, ref_colour)  # no second "apple"
+        distractors = clutter(spec, draw.rng, others, c.n_distractors, keep, item, item_colour,
                               self.view_name, [ref], [ref_colour or colour_of(ref)])
         state = dataclasses.replace(state, distractors=distractors)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
@@ -210,8 +215,9 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
 
     def _layout(self, draw: Draw, s: PickPlaceState, tries: int = 200) -> PickPlaceState:
         """The item's and the reference's poses: the goal spot on the table (`TABLE_AREA`), at least
-        `min_start_clear_m` from where the item starts, which is not already in the relation (the
-        layout farthest from its goal when no draw of `tries` passes)."""
+        `min_start_clear_m` from where the item starts, which is not already in the relation and whose
+        footprint disc is `start_gap_m` clear of the reference's (a grasp beside a plate's rim meets the
+        plate; the layout farthest from its goal when no draw of `tries` passes)."""
         c = self.config
         best, best_clear = None, -np.inf
         for _ in range(tries):
@@ -225,9 +231,11 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             cand = dataclasses.replace(cand, goal_xy=goal)
             (x0, x1), (y0, y1) = TABLE_AREA
             on_table = x0 <= goal[0] <= x1 and y0 <= goal[1] <= y1
-            clear = float(np.hypot(*(rel.foot_at(cand.foot_centre, item_xy, item_yaw) - goal)))
-            ok = on_table and not rel.holds(cand, rel.foot_at(cand.foot_centre, item_xy, item_yaw), item_yaw, ref_xy,
-                                            cand.reference_yaw, c.bands)
+            foot = rel.foot_at(cand.foot_centre, item_xy, item_yaw)
+            clear = float(np.hypot(*(foot - goal)))
+            gap = float(np.hypot(*(foot - ref_xy))) - s.reference_radius - float(np.hypot(*s.foot_half))
+            ok = on_table and gap >= c.start_gap_m and not rel.holds(cand, foot, item_yaw, ref_xy,
+                                                                     cand.reference_yaw, c.bands)
             if ok and clear >= c.min_start_clear_m:
                 return cand
             if ok and clear > best_clear:

@@ -87,6 +87,12 @@ class PickUpTask(Task, skill="pick_up", config=PickUpConfig, state=PickUpState):
 
     family = "pick_up"
 
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: "Pick up the {item}" said other ways."""
+        from sim2d3d.perturb.language_family import lift_frame
+
+        return lift_frame(self.config.instruction)
+
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         item, item_colour = bowl_choice(draw.choice(c.items))

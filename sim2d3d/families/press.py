@@ -153,6 +153,12 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
 
     family = "press"
 
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: "Press the {button}" said other ways."""
+        from sim2d3d.perturb.language_family import press_frame
+
+        return press_frame(self.config.instruction)
+
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         named = draw.choice(c.choices)

@@ -181,6 +181,11 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "push_to"
+    language_verb = "push"  # perturb.language says it with the bank's push verbs, never "pick up"
+
+    def sentence_template(self, episode: Episode) -> str:
+        """The instruction template with this episode's relation words (what perturb.language reads)."""
+        return self.config.instruction.replace("{relation}", WORDS[episode.state.relation])
 
     def __init__(self, config: PushToConfig | None = None):
         super().__init__(config)

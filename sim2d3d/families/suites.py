@@ -3,8 +3,8 @@ so a task declared later joins the suites its data puts it in:
 
 - `scenes`: the hand-written scenes (scenes/<name>/task.py);
 - `pick_place`: every task declared from the pick_place family;
-- `spatial`: the declared pick_place tasks whose relations all place the item beside the reference
-  (next_to, left_of, right_of, in_front_of, behind);
+- `spatial`: the declared pick_place and push_to tasks whose relations all place the item beside the
+  reference (next_to, left_of, right_of, in_front_of, behind);
 - `containers`: those whose relations all put it in or on the reference;
 - `pick_up`, `stack`, `push_to`, `press`, `open`, `close`: every task declared from that family;
 - `open_close`: every task declared from the open or the close family (a drawer or a door);
@@ -33,7 +33,7 @@ def _relations(cls) -> frozenset:
 SUITES = {
     "scenes": lambda cls: not getattr(cls, "declared_in", None),
     "pick_place": lambda cls: _family(cls) == "pick_place",
-    "spatial": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= BESIDE,
+    "spatial": lambda cls: _family(cls) in ("pick_place", "push_to") and _relations(cls) <= BESIDE,
     "containers": lambda cls: _family(cls) == "pick_place" and _relations(cls) <= {"in", "on"},
     "pick_up": lambda cls: _family(cls) == "pick_up",
     "stack": lambda cls: _family(cls) == "stack",

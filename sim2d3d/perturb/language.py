@@ -154,17 +154,22 @@ def paraphrase(frame: Frame, refs, level: int, split: str, u, b: Bank, relations
 
 
 def has_frame(task, episode=None) -> bool:
-    """Whether the bank (or, for a family task, its sentence template) can paraphrase `task`'s scene."""
-    return (episode is not None and hasattr(task, "sentence_template")) or task.name in bank().scenes
+    """Whether the bank (or, for a family task, its sentence template or its own frame) can paraphrase
+    `task`'s scene."""
+    made = hasattr(task, "sentence_template") or hasattr(task, "language_frame")
+    return (episode is not None and made) or task.name in bank().scenes
 
 
 def frame_of(task, episode=None) -> Frame:
     """The bank's entry of `task`'s scene (a family task's: made from its episode's sentence template,
     `language_family`); ValueError when it has none or its template is not the scene's."""
+    if episode is not None and hasattr(task, "language_frame"):
+        return task.language_frame(episode)
     if episode is not None and hasattr(task, "sentence_template"):
         from sim2d3d.perturb.language_family import family_frame
 
-        return family_frame(task.sentence_template(episode), episode.state.relation)
+        verb = getattr(task, "language_verb", "put")
+        return family_frame(task.sentence_template(episode), episode.state.relation, verb)
     frame = bank().scenes.get(task.name)
     if frame is None:
         raise ValueError(f"perturb.language: the bank has no paraphrases for scene {task.name!r}")

@@ -77,9 +77,12 @@ verbs:
   put: {in: [put, place, set], out: [drop, deposit]}
   move: {in: [move, put, place], out: [set, bring]}
   push: {in: [push, slide, shove], out: [nudge]}
+  lift: {in: [pick up, lift, grab], out: [raise, hoist]}
   insert: {in: [put, insert, fit], out: [slot, push]}
   open_drawer: {in: [open, pull open], out: [pull out, slide open]}
   open_door: {in: [open, pull open], out: [swing open]}
+  close_drawer: {in: [close, shut, push in], out: [slide shut]}
+  close_door: {in: [close, shut, push shut], out: [swing shut]}
   press: {in: [press, push, push down], out: [depress, hit]}
   wipe: {in: [wipe, clean], out: [scrub, rub]}
 

@@ -7,6 +7,15 @@ scene frames do: `plain.in` starts with the sentence itself, then the relation s
 (`RELATION_WORDS`: "into", "inside"; held-out ones in `plain.out`); `reordered` moves the reference
 first or says "pick up ... and put it ...". Its things: the item (`state.item`, scene object "item")
 and the reference (`state.reference`, "reference"), both standing on the table.
+
+A push (the push_to family: its task's `language_verb` is "push") keeps the item on the table, so its
+frame never picks it up: "{Push} the block next to the bowl", "Go to the block and {push} it next to
+the bowl", and `on` is said "onto" (the push_to template's word).
+
+A family whose sentence names no relation gives its frame itself (`Task.language_frame(episode)`):
+`lift_frame` (pick_up: "Pick up the {item}"), `press_frame` (a button of the library panel, "Press the
+{button}") and `part_frame` (a drawer or a door of a unit, "Open the {part} of the {cabinet}", also for
+close: "Shut the door of ...").
 """
 
 from __future__ import annotations
@@ -30,11 +39,25 @@ _THINGS = {"item": Thing("{item}", "state.item", "", "item", "task_object", True
            "reference": Thing("{reference}", "state.reference", "", "reference", "reference", True, Parts((), ()))}
 
 
+PUSH_RELATION_WORDS = {**RELATION_WORDS, "on": (("onto", "on to"), ("on top of",))}
+"""A push's relation words: as a placing's, but `on` is where the item ends up riding onto a zone."""
+STATIC_WORDS = {"in": "in", "on": "on", "next_to": "next to", "left_of": "to the left of",
+                "right_of": "to the right of", "in_front_of": "in front of", "behind": "behind"}
+"""Where the item ends up, said after "should end up" (a push's held-out reordering)."""
+VERBS = ("put", "push")
+"""The verb groups a family frame may say its action with (language_bank.yaml's `verbs`)."""
+
+
 @functools.lru_cache(maxsize=None)
-def family_frame(sentence: str, relation: str) -> Frame:
-    """The frame of a family task's sentence template (the relation's words filled in) for `relation`."""
+def family_frame(sentence: str, relation: str, verb: str = "put") -> Frame:
+    """The frame of a family task's sentence template (the relation's words filled in) for `relation`,
+    said with verb group `verb` ("put": a placing; "push": a push, never lifted)."""
+    if verb not in VERBS:
+        raise ValueError(f"perturb.language: verb {verb!r} not one of {VERBS}")
     if relation not in RELATION_WORDS:
         raise ValueError(f"perturb.language: relation {relation!r} not one of {tuple(RELATION_WORDS)}")
+    if verb == "push":
+        return _push_frame(sentence, relation)
     inside, held = RELATION_WORDS[relation]
     say = "{Put} the {item} %s the {reference}"
     plain = Parts((sentence, *(say % w for w in inside[1:])), tuple(say % w for w in held))
@@ -43,3 +66,57 @@ def family_frame(sentence: str, relation: str) -> Frame:
                        f"{first} the {{reference}}, |{{put}} the {{item}}"),
                       (f"The {{item}} belongs {held[0]} the {{reference}}: |{{put}} it there",))
     return Frame(sentence, _THINGS, {"put": "put"}, ("reference", "item"), plain, reordered)
+
+
+def _push_frame(sentence: str, relation: str) -> Frame:
+    inside, held = PUSH_RELATION_WORDS[relation]
+    say = "{Push} the {item} %s the {reference}"
+    plain = Parts((sentence, *(say % w for w in inside[1:])), tuple(say % w for w in held))
+    first = inside[0][0].upper() + inside[0][1:]
+    reordered = Parts((f"Go to the {{item}} and {{push}} it {inside[0]} the {{reference}}",
+                       f"{first} the {{reference}}, |{{push}} the {{item}}"),
+                      (f"The {{item}} should end up {STATIC_WORDS[relation]} the {{reference}}: |{{push}} it there",))
+    return Frame(sentence, _THINGS, {"push": "push"}, ("reference", "item"), plain, reordered)
+
+
+def press_frame(sentence: str) -> Frame:
+    """The frame of a press family sentence ("Press the {button}": the button by colour or by place)."""
+    things = {"button": Thing("{button}", "", "button", "", "task_object", False, Parts((), ()))}
+    plain = Parts((sentence, "{Press} the {button} on the panel", "{Press} the {button} of the panel"),
+                  ("{Press} the {button} found on the panel",))
+    reordered = Parts(("On the panel, |{press} the {button}", "Look at the panel and {press} the {button}"),
+                      ("The panel has buttons; |{press} the {button}",))
+    return Frame(sentence, things, {"press": "press"}, ("button",), plain, reordered)
+
+
+PART_VERBS = {("open", "drawer"): "open_drawer", ("open", "door"): "open_door",
+              ("close", "drawer"): "close_drawer", ("close", "door"): "close_door"}
+"""The bank's verb group of each (action, part) of the open / close families."""
+
+
+@functools.lru_cache(maxsize=None)
+def part_frame(sentence: str, action: str, part: str, unit_object: str) -> Frame:
+    """The frame of an open / close sentence ("Open the {part} of the {cabinet}") for `action` (open,
+    close) on a `part` (drawer, door) of the library unit `unit_object` (its nouns name the cabinet)."""
+    if (action, part) not in PART_VERBS:
+        raise ValueError(f"perturb.language: (action, part) {(action, part)} not one of {tuple(PART_VERBS)}")
+    things = {"part": Thing("{part}", "", part, "", "task_object", False, Parts((), ())),
+              "cabinet": Thing("{cabinet}", unit_object, "", "cabinet", "furniture", False, Parts((), ()))}
+    v = "{%s}" % action.capitalize()
+    plain = Parts((sentence, f"{v} the {{part}} belonging to the {{cabinet}}", f"{v} the {{cabinet}}'s {{part}}"),
+                  (f"{v} the {{part}} in the {{cabinet}}",))
+    reordered = Parts((f"Go to the {{cabinet}} and {{{action}}} its {{part}}", f"On the {{cabinet}}, |{{{action}}} the {{part}}"),
+                      (f"The {{part}} of the {{cabinet}} needs {'opening' if action == 'open' else 'closing'}: "
+                       f"|{{{action}}} the {{part}}",))
+    return Frame(sentence, things, {action: PART_VERBS[(action, part)]}, (), plain, reordered)
+
+
+def lift_frame(sentence: str) -> Frame:
+    """The frame of a pick_up family sentence ("Pick up the {item}": lifted off the table and held)."""
+    things = {"item": _THINGS["item"]}
+    plain = Parts((sentence, "{Lift} the {item} off the table", "{Lift} the {item} and hold it up"),
+                  ("{Lift} the {item} clear of the table",))
+    # no "{lift} it": a particle verb ("pick up", held out "lift up") cannot take a pronoun before its particle
+    reordered = Parts(("From the table, |{lift} the {item}", "With the gripper, |{lift} the {item} off the table"),
+                      ("Off the table and into the air, |{lift} the {item}",))
+    return Frame(sentence, things, {"lift": "lift"}, ("item",), plain, reordered)
