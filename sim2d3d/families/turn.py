@@ -1,0 +1,230 @@
+"""The turn family: turn the lever of a library object on a vertical hinge (e.g. `mixer_tap`: a chrome
+single-lever tap) to a stated side of the picture, past a stated angle. A task of it is data
+(scenes/<task>/task.yaml): the fields of `TurnConfig`.
+
+Roles: the `lever` (the object's hinge part; its grip knob, the part's last collider, the affordance)
+and the object (furniture); the library clutter is what must not move. Per seed the task draws the
+object's place on the table and the lever's rest direction (pointing at the camera, within
+`lever_yaw_deg`), so "left" and "right" are the two ways the knob can go in the picture; the lever
+starts at its hinge's 0. Success: the lever turned at least `turn_deg` from where it started, the way
+that moves the knob to the stated side of the picture (`view_axis`), and no clutter moved more than
+`others_max_m`. The expert is the turn skill's plan (`skills.turn`) along the knob's arc from the
+lever's angle now to `expert_turn_deg` past its start (a later round plans from where it is: the
+default `replan_state`). Subgoals: reached (the knob), knob_grasped, turned_half, turned.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from sim2d3d.camera.views import camera_view
+from sim2d3d.families.relations import view_axis
+from sim2d3d.library import catalog
+from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named, extra_distractors
+from sim2d3d.skills.turn import TurnParams, turn_plan
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.distractors import Keepout, segment_keepouts
+from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint_radius, scatter_clutter
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
+from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
+
+SIDES = ("left", "right")
+"""The sides of the picture a lever is turned to."""
+
+
+def lever_part(obj: str):
+    """The hinge part (about z) of library object `obj`; ValueError for an object without one."""
+    d = catalog.load(obj)
+    hinges = [p for p in d.parts if p.joint.type == "hinge" and abs(abs(p.joint.axis[2]) - 1.0) < 1e-6]
+    if len(hinges) != 1 or hinges[0].collision[-1].type != "cylinder":
+        raise ValueError(f"{obj!r} has no single lever on a vertical hinge ending in a cylinder knob")
+    return hinges[0]
+
+
+@dataclass(frozen=True)
+class TurnConfig(TaskConfig):
+    """A turn task: the library object, the side, its place (uniform ranges [m]), the lever's rest
+    direction off the line to the camera [deg], the band (turned past [deg]) and the expert's turn
+    [deg], and how far clutter may move [m]."""
+
+    instruction: str = "Turn the lever of the {object} to the {side}"
+    tap: str = "mixer_tap"
+    side: str = "left"  # of SIDES
+    tap_x: tuple[float, float] = (0.44, 0.54)
+    tap_y: tuple[float, float] = (-0.12, 0.12)
+    lever_yaw_deg: tuple[float, float] = (-15.0, 15.0)  # the lever at rest, off the line to the camera
+    turn_deg: float = 45.0  # success: turned at least this far to the side
+    expert_turn_deg: float = 70.0  # the expert turns it this far
+    others_max_m: float = 0.03  # no clutter moves more than this
+    arc_step_deg: float = 5.0  # the expert's arc, sampled
+    path_clearance_m: float = 0.06  # clutter keeps this far from the line robot base -> tap
+    distractor_objects: tuple[str, ...] = ("apple", "apple_green", "banana", "lemon", "orange", "carrot", "sponge",
+                                           "mug_red", "mug_white", "cup_green", "can_soda")
+    horizon_s: float = 20.0
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_objects(self, "distractor_objects")
+        if self.tap not in catalog.names():
+            raise ValueError(f"tap: {self.tap!r} is not a library object")
+        lo, hi = lever_part(self.tap).joint.range
+        if self.side not in SIDES:
+            raise ValueError(f"side must be one of {SIDES}, got {self.side!r}")
+        if not 0 < self.turn_deg <= self.expert_turn_deg < min(-lo, hi):
+            raise ValueError(f"need 0 < turn_deg <= expert_turn_deg < {min(-lo, hi)} (the lever's range) [deg]")
+        if not -45.0 <= self.lever_yaw_deg[0] <= self.lever_yaw_deg[1] <= 45.0:
+            raise ValueError("lever_yaw_deg must be a range [a, b] within [-45, 45] [deg]")
+        try:
+            self.instruction.format(object="chrome tap", side="left")
+        except (KeyError, IndexError) as e:
+            raise ValueError(f"instruction may use only {{object}} and {{side}}, got {e}") from None
+
+
+class Knob(NamedTuple):
+    """The lever's knob in a compiled model: the hinge point (x, y), the knob's distance from it and its
+    top [m] (world), the lever's direction at hinge 0 [rad] (world), the knob's collider and drawn geoms."""
+
+    hinge_xy: np.ndarray
+    radius_m: float
+    top_z: float
+    zero_rad: float
+    collider: int
+    drawn: tuple
+
+    def arc(self, z: float, q0: float, q1: float, step_rad: float) -> np.ndarray:
+        """The knob's axis points (N, 3) at height z from hinge angle q0 to q1 [rad]."""
+        n = max(2, int(np.ceil(abs(q1 - q0) / step_rad)) + 1)
+        a = self.zero_rad + np.linspace(q0, q1, n)
+        return np.column_stack([self.hinge_xy[0] + self.radius_m * np.cos(a),
+                                self.hinge_xy[1] + self.radius_m * np.sin(a), np.full(n, z)])
+
+
+def knob_of(model: mujoco.MjModel, data: mujoco.MjData, body: str, joint: str) -> Knob:
+    """The `Knob` of the lever part `body` on hinge `joint` (its last collider the knob), as it is in `data`."""
+    mujoco.mj_kinematics(model, data)
+    b = model.body(body).id
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == b]
+    knob = [g for g in geoms if model.geom_contype[g]][-1]
+    axis = data.geom_xpos[knob, :2]
+    v = axis - data.xpos[b, :2]
+    q = float(data.qpos[model.jnt_qposadr[model.joint(joint).id]])
+    drawn = tuple(g for g in geoms if not model.geom_contype[g]
+                  and np.hypot(*(data.geom_xpos[g, :2] - axis)) < model.geom_size[knob, 0])
+    return Knob(data.xpos[b, :2].copy(), float(np.hypot(*v)), float(data.geom_xpos[knob, 2] + model.geom_size[knob, 1]),
+                float(np.arctan2(v[1], v[0])) - q, knob, drawn)
+
+
+@dataclass(frozen=True, kw_only=True)
+class TurnState(TaskState):
+    """The object's words, the lever's joint qpos address and angle at the start [rad], the sign of the
+    hinge angle that takes the knob to the stated side, the knob (`Knob`), and the clutter's free-joint
+    qpos addresses and start xy [m]."""
+
+    words: str
+    qpos_adr: int
+    start_q: float
+    sign: float
+    knob: Knob
+    clutter_adr: np.ndarray
+    clutter_xy: np.ndarray
+
+
+class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
+    """The family's task; a declared task is a named subclass with its own config defaults."""
+
+    family = "turn"
+
+    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+        c = self.config
+        xy = np.array([draw.uniform(c.tap_x), draw.uniform(c.tap_y)])
+        cam = np.subtract(camera_view(self.view_name).pos[:2], xy)
+        lever_rad = float(np.arctan2(cam[1], cam[0])) + np.radians(draw.uniform(c.lever_yaw_deg))
+        lib = catalog.load(c.tap)
+        words = f"{draw.choice(lib.adjectives)} {draw.choice(lib.nouns)}"
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        part = lever_part(c.tap)
+        knob_local = np.asarray(part.collision[-1].pos[:2], float)  # the knob at hinge 0, in the object's frame
+        tap = catalog.build(spec, c.tap, name="tap", pos=(*xy, TABLE_TOP_Z),
+                            yaw=lever_rad - float(np.arctan2(knob_local[1], knob_local[0])))
+        built = next(p for p in tap.parts if p.name == part.name)
+        reach = float(np.hypot(*knob_local))
+        keep = [Keepout(*xy, max(footprint_radius(c.tap), reach) + 0.07),
+                *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
+        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
+        named = Named.of(categories=[lib.category, part.category])
+        distractors += extra_distractors(spec, keep, named, distractors, camera=self.view_name)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        knob = knob_of(model, data, built.body, built.joint)
+        qadr = int(model.joint(built.joint).qposadr[0])
+        moving = np.array([knob.zero_rad + np.pi / 2])  # the knob's direction of motion at +angle
+        tangent = np.array([np.cos(moving[0]), np.sin(moving[0])])
+        right = float(tangent @ view_axis(self.view_name, "right_of"))
+        sign = float(np.sign(right) if c.side == "right" else -np.sign(right))
+        free = [model.jnt_qposadr[j] for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+        cadr = np.array(free, int)
+        cxy = np.array([data.qpos[a:a + 2] for a in free], float).reshape(-1, 2)
+        state = TurnState(words=words, qpos_adr=qadr, start_q=float(data.qpos[qadr]), sign=sign, knob=knob,
+                          clutter_adr=cadr, clutter_xy=cxy, distractors=distractors)
+        return self.episode(seed, model, data, robot, instruction=c.instruction.format(object=words, side=c.side),
+                            affordance_geom_ids=knob.drawn, attributes={"object": words, "side": c.side},
+                            state=state)
+
+    def own_objects(self, episode: Episode) -> tuple:
+        """The lever (its knob the affordance), the object holding it."""
+        m = episode.model
+        part = lever_part(self.config.tap)
+        return (scene_object("lever", part.category, "task_object", drawn_geom_ids(m, f"tap/{part.name}")),
+                scene_object("knob", "knob", "task_object", episode.affordance_geom_ids),
+                scene_object("tap", catalog.load(self.config.tap).category, "furniture",
+                             drawn_geoms(m, "tap", subtree=False)))
+
+    def turned_rad(self, episode: Episode) -> float:
+        """How far the lever has turned towards the stated side [rad] (negative: the other way)."""
+        s = episode.state
+        return s.sign * (float(episode.data.qpos[s.qpos_adr]) - s.start_q)
+
+    def progress(self, episode: Episode) -> float:
+        return self.turned_rad(episode) / np.radians(self.config.turn_deg)
+
+    def clutter_moved_m(self, episode: Episode) -> float:
+        """The largest distance [m] any clutter object is from where it started (0 without clutter)."""
+        s = episode.state
+        if not len(s.clutter_adr):
+            return 0.0
+        now = np.array([episode.data.qpos[a:a + 2] for a in s.clutter_adr], float)
+        return float(np.max(np.hypot(*(now - s.clutter_xy).T)))
+
+    def expert(self, episode: Episode) -> Expert:
+        s, c = episode.state, self.config
+        p = TurnParams.resolve(self.skill_params(episode))
+        now = float(episode.data.qpos[s.qpos_adr])
+        step = np.radians(c.arc_step_deg)
+        goal = s.start_q + s.sign * np.radians(c.expert_turn_deg)
+        if s.sign * (goal - now) < step:
+            goal = now + s.sign * step
+        path = s.knob.arc(s.knob.top_z - p.grasp_below_top_m, now, goal, step)
+        tangents = np.gradient(path, axis=0)
+        tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
+        return Expert(plan=turn_plan(path, tangents, p, retreat_world=episode.robot.retreat_position), trace_world=path)
+
+    subgoals = (
+        Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
+        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.collider])),
+        Subgoal("turned_half", lambda t, ep: t.progress(ep) >= 0.5),
+        Subgoal("turned", lambda t, ep: t.progress(ep) >= 1.0),
+    )
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        moved = self.clutter_moved_m(episode)
+        bumped = moved > self.config.others_max_m
+        progress = self.progress(episode)
+        return Outcome(success=progress >= 1.0 and not bumped,
+                       measure=0.0 if bumped else float(np.clip(progress, 0.0, 1.0)),
+                       details={"turned_deg": round(float(np.degrees(self.turned_rad(episode))), 2),
+                                "turn_deg": self.config.turn_deg, "side": self.config.side,
+                                "clutter_moved_m": round(moved, 4), "clutter_bumped": bumped})
