@@ -95,7 +95,7 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
         "press": r"Press the (red|green|blue|left|middle|right) button",
         "open": r"(Open|Pull out) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
         "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
-        "turn": r"(Turn the lever of the [a-z ]+|Push the [a-z ]+ lever over) to the (left|right)"}
+        "turn": r"(Turn|Push) the lever of the [a-z ]+ (over )?to the (left|right)"}
 """What each family's instructions read as."""
 
 

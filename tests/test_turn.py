@@ -100,3 +100,23 @@ def test_the_skill_fits_the_knobs_circle_and_a_straight_trace_is_a_line():
     line = np.array([[0.5, 0.0, 0.13], [0.5, 0.05, 0.13], [0.5, 0.1, 0.13]])
     assert turn_path(line, p)[2] == "line"
     assert turn_path(line[[0, 0]], p)[2] == "none"
+
+
+def test_appearance_recolours_the_knob_cap_and_names_the_tap_by_it():
+    from sim2d3d.config import load_config
+    from sim2d3d.pipeline.observe import build_for, make_task_for
+
+    plain_cfg = load_config(["scene=turn_faucet_right", "seed=5005"])
+    plain = build_for(make_task_for(plain_cfg), plain_cfg)
+    cfg = load_config(["scene=turn_faucet_right", "seed=5005", "perturb.appearance=3"])
+    ep = build_for(make_task_for(cfg), cfg)
+    (o,) = ep.perturbation[0].values["objects"]
+    assert o["object"] == "knob" and o["to"] != o["from"]
+    assert ep.instruction == plain.instruction.replace(" tap ", f" tap with the {o['to']} knob ").replace(
+        " faucet ", f" faucet with the {o['to']} knob ")
+    (mat,) = o["materials"]
+    cap = ep.model.material(mat).id
+    knob_materials = {int(ep.model.geom_matid[g]) for g in ep.affordance_geom_ids}
+    assert cap in knob_materials and not np.allclose(ep.model.mat_rgba[cap], plain.model.mat_rgba[cap])
+    changed = np.flatnonzero(np.any(ep.model.mat_rgba != plain.model.mat_rgba, axis=1))
+    assert set(changed) == {cap}  # the cap only

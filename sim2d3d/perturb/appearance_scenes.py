@@ -19,6 +19,8 @@ episode's attributes for the new colours. What appearance means per scene:
   button" "the left teal button" (no other cap has the new colour).
 - an open / close family task: a drawer unit's fronts, as open_drawer's ("the top teal drawer"), or the
   cupboard's door, as open_door's ("the teal door").
+- a turn family task: the lever's knob cap (the library's black rubber); the instruction names the tap
+  by it ("the chrome tap with the teal knob").
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -327,8 +329,30 @@ def _open_close(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
+KNOB_CAP_WORD = "black"
+"""What a person calls the colour of the library lever's knob cap (its rubber, rgb ~0.12)."""
+
+
+def _turn(task, ep) -> Plan:
+    """The turn family: the lever's knob cap (its last drawn piece); the tap is named by it."""
+    from sim2d3d.families.turn import lever_part
+
+    a, c = dict(ep.attributes), task.config
+    part = lever_part(c.tap)
+    k = len(part.visual) - 1
+    cap = part.visual[k].material
+    target = Target("knob", "knob", KNOB_CAP_WORD, tuple(float(x) for x in cap.rgba[:3]),
+                    (Paint(f"tap/{part.name}/material{k}", cap),), False, ())
+
+    def reword(ch):
+        named = f"{ep.state.words} with the {ch[0].colour} knob"
+        ep.instruction = c.instruction.format(object=named, side=c.side)
+        ep.attributes = {**a, "object": named, "knob_color": ch[0].colour}
+    return Plan((target,), _colours(task), reword)
+
+
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press, "open": _open_close, "close": _open_close}
+                "press": _press, "open": _open_close, "close": _open_close, "turn": _turn}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
