@@ -222,7 +222,7 @@ def test_the_extra_folder_is_gone_after_the_test_that_added_it():
     ("family: press\nthreshold_m: 0.03\n", "threshold_m must be in"),
     ("family: turn\nside: up\n", "side must be one of ('left', 'right')"),
     ("family: turn\nturn_deg: 80\n", "need 0 < turn_deg <= expert_turn_deg < 100.0"),
-    ("family: turn\ntap: button_panel\n", "has no single lever on a vertical hinge"),
+    ("family: turn\ntap: button_panel\n", "has no single part on a vertical hinge"),
     ("family: turn\ninstruction: \"Turn the {knob}\"\n", "may use only {object} and {side}"),
 ])
 def test_a_declared_task_is_checked_when_it_is_loaded(tmp_path, text, says):

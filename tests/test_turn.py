@@ -42,7 +42,7 @@ def test_the_side_is_where_the_knob_goes_in_the_picture_and_the_band_is_in_degre
     for seed in (5000, 5001, 5002):
         ep = task.build(seed)
         assert task.config.side == side and f"to the {side}" in ep.instruction
-        knob = ep.state.knob.collider
+        knob = ep.state.knob.grip.collider
         mujoco.mj_forward(ep.model, ep.data)
         u0 = _image_u(ep, ep.data.geom_xpos[knob])
         assert not task.evaluate(ep).success  # the lever starts at its rest
@@ -61,10 +61,10 @@ def test_clutter_moved_past_its_band_fails_a_turned_lever():
     task = make_task("turn_faucet_left")
     ep = task.build(5003)
     s = ep.state
-    assert len(s.clutter_adr)
+    assert len(s.clutter.qpos_adr)
     _set_turn(ep, task, 60.0)
     assert task.evaluate(ep).success
-    ep.data.qpos[s.clutter_adr[0]] += task.config.others_max_m + 0.01
+    ep.data.qpos[s.clutter.qpos_adr[0]] += task.config.others_max_m + 0.01
     out = task.evaluate(ep)
     assert not out.success and out.details["clutter_bumped"] and out.measure == 0.0
 
@@ -76,7 +76,7 @@ def test_the_expert_arc_is_the_knob_on_its_circle_about_the_hinge():
     k = ep.state.knob
     assert np.allclose(np.hypot(*(path[:, :2] - k.hinge_xy).T), k.radius_m, atol=1e-9)
     mujoco.mj_forward(ep.model, ep.data)
-    assert np.allclose(path[0, :2], ep.data.geom_xpos[k.collider, :2], atol=1e-9)  # it starts at the knob
+    assert np.allclose(path[0, :2], ep.data.geom_xpos[k.grip.collider, :2], atol=1e-9)  # it starts at the knob
     turned = np.degrees(abs(np.angle(np.exp(1j * np.subtract(*np.arctan2(*(path[[-1, 0], :2] - k.hinge_xy).T[::-1]))))))
     assert turned == pytest.approx(task.config.expert_turn_deg, abs=1e-6)
 

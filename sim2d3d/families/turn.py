@@ -22,14 +22,14 @@ import mujoco
 import numpy as np
 
 from sim2d3d.camera.views import camera_view
+from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
 from sim2d3d.families.relations import view_axis
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
-from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.skills.turn import TurnParams, turn_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint_radius, scatter_clutter
+from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint_radius
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
 
@@ -38,12 +38,8 @@ SIDES = ("left", "right")
 
 
 def lever_part(obj: str):
-    """The hinge part (about z) of library object `obj`; ValueError for an object without one."""
-    d = catalog.load(obj)
-    hinges = [p for p in d.parts if p.joint.type == "hinge" and abs(abs(p.joint.axis[2]) - 1.0) < 1e-6]
-    if len(hinges) != 1 or hinges[0].collision[-1].type != "cylinder":
-        raise ValueError(f"{obj!r} has no single lever on a vertical hinge ending in a cylinder knob")
-    return hinges[0]
+    """The lever of library object `obj`: its one part on a vertical hinge ending in a knob."""
+    return knob_part(obj, "hinge", 2)
 
 
 @dataclass(frozen=True)
@@ -86,15 +82,13 @@ class TurnConfig(TaskConfig):
 
 
 class Knob(NamedTuple):
-    """The lever's knob in a compiled model: the hinge point (x, y), the knob's distance from it and its
-    top [m] (world), the lever's direction at hinge 0 [rad] (world), the knob's collider and drawn geoms."""
+    """The lever's knob (`GripKnob`), the hinge point (x, y), the knob's distance from it [m] and the
+    lever's direction at hinge 0 [rad] (world)."""
 
+    grip: GripKnob
     hinge_xy: np.ndarray
     radius_m: float
-    top_z: float
     zero_rad: float
-    collider: int
-    drawn: tuple
 
     def arc(self, z: float, q0: float, q1: float, step_rad: float) -> np.ndarray:
         """The knob's axis points (N, 3) at height z from hinge angle q0 to q1 [rad]."""
@@ -104,34 +98,25 @@ class Knob(NamedTuple):
                                 self.hinge_xy[1] + self.radius_m * np.sin(a), np.full(n, z)])
 
 
-def knob_of(model: mujoco.MjModel, data: mujoco.MjData, body: str, joint: str) -> Knob:
-    """The `Knob` of the lever part `body` on hinge `joint` (its last collider the knob), as it is in `data`."""
-    mujoco.mj_kinematics(model, data)
-    b = model.body(body).id
-    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == b]
-    knob = [g for g in geoms if model.geom_contype[g]][-1]
-    axis = data.geom_xpos[knob, :2]
-    v = axis - data.xpos[b, :2]
-    q = float(data.qpos[model.jnt_qposadr[model.joint(joint).id]])
-    drawn = tuple(g for g in geoms if not model.geom_contype[g]
-                  and np.hypot(*(data.geom_xpos[g, :2] - axis)) < model.geom_size[knob, 0])
-    return Knob(data.xpos[b, :2].copy(), float(np.hypot(*v)), float(data.geom_xpos[knob, 2] + model.geom_size[knob, 1]),
-                float(np.arctan2(v[1], v[0])) - q, knob, drawn)
+def lever_knob(model: mujoco.MjModel, data: mujoco.MjData, body: str, joint: str) -> Knob:
+    """The `Knob` of the lever part `body` on hinge `joint`, as it is in `data`."""
+    grip = knob_of(model, data, body, joint)
+    hinge = data.xpos[model.body(body).id, :2].copy()
+    v = grip.axis_xy - hinge
+    return Knob(grip, hinge, float(np.hypot(*v)), float(np.arctan2(v[1], v[0])) - grip.q)
 
 
 @dataclass(frozen=True, kw_only=True)
 class TurnState(TaskState):
     """The object's words, the lever's joint qpos address and angle at the start [rad], the sign of the
-    hinge angle that takes the knob to the stated side, the knob (`Knob`), and the clutter's free-joint
-    qpos addresses and start xy [m]."""
+    hinge angle that takes the knob to the stated side, the knob (`Knob`) and the clutter (`Clutter`)."""
 
     words: str
     qpos_adr: int
     start_q: float
     sign: float
     knob: Knob
-    clutter_adr: np.ndarray
-    clutter_xy: np.ndarray
+    clutter: Clutter
 
 
 class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
@@ -155,23 +140,17 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         reach = float(np.hypot(*knob_local))
         keep = [Keepout(*xy, max(footprint_radius(c.tap), reach) + 0.07),
                 *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
-        distractors = scatter_clutter(spec, draw.rng, c.distractor_objects, c.n_distractors, keep)
-        named = Named.of(categories=[lib.category, part.category])
-        distractors += extra_distractors(spec, keep, named, distractors, camera=self.view_name)
+        distractors = scatter_around(spec, draw, c, keep, [lib.category, part.category, "knob"], self.view_name)
         model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        knob = knob_of(model, data, built.body, built.joint)
-        qadr = int(model.joint(built.joint).qposadr[0])
-        moving = np.array([knob.zero_rad + np.pi / 2])  # the knob's direction of motion at +angle
-        tangent = np.array([np.cos(moving[0]), np.sin(moving[0])])
-        right = float(tangent @ view_axis(self.view_name, "right_of"))
-        sign = float(np.sign(right) if c.side == "right" else -np.sign(right))
-        free = [model.jnt_qposadr[j] for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
-        cadr = np.array(free, int)
-        cxy = np.array([data.qpos[a:a + 2] for a in free], float).reshape(-1, 2)
-        state = TurnState(words=words, qpos_adr=qadr, start_q=float(data.qpos[qadr]), sign=sign, knob=knob,
-                          clutter_adr=cadr, clutter_xy=cxy, distractors=distractors)
+        knob = lever_knob(model, data, built.body, built.joint)
+        qadr = knob.grip.qpos_adr
+        tangent = np.array([-np.sin(knob.zero_rad), np.cos(knob.zero_rad)])  # the knob's way at +angle
+        right = float(np.sign(tangent @ view_axis(self.view_name, "right_of")))
+        sign = right if c.side == "right" else -right
+        state = TurnState(words=words, qpos_adr=qadr, start_q=knob.grip.q, sign=sign, knob=knob,
+                          clutter=clutter_of(model, data), distractors=distractors)
         return self.episode(seed, model, data, robot, instruction=c.instruction.format(object=words, side=c.side),
-                            affordance_geom_ids=knob.drawn, attributes={"object": words, "side": c.side},
+                            affordance_geom_ids=knob.grip.drawn, attributes={"object": words, "side": c.side},
                             state=state)
 
     def own_objects(self, episode: Episode) -> tuple:
@@ -191,14 +170,6 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
     def progress(self, episode: Episode) -> float:
         return self.turned_rad(episode) / np.radians(self.config.turn_deg)
 
-    def clutter_moved_m(self, episode: Episode) -> float:
-        """The largest distance [m] any clutter object is from where it started (0 without clutter)."""
-        s = episode.state
-        if not len(s.clutter_adr):
-            return 0.0
-        now = np.array([episode.data.qpos[a:a + 2] for a in s.clutter_adr], float)
-        return float(np.max(np.hypot(*(now - s.clutter_xy).T)))
-
     def expert(self, episode: Episode) -> Expert:
         s, c = episode.state, self.config
         p = TurnParams.resolve(self.skill_params(episode))
@@ -207,20 +178,20 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         goal = s.start_q + s.sign * np.radians(c.expert_turn_deg)
         if s.sign * (goal - now) < step:
             goal = now + s.sign * step
-        path = s.knob.arc(s.knob.top_z - p.grasp_below_top_m, now, goal, step)
+        path = s.knob.arc(s.knob.grip.top_z - p.grasp_below_top_m, now, goal, step)
         tangents = np.gradient(path, axis=0)
         tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
         return Expert(plan=turn_plan(path, tangents, p, retreat_world=episode.robot.retreat_position), trace_world=path)
 
     subgoals = (
         Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
-        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.collider])),
+        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.grip.collider])),
         Subgoal("turned_half", lambda t, ep: t.progress(ep) >= 0.5),
         Subgoal("turned", lambda t, ep: t.progress(ep) >= 1.0),
     )
 
     def evaluate(self, episode: Episode) -> Outcome:
-        moved = self.clutter_moved_m(episode)
+        moved = episode.state.clutter.moved_m(episode.data)
         bumped = moved > self.config.others_max_m
         progress = self.progress(episode)
         return Outcome(success=progress >= 1.0 and not bumped,
