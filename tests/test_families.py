@@ -95,7 +95,8 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
         "press": r"Press the (red|green|blue|left|middle|right) button",
         "open": r"(Open|Pull out) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
         "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
-        "turn": r"(Turn|Push) the lever of the [a-z ]+ (over )?to the (left|right)"}
+        "turn": r"(Turn|Push) the lever of the [a-z ]+ (over )?to the (left|right)",
+        "slide": r"(Slide the lid of the [a-z ]+ (open|shut)|Close the sliding lid of the [a-z ]+)"}
 """What each family's instructions read as."""
 
 
@@ -107,7 +108,7 @@ def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_u
     assert sum(f == "pick_up" for f in family.values()) >= 3 and sum(f == "stack" for f in family.values()) >= 2
     assert sum(f == "push_to" for f in family.values()) >= 2 and sum(f == "press" for f in family.values()) >= 2
     assert sum(f == "open" for f in family.values()) >= 2 and sum(f == "close" for f in family.values()) >= 2
-    assert sum(f == "turn" for f in family.values()) >= 2
+    assert sum(f == "turn" for f in family.values()) >= 2 and sum(f == "slide" for f in family.values()) >= 2
     relations = {r for n in named for r in make_task(n).config.relations}
     assert relations == set(rel.RELATIONS)
     said: dict[str, str] = {}
@@ -134,13 +135,14 @@ def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(
              {ep.state.parts[ep.state.target]: "task_object", "panel": "furniture"} if task.family == "press" else
              {"handle": "task_object", "cabinet": "furniture"} if task.family in ("open", "close") else
              {"knob": "task_object", "tap": "furniture"} if task.family == "turn" else
+             {"knob": "task_object", "lid": "task_object", "box": "furniture"} if task.family == "slide" else
              {"item": "task_object", "reference": "reference"})
     assert {o.name: o.role for o in r.objects}.items() >= roles.items()
     stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
                        pictures=False).result
     flags = list(stay.subgoals.values())
     goal = {"pick_up": "held", "push_to": "at_target", "press": "pressed", "open": "opened",
-            "close": "closed", "turn": "turned"}.get(task.family, "placed")  # a stay
+            "close": "closed", "turn": "turned", "slide": "slid"}.get(task.family, "placed")  # a stay
     # answer may lift a pick_up item a little
     assert not stay.success and not stay.subgoals[goal] and flags == sorted(flags, reverse=True)
 
@@ -224,6 +226,10 @@ def test_the_extra_folder_is_gone_after_the_test_that_added_it():
     ("family: turn\nturn_deg: 80\n", "need 0 < turn_deg <= expert_turn_deg < 100.0"),
     ("family: turn\ntap: button_panel\n", "has no single part on a vertical hinge"),
     ("family: turn\ninstruction: \"Turn the {knob}\"\n", "may use only {object} and {side}"),
+    ("family: slide\nto: ajar\n", "to must be one of ('open', 'shut')"),
+    ("family: slide\nclosed_m: 0.2\n", "closed_m must be in (0, 0.12)"),
+    ("family: slide\nbox: mixer_tap\n", "has no single part on a horizontal slide"),
+    ("family: slide\nopen_fraction: 0.95\n", "need 0 < open_fraction <= expert_fraction <= 1"),
 ])
 def test_a_declared_task_is_checked_when_it_is_loaded(tmp_path, text, says):
     (tmp_path / "my_task").mkdir()
@@ -275,15 +281,15 @@ def test_suites_are_rules_over_the_registry():
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
     assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
     assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
-    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close", "turn")
+    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close", "turn", "slide")
     by_family = [got[f] for f in families]
     assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
     assert all(make_task(n).family == f for f in families for n in got[f])
     assert set(got["press"]) < set(got["articulated"]) and "press_button" in got["articulated"]
     assert set(got["open_close"]) == set(got["open"]) | set(got["close"]) and set(got["open_close"]) < set(
         got["articulated"]) and {"open_drawer", "open_door"} < set(got["articulated"]) - set(got["open_close"])
-    assert set(got["turn"]) < set(got["articulated"]) and len(got["turn"]) >= 2
-    assert all(make_task(n).skill in ("press", "pull", "close", "turn") for n in got["articulated"]) and not set(got["push_to"]) & set(
+    assert set(got["turn"]) | set(got["slide"]) < set(got["articulated"]) and min(len(got["turn"]), len(got["slide"])) >= 2
+    assert all(make_task(n).skill in ("press", "pull", "close", "turn", "slide") for n in got["articulated"]) and not set(got["push_to"]) & set(
         got["articulated"])
     assert not set(got["spatial"]) & set(got["containers"])
     for name in got["spatial"]:

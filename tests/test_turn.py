@@ -1,6 +1,7 @@
 """The turn family and skill (sim2d3d.families.turn, sim2d3d.skills.turn) and the library's mixer tap:
 the side read against the picture (the knob projected through the compiled camera), the success band
-against the hinge angle set directly, the clutter rule, the skill's arc fit, the generated object file."""
+against the hinge angle set directly, the clutter rule, the skill's arc fit, the generated object file,
+and the appearance perturbation of the knob (the turn and slide families share it)."""
 
 from __future__ import annotations
 
@@ -102,21 +103,24 @@ def test_the_skill_fits_the_knobs_circle_and_a_straight_trace_is_a_line():
     assert turn_path(line[[0, 0]], p)[2] == "none"
 
 
-def test_appearance_recolours_the_knob_cap_and_names_the_tap_by_it():
+@pytest.mark.parametrize("scene", ["turn_faucet_right", "slide_lid_open"])
+def test_appearance_recolours_the_knob_and_names_the_object_by_it(scene):
+    """The turn and slide families' plan (perturb.appearance_scenes._knob)."""
     from sim2d3d.config import load_config
     from sim2d3d.pipeline.observe import build_for, make_task_for
 
-    plain_cfg = load_config(["scene=turn_faucet_right", "seed=5005"])
+    plain_cfg = load_config([f"scene={scene}", "seed=5005"])
     plain = build_for(make_task_for(plain_cfg), plain_cfg)
-    cfg = load_config(["scene=turn_faucet_right", "seed=5005", "perturb.appearance=3"])
+    cfg = load_config([f"scene={scene}", "seed=5005", "perturb.appearance=3"])
     ep = build_for(make_task_for(cfg), cfg)
     (o,) = ep.perturbation[0].values["objects"]
     assert o["object"] == "knob" and o["to"] != o["from"]
-    assert ep.instruction == plain.instruction.replace(" tap ", f" tap with the {o['to']} knob ").replace(
-        " faucet ", f" faucet with the {o['to']} knob ")
+    words = plain.state.words
+    assert words in plain.instruction
+    assert ep.instruction == plain.instruction.replace(words, f"{words} with the {o['to']} knob")
     (mat,) = o["materials"]
     cap = ep.model.material(mat).id
     knob_materials = {int(ep.model.geom_matid[g]) for g in ep.affordance_geom_ids}
     assert cap in knob_materials and not np.allclose(ep.model.mat_rgba[cap], plain.model.mat_rgba[cap])
     changed = np.flatnonzero(np.any(ep.model.mat_rgba != plain.model.mat_rgba, axis=1))
-    assert set(changed) == {cap}  # the cap only
+    assert set(changed) == {cap}  # the knob's material only

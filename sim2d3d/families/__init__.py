@@ -15,7 +15,8 @@ FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask",
             "press": "sim2d3d.families.press:PressTask",
             "open": "sim2d3d.families.open_close:OpenTask",
             "close": "sim2d3d.families.open_close:CloseTask",
-            "turn": "sim2d3d.families.turn:TurnTask"}
+            "turn": "sim2d3d.families.turn:TurnTask",
+            "slide": "sim2d3d.families.slide:SlideTask"}
 """Family name -> "module:class" of its base task (a Task subclass without a name)."""
 
 

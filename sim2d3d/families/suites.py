@@ -6,10 +6,10 @@ so a task declared later joins the suites its data puts it in:
 - `spatial`: the declared pick_place tasks whose relations all place the item beside the reference
   (next_to, left_of, right_of, in_front_of, behind);
 - `containers`: those whose relations all put it in or on the reference;
-- `pick_up`, `stack`, `push_to`, `press`, `open`, `close`, `turn`: every task declared from that family;
+- `pick_up`, `stack`, `push_to`, `press`, `open`, `close`, `turn`, `slide`: every task declared from that family;
 - `open_close`: every task declared from the open or the close family (a drawer or a door);
 - `articulated`: every task, hand-written or declared, whose skill moves an articulated part (press a
-  button, pull a drawer or a door open, push one closed, turn a lever: `ARTICULATED_SKILLS`);
+  button, pull a drawer or a door open, push one closed, turn a lever, slide a lid: `ARTICULATED_SKILLS`);
 - `families`: every declared task, of any family.
 """
 
@@ -18,8 +18,9 @@ from __future__ import annotations
 from sim2d3d.families.relations import SIDE_RELATIONS
 
 BESIDE = frozenset({"next_to", *SIDE_RELATIONS})
-ARTICULATED_SKILLS = ("press", "pull", "close", "turn")
-"""The skills that move a part on a joint (a button's slide, a drawer's slide, a door's hinge, a lever's hinge)."""
+ARTICULATED_SKILLS = ("press", "pull", "close", "turn", "slide")
+"""The skills that move a part on a joint (a button's slide, a drawer's slide, a door's hinge, a lever's
+hinge, a lid's slide)."""
 
 
 def _family(cls) -> str:
@@ -42,6 +43,7 @@ SUITES = {
     "open": lambda cls: _family(cls) == "open",
     "close": lambda cls: _family(cls) == "close",
     "turn": lambda cls: _family(cls) == "turn",
+    "slide": lambda cls: _family(cls) == "slide",
     "open_close": lambda cls: _family(cls) in ("open", "close"),
     "articulated": lambda cls: cls.skill in ARTICULATED_SKILLS,
     "families": lambda cls: bool(_family(cls)),

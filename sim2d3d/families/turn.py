@@ -123,6 +123,15 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "turn"
+    body_name = "tap"  # the library object's name in the scene
+
+    def knob_part(self):
+        """The library part whose knob the task moves: the lever."""
+        return lever_part(self.config.tap)
+
+    def say(self, object_words: str) -> str:
+        """The instruction, naming the object `object_words`."""
+        return self.config.instruction.format(object=object_words, side=self.config.side)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
@@ -149,7 +158,7 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         sign = right if c.side == "right" else -right
         state = TurnState(words=words, qpos_adr=qadr, start_q=knob.grip.q, sign=sign, knob=knob,
                           clutter=clutter_of(model, data), distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=c.instruction.format(object=words, side=c.side),
+        return self.episode(seed, model, data, robot, instruction=self.say(words),
                             affordance_geom_ids=knob.grip.drawn, attributes={"object": words, "side": c.side},
                             state=state)
 

@@ -19,8 +19,8 @@ episode's attributes for the new colours. What appearance means per scene:
   button" "the left teal button" (no other cap has the new colour).
 - an open / close family task: a drawer unit's fronts, as open_drawer's ("the top teal drawer"), or the
   cupboard's door, as open_door's ("the teal door").
-- a turn family task: the lever's knob cap (the library's black rubber); the instruction names the tap
-  by it ("the chrome tap with the teal knob").
+- a turn or slide family task: the knob the part is moved by (a tap lever's rubber cap, a box lid's
+  peg); the instruction names the object by it ("the chrome tap with the teal knob").
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -329,30 +329,31 @@ def _open_close(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
-KNOB_CAP_WORD = "black"
-"""What a person calls the colour of the library lever's knob cap (its rubber, rgb ~0.12)."""
+KNOB_COLOUR_WORDS = {"turn": "black", "slide": "brown"}
+"""What a person calls the colour of the knob the family's library part is moved by (the tap lever's
+black rubber cap, the box lid's dark wooden peg)."""
 
 
-def _turn(task, ep) -> Plan:
-    """The turn family: the lever's knob cap (its last drawn piece); the tap is named by it."""
-    from sim2d3d.families.turn import lever_part
-
-    a, c = dict(ep.attributes), task.config
-    part = lever_part(c.tap)
+def _knob(task, ep) -> Plan:
+    """The turn and slide families: the knob's last drawn piece (its cap, or the whole peg); the object
+    is named by it ("the chrome tap with the teal knob")."""
+    a = dict(ep.attributes)
+    part = task.knob_part()
     k = len(part.visual) - 1
     cap = part.visual[k].material
-    target = Target("knob", "knob", KNOB_CAP_WORD, tuple(float(x) for x in cap.rgba[:3]),
-                    (Paint(f"tap/{part.name}/material{k}", cap),), False, ())
+    target = Target("knob", "knob", KNOB_COLOUR_WORDS[task.family], tuple(float(x) for x in cap.rgba[:3]),
+                    (Paint(f"{task.body_name}/{part.name}/material{k}", cap),), False, ())
 
     def reword(ch):
         named = f"{ep.state.words} with the {ch[0].colour} knob"
-        ep.instruction = c.instruction.format(object=named, side=c.side)
+        ep.instruction = task.say(named)
         ep.attributes = {**a, "object": named, "knob_color": ch[0].colour}
     return Plan((target,), _colours(task), reword)
 
 
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press, "open": _open_close, "close": _open_close, "turn": _turn}
+                "press": _press, "open": _open_close, "close": _open_close, "turn": _knob,
+                "slide": _knob}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 

@@ -90,6 +90,10 @@ class TurnSkill(Skill):
     params_class = TurnParams
     refine_box_min_height_m = 0.015  # the knob stands well up off the lever and the tap
 
+    def path(self, points: np.ndarray, p: TurnParams) -> tuple[np.ndarray, np.ndarray, str]:
+        """The knob's path, tangents and kind for the lifted key points: `turn_path`."""
+        return turn_path(points, p)
+
     def plan_with(self, lift: LiftResult, p: TurnParams, robot) -> SkillPlan:
         top = handle_top_z(lift)
         if not np.isfinite(top):
@@ -97,8 +101,8 @@ class TurnSkill(Skill):
         pts = trace_points_world(lift, top - p.grasp_below_top_m)
         if len(pts) < 2 or not np.all(np.isfinite(pts)):
             return SkillPlan.failed(Failure.UNREACHABLE, ("ray_misses_plane",))
-        path, tangents, kind = turn_path(pts, p)
-        flags = (f"turn_{kind}",) + (("no_turn_direction",) if kind == "none" else ())
+        path, tangents, kind = self.path(pts, p)
+        flags = (f"{self.name}_{kind}",) + ((f"no_{self.name}_direction",) if kind == "none" else ())
         return SkillPlan(turn_plan(path, tangents, p, retreat_world=robot.retreat_position), path, flags, Failure.NONE)
 
 

@@ -18,7 +18,7 @@ CATEGORIES = (
     "block", "bowl", "plate", "mug", "cup", "towel", "stain", "cabinet", "drawer", "door", "handle", "button",
     "button panel", "peg", "board", "ball", "cylinder", "can", "box", "carrot", "corn", "banana", "apple", "lemon",
     "orange", "bottle", "sponge", "basket", "tray", "toy", "mark", "table", "object",
-    "mat", "coaster", "tap", "lever", "knob",
+    "mat", "coaster", "tap", "lever", "knob", "lid",
 )
 """The category nouns a scene object may have: today's scenes' and every object library category
 (`sim2d3d.library`, its parts' included; a test keeps them in step). "object": a task that declares
