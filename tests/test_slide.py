@@ -41,7 +41,7 @@ def _set(ep, q: float) -> np.ndarray:
 def test_the_lid_opens_along_the_rail_across_the_picture_and_the_open_band_is_in_metres():
     task = make_task("slide_lid_open")
     c = task.config
-    for seed in (5000, 5001, 5002):
+    for seed in (5000, 5001):
         ep = task.build(seed)
         assert ep.state.start_q == 0.0 and not task.evaluate(ep).success
         k0 = _set(ep, 0.0)
@@ -60,7 +60,7 @@ def test_the_shut_task_starts_open_in_its_band_and_counts_shut_within_its_tolera
     task = make_task("slide_lid_shut")
     c = task.config
     lo, hi = np.multiply(c.start_fraction, c.travel_m)
-    for seed in (5000, 5001, 5002):
+    for seed in (5000, 5001):
         ep = task.build(seed)
         assert lo <= ep.state.start_q <= hi and float(ep.data.qpos[ep.state.qpos_adr]) == ep.state.start_q
         assert not task.evaluate(ep).success

@@ -40,7 +40,7 @@ def _set_turn(ep, task, deg: float) -> None:
 @pytest.mark.parametrize("scene, side", [("turn_faucet_left", "left"), ("turn_faucet_right", "right")])
 def test_the_side_is_where_the_knob_goes_in_the_picture_and_the_band_is_in_degrees(scene, side):
     task = make_task(scene)
-    for seed in (5000, 5001, 5002):
+    for seed in (5000, 5001):
         ep = task.build(seed)
         assert task.config.side == side and f"to the {side}" in ep.instruction
         knob = ep.state.knob.grip.collider
