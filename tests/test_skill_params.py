@@ -12,7 +12,7 @@ NAMES = sorted(SKILLS)
 
 
 def test_every_skill_is_registered():
-    assert NAMES == ["close", "pick_place", "pick_up", "press", "pull", "push", "wipe"]
+    assert NAMES == ["close", "pick_place", "pick_up", "press", "pull", "push", "slide", "turn", "wipe"]
 
 
 @pytest.mark.parametrize("name", NAMES)
