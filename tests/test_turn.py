@@ -1,7 +1,7 @@
 """The turn family and skill (sim2d3d.families.turn, sim2d3d.skills.turn) and the library's mixer tap:
 the side read against the picture (the knob projected through the compiled camera), the success band
 against the hinge angle set directly, the clutter rule, the skill's arc fit, the generated object file,
-and the appearance perturbation of the knob (the turn and slide families share it)."""
+and the appearance perturbation of the moved part (the turn and slide families share it)."""
 
 from __future__ import annotations
 
@@ -103,24 +103,31 @@ def test_the_skill_fits_the_knobs_circle_and_a_straight_trace_is_a_line():
     assert turn_path(line[[0, 0]], p)[2] == "none"
 
 
-@pytest.mark.parametrize("scene", ["turn_faucet_right", "slide_lid_open"])
-def test_appearance_recolours_the_knob_and_names_the_object_by_it(scene):
-    """The turn and slide families' plan (perturb.appearance_scenes._knob)."""
+@pytest.mark.parametrize("scene, part", [("turn_faucet_right", "lever"), ("slide_lid_open", "lid")])
+def test_appearance_recolours_the_moved_part_and_names_it_by_its_colour(scene, part):
+    """The turn and slide families' plan (perturb.appearance_scenes._moved_part)."""
     from sim2d3d.config import load_config
     from sim2d3d.pipeline.observe import build_for, make_task_for
 
     plain_cfg = load_config([f"scene={scene}", "seed=5005"])
-    plain = build_for(make_task_for(plain_cfg), plain_cfg)
+    task = make_task_for(plain_cfg)
+    plain = build_for(task, plain_cfg)
     cfg = load_config([f"scene={scene}", "seed=5005", "perturb.appearance=3"])
     ep = build_for(make_task_for(cfg), cfg)
     (o,) = ep.perturbation[0].values["objects"]
-    assert o["object"] == "knob" and o["to"] != o["from"]
-    words = plain.state.words
-    assert words in plain.instruction
-    assert ep.instruction == plain.instruction.replace(words, f"{words} with the {o['to']} knob")
+    assert o["object"] == part and o["to"] != o["from"]
+    assert plain.instruction.count(f" {part} ") == 1
+    assert ep.instruction == plain.instruction.replace(f" {part} ", f" {o['to']} {part} ")
     (mat,) = o["materials"]
-    cap = ep.model.material(mat).id
-    knob_materials = {int(ep.model.geom_matid[g]) for g in ep.affordance_geom_ids}
-    assert cap in knob_materials and not np.allclose(ep.model.mat_rgba[cap], plain.model.mat_rgba[cap])
-    changed = np.flatnonzero(np.any(ep.model.mat_rgba != plain.model.mat_rgba, axis=1))
-    assert set(changed) == {cap}  # the knob's material only
+    m = ep.model.material(mat).id
+    on_part = {int(ep.model.geom_matid[g]) for g in next(x for x in task.scene_objects(plain) if x.name == part).geom_ids}
+    assert m in on_part
+    tex = int(ep.model.mat_texid[m, mujoco.mjtTextureRole.mjTEXROLE_RGB])
+    if tex < 0:
+        assert not np.allclose(ep.model.mat_rgba[m], plain.model.mat_rgba[m])
+    else:  # a textured material: its texture's bytes are redrawn, every other texture's kept
+        a, n = ep.model.tex_adr, ep.model.tex_height * ep.model.tex_width * ep.model.tex_nchannel
+        redrawn = [t for t in range(ep.model.ntex) if not np.array_equal(
+            ep.model.tex_data[a[t]:a[t] + n[t]], plain.model.tex_data[a[t]:a[t] + n[t]])]
+        assert redrawn == [tex]
+    assert set(np.flatnonzero(np.any(ep.model.mat_rgba != plain.model.mat_rgba, axis=1))) <= {m}

@@ -52,7 +52,7 @@ class SlideConfig(TaskConfig):
     """A slide task: the library box, the goal, its place (uniform ranges [m]), the rail's direction off
     the picture's horizontal [deg], the bands (fractions of the lid's travel, [m]) and the expert's goal."""
 
-    instruction: str = "Slide the lid of the {object} {to}"
+    instruction: str = "Slide the {part} of the {object} {to}"
     box: str = "slide_box"
     to: str = "open"  # of GOALS
     box_x: tuple[float, float] = (0.46, 0.54)
@@ -84,9 +84,9 @@ class SlideConfig(TaskConfig):
         _range(self, "start_fraction", self.closed_m / travel, 1.0)
         _range(self, "rail_yaw_deg", -45.0, 45.0)
         try:
-            self.instruction.format(object="wooden box", to="open")
+            self.instruction.format(part="lid", object="wooden box", to="open")
         except (KeyError, IndexError) as e:
-            raise ValueError(f"instruction may use only {{object}} and {{to}}, got {e}") from None
+            raise ValueError(f"instruction may use only {{part}}, {{object}} and {{to}}, got {e}") from None
 
     @property
     def travel_m(self) -> float:
@@ -118,9 +118,11 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         """The library part whose knob the task moves: the lid."""
         return lid_part(self.config.box)
 
-    def say(self, object_words: str) -> str:
-        """The instruction, naming the object `object_words`."""
-        return self.config.instruction.format(object=object_words, to=self.config.to)
+    def say(self, object_words: str, part_words: str = "") -> str:
+        """The instruction, naming the object `object_words` and the part `part_words` (default: its
+        library category, "lid")."""
+        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
+                                              to=self.config.to)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
@@ -146,7 +148,8 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         state = SlideState(words=words, rail_xy=rail, qpos_adr=qadr, start_q=knob.q, knob=knob,
                            clutter=clutter_of(model, data), distractors=distractors)
         return self.episode(seed, model, data, robot, instruction=self.say(words),
-                            affordance_geom_ids=knob.drawn, attributes={"object": words, "to": c.to}, state=state)
+                            affordance_geom_ids=knob.drawn, attributes={"object": words, **({"to": c.to} if "{to}" in c.instruction else {})},
+                            state=state)
 
     def own_objects(self, episode: Episode) -> tuple:
         """The lid (its knob the affordance), the box holding it."""

@@ -48,7 +48,7 @@ class TurnConfig(TaskConfig):
     direction off the line to the camera [deg], the band (turned past [deg]) and the expert's turn
     [deg], and how far clutter may move [m]."""
 
-    instruction: str = "Turn the lever of the {object} to the {side}"
+    instruction: str = "Turn the {part} of the {object} to the {side}"
     tap: str = "mixer_tap"
     side: str = "left"  # of SIDES
     tap_x: tuple[float, float] = (0.44, 0.54)
@@ -76,9 +76,11 @@ class TurnConfig(TaskConfig):
         if not -45.0 <= self.lever_yaw_deg[0] <= self.lever_yaw_deg[1] <= 45.0:
             raise ValueError("lever_yaw_deg must be a range [a, b] within [-45, 45] [deg]")
         try:
-            self.instruction.format(object="chrome tap", side="left")
+            self.instruction.format(part="lever", object="chrome tap", side="left")
         except (KeyError, IndexError) as e:
-            raise ValueError(f"instruction may use only {{object}} and {{side}}, got {e}") from None
+            raise ValueError(f"instruction may use only {{part}}, {{object}} and {{side}}, got {e}") from None
+        if "{side}" not in self.instruction:
+            raise ValueError(f"instruction must name the side with {{side}}, got {self.instruction!r}")
 
 
 class Knob(NamedTuple):
@@ -129,9 +131,11 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         """The library part whose knob the task moves: the lever."""
         return lever_part(self.config.tap)
 
-    def say(self, object_words: str) -> str:
-        """The instruction, naming the object `object_words`."""
-        return self.config.instruction.format(object=object_words, side=self.config.side)
+    def say(self, object_words: str, part_words: str = "") -> str:
+        """The instruction, naming the object `object_words` and the part `part_words` (default: its
+        library category, "lever")."""
+        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
+                                              side=self.config.side)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config

@@ -19,8 +19,8 @@ episode's attributes for the new colours. What appearance means per scene:
   button" "the left teal button" (no other cap has the new colour).
 - an open / close family task: a drawer unit's fronts, as open_drawer's ("the top teal drawer"), or the
   cupboard's door, as open_door's ("the teal door").
-- a turn or slide family task: the knob the part is moved by (a tap lever's rubber cap, a box lid's
-  peg); the instruction names the object by it ("the chrome tap with the teal knob").
+- a turn or slide family task: the part it moves (a tap's chrome lever, a box's wooden lid); the
+  instruction names it by its new colour ("the teal lever", "the teal lid").
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -329,31 +329,31 @@ def _open_close(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
-KNOB_COLOUR_WORDS = {"turn": "black", "slide": "brown"}
-"""What a person calls the colour of the knob the family's library part is moved by (the tap lever's
-black rubber cap, the box lid's dark wooden peg)."""
+PART_COLOUR_WORDS = {"turn": "grey", "slide": "brown"}
+"""What a person calls the colour of the part the family moves, as the library draws it (the tap's
+chrome lever, the box's wooden lid)."""
 
 
-def _knob(task, ep) -> Plan:
-    """The turn and slide families: the knob's last drawn piece (its cap, or the whole peg); the object
-    is named by it ("the chrome tap with the teal knob")."""
+def _moved_part(task, ep) -> Plan:
+    """The turn and slide families: the moved part's main material (its first drawn piece's, and every
+    piece's that shares it: the lever's hub, arm and knob post; the lid's panel); the instruction names
+    the part by its new colour ("the teal lever", "the teal lid")."""
     a = dict(ep.attributes)
     part = task.knob_part()
-    k = len(part.visual) - 1
-    cap = part.visual[k].material
-    target = Target("knob", "knob", KNOB_COLOUR_WORDS[task.family], tuple(float(x) for x in cap.rgba[:3]),
-                    (Paint(f"{task.body_name}/{part.name}/material{k}", cap),), False, ())
+    main = part.visual[0].material
+    target = Target(part.category, part.category, PART_COLOUR_WORDS[task.family], tuple(float(x) for x in main.rgba[:3]),
+                    (Paint(f"{task.body_name}/{part.name}/material0", main),), False, ())
 
     def reword(ch):
-        named = f"{ep.state.words} with the {ch[0].colour} knob"
-        ep.instruction = task.say(named)
-        ep.attributes = {**a, "object": named, "knob_color": ch[0].colour}
+        said = f"{ch[0].colour} {part.category}"
+        ep.instruction = task.say(ep.state.words, said)
+        ep.attributes = {**a, "part": said, "part_color": ch[0].colour}
     return Plan((target,), _colours(task), reword)
 
 
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press, "open": _open_close, "close": _open_close, "turn": _knob,
-                "slide": _knob}
+                "press": _press, "open": _open_close, "close": _open_close, "turn": _moved_part,
+                "slide": _moved_part}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
