@@ -124,6 +124,13 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
                                               to=self.config.to)
 
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: the sentence, the lid's end kept ("open", "shut")."""
+        from sim2d3d.perturb.language_family import moved_part_frame
+
+        sentence = self.config.instruction.replace("{to}", self.config.to)
+        return moved_part_frame(sentence, "slide", self.config.to, self.config.box, self.knob_part().category)
+
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         xy = np.array([draw.uniform(c.box_x), draw.uniform(c.box_y)])

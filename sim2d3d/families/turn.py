@@ -137,6 +137,14 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
                                               side=self.config.side)
 
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: the sentence, its side kept ("... to the left")."""
+        from sim2d3d.perturb.language_family import moved_part_frame
+
+        sentence = self.config.instruction.replace("{side}", self.config.side)
+        end = sentence[sentence.index("{object}") + len("{object}"):].strip() or f"to the {self.config.side}"
+        return moved_part_frame(sentence, "turn", end, self.config.tap, self.knob_part().category)
+
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         xy = np.array([draw.uniform(c.tap_x), draw.uniform(c.tap_y)])

@@ -78,6 +78,8 @@ verbs:
   move: {in: [move, put, place], out: [set, bring]}
   push: {in: [push, slide, shove], out: [nudge]}
   lift: {in: [pick up, lift, grab], out: [raise, hoist]}
+  turn: {in: [turn, swing, rotate], out: [twist, swivel]}
+  slide: {in: [slide, move, push], out: [glide, shift]}
   insert: {in: [put, insert, fit], out: [slot, push]}
   open_drawer: {in: [open, pull open], out: [pull out, slide open]}
   open_door: {in: [open, pull open], out: [swing open]}

@@ -14,8 +14,9 @@ the bowl", and `on` is said "onto" (the push_to template's word).
 
 A family whose sentence names no relation gives its frame itself (`Task.language_frame(episode)`):
 `lift_frame` (pick_up: "Pick up the {item}"), `press_frame` (a button of the library panel, "Press the
-{button}") and `part_frame` (a drawer or a door of a unit, "Open the {part} of the {cabinet}", also for
-close: "Shut the door of ...").
+{button}"), `part_frame` (a drawer or a door of a unit, "Open the {part} of the {cabinet}", also for
+close: "Shut the door of ...") and `moved_part_frame` (turn a tap's lever to a side, slide a box's lid
+open or shut: "Turn the {part} of the {object} to the left", the side or the end kept).
 """
 
 from __future__ import annotations
@@ -120,3 +121,31 @@ def lift_frame(sentence: str) -> Frame:
     reordered = Parts(("From the table, |{lift} the {item}", "With the gripper, |{lift} the {item} off the table"),
                       ("Off the table and into the air, |{lift} the {item}",))
     return Frame(sentence, things, {"lift": "lift"}, ("item",), plain, reordered)
+
+
+MOVED_PART_TEMPLATES = {
+    # action: (plain in, plain out, reordered in, reordered out); %s is where the part ends up
+    "turn": (("{Turn} the {part} of the {object} %s", "{Turn} the {object}'s {part} %s"),
+             ("{Turn} the {part} on the {object} %s",),
+             ("Go to the {object} and {turn} its {part} %s", "On the {object}, |{turn} the {part} %s"),
+             ("The {part} of the {object} should end up pointing %s: |{turn} the {part}",)),
+    "slide": (("{Slide} the {part} of the {object} %s", "{Slide} the {object}'s {part} %s"),
+              ("{Slide} the {part} on the {object} %s",),
+              ("Go to the {object} and {slide} its {part} %s", "On the {object}, |{slide} the {part} %s"),
+              ("The {part} of the {object} should end up %s: |{slide} the {part} along its rail",)),
+}
+"""The templates of `moved_part_frame` per action (its verb group in language_bank.yaml has its name)."""
+
+
+@functools.lru_cache(maxsize=None)
+def moved_part_frame(sentence: str, action: str, end: str, object_lib: str, part_category: str) -> Frame:
+    """The frame of a turn / slide sentence (its `{side}` / `{to}` filled in): the `part` (category
+    `part_category`, e.g. lever, lid) of library object `object_lib`, moved `end` ("to the left",
+    "open", "shut": every template keeps it)."""
+    if action not in MOVED_PART_TEMPLATES:
+        raise ValueError(f"perturb.language: action {action!r} not one of {tuple(MOVED_PART_TEMPLATES)}")
+    things = {"part": Thing("{part}", "", part_category, "", "task_object", False, Parts((), ())),
+              "object": Thing("{object}", object_lib, "", "", "furniture", False, Parts((), ()))}
+    plain_in, plain_out, re_in, re_out = ([t % end for t in ts] for ts in MOVED_PART_TEMPLATES[action])
+    return Frame(sentence, things, {action: action}, (), Parts((sentence, *plain_in), tuple(plain_out)),
+                 Parts(tuple(re_in), tuple(re_out)))
