@@ -95,6 +95,8 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
         "press": r"Press the (red|green|blue|left|middle|right) button",
         "open": r"(Open|Pull out) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
         "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
+        "turn": r"(Turn|Push) the lever of the [a-z ]+ (over )?to the (left|right)",
+        "slide": r"(Slide the lid of the [a-z ]+ (open|shut)|Close the sliding lid of the [a-z ]+)",
         "sequence": r"(Put|Push|Open|Press|Close) the [a-z ]+((, then |, | and )(put|push|open|press|close) the [a-z ]+){1,2}"}
 """What each family's instructions read as."""
 
@@ -107,6 +109,7 @@ def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_u
     assert sum(f == "pick_up" for f in family.values()) >= 3 and sum(f == "stack" for f in family.values()) >= 2
     assert sum(f == "push_to" for f in family.values()) >= 2 and sum(f == "press" for f in family.values()) >= 2
     assert sum(f == "open" for f in family.values()) >= 2 and sum(f == "close" for f in family.values()) >= 2
+    assert sum(f == "turn" for f in family.values()) >= 2 and sum(f == "slide" for f in family.values()) >= 2
     relations = {r for n in named for r in make_task(n).config.relations}
     assert relations == set(rel.RELATIONS)
     said: dict[str, str] = {}
@@ -133,13 +136,15 @@ def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(
     roles = ({"item": "task_object"} if task.family == "pick_up" else
              {ep.state.parts[ep.state.target]: "task_object", "panel": "furniture"} if task.family == "press" else
              {"handle": "task_object", "cabinet": "furniture"} if task.family in ("open", "close") else
+             {"knob": "task_object", "tap": "furniture"} if task.family == "turn" else
+             {"knob": "task_object", "lid": "task_object", "box": "furniture"} if task.family == "slide" else
              {"item": "task_object", "reference": "reference"})
     assert {o.name: o.role for o in r.objects}.items() >= roles.items()
     stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
                        pictures=False).result
     flags = list(stay.subgoals.values())
     goal = {"pick_up": "held", "push_to": "at_target", "press": "pressed", "open": "opened",
-            "close": "closed"}.get(task.family, "placed")  # a stay
+            "close": "closed", "turn": "turned", "slide": "slid"}.get(task.family, "placed")  # a stay
     # answer may lift a pick_up item a little
     assert not stay.success and not stay.subgoals[goal] and flags == sorted(flags, reverse=True)
 
@@ -219,6 +224,15 @@ def test_the_extra_folder_is_gone_after_the_test_that_added_it():
     ("family: press\ntargets: [button_pink]\n", "not buttons of 'button_panel'"),
     ("family: press\npanel: block_red\n", "is not a button panel"),
     ("family: press\nthreshold_m: 0.03\n", "threshold_m must be in"),
+    ("family: turn\nside: up\n", "side must be one of ('left', 'right')"),
+    ("family: turn\nturn_deg: 80\n", "need 0 < turn_deg <= expert_turn_deg < 100.0"),
+    ("family: turn\ntap: button_panel\n", "has no single part on a vertical hinge"),
+    ("family: turn\ninstruction: \"Turn the {knob}\"\n", "may use only {part}, {object} and {side}"),
+    ("family: turn\ninstruction: \"Turn the {object}\"\n", "must name the side with {side}"),
+    ("family: slide\nto: ajar\n", "to must be one of ('open', 'shut')"),
+    ("family: slide\nclosed_m: 0.2\n", "closed_m must be in (0, 0.12)"),
+    ("family: slide\nbox: mixer_tap\n", "has no single part on a horizontal slide"),
+    ("family: slide\nopen_fraction: 0.95\n", "need 0 < open_fraction <= expert_fraction <= 1"),
 ])
 def test_a_declared_task_is_checked_when_it_is_loaded(tmp_path, text, says):
     (tmp_path / "my_task").mkdir()
@@ -243,6 +257,20 @@ def test_a_declared_task_takes_scene_overrides_like_a_hand_written_one():
     assert config.relations == ("on",) and config.items == make_task("pick_place_random").config.items
     ep = make_task("pick_place_random", config).build(5003)
     assert ep.state.relation == "on" and " on the " in ep.instruction
+
+
+def test_the_item_starts_clear_of_the_reference_by_the_start_gap():
+    """MuJoCo's distance between the item's and the reference's colliders at the start is at least
+    `start_gap_m` (the layout's discs bound the shapes, so the true gap is no smaller)."""
+    for name in ("put_block_right_of_plate", "put_apple_on_plate", "put_sponge_next_to_bowl"):
+        task = make_task(name)
+        for seed in range(5000, 5004):
+            ep = task.build(seed)
+            m, d = ep.model, ep.data
+            geoms = {b: [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body(b).id and m.geom_contype[g]]
+                     for b in ("item", "reference")}
+            gap = min(mujoco.mj_geomDistance(m, d, a, b, 1.0, None) for a in geoms["item"] for b in geoms["reference"])
+            assert gap >= task.config.start_gap_m - 1e-3, (name, seed, gap)
 
 
 def test_replan_state_reads_the_item_and_the_reference_where_they_are_now():
@@ -270,17 +298,20 @@ def test_suites_are_rules_over_the_registry():
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
     assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
     assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
-    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close", "sequence")
+    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close", "turn", "slide", "sequence")
     by_family = [got[f] for f in families]
     assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
     assert all(make_task(n).family == f for f in families for n in got[f])
     assert set(got["press"]) < set(got["articulated"]) and "press_button" in got["articulated"]
     assert set(got["open_close"]) == set(got["open"]) | set(got["close"]) and set(got["open_close"]) < set(
         got["articulated"]) and {"open_drawer", "open_door"} < set(got["articulated"]) - set(got["open_close"])
-    assert all(make_task(n).skill in ("press", "pull", "close") for n in got["articulated"]) and not set(got["push_to"]) & set(
+    assert set(got["turn"]) | set(got["slide"]) < set(got["articulated"]) and min(len(got["turn"]), len(got["slide"])) >= 2
+    assert all(make_task(n).skill in ("press", "pull", "close", "turn", "slide") for n in got["articulated"]) and not set(got["push_to"]) & set(
         got["articulated"])
     assert not set(got["spatial"]) & set(got["containers"])
+    assert {"push_block_next_to_bowl", "push_box_left_of_plate"} <= set(got["spatial"])  # a push says a relation too
     for name in got["spatial"]:
+        assert make_task(name).family in ("pick_place", "push_to")
         assert set(make_task(name).config.relations) <= {"next_to", *rel.SIDE_RELATIONS}
     for name in got["containers"]:
         assert set(make_task(name).config.relations) <= {"in", "on"}
@@ -345,20 +376,24 @@ def test_stack_needs_the_base_standing():
     assert not standing and tilt == pytest.approx(task.config.base_upright_deg + 5, abs=1e-6)
 
 
-def test_no_pick_up_or_stack_clutter_is_called_what_the_item_is():
-    """With every clutter object drawn (n_distractors = the list's length), none reads as the item."""
+def test_no_clutter_is_called_what_the_item_or_the_reference_is():
+    """With every clutter object drawn (n_distractors = the list's length), none reads as the item, nor
+    (pick_place) as the reference: "the apple" stays one apple."""
     import dataclasses
 
     from sim2d3d.families.items import words
 
     for name, seed in (("pick_up_apple", 5000), ("pick_up_apple", 5001), ("pick_up_block", 5000),
-                       ("stack_block_on_tea_box", 5000)):
+                       ("stack_block_on_tea_box", 5000), ("put_apple_on_plate", 5000),
+                       ("put_orange_in_front_of_mug", 5001), ("pick_place_random", 5002)):
         task = make_task(name)
         c = task.config
         task = make_task(name, dataclasses.replace(c, n_distractors=min(len(c.distractor_objects), 6)))
         s = task.build(seed).state
-        said = words(s.item, s.item_colour)
-        assert s.distractors and all(words(d.shape) != said for d in s.distractors), (name, seed)
+        said = {words(s.item, s.item_colour)}
+        if hasattr(s, "reference") and task.family == "pick_place":
+            said.add(words(s.reference, s.reference_colour))
+        assert s.distractors and all(words(d.shape) not in said for d in s.distractors), (name, seed)
 
 
 def test_the_pick_up_skill_holds_where_the_trace_ends_and_a_stay_trace_does_not_lift():
