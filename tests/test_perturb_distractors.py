@@ -191,3 +191,33 @@ def test_hidden_agrees_with_mujoco_ray_casting():
         assert axis.hidden(cam, p, [occ]) == truth, (p, dist)
         seen[truth] += 1
     assert min(seen.values()) > 20  # both cases met
+
+
+def test_an_extra_object_is_welded_with_boxes_that_bound_its_drawn_mesh():
+    """Every extra object's colliders are primitives (no hull to test each physics step), and a box that
+    stands in for a hull holds every vertex of the visual mesh it replaced, as MuJoCo placed them."""
+    prep = prepare(load_config(["scene=put_in_bowl", "seed=5007", *SMALL, "perturb.distractors=3"]))
+    prep.renderer.close()
+    ep = prep.episode
+    m, d = ep.model, ep.data
+    extra = [b for b in range(m.nbody) if m.body(b).name.startswith("extra_distractor")]
+    assert len(extra) >= 5
+    boxes = 0
+    for b in extra:
+        assert m.body_weldid[b] == 0  # welded to the world
+        col = [g for g in range(m.ngeom) if m.geom_bodyid[g] == b and m.geom_contype[g]]
+        assert col and all(m.geom_type[g] != mujoco.mjtGeom.mjGEOM_MESH for g in col)
+        for g in range(m.ngeom):
+            if m.geom_bodyid[g] != b or m.geom_type[g] != mujoco.mjtGeom.mjGEOM_MESH or m.geom_contype[g]:
+                continue
+            k = m.geom_dataid[g]
+            v = m.mesh_vert[m.mesh_vertadr[k]:m.mesh_vertadr[k] + m.mesh_vertnum[k]]
+            world = v @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+            inside = False
+            for c in col:
+                if m.geom_type[c] != mujoco.mjtGeom.mjGEOM_BOX:
+                    continue
+                local = (world - d.geom_xpos[c]) @ d.geom_xmat[c].reshape(3, 3)
+                inside |= bool(np.all(np.abs(local) <= m.geom_size[c] + 1e-6))
+            boxes += inside
+    assert boxes >= 1  # at least one hull became a box on this seed (apples, mugs, cups are meshes)

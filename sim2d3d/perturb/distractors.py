@@ -31,7 +31,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from sim2d3d.camera.views import CAMERA_VIEWS, DEFAULT_CAMERA
-from sim2d3d.library import catalog
+from sim2d3d.library import catalog, meshes, schema
 from sim2d3d.perturb.axis import BUILD, Axis
 from sim2d3d.perturb.context import drawn, note
 from sim2d3d.tasks import palette
@@ -69,10 +69,6 @@ NAME = "extra_distractor{}"
 """The body name of the k-th extra object (never one a scene uses)."""
 TRIES = 200
 """Spots drawn for one extra object before it is left out (as `library_objects.scatter`)."""
-HULL_VERTICES = 64
-"""At most this many vertices in an extra object's collision hull (MuJoCo's `maxhullvert`; its visual
-mesh is whole): qhull over a 1372-vertex apple was ~3.5 ms of each compile, and a welded object's
-collider is only there to stop the arm."""
 TEXTURE_PX = 128
 """An extra object's textures are made at most this many pixels a side (the library's are 256): it
 covers a few dozen pixels of the picture, and each texture is uploaded and sampled every episode."""
@@ -85,14 +81,26 @@ dozen pixels wide looks the same with half of them."""
 
 def coarse(d):
     """Library definition `d` as an extra object is built: welded where it stands (no parts), its
-    textures at most `TEXTURE_PX` a side, its revolved meshes at most `REVOLVE_SEGMENTS` round."""
+    textures at most `TEXTURE_PX` a side, its revolved meshes at most `REVOLVE_SEGMENTS` round, and each
+    mesh collider (a convex hull) replaced by the box bounding its visual mesh (`mesh_box`)."""
     def piece(v):
         args = v.args
         if v.generator == "revolve" and int(args.get("segments", 48)) > REVOLVE_SEGMENTS:
             args = {**args, "segments": REVOLVE_SEGMENTS}
         return v._replace(args=args, material=v.material._replace(size=min(v.material.size, TEXTURE_PX)))
 
-    return d._replace(base="fixed", parts=(), visual=tuple(piece(v) for v in d.visual))
+    visual = tuple(piece(v) for v in d.visual)
+    collision = tuple(mesh_box(visual[c.of]) if c.type == "mesh" else c for c in d.collision)
+    return d._replace(base="fixed", parts=(), visual=visual, collision=collision)
+
+
+def mesh_box(v) -> schema.Collision:
+    """A box collider bounding visual piece `v`'s mesh in the object's frame. A welded extra object's
+    collider only stops the arm or a dropped item; a hull costs a mesh test every physics step the arm
+    or an item is near it (a third of mj_step in close_door), a box an analytic one."""
+    pts = schema.mesh_of(v).vertices @ meshes.rotation(v.euler).T + np.asarray(v.pos, float)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    return schema.Collision("box", tuple(((hi - lo) / 2).tolist()), tuple(((hi + lo) / 2).tolist()), (0.0, 0.0, 0.0))
 
 
 class Occluder(NamedTuple):
@@ -221,8 +229,7 @@ def place(spec, rng: np.random.Generator, obj: str, colour: str, name: str, keep
     None when `TRIES` spots find no room (the draws are `library_objects.scatter`'s: x, y per try,
     then the yaw). It is welded where it stands (a fixed base, as push_to_target's targets): resting
     free bodies cost contacts every physics step (7 of them doubled the physics time), a static one
-    touches nothing but the robot, and the keepouts keep the robot off it (its collision hull has at most
-    `HULL_VERTICES`)."""
+    touches nothing but the robot, and the keepouts keep the robot off it (`coarse`: box colliders)."""
     r, top = footprint_radius(obj), footprint(obj)[2]
     discs = np.array([(o.x, o.y, o.radius) for o in keep], dtype=np.float64).reshape(-1, 3)
     for _ in range(TRIES):
@@ -237,9 +244,6 @@ def place(spec, rng: np.random.Generator, obj: str, colour: str, name: str, keep
         return None
     catalog.build(spec, coarse(catalog.load(obj)), name=name, pos=(float(xy[0]), float(xy[1]), TABLE_TOP_Z),
                   yaw=float(rng.uniform(-np.pi, np.pi)), rgba=palette.rgba(colour) if colour else None)
-    for mesh in spec.meshes:  # a welded object's collider only stops the arm: a coarser hull will do
-        if mesh.name.startswith(f"{name}/"):
-            mesh.maxhullvert = HULL_VERTICES
     keep.append(Keepout(*xy, r))
     return Placed(name, obj, colour or colour_of(obj), tuple(xy.round(4).tolist()))
 
