@@ -20,11 +20,11 @@ import numpy as np
 
 from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Named, extra_distractors
-from sim2d3d.skills.wipe import WipeGeometry, stroke_plan
+from sim2d3d.skills.wipe import WipeGeometry, stroke_path, stroke_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, describe, drawn_geom_ids, footprint, scatter
+from sim2d3d.tasks.library_objects import check_objects, describe, drawn_geom_ids, scatter_by_height
 from sim2d3d.tasks.objects import body_xy_yaw
 from sim2d3d.tasks.scene_objects import drawn_geoms, prefixed_geoms, scene_object
 from sim2d3d.tasks.spill import SPILLS, SpillLook, SpillShape, add_spill
@@ -169,43 +169,6 @@ class WipeTable(Task, name="wipe_table", skill="wipe", config=WipeTableConfig, s
             measure=frac,
             details={"wiped_fraction": frac, "stain_cells": int(tracker.wiped.size)},
         )
-
-
-def stroke_path(stain: SpillShape, towel_size, yaw: float, start_xy) -> np.ndarray:
-    """Boustrophedon strokes along x that cover the stain's bounding box with the towel footprint:
-    (2K, 2) xy [m], each stroke's start then end (`skills.wipe.stroke_plan` wipes them)."""
-    hx, hy = towel_size[0] / 2, towel_size[1] / 2
-    hy_eff = hy * np.cos(yaw) - hx * abs(np.sin(yaw))  # footprint half-width along y when yawed
-    cx, cy = stain.center_xy
-    ax, ay = stain.semi_axes
-    inset = 0.7 * hy_eff  # strokes overlap: the outer ones reach 0.3 hy_eff past the stain edge
-    n = min(4, max(1, int(np.ceil((2 * ay - 2 * inset) / (2 * inset))) + 1))
-    ys = [cy] if n == 1 else np.linspace(cy - ay + inset, cy + ay - inset, n)
-    if start_xy[1] > cy:  # begin with the stroke nearest the towel
-        ys = ys[::-1]
-    x0, x1 = cx - ax, cx + ax
-    if abs(start_xy[0] - x1) < abs(start_xy[0] - x0):
-        x0, x1 = x1, x0
-    pts = []
-    for k, y in enumerate(ys):
-        a, b = (x0, x1) if k % 2 == 0 else (x1, x0)
-        pts += [(a, y), (b, y)]
-    return np.asarray(pts)
-
-
-def scatter_by_height(spec, rng: np.random.Generator, objects, n: int, keep: list[Keepout],
-                      clear_above_m: float) -> tuple:
-    """`n` of the library `objects` (a seeded choice, no repeats, their own colours) as distractor0,
-    distractor1, ... clear of `keep` (`library_objects.scatter`); one taller than `clear_above_m` [m]
-    keeps half its extra height more clear (a bottle or can beside the towel is in the arm's way and,
-    in front of it, hides it from the camera)."""
-    chosen = [objects[i] for i in rng.permutation(len(objects))[:n]]
-    placed = []
-    for k, obj in enumerate(chosen):
-        margin = 0.01 + 0.5 * max(0.0, footprint(obj)[2] - clear_above_m)
-        placed += scatter(spec, rng, [(obj, "")], [f"distractor{k}"], keep, ((0.3, 0.72), (-0.35, 0.35)),
-                          margin=margin)
-    return tuple(placed)
 
 
 TASK = WipeTable

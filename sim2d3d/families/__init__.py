@@ -14,7 +14,9 @@ FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask",
             "push_to": "sim2d3d.families.push_to:PushToTask",
             "press": "sim2d3d.families.press:PressTask",
             "open": "sim2d3d.families.open_close:OpenTask",
-            "close": "sim2d3d.families.open_close:CloseTask"}
+            "close": "sim2d3d.families.open_close:CloseTask",
+            "wipe": "sim2d3d.families.wipe:WipeTask",
+            "insert": "sim2d3d.families.insert:InsertTask"}
 """Family name -> "module:class" of its base task (a Task subclass without a name)."""
 
 

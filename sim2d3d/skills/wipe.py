@@ -148,6 +148,30 @@ def stroke_plan(geom: WipeGeometry, strokes, p: WipeParams = WipeParams(), s: St
     return tuple(plan), trace
 
 
+def stroke_path(stain, towel_size, yaw: float, start_xy) -> np.ndarray:
+    """Boustrophedon strokes along x that cover the stain's bounding box (`stain`: a `tasks.spill.SpillShape`,
+    its `center_xy` and `semi_axes`) with the towel footprint (full size x, y [m], its long side along y
+    turned by `yaw` [rad], small): (2K, 2) xy [m], each stroke's start then end (`stroke_plan` wipes them),
+    beginning at the end nearest `start_xy`."""
+    hx, hy = towel_size[0] / 2, towel_size[1] / 2
+    hy_eff = hy * np.cos(yaw) - hx * abs(np.sin(yaw))  # footprint half-width along y when yawed
+    cx, cy = stain.center_xy
+    ax, ay = stain.semi_axes
+    inset = 0.7 * hy_eff  # strokes overlap: the outer ones reach 0.3 hy_eff past the stain edge
+    n = min(4, max(1, int(np.ceil((2 * ay - 2 * inset) / (2 * inset))) + 1))
+    ys = [cy] if n == 1 else np.linspace(cy - ay + inset, cy + ay - inset, n)
+    if start_xy[1] > cy:  # begin with the stroke nearest the towel
+        ys = ys[::-1]
+    x0, x1 = cx - ax, cx + ax
+    if abs(start_xy[0] - x1) < abs(start_xy[0] - x0):
+        x0, x1 = x1, x0
+    pts = []
+    for k, y in enumerate(ys):
+        a, b = (x0, x1) if k % 2 == 0 else (x1, x0)
+        pts += [(a, y), (b, y)]
+    return np.asarray(pts)
+
+
 def wipe_geometry(obj: ObjectInBox) -> tuple[WipeGeometry | None, list[str]]:
     """Grasp centre, yaw (fingers across the footprint's long side) and height of the object in the box."""
     flags = list(obj.flags)

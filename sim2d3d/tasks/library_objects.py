@@ -190,6 +190,21 @@ def scatter_clutter(spec, rng: np.random.Generator, objects: Sequence[str], n: i
     return scatter(spec, rng, [(o, "") for o in chosen], [f"distractor{k}" for k in range(len(chosen))], keep, area)
 
 
+def scatter_by_height(spec, rng: np.random.Generator, objects, n: int, keep: list[Keepout],
+                      clear_above_m: float) -> tuple:
+    """`n` of the library `objects` (a seeded choice, no repeats, their own colours) as distractor0,
+    distractor1, ... clear of `keep` (`library_objects.scatter`); one taller than `clear_above_m` [m]
+    keeps half its extra height more clear (a bottle or can beside the towel is in the arm's way and,
+    in front of it, hides it from the camera)."""
+    chosen = [objects[i] for i in rng.permutation(len(objects))[:n]]
+    placed = []
+    for k, obj in enumerate(chosen):
+        margin = 0.01 + 0.5 * max(0.0, footprint(obj)[2] - clear_above_m)
+        placed += scatter(spec, rng, [(obj, "")], [f"distractor{k}"], keep, ((0.3, 0.72), (-0.35, 0.35)),
+                          margin=margin)
+    return tuple(placed)
+
+
 def drawn_geom_ids(model: mujoco.MjModel, name: str) -> tuple[int, ...]:
     """The drawn (visual) geoms of library object `name` in a compiled model, its parts' included."""
     return tuple(g for g in range(model.ngeom) if model.geom_group[g] == catalog.VISUAL_GROUP

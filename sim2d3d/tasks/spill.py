@@ -125,23 +125,24 @@ class SpillLook:
         return np.column_stack([out, alpha])
 
 
-def add_spill(spec: mujoco.MjSpec, shape: SpillShape, look: SpillLook, z_top: float) -> int:
+def add_spill(spec: mujoco.MjSpec, shape: SpillShape, look: SpillLook, z_top: float, prefix: str = CELL_PREFIX) -> int:
     """Adds the spill's cells to the world body of `spec` (visual only, group 1): squares that tile the
     inside, and on the rim (`RIM_BAND`) squares of seeded size turned by a seeded angle, a little
     higher and at two heights, so neighbours never z-fight. Boxes, not discs: a cylinder is drawn
     with dozens of triangles in every render pass, which cost ~20 % of the prompt render on llvmpipe.
-    Returns how many cells."""
+    `prefix` names the cells (a second spill's own, for its own `StainTracker`). Returns how many cells."""
     xy, depth = shape.cells()
     rgba = look.cell_rgba(xy, depth)
     rng = np.random.default_rng(look.seed + 1)
     grow, turn = rng.uniform(0.8, 1.25, len(xy)), rng.uniform(0.0, np.pi / 2, len(xy))
     half = shape.cell_size / 2
-    spec.add_material(name=MATERIAL, specular=0.25, shininess=0.4, reflectance=0.0)
+    material = MATERIAL if prefix == CELL_PREFIX else f"{prefix}{MATERIAL}"
+    spec.add_material(name=material, specular=0.25, shininess=0.4, reflectance=0.0)
     rim = depth < RIM_BAND
     for i, ((x, y), c) in enumerate(zip(xy, rgba)):
         z = z_top + 0.0003 + (0.0002 * (1 + i % 2) if rim[i] else 0.0)
         h, a = (half * grow[i], turn[i]) if rim[i] else (half, 0.0)
-        spec.worldbody.add_geom(name=f"{CELL_PREFIX}{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[h, h, 0.0002],
+        spec.worldbody.add_geom(name=f"{prefix}{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[h, h, 0.0002],
                                 pos=[float(x), float(y), z], quat=[float(np.cos(a / 2)), 0.0, 0.0, float(np.sin(a / 2))],
-                                rgba=[float(v) for v in c], material=MATERIAL, contype=0, conaffinity=0, group=1)
+                                rgba=[float(v) for v in c], material=material, contype=0, conaffinity=0, group=1)
     return len(xy)

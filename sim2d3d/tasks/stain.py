@@ -60,12 +60,13 @@ def add_stain(spec: mujoco.MjSpec, shape: StainShape, rgba, z_top: float) -> int
 
 
 class StainTracker:
-    """Erases the cells under a box-shaped wiper while it touches the table."""
+    """Erases the cells (geoms named `prefix`...) under a box-shaped wiper while it touches the table."""
 
-    def __init__(self, model: mujoco.MjModel, wiper_geom: int, table_geom: int, margin: float = 0.003):
-        ids = [i for i in range(model.ngeom) if (model.geom(i).name or "").startswith(CELL_PREFIX)]
+    def __init__(self, model: mujoco.MjModel, wiper_geom: int, table_geom: int, margin: float = 0.003,
+                 prefix: str = CELL_PREFIX):
+        ids = [i for i in range(model.ngeom) if (model.geom(i).name or "").startswith(prefix)]
         if not ids:
-            raise ValueError("model has no stain cells")
+            raise ValueError(f"model has no stain cells named {prefix}...")
         self.cell_ids = np.asarray(ids)
         self.cell_xy = model.geom_pos[self.cell_ids, :2].copy()  # cells hang off the world body
         self.wiped = np.zeros(len(ids), dtype=bool)
