@@ -58,3 +58,35 @@ def collider_box(size, pos, yaw_deg: float = 0.0) -> dict:
     if yaw_deg:
         out["euler"] = [0, 0, r6(yaw_deg)]
     return out
+
+
+SHAPES = ("round", "square", "triangle")
+"""The holes' shapes, in the order both generators lay them along +y (`HOLES` there)."""
+
+
+class Hole(NamedTuple):
+    """A hole read back from a half polygon: its shape, its centre's y on x = 0 and its inradius [m] (the
+    round one's radius, the square one's half side, the triangle's inradius; its apex towards +y)."""
+
+    shape: str
+    y: float
+    in_r: float
+
+
+def read_holes(polygon_xy, shapes: Sequence[str] = SHAPES, tol: float = 1e-7) -> tuple[Hole, ...]:
+    """The holes of a half polygon `half_polygon` wrote (either side), each notch's ends on x = 0 read in
+    order along y (the first and last points on x = 0 are the plate's own ends): the inverse of
+    `notch` for the shapes in that order. ValueError when the notches are not as many as `shapes`."""
+    ys = [float(y) for x, y in polygon_xy if abs(float(x)) <= tol][1:-1]
+    if len(ys) != 2 * len(shapes):
+        raise ValueError(f"read_holes: {len(ys) // 2} notches on x = 0 for the shapes {tuple(shapes)}")
+    out = []
+    for shape, lo, hi in zip(shapes, ys[0::2], ys[1::2]):
+        if shape == "triangle":  # from yc - r up to the apex at yc + 2r
+            r = (hi - lo) / 3
+            out.append(Hole(shape, lo + r, r))
+        elif shape in ("round", "square"):
+            out.append(Hole(shape, (lo + hi) / 2, (hi - lo) / 2))
+        else:
+            raise ValueError(f"hole shape {shape!r} not one of {SHAPES}")
+    return tuple(out)

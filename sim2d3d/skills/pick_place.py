@@ -66,18 +66,25 @@ class PickPlaceParams(SkillParams):
     insert_stop_force_n: float = 2.5  # refined "insert": the descent stops on this hand force [N] ...
     insert_search_radius_m: float = 0.045  # ... and searches for the opening on a spiral this wide [m] (>= 0;
     # see INSERT_SEARCH_NOTE)
+    release_yaw_period_deg: float = 0.0  # > 0: the wrist turns over the release to the yaw nearest the grasp's
+    # that is `release_yaw_deg` modulo this (a square peg's hole: 90), a task constant; 0 keeps the grasp's yaw
+    release_yaw_deg: float = 0.0
+    top_fraction: float = 0.75  # the top face: the box's object points above this fraction of its height (a
+    # tall object's sides facing the camera within the rest pull the grasp centre towards it)
     insert_guard_clear_m: float = 0.02  # refined "insert": the guarded descent starts this much above the hover
     # [m] (>= 0): a peg slips up to ~1.5 cm lower in the weak grip while carried, and a contact before the
     # F/T sensor's tare (execute.contact.TARE_STEP) goes unseen
 
     positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed", "insert_stop_force_n")
-    non_negative = ("insert_search_radius_m", "insert_guard_clear_m")
+    non_negative = ("insert_search_radius_m", "insert_guard_clear_m", "release_yaw_period_deg")
 
     def __post_init__(self):
         if self.mode not in MODES:
             raise ValueError(f"mode {self.mode!r} not one of {MODES}")
         if not 0.0 < self.grasp_height_frac < 1.0:
             raise ValueError("grasp_height_frac must be in (0, 1)")
+        if not 0.0 < self.top_fraction < 1.0:
+            raise ValueError("top_fraction must be in (0, 1)")
         if self.carry_height_m <= self.min_grasp_height_m:
             raise ValueError("carry_height_m must exceed min_grasp_height_m")
         for k in self.non_negative:
@@ -118,12 +125,16 @@ def grasp_offset(height: float, p: PickPlaceParams) -> float:
 
 
 def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams, *,
-                    retreat_world, guarded: bool = False) -> tuple[Plan, np.ndarray]:
+                    retreat_world, guarded: bool = False, release_yaw: float | None = None) -> tuple[Plan, np.ndarray]:
     """Plan (ending at `retreat_world` [m]) and the TCP polyline the trace shows: [grasp, via points
     at carry height, release]. `guarded` (mode "insert"): the insertion is contact-terminated with
     a spiral search for the opening (`insert_stop_force_n`, `insert_search_radius_m`), from a hover
-    `insert_guard_clear_m` higher."""
+    `insert_guard_clear_m` higher. `release_yaw` [rad]: the wrist turns to it over the release (a peg
+    lined up with its hole); None keeps the grasp's."""
     q = top_down_quat(wrap_yaw(geom.yaw))
+    g = wrap_yaw(geom.yaw)
+    r = g if release_yaw is None else wrap_yaw(release_yaw, g)  # the gripper's turn nearest the grasp's
+    q_rel = q if release_yaw is None else top_down_quat(r)
     s = geom.support_z
     off = grasp_offset(geom.height, p)
     gx, gy = (float(v) for v in geom.center_xy)
@@ -140,21 +151,36 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
         Waypoint(grasp, q, CLOSED, p.descend_speed, p.close_time),
         Waypoint(np.array([gx, gy, z_carry]), q, CLOSED, p.lift_speed, 0.0),
     ]
-    plan += [Waypoint(v, q, CLOSED, p.carry_speed, 0.0) for v in vias]
-    plan.append(Waypoint(np.array([rx, ry, z_carry]), q, CLOSED, p.carry_speed, 0.2))
+    if release_yaw is None:
+        plan += [Waypoint(v, q, CLOSED, p.carry_speed, 0.0) for v in vias]
+    else:  # the wrist turns in step with the carry's travel (a turn on the spot at full rate flings a held peg)
+        legs = np.linalg.norm(np.diff(np.array([[gx, gy], *(v[:2] for v in vias), [rx, ry]]), axis=0), axis=1)
+        share = np.cumsum(legs) / max(float(legs.sum()), 1e-9)
+        plan += [Waypoint(v, top_down_quat(g + (r - g) * f), CLOSED, p.carry_speed, 0.0) for v, f in zip(vias, share)]
+    plan.append(Waypoint(np.array([rx, ry, z_carry]), q_rel, CLOSED, p.carry_speed, 0.2))
     if p.mode == "insert":
         hover_m = p.insert_hover_m + p.insert_guard_clear_m if guarded else p.insert_hover_m
         hover = np.array([rx, ry, min(z_release + hover_m, z_carry)])
-        plan.append(Waypoint(hover, q, CLOSED, p.descend_speed, 0.3))
+        plan.append(Waypoint(hover, q_rel, CLOSED, p.descend_speed, 0.3))
         guard = (p.insert_stop_force_n, p.insert_search_radius_m) if guarded else (0.0, 0.0)
-        plan.append(Waypoint(release, q, CLOSED, p.insert_speed, 0.2, *guard))
+        plan.append(Waypoint(release, q_rel, CLOSED, p.insert_speed, 0.2, *guard))
     else:
-        plan.append(Waypoint(release, q, CLOSED, p.descend_speed, 0.2))
-    plan.append(Waypoint(release, q, OPEN, p.descend_speed, p.release_time))
-    plan.append(Waypoint(np.array([rx, ry, z_carry]), q, OPEN, p.descend_speed, 0.0))
-    plan.append(retreat(retreat_world, q, OPEN, p.move_speed))
+        plan.append(Waypoint(release, q_rel, CLOSED, p.descend_speed, 0.2))
+    plan.append(Waypoint(release, q_rel, OPEN, p.descend_speed, p.release_time))
+    plan.append(Waypoint(np.array([rx, ry, z_carry]), q_rel, OPEN, p.descend_speed, 0.0))
+    plan.append(retreat(retreat_world, q_rel, OPEN, p.move_speed))
     trace = np.vstack([grasp, np.array([gx, gy, z_carry]), *vias, np.array([rx, ry, z_carry]), release])
     return tuple(plan), trace
+
+
+def release_yaw_for(grasp_yaw: float, p: PickPlaceParams) -> float | None:
+    """The wrist's yaw over the release [rad]: the one nearest `grasp_yaw` that is `release_yaw_deg` modulo
+    `release_yaw_period_deg` (a peg grasped across its flats turns with the wrist, so it lines up with a
+    hole of that symmetry); None when the period is 0 (the grasp's yaw is kept)."""
+    if p.release_yaw_period_deg <= 0:
+        return None
+    period, target = np.radians(p.release_yaw_period_deg), np.radians(p.release_yaw_deg)
+    return float(target + period * np.round((grasp_yaw - target) / period))
 
 
 def grasp_geometry(obj: ObjectInBox) -> GraspGeometry:
@@ -190,9 +216,9 @@ class PickPlaceSkill(Skill):
         return self.plan_with(lift, p, robot, guarded=p.mode == "insert", top_fraction=REFINED_TOP_FRACTION)
 
     def plan_with(self, lift: LiftResult, p: PickPlaceParams, robot, guarded: bool = False,
-                  top_fraction: float = 0.75) -> SkillPlan:
-        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m,
-                                     min_height_m=p.min_object_height_m, top_fraction=top_fraction,
+                  top_fraction: float | None = None) -> SkillPlan:
+        obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m, min_height_m=p.min_object_height_m,
+                                     top_fraction=p.top_fraction if top_fraction is None else top_fraction,
                                      top_cluster_m=TOP_PATCH_LINK_M)
         flags = obj.flags
         if not obj.found:
@@ -204,7 +230,7 @@ class PickPlaceSkill(Skill):
         if not (np.all(np.isfinite(release)) and np.all(np.isfinite(vias))):
             return SkillPlan.failed(Failure.UNREACHABLE, (*flags, "ray_misses_plane"))
         plan, world = pick_place_plan(geom, vias[:, :2], release[:2], p, retreat_world=robot.retreat_position,
-                                      guarded=guarded)
+                                      guarded=guarded, release_yaw=release_yaw_for(geom.yaw, p))
         return SkillPlan(plan, world, (*flags, *(("guarded_insert",) if guarded else ())), Failure.NONE)
 
 
