@@ -94,7 +94,10 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
         "push_to": r"Push the [a-z ]+ (onto|next to|to the left of|to the right of|in front of|behind) the [a-z ]+",
         "press": r"Press the (red|green|blue|left|middle|right) button",
         "open": r"(Open|Pull out) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
-        "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+"}
+        "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
+        "wipe": r"Wipe (the (coffee|tea|orange juice|grape juice) spill (to the left of|to the right of) the [a-z ]+|up the "
+                r"(orange juice|grape juice)) with the [a-z ]+",
+        "insert": r"(Insert|Put) the [a-z]+ (round|square) peg (into|in) the (round|square) hole of the [a-z ]+"}
 """What each family's instructions read as."""
 
 
@@ -106,6 +109,7 @@ def test_there_are_declared_tasks_of_every_relation_and_their_instructions_are_u
     assert sum(f == "pick_up" for f in family.values()) >= 3 and sum(f == "stack" for f in family.values()) >= 2
     assert sum(f == "push_to" for f in family.values()) >= 2 and sum(f == "press" for f in family.values()) >= 2
     assert sum(f == "open" for f in family.values()) >= 2 and sum(f == "close" for f in family.values()) >= 2
+    assert sum(f == "wipe" for f in family.values()) >= 2 and sum(f == "insert" for f in family.values()) >= 2
     relations = {r for n in named for r in make_task(n).config.relations}
     assert relations == set(rel.RELATIONS)
     said: dict[str, str] = {}
@@ -131,13 +135,15 @@ def test_every_declared_task_the_expert_solves_in_order_and_a_stay_answer_fails(
     roles = ({"item": "task_object"} if task.family == "pick_up" else
              {ep.state.parts[ep.state.target]: "task_object", "panel": "furniture"} if task.family == "press" else
              {"handle": "task_object", "cabinet": "furniture"} if task.family in ("open", "close") else
+             {"tool": "task_object", "spill": "reference", "decoy_spill": "distractor"} if task.family == "wipe" else
+             {"peg": "task_object", "receptacle": "reference"} if task.family == "insert" else
              {"item": "task_object", "reference": "reference"})
     assert {o.name: o.role for o in r.objects}.items() >= roles.items()
     stay = run_episode(load_config([f"scene={scene}", "seed=5001", *SMALL]), policy=FixedAnswer(_stay),
                        pictures=False).result
     flags = list(stay.subgoals.values())
     goal = {"pick_up": "held", "push_to": "at_target", "press": "pressed", "open": "opened",
-            "close": "closed"}.get(task.family, "placed")  # a stay
+            "close": "closed", "wipe": "wiped", "insert": "inserted"}.get(task.family, "placed")  # a stay
     # answer may lift a pick_up item a little
     assert not stay.success and not stay.subgoals[goal] and flags == sorted(flags, reverse=True)
 
@@ -268,7 +274,7 @@ def test_suites_are_rules_over_the_registry():
     got = {name: parse_scenes(f"suite:{name}") for name in SUITES}
     assert set(got["scenes"]) | set(got["families"]) == set(scene_names())
     assert not set(got["scenes"]) & set(got["families"]) and set(got["families"]) == set(declared_names())
-    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close")
+    families = ("pick_place", "pick_up", "stack", "push_to", "press", "open", "close", "wipe", "insert")
     by_family = [got[f] for f in families]
     assert sorted(n for names in by_family for n in names) == got["families"]  # each declared task in one family
     assert all(make_task(n).family == f for f in families for n in got[f])
