@@ -19,6 +19,8 @@ episode's attributes for the new colours. What appearance means per scene:
   button" "the left teal button" (no other cap has the new colour).
 - an open / close family task: a drawer unit's fronts, as open_drawer's ("the top teal drawer"), or the
   cupboard's door, as open_door's ("the teal door").
+- a wipe family task: the tool (sponge, towel); the instruction names its new colour ("the teal sponge").
+- an insert family task: the named peg, as insert_round_peg's ("the teal square peg").
 
 A new colour avoids the colours of the target's same-category objects (decoys, clutter) and of the
 reference the instruction names (the bowl, the board, the mat): by name and by `MIN_DELTA_E`.
@@ -327,8 +329,34 @@ def _open_close(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
+def _wipe(task, ep) -> Plan:
+    """The wipe family: the tool, tinted; the instruction names its new colour."""
+    s, a, c = ep.state, dict(ep.attributes), task.config
+    cat = catalog.load(s.tool).category
+    avoid = placed_avoid(s.distractors, cat) + reference_avoid(a["reference"], s.reference)
+
+    def reword(ch):
+        tool = phrase(s.tool, ch[0].colour)
+        ep.instruction = c.instruction.format(spill=a["spill"], relation=a.get("relation", ""),
+                                              reference=a["reference"], tool=tool)
+        ep.attributes = {**a, "tool": tool, "color": ch[0].colour}
+    return Plan((library_target("tool", s.tool, s.tool_colour, avoid, cat),), _colours(task), reword)
+
+
+def _insert(task, ep) -> Plan:
+    """The insert family: the named peg, as insert_round_peg's; the instruction names its new colour."""
+    s, a, c = ep.state, dict(ep.attributes), task.config
+    avoid = placed_avoid((*s.decoys, *s.distractors), "peg") + reference_avoid(a["receptacle"], s.receptacle)
+
+    def reword(ch):
+        peg = f"{ch[0].colour} {a['hole']} peg"  # the hole's word is the peg's shape word
+        ep.instruction = c.instruction.format(peg=peg, hole=a["hole"], receptacle=a["receptacle"])
+        ep.attributes = {**a, "peg": peg, "color": ch[0].colour}
+    return Plan((library_target("peg", s.peg, s.peg_colour, avoid, "peg"),), _colours(task), reword)
+
+
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press, "open": _open_close, "close": _open_close}
+                "press": _press, "open": _open_close, "close": _open_close, "wipe": _wipe, "insert": _insert}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
