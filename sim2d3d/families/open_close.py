@@ -156,10 +156,6 @@ class OpenCloseTask(Task, config=OpenCloseConfig, state=OpenCloseState):
         """The named part's opening at the start [m or rad]."""
         return 0.0
 
-    def sentence_template(self, episode: Episode) -> str:
-        """The instruction template (what perturb.language reads: `language_family.frame_for`)."""
-        return self.config.instruction
-
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))

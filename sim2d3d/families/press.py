@@ -153,10 +153,6 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
 
     family = "press"
 
-    def sentence_template(self, episode: Episode) -> str:
-        """The instruction template (what perturb.language reads: `language_family.frame_for`)."""
-        return self.config.instruction
-
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         named = draw.choice(c.choices)

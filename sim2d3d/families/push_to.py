@@ -186,10 +186,6 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         super().__init__(config)
         self.push = PushParams()
 
-    def sentence_template(self, episode: Episode) -> str:
-        """The instruction template with this episode's relation words (what perturb.language reads)."""
-        return self.config.instruction.replace("{relation}", WORDS[episode.state.relation])
-
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         relation = draw.choice(c.relations)

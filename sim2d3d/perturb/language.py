@@ -162,9 +162,9 @@ def frame_of(task, episode=None) -> Frame:
     """The bank's entry of `task`'s scene (a family task's: made from its episode's sentence template,
     `language_family`); ValueError when it has none or its template is not the scene's."""
     if episode is not None and hasattr(task, "sentence_template"):
-        from sim2d3d.perturb.language_family import frame_for
+        from sim2d3d.perturb.language_family import family_frame
 
-        return frame_for(task, episode)
+        return family_frame(task.sentence_template(episode), episode.state.relation)
     frame = bank().scenes.get(task.name)
     if frame is None:
         raise ValueError(f"perturb.language: the bank has no paraphrases for scene {task.name!r}")

@@ -82,7 +82,6 @@ verbs:
   open_door: {in: [open, pull open], out: [swing open]}
   press: {in: [press, push, push down], out: [depress, hit]}
   wipe: {in: [wipe, clean], out: [scrub, rub]}
-  close: {in: [close, shut, push shut], out: [push closed]}
 
 scenes:
   put_in_bowl:
