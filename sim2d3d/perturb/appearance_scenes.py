@@ -19,6 +19,8 @@ episode's attributes for the new colours. What appearance means per scene:
   button" "the left teal button" (no other cap has the new colour).
 - an open / close family task: a drawer unit's fronts, as open_drawer's ("the top teal drawer"), or the
   cupboard's door, as open_door's ("the teal door").
+- a turn or slide family task: the part it moves (a tap's chrome lever, a box's wooden lid); the
+  instruction names it by its new colour ("the teal lever", "the teal lid").
 - a wipe family task: the tool (sponge, towel); the instruction names its new colour ("the teal sponge").
 - an insert family task: the named peg, as insert_round_peg's ("the teal square peg").
 
@@ -329,6 +331,28 @@ def _open_close(task, ep) -> Plan:
     return Plan((target,), _colours(task), reword)
 
 
+PART_COLOUR_WORDS = {"turn": "grey", "slide": "brown"}
+"""What a person calls the colour of the part the family moves, as the library draws it (the tap's
+chrome lever, the box's wooden lid)."""
+
+
+def _moved_part(task, ep) -> Plan:
+    """The turn and slide families: the moved part's main material (its first drawn piece's, and every
+    piece's that shares it: the lever's hub, arm and knob post; the lid's panel); the instruction names
+    the part by its new colour ("the teal lever", "the teal lid")."""
+    a = dict(ep.attributes)
+    part = task.knob_part()
+    main = part.visual[0].material
+    target = Target(part.category, part.category, PART_COLOUR_WORDS[task.family], tuple(float(x) for x in main.rgba[:3]),
+                    (Paint(f"{task.body_name}/{part.name}/material0", main),), False, ())
+
+    def reword(ch):
+        said = f"{ch[0].colour} {part.category}"
+        ep.instruction = task.say(ep.state.words, said)
+        ep.attributes = {**a, "part": said, "part_color": ch[0].colour}
+    return Plan((target,), _colours(task), reword)
+
+
 def _wipe(task, ep) -> Plan:
     """The wipe family: the tool, tinted; the instruction names its new colour."""
     s, a, c = ep.state, dict(ep.attributes), task.config
@@ -356,7 +380,8 @@ def _insert(task, ep) -> Plan:
 
 
 FAMILY_PLANS = {"pick_place": _pick_place, "stack": _pick_place, "pick_up": _pick_up, "push_to": _pick_place,
-                "press": _press, "open": _open_close, "close": _open_close, "wipe": _wipe, "insert": _insert}
+                "press": _press, "open": _open_close, "close": _open_close, "turn": _moved_part,
+                "slide": _moved_part, "wipe": _wipe, "insert": _insert}
 """Each family's plan (family name -> plan(task, episode)), for the tasks declared from it."""
 
 
