@@ -17,7 +17,9 @@ FAMILIES = {"pick_place": "sim2d3d.families.pick_place:PickPlaceTask",
             "close": "sim2d3d.families.open_close:CloseTask",
             "turn": "sim2d3d.families.turn:TurnTask",
             "slide": "sim2d3d.families.slide:SlideTask",
-            "sequence": "sim2d3d.families.sequence:SequenceTask"}
+            "sequence": "sim2d3d.families.sequence:SequenceTask",
+            "wipe": "sim2d3d.families.wipe:WipeTask",
+            "insert": "sim2d3d.families.insert:InsertTask"}
 """Family name -> "module:class" of its base task (a Task subclass without a name)."""
 
 

@@ -6,7 +6,7 @@ so a task declared later joins the suites its data puts it in:
 - `spatial`: the declared pick_place and push_to tasks whose relations all place the item beside the
   reference (next_to, left_of, right_of, in_front_of, behind);
 - `containers`: those whose relations all put it in or on the reference;
-- `pick_up`, `stack`, `push_to`, `press`, `open`, `close`, `turn`, `slide`: every task declared from that family;
+- `pick_up`, `stack`, `push_to`, `press`, `open`, `close`, `turn`, `slide`, `wipe`, `insert`: every task declared from that family;
 - `open_close`: every task declared from the open or the close family (a drawer or a door);
 - `articulated`: every task, hand-written or declared, whose skill moves an articulated part (press a
   button, pull a drawer or a door open, push one closed, turn a lever, slide a lid: `ARTICULATED_SKILLS`);
@@ -46,6 +46,8 @@ SUITES = {
     "close": lambda cls: _family(cls) == "close",
     "turn": lambda cls: _family(cls) == "turn",
     "slide": lambda cls: _family(cls) == "slide",
+    "wipe": lambda cls: _family(cls) == "wipe",
+    "insert": lambda cls: _family(cls) == "insert",
     "open_close": lambda cls: _family(cls) in ("open", "close"),
     "articulated": lambda cls: cls.skill in ARTICULATED_SKILLS,
     "sequence": lambda cls: _family(cls) == "sequence",
