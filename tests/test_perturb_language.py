@@ -119,7 +119,7 @@ def _paraphrases(scene):
 
 FAMILY_TASKS = ("put_apple_on_plate", "push_block_next_to_bowl", "push_block_onto_mat", "pick_up_mug",
                 "press_button_by_place", "open_top_drawer", "close_drawer", "close_door", "turn_faucet_right",
-                "slide_lid_shut")
+                "slide_lid_shut", "insert_square_peg", "insert_peg_in_board")
 """Family tasks whose frames the family makes (language_family): each verb, a zone and a side relation."""
 
 

@@ -237,6 +237,13 @@ class InsertTask(Task, skill="pick_place", config=InsertConfig, state=InsertStat
 
     family = "insert"
 
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: the sentence, the hole's shape word kept."""
+        from sim2d3d.perturb.language_family import insert_frame
+
+        hole = episode.attributes["hole"]
+        return insert_frame(self.config.instruction.replace("{hole}", hole), hole)
+
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
         rec, rec_colour = bowl_choice(draw.choice(c.receptacles))

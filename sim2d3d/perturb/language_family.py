@@ -15,8 +15,9 @@ the bowl", and `on` is said "onto" (the push_to template's word).
 A family whose sentence names no relation gives its frame itself (`Task.language_frame(episode)`):
 `lift_frame` (pick_up: "Pick up the {item}"), `press_frame` (a button of the library panel, "Press the
 {button}"), `part_frame` (a drawer or a door of a unit, "Open the {part} of the {cabinet}", also for
-close: "Shut the door of ...") and `moved_part_frame` (turn a tap's lever to a side, slide a box's lid
-open or shut: "Turn the {part} of the {object} to the left", the side or the end kept).
+close: "Shut the door of ..."), `moved_part_frame` (turn a tap's lever to a side, slide a box's lid
+open or shut: "Turn the {part} of the {object} to the left", the side or the end kept) and
+`insert_frame` (a peg into its hole: "Insert the {peg} into the square hole of the {receptacle}").
 """
 
 from __future__ import annotations
@@ -149,3 +150,20 @@ def moved_part_frame(sentence: str, action: str, end: str, object_lib: str, part
     plain_in, plain_out, re_in, re_out = ([t % end for t in ts] for ts in MOVED_PART_TEMPLATES[action])
     return Frame(sentence, things, {action: action}, (), Parts((sentence, *plain_in), tuple(plain_out)),
                  Parts(tuple(re_in), tuple(re_out)))
+
+
+@functools.lru_cache(maxsize=None)
+def insert_frame(sentence: str, hole: str) -> Frame:
+    """The frame of an insert family sentence (its `{hole}` filled in with the hole's shape word, which
+    every template keeps): the peg (`state.peg`, scene object "peg") into its hole of the receptacle
+    (`state.receptacle`, "receptacle")."""
+    things = {"peg": Thing("{peg}", "state.peg", "", "peg", "task_object", True, Parts((), ())),
+              "receptacle": Thing("{receptacle}", "state.receptacle", "", "receptacle", "reference", False,
+                                  Parts((), ()))}
+    plain = Parts((sentence, f"{{Insert}} the {{peg}} into the {hole} hole of the {{receptacle}}",
+                   f"{{Insert}} the {{peg}} in the {hole} hole of the {{receptacle}}"),
+                  (f"{{Insert}} the {{peg}} into the {{receptacle}}'s {hole} hole",))
+    reordered = Parts((f"Pick up the {{peg}} and {{insert}} it into the {hole} hole of the {{receptacle}}",
+                       f"Into the {hole} hole of the {{receptacle}}, |{{insert}} the {{peg}}"),
+                      (f"The {hole} hole of the {{receptacle}} is for the {{peg}}: |{{insert}} it there",))
+    return Frame(sentence, things, {"insert": "insert"}, ("peg",), plain, reordered)
