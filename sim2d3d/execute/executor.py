@@ -157,7 +157,7 @@ def _valid_waypoint(wp: Waypoint) -> str | None:
         return f"speed must be > 0, got {v}"
     if not (math.isfinite(s) and s >= 0):
         return f"settle must be >= 0, got {s}"
-    for name in ("stop_force_n", "search_radius_m"):
+    for name in ("stop_force_n", "search_radius_m", "gripper_ramp_s"):
         if not (math.isfinite(float(getattr(wp, name))) and getattr(wp, name) >= 0):
             return f"{name} must be >= 0, got {getattr(wp, name)}"
     return None
@@ -202,6 +202,15 @@ def _dwell(servo: Servo, i: int, goal: Pose, settle: float) -> float:
     return float(np.linalg.norm(p - goal.pos))
 
 
+def _ramp_gripper(servo: Servo, i: int, goal: Pose, opening: float, ramp_s: float) -> None:
+    """Hold `goal` while the gripper's command moves linearly from its present opening to `opening`
+    over `ramp_s` [s] (one step per control step, the last one at `opening`)."""
+    start, n = servo.gripper_opening(), max(1, int(round(ramp_s / servo.dt)))
+    for k in range(1, n + 1):
+        servo.set_gripper(start + (opening - start) * k / n)
+        servo.step(i, goal)
+
+
 def _guarded(servo: Servo, i: int, here: Pose, goal: Pose, wp: Waypoint, cfg: ExecConfig,
              force: HandForce) -> tuple[Pose | None, np.ndarray | None]:
     """A contact-terminated move (with its search, if any): the pose it stopped at (None: the goal
@@ -220,12 +229,20 @@ def _waypoints(servo: Servo, plan: Sequence[Waypoint], cfg: ExecConfig, info: Ro
     here = servo.tcp_pose()
     force = HandForce(servo.model, info.hand_body) if any(wp.stop_force_n > 0 for wp in plan) else None
     shift = None  # (searched xy, offset found) of the last spiral search that went through
+    before = None  # the posture target in force before a run of `hold_posture` waypoints
     for i, wp in enumerate(plan):
+        if wp.hold_posture and before is None:
+            before = servo.ik.posture_arm
+            servo.ik.set_posture(servo.ik.q_arm)
+        elif not wp.hold_posture and before is not None:
+            servo.ik.set_posture(before)
+            before = None
         if shift is not None and np.allclose(np.asarray(wp.position, float)[:2], shift[0]):
             wp = wp._replace(position=np.asarray(wp.position, float) + np.array([*shift[1], 0.0]))
         goal, R = _goal(wp)
         _check_reach_sphere(servo, shoulder, i, goal, radius)
-        servo.set_gripper(wp.gripper)
+        if wp.gripper_ramp_s <= 0:
+            servo.set_gripper(wp.gripper)
         if wp.stop_force_n > 0:
             stopped, off = _guarded(servo, i, here, goal, wp, cfg, force)
             if off is not None:
@@ -239,6 +256,8 @@ def _waypoints(servo: Servo, plan: Sequence[Waypoint], cfg: ExecConfig, info: Ro
                 servo.step(i, target)
         here = goal
         _reach(servo, i, goal, R, cfg)
+        if wp.gripper_ramp_s > 0:
+            _ramp_gripper(servo, i, goal, float(wp.gripper), float(wp.gripper_ramp_s))
         wp_err[i] = _dwell(servo, i, goal, float(wp.settle))
 
 

@@ -226,6 +226,15 @@ class TcpIK:
         q[self.arm_qadr] = q_arm
         self.posture_task.set_target(q)
 
+    @property
+    def posture_arm(self) -> np.ndarray:
+        """The posture task's target of the arm joints (7,) (home unless `set_posture` changed it)."""
+        return np.asarray(self.posture_task.target_q, float)[self.arm_qadr]
+
+    def set_posture(self, q_arm: np.ndarray) -> None:
+        """Make `q_arm` (7,) the posture task's target (the redundancy resolves towards it)."""
+        self._set_posture(np.asarray(q_arm, float))
+
     def reset(self, data: mujoco.MjData, posture_arm_q: np.ndarray | None = None) -> None:
         """Take the arm (and frozen DOFs) from the physical state; posture target = home by default."""
         if self.on_scene_model:

@@ -22,6 +22,13 @@ class Waypoint(NamedTuple):
     search_radius_m: > 0 (with stop_force_n): a contact that stops the move short of its goal starts a
         bounded spiral search around it out to this radius [m] (execute.contact.spiral_search); later
         waypoints at the same (x, y) keep the offset found.
+    gripper_ramp_s: > 0: the opening is not commanded at the start of the move but, once the waypoint is
+        reached, moved linearly from the current command to `gripper` over this time [s] (the fingers
+        meet a grasped object slowly: see skills.pick_place.CLOSE_NOTE), then `settle` follows; 0: a step.
+    hold_posture: True: the IK's posture target is the arm's IK configuration where this waypoint starts,
+        kept through the waypoints after it that also hold it (the arm's redundancy does not swing towards
+        home while the fingers are at or on an object); the target in force before comes back at the first
+        waypoint that does not hold it. False: the posture target stays as it is.
     """
 
     position: np.ndarray
@@ -31,6 +38,8 @@ class Waypoint(NamedTuple):
     settle: float = 0.0
     stop_force_n: float = 0.0
     search_radius_m: float = 0.0
+    gripper_ramp_s: float = 0.0
+    hold_posture: bool = False
 
 
 Plan = tuple[Waypoint, ...]

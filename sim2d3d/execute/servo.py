@@ -131,6 +131,11 @@ class Servo:
         lo, hi = self.act.gripper_range
         self.data.ctrl[self.act.gripper] = lo + float(np.clip(opening, 0.0, 1.0)) * (hi - lo)
 
+    def gripper_opening(self) -> float:
+        """The gripper's commanded opening in [0, 1] (0 closed, 1 open)."""
+        lo, hi = self.act.gripper_range
+        return float((self.data.ctrl[self.act.gripper] - lo) / (hi - lo))
+
     def tcp_errors(self, tcp_pos: np.ndarray, goal_pos: np.ndarray, goal_R: np.ndarray) -> tuple[float, float]:
         """|tcp_pos - goal_pos| [m] and the angle between the physical TCP and goal_R [rad]."""
         Rp = self._tcp_mat

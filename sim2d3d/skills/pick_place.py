@@ -59,7 +59,8 @@ class PickPlaceParams(SkillParams):
     carry_speed: float = 0.2
     lift_speed: float = 0.06  # off the support with the object: slow, the grip is weak
     descend_speed: float = 0.12
-    close_time: float = 0.6
+    close_ramp_s: float = 0.8  # the fingers' opening command moves from open to shut over this time [s] ...
+    close_time: float = 0.4  # ... then holds shut this long, the squeeze before the lift [s] (CLOSE_NOTE)
     release_time: float = 0.4
     min_object_height_m: float = 0.006  # box depth points this far above the support are the object
     fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
@@ -75,7 +76,8 @@ class PickPlaceParams(SkillParams):
     # [m] (>= 0): a peg slips up to ~1.5 cm lower in the weak grip while carried, and a contact before the
     # F/T sensor's tare (execute.contact.TARE_STEP) goes unseen
 
-    positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed", "insert_stop_force_n")
+    positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed", "insert_stop_force_n",
+                "close_ramp_s")
     non_negative = ("insert_search_radius_m", "insert_guard_clear_m", "release_yaw_period_deg")
 
     def __post_init__(self):
@@ -124,6 +126,19 @@ def grasp_offset(height: float, p: PickPlaceParams) -> float:
     return float(max(z, p.min_grasp_height_m))
 
 
+def hold_posture(plan, start: int, stop: int) -> Plan:
+    """`plan` with waypoints start..stop-1 holding the arm's posture (`Waypoint.hold_posture`): from the
+    descent to the grasp until the object is let go the IK's redundancy stays where the descent began
+    (CLOSE_NOTE)."""
+    return tuple(w._replace(hold_posture=start <= k < stop) for k, w in enumerate(plan))
+
+
+def close_waypoint(grasp: np.ndarray, q: np.ndarray, p: PickPlaceParams) -> Waypoint:
+    """The close at the grasp pose: the opening command ramps from open to shut over `close_ramp_s` (the
+    fingers meet the object slowly), then holds shut `close_time` (the squeeze before the lift)."""
+    return Waypoint(grasp, q, CLOSED, p.descend_speed, p.close_time, gripper_ramp_s=p.close_ramp_s)
+
+
 def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams, *,
                     retreat_world, guarded: bool = False, release_yaw: float | None = None) -> tuple[Plan, np.ndarray]:
     """Plan (ending at `retreat_world` [m]) and the TCP polyline the trace shows: [grasp, via points
@@ -148,7 +163,7 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
     plan = [
         Waypoint(np.array([gx, gy, z_above]), q, OPEN, p.move_speed, 0.0),
         Waypoint(grasp, q, OPEN, p.descend_speed, 0.3),
-        Waypoint(grasp, q, CLOSED, p.descend_speed, p.close_time),
+        close_waypoint(grasp, q, p),
         Waypoint(np.array([gx, gy, z_carry]), q, CLOSED, p.lift_speed, 0.0),
     ]
     if release_yaw is None:
@@ -170,7 +185,7 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
     plan.append(Waypoint(np.array([rx, ry, z_carry]), q_rel, OPEN, p.descend_speed, 0.0))
     plan.append(retreat(retreat_world, q_rel, OPEN, p.move_speed))
     trace = np.vstack([grasp, np.array([gx, gy, z_carry]), *vias, np.array([rx, ry, z_carry]), release])
-    return tuple(plan), trace
+    return hold_posture(plan, 1, len(plan) - 2), trace  # from the descent to the grasp to the release's opening
 
 
 def release_yaw_for(grasp_yaw: float, p: PickPlaceParams) -> float | None:

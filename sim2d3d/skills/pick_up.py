@@ -23,7 +23,8 @@ from sim2d3d.lift.depth import LiftResult, model_points, rays_to_plane
 from sim2d3d.lift.object_estimate import estimate_object_in_box
 from sim2d3d.results import Failure
 from sim2d3d.skills.base import Skill, SkillPlan, register
-from sim2d3d.skills.pick_place import CLOSED, OPEN, GraspGeometry, PickPlaceParams, grasp_geometry, grasp_offset
+from sim2d3d.skills.pick_place import (CLOSED, OPEN, GraspGeometry, PickPlaceParams, close_waypoint, grasp_geometry,
+                                      grasp_offset, hold_posture)
 
 RAY_SPAN_M = 0.3
 """The two planes the last pixel's ray is read on are this far apart [m]."""
@@ -52,9 +53,9 @@ def pick_up_plan(geom: GraspGeometry, lift_m: float, p: PickUpParams) -> tuple[P
     hold = np.array([gx, gy, z_grasp + float(np.clip(lift_m, 0.0, p.max_lift_m))])
     plan = (Waypoint(np.array([gx, gy, z_above]), q, OPEN, p.move_speed, 0.0),
             Waypoint(grasp, q, OPEN, p.descend_speed, 0.3),
-            Waypoint(grasp, q, CLOSED, p.descend_speed, p.close_time),
+            close_waypoint(grasp, q, p),
             Waypoint(hold, q, CLOSED, p.lift_speed, p.hold_s))
-    return plan, np.vstack([grasp, hold])
+    return hold_posture(plan, 1, len(plan)), np.vstack([grasp, hold])
 
 
 def hold_lift_m(lift: LiftResult, grasp: np.ndarray) -> float:
