@@ -1,4 +1,4 @@
-"""The pick skills' grasp: the arm holds its posture through the descent, the close and the lift, and the fingers
+"""The pick skills' grasp: the arm holds its posture from the descent to the release, and the fingers
 close on a ramp, so a cube that slipped out of the grip before stays pinched by both pads."""
 
 import mujoco
@@ -25,14 +25,14 @@ def _pad_contacts(m: mujoco.MjModel, d: mujoco.MjData, item: int) -> tuple[int, 
     return n[0], n[1]
 
 
-def test_the_pick_plan_holds_the_posture_through_the_descent_the_close_and_the_lift_and_ramps_the_close():
+def test_the_pick_plan_holds_the_posture_from_the_descent_to_the_release_and_ramps_the_close():
     geom = GraspGeometry(np.array([0.5, 0.1]), 0.3, 0.04, 0.0)
     plan, _ = pick_place_plan(geom, np.zeros((0, 2)), np.array([0.45, -0.1]), PickPlaceParams(),
                               retreat_world=np.array([0.3, 0.0, 0.5]))
     held = [k for k, w in enumerate(plan) if w.hold_posture]
-    grasp = np.asarray(plan[1].position)
-    assert held == [1, 2, 3] and np.allclose(plan[2].position, grasp)  # down to the grasp, the close, ...
-    assert np.allclose(plan[3].position[:2], grasp[:2]) and plan[3].position[2] > grasp[2]  # ... the lift
+    opening = next(k for k in range(3, len(plan)) if plan[k].gripper > 0.5)  # the release
+    assert held == list(range(1, opening + 1))  # from the descent to the grasp to the release's opening
+    assert not plan[0].hold_posture and np.allclose(plan[1].position, plan[2].position)
     close = plan[2]
     assert close.gripper == 0.0 and close.gripper_ramp_s == PickPlaceParams().close_ramp_s > 0
     assert all(w.gripper_ramp_s == 0 for k, w in enumerate(plan) if k != 2)

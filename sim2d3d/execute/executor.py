@@ -231,12 +231,11 @@ def _waypoints(servo: Servo, plan: Sequence[Waypoint], cfg: ExecConfig, info: Ro
     shift = None  # (searched xy, offset found) of the last spiral search that went through
     before = None  # the posture target in force before a run of `hold_posture` waypoints
     for i, wp in enumerate(plan):
-        if wp.hold_posture and before is None:
+        if wp.hold_posture and not servo.hold_posture:
             before = servo.ik.posture_arm
-            servo.ik.set_posture(servo.ik.q_arm)
-        elif not wp.hold_posture and before is not None:
+        elif servo.hold_posture and not wp.hold_posture:
             servo.ik.set_posture(before)
-            before = None
+        servo.hold_posture = bool(wp.hold_posture)
         if shift is not None and np.allclose(np.asarray(wp.position, float)[:2], shift[0]):
             wp = wp._replace(position=np.asarray(wp.position, float) + np.array([*shift[1], 0.0]))
         goal, R = _goal(wp)

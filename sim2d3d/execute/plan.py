@@ -25,10 +25,11 @@ class Waypoint(NamedTuple):
     gripper_ramp_s: > 0: the opening is not commanded at the start of the move but, once the waypoint is
         reached, moved linearly from the current command to `gripper` over this time [s] (the fingers
         meet a grasped object slowly: see skills.pick_place.CLOSE_NOTE), then `settle` follows; 0: a step.
-    hold_posture: True: the IK's posture target is the arm's IK configuration where this waypoint starts,
-        kept through the waypoints after it that also hold it (the arm's redundancy does not swing towards
-        home while the fingers are at or on an object); the target in force before comes back at the first
-        waypoint that does not hold it. False: the posture target stays as it is.
+    hold_posture: True: at every control step of this waypoint the IK's posture target is its present
+        configuration, so the arm's redundancy stays where it is instead of swinging towards home (at up to
+        the joint velocity limits, which the arm's actuators cannot follow: the TCP strays 1-2 cm, see
+        skills.pick_place.CLOSE_NOTE); the target in force before comes back at the first waypoint that does
+        not hold it. False: the posture target stays as it is.
     """
 
     position: np.ndarray

@@ -112,6 +112,7 @@ class Servo:
         self.warn0 = data.warning.number.copy()
         self.log = ServoLog()
         self.q_prev = ik.q_arm  # IK arm configuration of the previous step
+        self.hold_posture = False  # True: each step's IK posture target is its present configuration
         # views into `data` read every step (the arrays live as long as `data`)
         self._tcp_pos, self._tcp_mat = data.site_xpos[self.site], data.site_xmat[self.site].reshape(3, 3)
         self._warnings, self._qpos, self._qvel = data.warning.number, data.qpos, data.qvel
@@ -184,6 +185,8 @@ class Servo:
         d, log = self.data, self.log
         if d.time - self.t_start > self.max_time - 1e-9:
             raise Stop(Failure.TIMEOUT, i, f"plan exceeded max_time {self.max_time:.1f} s")
+        if self.hold_posture:  # the redundancy stays where it is: no pull towards the posture target
+            self.ik.set_posture(self.ik.q_arm)
         res = self._solve(i, target)
         self._command(res.q_arm)
         t0 = time.perf_counter()

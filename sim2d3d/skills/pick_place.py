@@ -127,8 +127,8 @@ def grasp_offset(height: float, p: PickPlaceParams) -> float:
 
 
 def hold_posture(plan, start: int, stop: int) -> Plan:
-    """`plan` with waypoints start..stop-1 holding the arm's posture (`Waypoint.hold_posture`): through the
-    descent to the grasp, the close and the lift the IK's redundancy stays where the descent began (CLOSE_NOTE)."""
+    """`plan` with waypoints start..stop-1 holding the arm's posture (`Waypoint.hold_posture`): from the descent
+    to the grasp until the object is let go the IK's redundancy does not swing (CLOSE_NOTE)."""
     return tuple(w._replace(hold_posture=start <= k < stop) for k, w in enumerate(plan))
 
 
@@ -184,7 +184,7 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
     plan.append(Waypoint(np.array([rx, ry, z_carry]), q_rel, OPEN, p.descend_speed, 0.0))
     plan.append(retreat(retreat_world, q_rel, OPEN, p.move_speed))
     trace = np.vstack([grasp, np.array([gx, gy, z_carry]), *vias, np.array([rx, ry, z_carry]), release])
-    return hold_posture(plan, 1, 4), trace  # the descent to the grasp, the close and the lift
+    return hold_posture(plan, 1, len(plan) - 2), trace  # from the descent to the grasp to the release's opening
 
 
 def release_yaw_for(grasp_yaw: float, p: PickPlaceParams) -> float | None:
