@@ -19,9 +19,11 @@ Contract between the 2D answer and 3D (the expert's `trace_world` follows it, se
 - **Intermediate trace points**: via points of the carry, on the plane
   ``z = support + carry_height_m``.
 
-Plan: above grasp -> grasp (open) -> close -> lift to carry height -> via points -> above the
-release -> (mode "insert": hover `insert_hover_m` above, then a slow straight descent at
-`insert_speed`) down to the release -> open -> lift -> retreat out of the camera's view.
+Plan: above grasp -> grasp (open) -> close (the opening command ramps to shut over `close_ramp_s`, then
+squeezes `close_time`) -> lift to carry height -> via points -> above the release -> (mode "insert":
+hover `insert_hover_m` above, then a slow straight descent at `insert_speed`) down to the release -> open
+-> lift -> retreat out of the camera's view. From the descent to the grasp until the release opens the
+arm holds its posture (`Waypoint.hold_posture`; CLOSE_NOTE): the same for every policy.
 """
 
 from __future__ import annotations
@@ -108,6 +110,24 @@ Measured on dev seeds (3000:3010, 7000:7020, 10 px), uniform spacing: 2 cm at 5 
 4 cm at 7 mm 9/30; at 0 px 10 mm missed a tilted peg's narrow window (16/20 on 7000:7020), 7 mm 19/20 (seed 7017
 fails in the earlier refined mode too: the peg falls over); the dense centre keeps 7 mm there (0 px: 10/10 on
 3000:3010, 19/20 on 7000:7020)."""
+
+
+CLOSE_NOTE = """Why the arm holds its posture from the descent to the release, and the fingers close on a ramp
+(issue 25, the grip slip). The IK's posture task pulls the arm's one redundant DOF towards home dead-beat
+(mink's gain 1), so wherever the redundancy is off home the QP swings it back at up to the joint velocity
+limits. The arm cannot follow: on pick_up_block's dev seed 5005 joints 1 and 3 counter-rotated at ~0.5 rad/s
+with their actuators at the +-87 N m limit (joints 5 and 7 at +-12 N m) for ~3 s during the descent and the
+close, the TCP stood 10 mm off the grasp along the pads when they closed (18 mm later) and the hand was
+tilted: each pad touched the 3.2 cm cube with one contact at its upper or lower edge (+-8-9 mm), often none,
+with single-step normal forces of 4-7 N instead of a steady ~0.8 N; the gap chattered between 31.8 and 33.5 mm
+and the cube walked 3 cm along the pads out of the grip in 0.6 s, then the fingers shut on nothing. With
+`Waypoint.hold_posture` (each step's posture target is the IK's present configuration: no pull, the
+redundancy stays) the TCP stays within 0.1 mm of the grasp, each pad keeps 2-4 contacts at ~0.8 N and the
+cube lifts. Holding it only through the lift moved the swing into the carry (a block flung out as the
+target jumped back to home: dev seed 5002 of put_block_in_bowl_and_open_drawer), so it lasts until the
+object is let go; the home target comes back with the empty hand. The close ramps the opening command
+over `close_ramp_s` (the fingers meet the object at ~5 cm/s instead of ~20 cm/s) and then squeezes
+`close_time` before the lift; the ramp alone (without the posture hold) did not save seed 5005."""
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,9 @@ Contract between the 2D answer and 3D (the expert's `trace_world` follows it, se
   ``lift.depth=model``: that point's own height), at most `max_lift_m` above the grasp. A trace that
   does not rise in the picture holds the object where it stood.
 
-Plan: above grasp -> grasp (open) -> close -> slow straight lift to the hold -> hold `hold_s`.
+Plan: above grasp -> grasp (open) -> close (ramped, then the squeeze: `pick_place.close_waypoint`) -> slow
+straight lift to the hold -> hold `hold_s`; the arm holds its posture from the descent on
+(`pick_place.CLOSE_NOTE`).
 """
 
 from __future__ import annotations
