@@ -61,8 +61,8 @@ class PickPlaceParams(SkillParams):
     carry_speed: float = 0.2
     lift_speed: float = 0.06  # off the support with the object: slow, the grip is weak
     descend_speed: float = 0.12
-    close_ramp_s: float = 0.8  # the fingers' opening command moves from open to shut over this time [s] ...
-    close_time: float = 0.4  # ... then holds shut this long, the squeeze before the lift [s] (CLOSE_NOTE)
+    close_ramp_s: float = 0.4  # the fingers' opening command moves from open to shut over this time [s] ...
+    close_time: float = 0.2  # ... then holds shut this long, the squeeze before the lift [s] (CLOSE_NOTE)
     release_time: float = 0.4
     min_object_height_m: float = 0.006  # box depth points this far above the support are the object
     fallback_support_z_m: float = 0.0  # support when the lift sees none around the box: the table
@@ -126,8 +126,9 @@ redundancy stays) the TCP stays within 0.1 mm of the grasp, each pad keeps 2-4 c
 cube lifts. Holding it only through the lift moved the swing into the carry (a block flung out as the
 target jumped back to home: dev seed 5002 of put_block_in_bowl_and_open_drawer), so it lasts until the
 object is let go; the home target comes back with the empty hand. The close ramps the opening command
-over `close_ramp_s` (the fingers meet the object at ~5 cm/s instead of ~20 cm/s) and then squeezes
-`close_time` before the lift; the ramp alone (without the posture hold) did not save seed 5005."""
+over `close_ramp_s` (the fingers meet the object at ~10 cm/s instead of ~20 cm/s) and then squeezes
+`close_time` before the lift (0.4 + 0.2 s: the 0.6 s of the step close before); a 0.8 s ramp alone
+(without the posture hold) did not save seed 5005."""
 
 
 @dataclass(frozen=True)
