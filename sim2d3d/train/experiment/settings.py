@@ -82,9 +82,10 @@ SMOKE = dict(
     scenes=["open_door", "push_to_target"], train_seeds="20000:20008", val_seeds="20000:20003",
     test_seeds="20000:20003", ood_seeds="25000:25003", ood=["camera=front"],
     hidden=128, layers=2, vision_hidden=32, vision_depth=2, max_pixels=50176,
-    sft_steps=200, sft_lr=3e-3, sft_batch=4, grpo_steps=2, grpo_prompts=2, num_generations=4, grpo_lr=1e-4,
+    sft_steps=120, sft_lr=3e-3, sft_batch=4, grpo_steps=2, grpo_prompts=2, num_generations=4, grpo_lr=1e-4,
     beta=0.0, temperature=1.0, grpo_max_completion=128, eval_max_new_tokens=128, curve_points=2)
-"""A handful of rows, every stage; SFT learns its 16 rows (the loss and val IoU assertions). Answers
+"""A handful of rows, every stage; SFT learns its 16 rows (the loss and val IoU assertions: at 120 steps
+the loss falls from 6.2 to 0.31, val IoU 0 -> 0.21; 200 steps cost the test ~60 CPU s more). Answers
 are up to ~110 tokens (Qwen's tokenizer writes numbers digit by digit): the token limits leave room."""
 
 FULL = dict(
