@@ -119,8 +119,26 @@ def _paraphrases(scene):
 
 FAMILY_TASKS = ("put_apple_on_plate", "push_block_next_to_bowl", "push_block_onto_mat", "pick_up_mug",
                 "press_button_by_place", "open_top_drawer", "close_drawer", "close_door", "turn_faucet_right",
-                "slide_lid_shut", "insert_square_peg", "insert_peg_in_board")
+                "slide_lid_shut", "insert_square_peg", "insert_peg_in_board", "wipe_spill_beside_mug",
+                "wipe_juice_with_sponge")
 """Family tasks whose frames the family makes (language_family): each verb, a zone and a side relation."""
+
+
+def _wipe_meaning_kept(ep, original: str, text: str) -> None:
+    """A wipe's paraphrase names what spilled (its kind's words), the spill's side before the reference
+    (naming side) and no word of another kind of spill (no "tea towel" by a coffee spill)."""
+    from sim2d3d.tasks.spill import SPILLS
+
+    s, low = ep.state, text.lower()
+    assert _has(text, s.spill), (s.spill, text)
+    if s.relation:
+        side = {"left_of": "left", "right_of": "right"}[s.relation]
+        category = catalog.load(s.reference).category
+        ref = "|".join({category, *(n for o in catalog.names() if catalog.load(o).category == category
+                                    for n in catalog.load(o).nouns)})
+        assert re.search(rf"\b{s.spill}\b.*\b{side}\b.*\b({ref})\b", low), text
+    others = {w for k in SPILLS for w in k.split()} - set(s.spill.split()) - set(original.lower().split())
+    assert not any(_has(text, w) for w in others), (others, text)
 
 
 @pytest.mark.parametrize("scene", [*sorted(bank().scenes), *FAMILY_TASKS])
@@ -163,10 +181,12 @@ def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
             assert (not held if split == "in" else held) or _has(original, noun), (key, noun, split)
         if split == "in":
             assert not any(w.strip() in text for w in out_words if len(w.strip()) > 8)
+        if getattr(task, "family", "") == "wipe":
+            _wipe_meaning_kept(ep, original, text)
         if getattr(task, "language_verb", "put") == "push":  # a push never lifts: no "pick up", no "put"
             assert not _has(text, "pick up") and not _has(text, "put") and not _has(text, "place"), text
         # a particle verb takes no pronoun after its particle ("pick up it")
-        assert not re.search(r"\b(pick|take|lift|push|pull|swing|slide) (up|in|down|shut|open|out) it\b", text), text
+        assert not re.search(r"\b(pick|take|lift|push|pull|swing|slide|wipe|mop) (up|in|down|shut|open|out) it\b", text), text
 
 
 def _centroid_x(seg, geom_ids):

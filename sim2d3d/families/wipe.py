@@ -48,6 +48,8 @@ NAMINGS = ("side", "kind")
 """How the instruction names the spill: by its side of the reference, or by what spilled."""
 SIDES = ("left_of", "right_of")
 """The sides a named spill lies on (across the strokes: the hand, thin that way, passes the reference)."""
+SPILL_WORDS = tuple(sorted({w for kind in SPILLS for w in kind.split()}))
+"""The words of what may spill ("coffee", "juice", ...): no other thing is called by a noun with one."""
 DECOY_PREFIX = "decoy_" + CELL_PREFIX
 """The decoy spill's cells (not named `CELL_PREFIX`...: the named spill's tracker counts only its own)."""
 
@@ -164,6 +166,13 @@ class WipeTask(Task, skill="wipe", config=WipeConfig, state=WipeState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "wipe"
+
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: the sentence, what spilled, its side and the tool kept."""
+        from sim2d3d.perturb.language_family import wipe_frame, wipe_sentence
+
+        s = episode.state
+        return wipe_frame(wipe_sentence(self.config.instruction, s.relation), s.spill, s.relation, SPILL_WORDS)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config

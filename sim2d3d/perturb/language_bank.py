@@ -38,7 +38,8 @@ class Thing(NamedTuple):
     """Something an instruction names: its words in the scene's template (`phrase`, e.g. "{color}
     block"), where its library object is ("state.<field>[.<key>]", "config.<field>", an object name,
     or "" for none), its scene object (`name`, else the one of `role` and `category`), whether it
-    stands on the table, and its nouns when it is no library object (`words`)."""
+    stands on the table, its nouns when it is no library object (`words`) and the words no library
+    synonym of it may have (`avoid`: a wipe's tool is never the "tea towel" beside a tea spill)."""
 
     phrase: str
     library: str
@@ -47,6 +48,7 @@ class Thing(NamedTuple):
     role: str
     on_table: bool
     words: Parts
+    avoid: tuple[str, ...] = ()
 
 
 class Frame(NamedTuple):

@@ -87,6 +87,7 @@ verbs:
   close_door: {in: [close, shut, push shut], out: [swing shut]}
   press: {in: [press, push, push down], out: [depress, hit]}
   wipe: {in: [wipe, clean], out: [scrub, rub]}
+  wipe_spill: {in: [wipe, wipe up, clean], out: [mop up]}  # the wipe family's: a spill is wiped (or mopped) up
 
 scenes:
   put_in_bowl:

@@ -16,13 +16,16 @@ A family whose sentence names no relation gives its frame itself (`Task.language
 `lift_frame` (pick_up: "Pick up the {item}"), `press_frame` (a button of the library panel, "Press the
 {button}"), `part_frame` (a drawer or a door of a unit, "Open the {part} of the {cabinet}", also for
 close: "Shut the door of ..."), `moved_part_frame` (turn a tap's lever to a side, slide a box's lid
-open or shut: "Turn the {part} of the {object} to the left", the side or the end kept) and
-`insert_frame` (a peg into its hole: "Insert the {peg} into the square hole of the {receptacle}").
+open or shut: "Turn the {part} of the {object} to the left", the side or the end kept),
+`insert_frame` (a peg into its hole: "Insert the {peg} into the square hole of the {receptacle}") and
+`wipe_frame` (a spill wiped with a tool: "Wipe the coffee spill to the left of the {reference} using the
+{tool}", "Wipe up the orange juice with the {tool}": what spilled, its side and the tool kept).
 """
 
 from __future__ import annotations
 
 import functools
+import re
 
 from sim2d3d.perturb.language_bank import Frame, Parts, Thing
 
@@ -167,3 +170,51 @@ def insert_frame(sentence: str, hole: str) -> Frame:
                        f"Into the {hole} hole of the {{receptacle}}, |{{insert}} the {{peg}}"),
                       (f"The {hole} hole of the {{receptacle}} is for the {{peg}}: |{{insert}} it there",))
     return Frame(sentence, things, {"insert": "insert"}, ("peg",), plain, reordered)
+
+
+SPILL_NOUNS = ("spill", "stain", "mess", "puddle")
+"""Nouns a wipe sentence may say after its spill's kind ("the {spill} spill"): part of the spill's words."""
+
+
+def spill_words(kind: str) -> Parts:
+    """A spill's nouns by its kind's last word ("orange juice": "juice", "juice spill", "juice stain";
+    held out "juice mess"): every one keeps what spilled, the kind's first words staying before it."""
+    k = kind.split()[-1]
+    return Parts((k, f"{k} spill", f"{k} stain"), (f"{k} mess",))
+
+
+def wipe_sentence(instruction: str, relation: str) -> str:
+    """The template a wipe frame matches: `instruction` with its `{relation}` said (`RELATION_WORDS`'s
+    first words; "" under naming kind) and a noun after `{spill}` taken into the spill's words."""
+    said = instruction.replace("{relation}", RELATION_WORDS[relation][0][0] if relation else "")
+    return re.sub(r"\{spill\} (?:%s)\b" % "|".join(SPILL_NOUNS), "{spill}", said)
+
+
+@functools.lru_cache(maxsize=None)
+def wipe_frame(sentence: str, kind: str, relation: str, kind_words: tuple[str, ...] = ()) -> Frame:
+    """The frame of a wipe family sentence (`wipe_sentence`): the spill of `kind` (scene object "spill",
+    its kind's words kept), named `relation` (left_of, right_of) of the reference (`state.reference`)
+    or, with relation "", by its kind alone, wiped with the tool (`state.tool`, "with" or "using" it).
+    The tool and the reference are never called by a noun with one of `kind_words` (the words of what
+    may spill: no "tea towel", no "coffee mug"). Only the tool may be placed by position: a spill's
+    colour word is its kind ("orange juice")."""
+    if relation and relation not in RELATION_WORDS:
+        raise ValueError(f"perturb.language: relation {relation!r} not one of {tuple(RELATION_WORDS)}")
+    none = Parts((), ())
+    things = {"spill": Thing("{spill}", "", "stain", "spill", "reference", False, spill_words(kind)),
+              "tool": Thing("{tool}", "state.tool", "", "tool", "task_object", True, none, kind_words)}
+    if relation:
+        inside, held = RELATION_WORDS[relation]
+        things["reference"] = Thing("{reference}", "state.reference", "", "reference", "reference", True, none,
+                                    kind_words)
+        first, second, out = (f" {w} the {{reference}}" for w in (inside[0], inside[-1], held[0]))
+    else:
+        first, second, out = "", " off the table", " off the tabletop"
+    plain = Parts((sentence, f"{{Wipe}} the {{spill}}{first} using the {{tool}}",
+                   f"{{Wipe}} the {{spill}}{second} with the {{tool}}"),
+                  (f"{{Wipe}} the {{spill}}{out} with the {{tool}}",))
+    # no "{wipe} it": a particle verb ("wipe up", held out "mop up") takes no pronoun before its particle
+    reordered = Parts((f"Using the {{tool}}, |{{wipe}} the {{spill}}{first}",
+                       f"Take the {{tool}} and {{wipe}} the {{spill}}{second} with it"),
+                      (f"With the {{tool}} in the gripper, |{{wipe}} the {{spill}}{out}",))
+    return Frame(sentence, things, {"wipe": "wipe_spill"}, ("tool",), plain, reordered)

@@ -105,10 +105,11 @@ def referents(task, episode, frame: Frame, slots: Mapping[str, str], objects) ->
 
 def synonyms(ref: Referent, split: str, bank: Bank) -> tuple[str, ...]:
     """The nouns `split` may call `ref` by, its own first: the library's (those that name no object of
-    another category), the in-domain ones without `bank.heldout_nouns`; "out": only held-out ones
+    another category and have no word of `ref.thing.avoid`), the in-domain ones without `bank.heldout_nouns`; "out": only held-out ones
     (its own noun when it has none)."""
     if ref.library:
-        pool = [n for n in library_entry(ref.library).nouns if n != ref.noun and catalog_unambiguous(n, ref.category)]
+        pool = [n for n in library_entry(ref.library).nouns if n != ref.noun and catalog_unambiguous(n, ref.category)
+                and not set(n.split()) & set(ref.thing.avoid)]
         inside = [n for n in pool if n not in bank.heldout_nouns]
         held = [n for n in pool if n in bank.heldout_nouns]
     else:
