@@ -1,5 +1,6 @@
 """What the turn and slide families share: a part's upright grip knob (the part's last collider, a
-cylinder the turn skill's fingers close round from above) and the clutter that must not move.
+cylinder the turn skill's fingers close round from above), the clutter that must not move and their
+task's frame (`KnobPartTask`).
 
 `knob_of` reads the knob in a compiled model; `scatter_around` puts the clutter on the table, `clutter_of`
 reads its free joints at the start, and `Clutter.moved_m` how far the farthest has gone since (the robot
@@ -8,14 +9,17 @@ is fixed: every free body is clutter).
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import mujoco
 import numpy as np
 
 from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Named, extra_distractors
-from sim2d3d.tasks.library_objects import scatter_clutter
+from sim2d3d.tasks.base import Episode, Outcome, Task
+from sim2d3d.tasks.library_objects import drawn_geom_ids, scatter_clutter
+from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
+from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
 
 
 def knob_part(obj: str, joint_type: str, axis: int):
@@ -80,3 +84,72 @@ def scatter_around(spec, draw, config, keep: list, categories: list, camera: str
     the perturbation's extra ones (none of the named `categories`)."""
     distractors = scatter_clutter(spec, draw.rng, config.distractor_objects, config.n_distractors, keep)
     return distractors + extra_distractors(spec, keep, Named.of(categories=categories), distractors, camera=camera)
+
+
+def knob_subgoals(moved_half: str, moved: str) -> tuple[Subgoal, ...]:
+    """A knob task's subgoals in order: reached (the knob), knob_grasped, `moved_half` (progress >= 0.5)
+    and `moved` (progress >= 1)."""
+    return (Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
+            Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [t.grip_knob(ep).collider])),
+            Subgoal(moved_half, lambda t, ep: t.progress(ep) >= 0.5),
+            Subgoal(moved, lambda t, ep: t.progress(ep) >= 1.0))
+
+
+class KnobPartTask(Task):
+    """A task that moves the knobbed part of a library object (the turn and slide families' base): the
+    object is config field `object_field`, built as body `body_name`; its part is `find_part(object)`,
+    called `part_name` in the scene; the instruction's field `end_field` says where the part ends up.
+    A family gives `progress`, `grip_knob` (the knob as its state holds it) and `progress_details`."""
+
+    body_name: str
+    object_field: str
+    end_field: str
+    part_name: str
+    find_part: Callable  # a staticmethod: library object -> its part
+
+    @property
+    def library_object(self) -> str:
+        """The library object whose part the task moves."""
+        return getattr(self.config, self.object_field)
+
+    def knob_part(self):
+        """The library part whose knob the task moves."""
+        return self.find_part(self.library_object)
+
+    def say(self, object_words: str, part_words: str = "") -> str:
+        """The instruction, naming the object `object_words` and the part `part_words` (default: its
+        library category)."""
+        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
+                                              **{self.end_field: getattr(self.config, self.end_field)})
+
+    def language_end(self, sentence: str) -> str:
+        """Where the sentence says the part ends up, which every paraphrase keeps (default: the end field)."""
+        return getattr(self.config, self.end_field)
+
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: the sentence, where the part ends up kept."""
+        from sim2d3d.perturb.language_family import moved_part_frame
+
+        sentence = self.config.instruction.replace("{%s}" % self.end_field, getattr(self.config, self.end_field))
+        return moved_part_frame(sentence, self.family, self.language_end(sentence), self.library_object,
+                                self.knob_part().category)
+
+    def own_objects(self, episode: Episode) -> tuple:
+        """The part (its knob the affordance), the object holding it."""
+        m, part = episode.model, self.knob_part()
+        return (scene_object(self.part_name, part.category, "task_object",
+                             drawn_geom_ids(m, f"{self.body_name}/{part.name}")),
+                scene_object("knob", "knob", "task_object", episode.affordance_geom_ids),
+                scene_object(self.body_name, catalog.load(self.library_object).category, "furniture",
+                             drawn_geoms(m, self.body_name, subtree=False)))
+
+    def evaluate(self, episode: Episode) -> Outcome:
+        """Success: the part moved to its band (progress >= 1) and no clutter moved more than
+        `config.others_max_m` [m]."""
+        moved = episode.state.clutter.moved_m(episode.data)
+        bumped = moved > self.config.others_max_m
+        progress = self.progress(episode)
+        return Outcome(success=progress >= 1.0 and not bumped,
+                       measure=0.0 if bumped else float(np.clip(progress, 0.0, 1.0)),
+                       details={**self.progress_details(episode), "clutter_moved_m": round(moved, 4),
+                                "clutter_bumped": bumped})

@@ -21,16 +21,15 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
+from sim2d3d.families.grip_knob import (Clutter, GripKnob, KnobPartTask, clutter_of, knob_of, knob_part, knob_subgoals,
+                                        scatter_around)
 from sim2d3d.families.relations import rot, view_axis
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
 from sim2d3d.skills.turn import TurnParams, turn_plan
-from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint
-from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
-from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
+from sim2d3d.tasks.library_objects import check_objects, footprint
 
 GOALS = ("open", "shut")
 """Where the lid is slid to."""
@@ -108,28 +107,12 @@ class SlideState(TaskState):
     clutter: Clutter
 
 
-class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
+class SlideTask(KnobPartTask, skill="slide", config=SlideConfig, state=SlideState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "slide"
-    body_name = "box"  # the library object's name in the scene
-
-    def knob_part(self):
-        """The library part whose knob the task moves: the lid."""
-        return lid_part(self.config.box)
-
-    def say(self, object_words: str, part_words: str = "") -> str:
-        """The instruction, naming the object `object_words` and the part `part_words` (default: its
-        library category, "lid")."""
-        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
-                                              to=self.config.to)
-
-    def language_frame(self, episode: Episode):
-        """What perturb.language paraphrases: the sentence, the lid's end kept ("open", "shut")."""
-        from sim2d3d.perturb.language_family import moved_part_frame
-
-        sentence = self.config.instruction.replace("{to}", self.config.to)
-        return moved_part_frame(sentence, "slide", self.config.to, self.config.box, self.knob_part().category)
+    body_name, object_field, end_field, part_name = "box", "box", "to", "lid"
+    find_part = staticmethod(lid_part)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
@@ -158,15 +141,6 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
                             affordance_geom_ids=knob.drawn, attributes={"object": words, **({"to": c.to} if "{to}" in c.instruction else {})},
                             state=state)
 
-    def own_objects(self, episode: Episode) -> tuple:
-        """The lid (its knob the affordance), the box holding it."""
-        m = episode.model
-        part = lid_part(self.config.box)
-        return (scene_object("lid", part.category, "task_object", drawn_geom_ids(m, f"box/{part.name}")),
-                scene_object("knob", "knob", "task_object", episode.affordance_geom_ids),
-                scene_object("box", catalog.load(self.config.box).category, "furniture",
-                             drawn_geoms(m, "box", subtree=False)))
-
     def opening(self, episode: Episode) -> float:
         """The lid's opening now [m] (0: shut)."""
         return float(episode.data.qpos[episode.state.qpos_adr])
@@ -190,19 +164,13 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         return Expert(plan=turn_plan(path, np.vstack([d, d]), p, retreat_world=episode.robot.retreat_position),
                       trace_world=path)
 
-    subgoals = (
-        Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
-        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.collider])),
-        Subgoal("slid_half", lambda t, ep: t.progress(ep) >= 0.5),
-        Subgoal("slid", lambda t, ep: t.progress(ep) >= 1.0),
-    )
+    subgoals = knob_subgoals("slid_half", "slid")
 
-    def evaluate(self, episode: Episode) -> Outcome:
-        moved = episode.state.clutter.moved_m(episode.data)
-        bumped = moved > self.config.others_max_m
-        progress = self.progress(episode)
-        return Outcome(success=progress >= 1.0 and not bumped,
-                       measure=0.0 if bumped else float(np.clip(progress, 0.0, 1.0)),
-                       details={"opening_m": round(self.opening(episode), 4), "to": self.config.to,
-                                "start_m": round(episode.state.start_q, 4), "clutter_moved_m": round(moved, 4),
-                                "clutter_bumped": bumped})
+    def grip_knob(self, episode: Episode) -> GripKnob:
+        """The lid's knob as the state holds it."""
+        return episode.state.knob
+
+    def progress_details(self, episode: Episode) -> dict:
+        """The outcome's details before the clutter's: how far the lid went and its band."""
+        return {"opening_m": round(self.opening(episode), 4), "to": self.config.to,
+                "start_m": round(episode.state.start_q, 4)}

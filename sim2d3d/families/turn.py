@@ -22,16 +22,15 @@ import mujoco
 import numpy as np
 
 from sim2d3d.camera.views import camera_view
-from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
+from sim2d3d.families.grip_knob import (Clutter, GripKnob, KnobPartTask, clutter_of, knob_of, knob_part, knob_subgoals,
+                                        scatter_around)
 from sim2d3d.families.relations import view_axis
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
 from sim2d3d.skills.turn import TurnParams, turn_plan
-from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint_radius
-from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
-from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
+from sim2d3d.tasks.library_objects import check_objects, footprint_radius
 
 SIDES = ("left", "right")
 """The sides of the picture a lever is turned to."""
@@ -121,29 +120,16 @@ class TurnState(TaskState):
     clutter: Clutter
 
 
-class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
+class TurnTask(KnobPartTask, skill="turn", config=TurnConfig, state=TurnState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "turn"
-    body_name = "tap"  # the library object's name in the scene
+    body_name, object_field, end_field, part_name = "tap", "tap", "side", "lever"
+    find_part = staticmethod(lever_part)
 
-    def knob_part(self):
-        """The library part whose knob the task moves: the lever."""
-        return lever_part(self.config.tap)
-
-    def say(self, object_words: str, part_words: str = "") -> str:
-        """The instruction, naming the object `object_words` and the part `part_words` (default: its
-        library category, "lever")."""
-        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
-                                              side=self.config.side)
-
-    def language_frame(self, episode: Episode):
-        """What perturb.language paraphrases: the sentence, its side kept ("... to the left")."""
-        from sim2d3d.perturb.language_family import moved_part_frame
-
-        sentence = self.config.instruction.replace("{side}", self.config.side)
-        end = sentence[sentence.index("{object}") + len("{object}"):].strip() or f"to the {self.config.side}"
-        return moved_part_frame(sentence, "turn", end, self.config.tap, self.knob_part().category)
+    def language_end(self, sentence: str) -> str:
+        """The sentence's words after the object ("to the left"), else "to the <side>"."""
+        return sentence[sentence.index("{object}") + len("{object}"):].strip() or f"to the {self.config.side}"
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
@@ -174,15 +160,6 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
                             affordance_geom_ids=knob.grip.drawn, attributes={"object": words, "side": c.side},
                             state=state)
 
-    def own_objects(self, episode: Episode) -> tuple:
-        """The lever (its knob the affordance), the object holding it."""
-        m = episode.model
-        part = lever_part(self.config.tap)
-        return (scene_object("lever", part.category, "task_object", drawn_geom_ids(m, f"tap/{part.name}")),
-                scene_object("knob", "knob", "task_object", episode.affordance_geom_ids),
-                scene_object("tap", catalog.load(self.config.tap).category, "furniture",
-                             drawn_geoms(m, "tap", subtree=False)))
-
     def turned_rad(self, episode: Episode) -> float:
         """How far the lever has turned towards the stated side [rad] (negative: the other way)."""
         s = episode.state
@@ -204,19 +181,13 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
         return Expert(plan=turn_plan(path, tangents, p, retreat_world=episode.robot.retreat_position), trace_world=path)
 
-    subgoals = (
-        Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
-        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.grip.collider])),
-        Subgoal("turned_half", lambda t, ep: t.progress(ep) >= 0.5),
-        Subgoal("turned", lambda t, ep: t.progress(ep) >= 1.0),
-    )
+    subgoals = knob_subgoals("turned_half", "turned")
 
-    def evaluate(self, episode: Episode) -> Outcome:
-        moved = episode.state.clutter.moved_m(episode.data)
-        bumped = moved > self.config.others_max_m
-        progress = self.progress(episode)
-        return Outcome(success=progress >= 1.0 and not bumped,
-                       measure=0.0 if bumped else float(np.clip(progress, 0.0, 1.0)),
-                       details={"turned_deg": round(float(np.degrees(self.turned_rad(episode))), 2),
-                                "turn_deg": self.config.turn_deg, "side": self.config.side,
-                                "clutter_moved_m": round(moved, 4), "clutter_bumped": bumped})
+    def grip_knob(self, episode: Episode) -> GripKnob:
+        """The lever's knob as the state holds it."""
+        return episode.state.knob.grip
+
+    def progress_details(self, episode: Episode) -> dict:
+        """The outcome's details before the clutter's: how far the lever went and its band."""
+        return {"turned_deg": round(float(np.degrees(self.turned_rad(episode))), 2),
+                "turn_deg": self.config.turn_deg, "side": self.config.side}
