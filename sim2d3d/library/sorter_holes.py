@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple, Sequence
 
+from sim2d3d.library.generated import r6
+
 
 class HoleSizes(NamedTuple):
     """The holes [m]: the round one's radius, the square one's half side, the triangle's inradius; and the
@@ -20,11 +22,6 @@ class HoleSizes(NamedTuple):
     square_half: float
     triangle_in_r: float
     round_segments: int
-
-
-def r6(x: float) -> float:
-    """`x` rounded to 1e-6 (and -0.0 written as 0.0)."""
-    return round(float(x), 6) + 0.0
 
 
 def notch(shape: str, yc: float, sizes: HoleSizes) -> list:

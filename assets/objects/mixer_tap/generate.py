@@ -13,10 +13,7 @@ and the column as cylinders, the spout as a box; the lever's hub and knob as cyl
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
-import yaml
+from sim2d3d.library.generated import object_text, r6, write_beside
 
 PLINTH_R, PLINTH_H = 0.05, 0.012  # the round plinth on the table [m]
 COLUMN_R, COLUMN_TOP = 0.02, 0.1  # the tap's body: radius, its top above the table [m]
@@ -32,10 +29,6 @@ CHROME = {"rgba": [0.8, 0.81, 0.84, 1], "specular": 0.9, "shininess": 0.9, "refl
 STEEL = {"rgba": [0.55, 0.56, 0.58, 1], "specular": 0.6, "shininess": 0.6, "texture": "brushed_metal",
          "params": {"color": [0.55, 0.56, 0.58]}}
 RUBBER = {"rgba": [0.12, 0.12, 0.13, 1], "specular": 0.1, "shininess": 0.1}
-
-
-def r6(v: float) -> float:
-    return round(float(v), 6)
 
 
 def _disc(r: float, z0: float, z1: float, bevel: float = 0.002) -> dict:
@@ -101,10 +94,8 @@ HEADER = ("# mixer_tap: a chrome single-lever mixer tap, the lever (knob 0.095 m
 
 
 def text() -> str:
-    return HEADER + yaml.safe_dump(definition(), sort_keys=False, default_flow_style=None, width=120)
+    return object_text(HEADER, definition())
 
 
 if __name__ == "__main__":
-    out = Path(__file__).resolve().parent / "object.yaml"
-    out.write_text(text())
-    print(f"wrote {out}", file=sys.stderr)
+    write_beside(__file__, text())

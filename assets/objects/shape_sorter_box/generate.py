@@ -18,12 +18,9 @@ from __future__ import annotations
 
 import copy
 import math
-import sys
-from pathlib import Path
 
-import yaml
-
-from sim2d3d.library.sorter_holes import HoleSizes, collider_box, r6
+from sim2d3d.library.generated import object_text, r6, write_beside
+from sim2d3d.library.sorter_holes import HoleSizes, collider_box
 from sim2d3d.library.sorter_holes import half_polygon as sorter_polygon
 
 HEIGHT = 0.095  # the box's height, lid included [m]
@@ -152,10 +149,8 @@ HEADER = ("# shape_sorter_box: a closed wooden shape-sorter box, its lid with a 
 
 
 def text() -> str:
-    return HEADER + yaml.safe_dump(definition(), sort_keys=False, default_flow_style=None, width=120)
+    return object_text(HEADER, definition())
 
 
 if __name__ == "__main__":
-    out = Path(__file__).resolve().parent / "object.yaml"
-    out.write_text(text())
-    print(f"wrote {out}", file=sys.stderr)
+    write_beside(__file__, text())

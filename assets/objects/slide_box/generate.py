@@ -13,10 +13,7 @@ is left. Collision: the floor and four walls as boxes; the lid's panel a box, it
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
-import yaml
+from sim2d3d.library.generated import object_text, r6, write_beside
 
 LENGTH, WIDTH, HEIGHT = 0.2, 0.13, 0.06  # the box's outside, along the rail, across it, up to the walls' top [m]
 WALL, FLOOR = 0.01, 0.008  # wall and floor thickness [m]
@@ -31,10 +28,6 @@ LID_WOOD = {"rgba": [0.8, 0.63, 0.42, 1], "specular": 0.3, "shininess": 0.4, "te
             "params": {"color": [0.8, 0.63, 0.42], "dark": [0.6, 0.44, 0.27], "planks": 1, "rings": 4.0}}
 INSIDE = {"rgba": [0.35, 0.12, 0.12, 1], "specular": 0.05, "shininess": 0.05}  # a felt lining
 KNOB = {"rgba": [0.25, 0.16, 0.1, 1], "specular": 0.4, "shininess": 0.5}  # a dark turned-wood peg
-
-
-def r6(v: float) -> float:
-    return round(float(v), 6)
 
 
 def _slab(size, pos, material: dict, radius: float = 0.002) -> dict:
@@ -95,10 +88,8 @@ HEADER = (f"# slide_box: a wooden box whose lid slides {TRAVEL} m open along +x 
 
 
 def text() -> str:
-    return HEADER + yaml.safe_dump(definition(), sort_keys=False, default_flow_style=None, width=120)
+    return object_text(HEADER, definition())
 
 
 if __name__ == "__main__":
-    out = Path(__file__).resolve().parent / "object.yaml"
-    out.write_text(text())
-    print(f"wrote {out}", file=sys.stderr)
+    write_beside(__file__, text())
