@@ -24,12 +24,11 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.families import relations as rel
-from sim2d3d.families.items import clutter, named_item, unlike
+from sim2d3d.families.items import named_item, unlike
 from sim2d3d.families.items import words as _words
-from sim2d3d.families.step import Made, Roles
+from sim2d3d.families.step import Made, Roles, step_episode
 from sim2d3d.families.supports import check_reference, region_of
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
 from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects, colour_of,
@@ -180,16 +179,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         return self.config.instruction.replace("{relation}", rel.WORDS[episode.state.relation])
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        c = self.config
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        roles = self.roles(draw, spec)
-        s = roles.draft
-        distractors = clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts), s.item,
-                              s.item_colour, self.view_name, [s.reference], [s.reference_colour or colour_of(s.reference)])
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        made = self.made(roles, model, data, distractors)
-        return self.episode(seed, model, data, robot, instruction=made.instruction,
-                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+        return step_episode(self, draw, seed, robot_kind, robot_path)
 
     role_bodies = ("item", "reference")
     """The bodies its roles add (`families.step`)."""

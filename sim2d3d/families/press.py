@@ -22,16 +22,15 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families.relations import view_axis
-from sim2d3d.families.step import Made, Roles
+from sim2d3d.families.step import Made, Roles, step_episode
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
-from sim2d3d.perturb.distractors import Named, extra_distractors
+from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.button_panel import library_pieces
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, footprint_radius, scatter_clutter
+from sim2d3d.tasks.library_objects import check_objects, footprint_radius
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, body_geoms, robot_touches_geoms, tcp_near_body
 
@@ -161,16 +160,7 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
         return press_frame(self.config.instruction)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        c = self.config
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        roles = self.roles(draw, spec)
-        keep = list(roles.keepouts)
-        distractors = scatter_clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, keep)
-        distractors += extra_distractors(spec, keep, roles.named, distractors, camera=self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        made = self.made(roles, model, data, distractors)
-        return self.episode(seed, model, data, robot, instruction=made.instruction,
-                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+        return step_episode(self, draw, seed, robot_kind, robot_path)
 
     role_bodies = ("panel",)
     """The bodies its roles add (`families.step`)."""

@@ -25,12 +25,11 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families import relations as rel
-from sim2d3d.families.items import clutter, named_item, unlike, words
+from sim2d3d.families.items import named_item, unlike, words
 from sim2d3d.families.pick_place import TABLE_AREA
-from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles, step_episode
 from sim2d3d.families.supports import region_of
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
 from sim2d3d.skills.push import PushParams, push_plan, push_start_xy, push_stop_xy
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
@@ -193,16 +192,7 @@ class PushToTask(Task, skill="push", config=PushToConfig, state=PushToState):
         self.push = PushParams()
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        c = self.config
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        roles = self.roles(draw, spec)
-        s = roles.draft
-        distractors = clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts), s.item,
-                              s.item_colour, self.view_name, [s.reference], [s.reference_colour or colour_of(s.reference)])
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        made = self.made(roles, model, data, distractors)
-        return self.episode(seed, model, data, robot, instruction=made.instruction,
-                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+        return step_episode(self, draw, seed, robot_kind, robot_path)
 
     role_bodies = ("item", "reference")
     """The bodies its roles add (`families.step`)."""

@@ -14,6 +14,10 @@ sequence runs once per step on one spec:
 3. `made(roles, model, data, distractors) -> Made`: after compiling, its state (with ids read from the
    model), its instruction, its affordance geoms and its instruction words.
 
+A family whose episode is its one step alone builds it with `step_episode` (pick_place, stack, push_to,
+press: the table, its roles, `n_distractors` of its `clutter_objects` and the extra ones clear of its
+keepouts, compiled, made).
+
 The rest is the family's usual task interface, run on a view of the shared episode whose `state` and
 `affordance_geom_ids` are the step's (`step_view`): its expert (from the live state, `replan_state`),
 `skill_for`, `skill_params`, `affordance_for`, `own_objects`, `on_control_step`, its `subgoals` and
@@ -26,9 +30,13 @@ from __future__ import annotations
 import dataclasses
 from typing import Any, Mapping, NamedTuple, Sequence
 
-from sim2d3d.perturb.distractors import Named, Occluder
-from sim2d3d.tasks.base import Episode, TaskState
+import mujoco
+
+from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named, Occluder, extra_distractors
+from sim2d3d.tasks.base import Draw, Episode, TaskState
 from sim2d3d.tasks.distractors import Keepout
+from sim2d3d.tasks.library_objects import scatter_clutter
 
 HAND_HALF_WIDTH_M = 0.05
 """The gripper's half width across its motion near the table [m] (a push, a drawer's handle pulled or pushed)."""
@@ -61,6 +69,21 @@ class Made(NamedTuple):
     instruction: str
     affordance_geom_ids: tuple[int, ...]
     attributes: Mapping[str, str]
+
+
+def step_episode(task, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+    """`task`'s episode of its one step: its roles on the table, `task.config.n_distractors` of their
+    clutter objects then the perturbation's extra ones (one keepout list, which each placed object
+    joins), the robot composed, the step made."""
+    spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+    roles = task.roles(draw, spec)
+    keep = list(roles.keepouts)
+    distractors = scatter_clutter(spec, draw.rng, roles.clutter_objects, task.config.n_distractors, keep)
+    distractors += extra_distractors(spec, keep, roles.named, distractors, roles.occluders, camera=task.view_name)
+    model, data, robot = task.compose(spec, draw.rng, robot_kind, robot_path)
+    made = task.made(roles, model, data, distractors)
+    return task.episode(seed, model, data, robot, instruction=made.instruction,
+                        affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
 
 
 def step_view(episode: Episode, state: TaskState, affordance_geom_ids: Sequence[int]) -> Episode:
