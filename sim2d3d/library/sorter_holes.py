@@ -1,6 +1,7 @@
 """The hole row of a shape sorter (round, square, triangle), shared by the library's generators that make
 one (assets/objects/peg_board, assets/objects/shape_sorter_box): the plate's outline split along x = 0
-through the holes' centres, so each half is a simple polygon with notches, and collider boxes.
+through the holes' centres, so each half is a simple polygon with notches, and collider boxes tiling the
+plate around the holes (`plate_colliders`).
 
 Plate frame: the holes in a row along y, centred on x = 0; the triangle's apex towards +y. Coordinates
 are rounded to the micrometre (`r6`) so the written yaml is stable.
@@ -54,6 +55,51 @@ def collider_box(size, pos, yaw_deg: float = 0.0) -> dict:
     out = {"type": "box", "size": [r6(s) for s in size], "pos": [r6(p) for p in pos]}
     if yaw_deg:
         out["euler"] = [0, 0, r6(yaw_deg)]
+    return out
+
+
+def _cell_frame(cell, half_x: float, h: float, z: float, ax: float, y_lo: float, y_hi: float) -> list:
+    """Four boxes filling a plate's cell (y from cell[0] to cell[1], |x| < half_x, half thickness h, centre
+    height z) around an opening |x| < ax, y_lo < y < y_hi."""
+    c_lo, c_hi = cell
+    yc, c = (c_lo + c_hi) / 2, (c_hi - c_lo) / 2
+    out = [collider_box([(half_x - ax) / 2, c, h], [s * (ax + half_x) / 2, yc, z]) for s in (-1, 1)]
+    out.append(collider_box([ax, (y_lo - c_lo) / 2, h], [0.0, (c_lo + y_lo) / 2, z]))
+    out.append(collider_box([ax, (c_hi - y_hi) / 2, h], [0.0, (c_hi + y_hi) / 2, z]))
+    return out
+
+
+def plate_colliders(holes: Sequence[tuple[str, float]], cells, half_x: float, h: float, z: float,
+                    sizes: HoleSizes) -> list:
+    """Box colliders tiling a plate (|x| < half_x, half thickness h, centre height z [m]) around each of
+    `holes` ((shape, y centre), ...) in its cell ((y lo, y hi), ...): MuJoCo collides convex pieces, so
+    the round hole is an octagon of apothem `sizes.round_r` (a square opening, its corners filled on the
+    diagonals), the square one `sizes.square_half`, the triangle's bounding box has a box on each slanted
+    side filling the corner beside it."""
+    out = []
+    for (shape, yc), cell in zip(holes, cells):
+        if shape == "round":
+            a = sizes.round_r
+            out += _cell_frame(cell, half_x, h, z, a, yc - a, yc + a)
+            w = 0.5 * a  # corner fillers on the diagonals: the square opening becomes an octagon
+            for k in range(4):
+                ang = math.pi / 4 + k * math.pi / 2
+                at = [(a + w / 2) * math.cos(ang), yc + (a + w / 2) * math.sin(ang), z]
+                out.append(collider_box([w / 2, 0.45 * a, h], at, math.degrees(ang)))
+        elif shape == "square":
+            out += _cell_frame(cell, half_x, h, z, sizes.square_half, yc - sizes.square_half, yc + sizes.square_half)
+        else:
+            r = sizes.triangle_in_r
+            ax = math.sqrt(3) * r
+            out += _cell_frame(cell, half_x, h, z, ax, yc - r, yc + 2 * r)
+            side = 2 * ax  # equilateral: a box on each slanted side fills the bounding box's corner beside it
+            w = ax * 3 * r / side  # the corner's distance from the side
+            for s in (-1, 1):
+                mid = (s * ax / 2, yc + r / 2)
+                normal = (s * math.sqrt(3) / 2, 0.5)  # away from the triangle
+                ang = math.degrees(math.atan2(3 * r, -s * ax))
+                out.append(collider_box([side / 2, w / 2, h], [mid[0] + normal[0] * w / 2, mid[1] + normal[1] * w / 2, z],
+                                        ang))
     return out
 
 

@@ -14,10 +14,9 @@ boxes lie on its sides. The round peg (radius 19 mm) fits only the round hole.
 from __future__ import annotations
 
 import copy
-import math
 
 from sim2d3d.library.generated import object_text, r6, write_beside
-from sim2d3d.library.sorter_holes import HoleSizes, collider_box
+from sim2d3d.library.sorter_holes import HoleSizes, plate_colliders
 from sim2d3d.library.sorter_holes import half_polygon as sorter_polygon
 
 HEIGHT = 0.035  # board thickness [m]
@@ -33,7 +32,7 @@ HALF_Y = 1.5 * PITCH
 
 
 SIZES = HoleSizes(ROUND_R, SQUARE_HALF, TRIANGLE_IN_R, ROUND_SEGMENTS)
-_r, _box = r6, collider_box
+_r = r6
 
 
 def half_polygon(side: int) -> list:
@@ -41,40 +40,9 @@ def half_polygon(side: int) -> list:
     return sorter_polygon(side, HOLES, HALF_X, HALF_Y, SIZES)
 
 
-def _frame(yc: float, ax: float, y_lo: float, y_hi: float) -> list:
-    """Four boxes filling the cell around an opening |x| < ax, y_lo < y < y_hi (cell: yc +- PITCH / 2)."""
-    h, c = HEIGHT / 2, PITCH / 2
-    out = [_box([(HALF_X - ax) / 2, c, h], [s * (ax + HALF_X) / 2, yc, h]) for s in (-1, 1)]
-    out.append(_box([ax, (y_lo - (yc - c)) / 2, h], [0.0, (yc - c + y_lo) / 2, h]))
-    out.append(_box([ax, ((yc + c) - y_hi) / 2, h], [0.0, (yc + c + y_hi) / 2, h]))
-    return out
-
-
 def collision() -> list:
-    h, out = HEIGHT / 2, []
-    for shape, yc in HOLES:
-        if shape == "round":
-            a = ROUND_R
-            out += _frame(yc, a, yc - a, yc + a)
-            w = 0.5 * a  # corner fillers on the diagonals: the square opening becomes an octagon
-            for k in range(4):
-                ang = math.pi / 4 + k * math.pi / 2
-                out.append(_box([w / 2, 0.45 * a, h], [(a + w / 2) * math.cos(ang), yc + (a + w / 2) * math.sin(ang), h],
-                                math.degrees(ang)))
-        elif shape == "square":
-            out += _frame(yc, SQUARE_HALF, yc - SQUARE_HALF, yc + SQUARE_HALF)
-        else:
-            r = TRIANGLE_IN_R
-            ax = math.sqrt(3) * r
-            out += _frame(yc, ax, yc - r, yc + 2 * r)
-            side = 2 * ax  # equilateral: a box on each slanted side fills the bounding box's corner beside it
-            w = ax * 3 * r / side  # the corner's distance from the side
-            for s in (-1, 1):
-                mid = (s * ax / 2, yc + r / 2)
-                normal = (s * math.sqrt(3) / 2, 0.5)  # away from the triangle
-                ang = math.degrees(math.atan2(3 * r, -s * ax))
-                out.append(_box([side / 2, w / 2, h], [mid[0] + normal[0] * w / 2, mid[1] + normal[1] * w / 2, h], ang))
-    return out
+    cells = [(yc - PITCH / 2, yc + PITCH / 2) for _, yc in HOLES]  # each hole's cell is PITCH long
+    return plate_colliders(HOLES, cells, HALF_X, HEIGHT / 2, HEIGHT / 2, SIZES)
 
 
 WOOD = {"rgba": [0.78, 0.62, 0.42, 1], "specular": 0.3, "shininess": 0.4, "texture": "wood", "seed": 41,

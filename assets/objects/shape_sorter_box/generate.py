@@ -17,10 +17,9 @@ SQUARE_HALF, boxes on the triangle's sides), the four walls and the floor. The r
 from __future__ import annotations
 
 import copy
-import math
 
 from sim2d3d.library.generated import object_text, r6, write_beside
-from sim2d3d.library.sorter_holes import HoleSizes, collider_box
+from sim2d3d.library.sorter_holes import HoleSizes, collider_box, plate_colliders
 from sim2d3d.library.sorter_holes import half_polygon as sorter_polygon
 
 HEIGHT = 0.095  # the box's height, lid included [m]
@@ -57,42 +56,8 @@ def _cells() -> list:
     return list(zip(bounds[:-1], bounds[1:]))
 
 
-def _frame(cell, ax: float, y_lo: float, y_hi: float) -> list:
-    """Four lid boxes filling the cell (c_lo < y < c_hi) around an opening |x| < ax, y_lo < y < y_hi."""
-    h, z = LID / 2, LID_Z + LID / 2
-    c_lo, c_hi = cell
-    yc, c = (c_lo + c_hi) / 2, (c_hi - c_lo) / 2
-    out = [_box([(LID_X - ax) / 2, c, h], [s * (ax + LID_X) / 2, yc, z]) for s in (-1, 1)]
-    out.append(_box([ax, (y_lo - c_lo) / 2, h], [0.0, (c_lo + y_lo) / 2, z]))
-    out.append(_box([ax, (c_hi - y_hi) / 2, h], [0.0, (c_hi + y_hi) / 2, z]))
-    return out
-
-
 def lid_collision() -> list:
-    h, z, out = LID / 2, LID_Z + LID / 2, []
-    for (shape, yc), cell in zip(HOLES, _cells()):
-        if shape == "round":
-            a = ROUND_R
-            out += _frame(cell, a, yc - a, yc + a)
-            w = 0.5 * a  # corner fillers on the diagonals: the square opening becomes an octagon
-            for k in range(4):
-                ang = math.pi / 4 + k * math.pi / 2
-                at = [(a + w / 2) * math.cos(ang), yc + (a + w / 2) * math.sin(ang), z]
-                out.append(_box([w / 2, 0.45 * a, h], at, math.degrees(ang)))
-        elif shape == "square":
-            out += _frame(cell, SQUARE_HALF, yc - SQUARE_HALF, yc + SQUARE_HALF)
-        else:
-            r = TRIANGLE_IN_R
-            ax = math.sqrt(3) * r
-            out += _frame(cell, ax, yc - r, yc + 2 * r)
-            side = 2 * ax  # equilateral: a box on each slanted side fills the bounding box's corner beside it
-            w = ax * 3 * r / side  # the corner's distance from the side
-            for s in (-1, 1):
-                mid = (s * ax / 2, yc + r / 2)
-                normal = (s * math.sqrt(3) / 2, 0.5)  # away from the triangle
-                ang = math.degrees(math.atan2(3 * r, -s * ax))
-                out.append(_box([side / 2, w / 2, h], [mid[0] + normal[0] * w / 2, mid[1] + normal[1] * w / 2, z], ang))
-    return out
+    return plate_colliders(HOLES, _cells(), LID_X, LID / 2, LID_Z + LID / 2, SIZES)
 
 
 def walls() -> list:
