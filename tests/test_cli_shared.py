@@ -336,3 +336,18 @@ def test_sweep_summarize_of_a_broken_manifest_is_one_line(capsys, tmp_path, mani
     (tmp_path / "sweep.json").write_bytes(manifest)
     line = _one_error_line(capsys, "sweep", ["summarize", str(tmp_path)])
     assert "sweep.json" in line, line
+
+
+@pytest.mark.parametrize("tool", ["library", "perturb"])
+def test_a_small_tool_reads_its_keys_and_refuses_a_bare_word_or_an_unknown_key_in_one_line(tool):
+    import importlib
+
+    from sim2d3d.config.keys import key_values
+
+    parse = importlib.import_module(f"sim2d3d.{tool}.__main__").parse
+    for argv, says in ((["sheet"], "arguments are key=value ("),
+                       (["shet=a.png"], f"not a key of python -m sim2d3d.{tool}; did you mean sheet=?")):
+        with pytest.raises(ConfigError) as e:
+            parse(argv)
+        assert says in str(e.value) and "\n" not in str(e.value), str(e.value)
+    assert key_values(["-h", "sheet=a=b.png", "--help"], ("sheet", "tile"), tool) == {"sheet": "a=b.png"}

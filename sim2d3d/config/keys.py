@@ -29,6 +29,22 @@ def unknown_key(key: str, valid: Iterable[str], tool: str, hint: str = "") -> Co
     return ConfigError(f"{key if key.strip() else repr(key)}: not a key of python -m sim2d3d.{tool}{mean} ({more})")
 
 
+def key_values(argv: Iterable[str], keys: tuple[str, ...], tool: str) -> dict[str, str]:
+    """{key: value} of a small tool's command line (`python -m sim2d3d.<tool>`, its `keys` only; -h and
+    --help left out): a bare word or a key it does not take is a one-line ConfigError."""
+    from sim2d3d.results.fields import printable
+
+    argv = [a for a in argv if a not in ("-h", "--help")]
+    bare = [a for a in argv if "=" not in a]
+    if bare:
+        raise ConfigError(f"arguments are key=value ({', '.join(keys)}), got {printable(bare[0])!r}")
+    args = dict(a.split("=", 1) for a in argv)
+    unknown = [k for k in args if k not in keys]
+    if unknown:
+        raise unknown_key(printable(unknown[0]), keys, tool, "keys: " + ", ".join(keys))
+    return args
+
+
 def check_keys(keys: Iterable[str], valid: Iterable[str], tool: str, hint: str = "") -> None:
     """Raises `unknown_key` for the first of `keys` not in `valid`."""
     valid = list(valid)

@@ -23,17 +23,9 @@ class LibraryArgs(NamedTuple):
 def parse(argv: list[str]) -> LibraryArgs:
     """The command line, checked, nothing read or written; ConfigError (one line) says what is wrong."""
     from sim2d3d.config import ConfigError
-    from sim2d3d.config.keys import unknown_key
-    from sim2d3d.results.fields import printable
+    from sim2d3d.config.keys import key_values
 
-    argv = [a for a in argv if a not in ("-h", "--help")]
-    bare = [a for a in argv if "=" not in a]
-    if bare:
-        raise ConfigError(f"arguments are key=value ({', '.join(KEYS)}), got {printable(bare[0])!r}")
-    args = dict(a.split("=", 1) for a in argv)
-    unknown = [k for k in args if k not in KEYS]
-    if unknown:
-        raise unknown_key(printable(unknown[0]), KEYS, "library", "keys: " + ", ".join(KEYS))
+    args = key_values(argv, KEYS, "library")
     if "sheet" in args and not args["sheet"]:
         raise ConfigError("sheet= needs the path of the PNG to write")
     try:

@@ -33,18 +33,11 @@ class PerturbArgs(NamedTuple):
 def parse(argv: list[str]) -> PerturbArgs:
     """The command line, checked; a ConfigError (one line) says what is wrong."""
     from sim2d3d.config import ConfigError
-    from sim2d3d.config.keys import unknown_key
+    from sim2d3d.config.keys import key_values
     from sim2d3d.perturb.registry import implemented
     from sim2d3d.results.fields import printable
 
-    argv = [a for a in argv if a not in ("-h", "--help")]
-    bare = [a for a in argv if "=" not in a]
-    if bare:
-        raise ConfigError(f"arguments are key=value ({', '.join(KEYS)}), got {printable(bare[0])!r}")
-    args = dict(a.split("=", 1) for a in argv)
-    unknown = [k for k in args if k not in KEYS]
-    if unknown:
-        raise unknown_key(printable(unknown[0]), KEYS, "perturb", "keys: " + ", ".join(KEYS))
+    args = key_values(argv, KEYS, "perturb")
     fmt = args.get("format", "text")
     if fmt not in FORMATS:
         raise ConfigError(f"format: expected one of {', '.join(FORMATS)}, got {printable(fmt)!r}")
