@@ -109,6 +109,18 @@ def search_pattern(**fields: float) -> SearchPattern:
 SEARCH_PATTERN = search_pattern()
 
 
+def wiggle_offsets(radius_m: float, step_m: float, across_xy) -> np.ndarray:
+    """xy offsets (K, 2) [m] of a fine search (a tight hole, skills.insert): the points of a square grid `step_m`
+    apart within `radius_m`, first the row along `across_xy` (the hand's axis across its fingers, where a held peg
+    sits off-centre), nearest first, alternating sides, then the rows beside it, nearer ones first."""
+    u = np.asarray(across_xy, float) / np.linalg.norm(across_xy)
+    v = np.array([-u[1], u[0]])
+    n = int(np.floor(radius_m / step_m + 1e-9))
+    ks = sorted(range(-n, n + 1), key=lambda k: (abs(k), -k))  # 0, 1, -1, 2, -2, ...
+    grid = [(a, b) for b in ks for a in ks if np.hypot(a, b) * step_m <= radius_m + 1e-12]
+    return np.array([step_m * (a * u + b * v) for a, b in grid])
+
+
 def spiral_offsets(radius_m: float, step_m: float = SEARCH_STEP_M, far_step_m: float | None = None,
                    dense_m: float = 0.0) -> np.ndarray:
     """xy offsets (K, 2) [m] of a bounded search: the centre, then a spiral whose radius grows by the
@@ -141,16 +153,16 @@ def time_left(servo) -> float:
 
 
 def spiral_search(servo, i: int, here: Pose, goal: Pose, speed: float, max_ang_speed: float, force: HandForce,
-                  stop_force_n: float, radius_m: float, pattern: SearchPattern = SEARCH_PATTERN
-                  ) -> tuple[Pose, np.ndarray | None]:
+                  stop_force_n: float, radius_m: float, pattern: SearchPattern = SEARCH_PATTERN,
+                  offsets: np.ndarray | None = None) -> tuple[Pose, np.ndarray | None]:
     """A guarded descent to `goal`; where contact stops it short (a peg on the board), lift, move to
     the next point of the search spiral (`search_offsets(radius_m, pattern)`) and descend again, while at least
     `SEARCH_RESERVE_S` of the time budget is left. A descent went through when it reaches the goal,
     stops within `SEARCH_SHORT_M` of it, or stops `pattern.drop_m` below the first probe's contact
-    (`went_down`). Returns the pose where it ended and the xy offset [m] at which a descent went
-    through (None: the search found no way down)."""
+    (`went_down`). `offsets` (K, 2) [m]: probe these instead (`wiggle_offsets`). Returns the pose where it ended
+    and the xy offset [m] at which a descent went through (None: the search found no way down)."""
     z_contact = None
-    for k, off in enumerate(search_offsets(radius_m, pattern)):
+    for k, off in enumerate(search_offsets(radius_m, pattern) if offsets is None else offsets):
         if k and time_left(servo) < SEARCH_RESERVE_S:
             return here, None
         probe = Pose(goal.pos + np.array([off[0], off[1], 0.0]), goal.quat)

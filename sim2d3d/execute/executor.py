@@ -38,7 +38,7 @@ import numpy as np
 from sim2d3d.execute.ik import TcpIK
 from sim2d3d.execute.ik_cache import IKS
 from sim2d3d.execute.interpolate import Pose, plan_segment
-from sim2d3d.execute.contact import HandForce, guarded_move, spiral_search
+from sim2d3d.execute.contact import HandForce, guarded_move, spiral_search, wiggle_offsets
 from sim2d3d.execute.monitor import Hold, ReachMonitor
 from sim2d3d.execute.plan import Waypoint
 from sim2d3d.execute.servo import ControlCallback, IKSettings, Servo, ServoLog, Stop, substeps
@@ -157,7 +157,7 @@ def _valid_waypoint(wp: Waypoint) -> str | None:
         return f"speed must be > 0, got {v}"
     if not (math.isfinite(s) and s >= 0):
         return f"settle must be >= 0, got {s}"
-    for name in ("stop_force_n", "search_radius_m"):
+    for name in ("stop_force_n", "search_radius_m", "search_step_m"):
         if not (math.isfinite(float(getattr(wp, name))) and getattr(wp, name) >= 0):
             return f"{name} must be >= 0, got {getattr(wp, name)}"
     return None
@@ -207,8 +207,13 @@ def _guarded(servo: Servo, i: int, here: Pose, goal: Pose, wp: Waypoint, cfg: Ex
     """A contact-terminated move (with its search, if any): the pose it stopped at (None: the goal
     was reached without contact) and the xy offset a search went through at (None: no search / none)."""
     if wp.search_radius_m > 0:
+        fine = None
+        if wp.search_step_m > 0:  # a fine wiggle, first across the fingers (the tcp's x axis)
+            R = np.zeros(9)
+            mujoco.mju_quat2Mat(R, goal.quat)
+            fine = wiggle_offsets(float(wp.search_radius_m), float(wp.search_step_m), R.reshape(3, 3)[:2, 0])
         end, off = spiral_search(servo, i, here, goal, float(wp.speed), cfg.max_ang_speed, force,
-                                 float(wp.stop_force_n), float(wp.search_radius_m))
+                                 float(wp.stop_force_n), float(wp.search_radius_m), offsets=fine)
         return end, off
     return guarded_move(servo, i, here, goal, float(wp.speed), cfg.max_ang_speed, force, wp.stop_force_n), None
 

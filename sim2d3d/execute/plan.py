@@ -22,6 +22,8 @@ class Waypoint(NamedTuple):
     search_radius_m: > 0 (with stop_force_n): a contact that stops the move short of its goal starts a
         bounded spiral search around it out to this radius [m] (execute.contact.spiral_search); later
         waypoints at the same (x, y) keep the offset found.
+    search_step_m: > 0 (with search_radius_m): the search probes a grid this fine [m], first across the
+        fingers (execute.contact.wiggle_offsets: a tight hole); 0: the spiral (execute.contact.SEARCH_PATTERN).
     """
 
     position: np.ndarray
@@ -31,6 +33,7 @@ class Waypoint(NamedTuple):
     settle: float = 0.0
     stop_force_n: float = 0.0
     search_radius_m: float = 0.0
+    search_step_m: float = 0.0
 
 
 Plan = tuple[Waypoint, ...]

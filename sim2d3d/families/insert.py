@@ -143,6 +143,7 @@ class InsertConfig(TaskConfig):
     grasp_from_top_m: float = 0.02  # the fingers 2 cm below the peg's top: nearer its centre of mass, it
     # swings and slips less in the weak grip than at insert_round_peg's 1.4 cm
     carry_height_m: float = 0.2
+    search_radius_m: float = 0.006  # the compliant descent's fine search for the hole, this wide (skills.insert)
     insert_depth_m: float = 0.02  # inserted: the peg's bottom this far below the top
     top_fraction: float = 0.95  # a model's answer: the peg's top face, its points above this share of its height
 
@@ -286,7 +287,7 @@ class InsertTask(Task, skill="pick_place", config=InsertConfig, state=InsertStat
         c = self.config
         top = receptacle_of(bowl_choice(c.receptacles[0])[0]).top_z
         return {"mode": "insert", "place_height_m": top - c.release_depth_m, "grasp_from_top_m": c.grasp_from_top_m,
-                "carry_height_m": c.carry_height_m, "insert_hover_m": 0.045,
+                "carry_height_m": c.carry_height_m, "insert_hover_m": 0.045, "compliant_radius_m": c.search_radius_m,
                 "release_yaw_period_deg": c.periods[0] if c.periods else 0.0, "release_yaw_deg": 0.0,
                 "top_fraction": c.top_fraction}
 

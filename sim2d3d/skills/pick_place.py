@@ -34,6 +34,7 @@ import numpy as np
 from sim2d3d.execute.plan import Plan, Waypoint, top_down_quat, wrap_yaw
 from sim2d3d.lift.depth import LiftResult, trace_points_world
 from sim2d3d.lift.object_estimate import REFINED_TOP_FRACTION, ObjectInBox, estimate_object_in_box
+from sim2d3d.skills import insert
 from sim2d3d.skills.base import Skill, SkillParams, SkillPlan, register, retreat
 from sim2d3d.results import Failure
 
@@ -71,12 +72,14 @@ class PickPlaceParams(SkillParams):
     release_yaw_deg: float = 0.0
     top_fraction: float = 0.75  # the top face: the box's object points above this fraction of its height (a
     # tall object's sides facing the camera within the rest pull the grasp centre towards it)
+    compliant_radius_m: float = 0.0  # mode "insert": > 0, the descent is contact-guarded and searches a fine spiral
+    # this wide [m] for the hole (skills.insert: a tight hole); 0: straight (refined's own search takes precedence)
     insert_guard_clear_m: float = 0.02  # refined "insert": the guarded descent starts this much above the hover
     # [m] (>= 0): a peg slips up to ~1.5 cm lower in the weak grip while carried, and a contact before the
     # F/T sensor's tare (execute.contact.TARE_STEP) goes unseen
 
     positive = ("insert_speed", "move_speed", "carry_speed", "descend_speed", "lift_speed", "insert_stop_force_n")
-    non_negative = ("insert_search_radius_m", "insert_guard_clear_m", "release_yaw_period_deg")
+    non_negative = ("insert_search_radius_m", "insert_guard_clear_m", "release_yaw_period_deg", "compliant_radius_m")
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -129,8 +132,9 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
     """Plan (ending at `retreat_world` [m]) and the TCP polyline the trace shows: [grasp, via points
     at carry height, release]. `guarded` (mode "insert"): the insertion is contact-terminated with
     a spiral search for the opening (`insert_stop_force_n`, `insert_search_radius_m`), from a hover
-    `insert_guard_clear_m` higher. `release_yaw` [rad]: the wrist turns to it over the release (a peg
-    lined up with its hole); None keeps the grasp's."""
+    `insert_guard_clear_m` higher (`compliant_radius_m` > 0: a fine search in every mode, skills.insert).
+    `release_yaw` [rad]: the wrist turns to it over the release (a peg lined up with its hole); None keeps
+    the grasp's."""
     q = top_down_quat(wrap_yaw(geom.yaw))
     g = wrap_yaw(geom.yaw)
     r = g if release_yaw is None else wrap_yaw(release_yaw, g)  # the gripper's turn nearest the grasp's
@@ -159,11 +163,7 @@ def pick_place_plan(geom: GraspGeometry, via_xy, release_xy, p: PickPlaceParams,
         plan += [Waypoint(v, top_down_quat(g + (r - g) * f), CLOSED, p.carry_speed, 0.0) for v, f in zip(vias, share)]
     plan.append(Waypoint(np.array([rx, ry, z_carry]), q_rel, CLOSED, p.carry_speed, 0.2))
     if p.mode == "insert":
-        hover_m = p.insert_hover_m + p.insert_guard_clear_m if guarded else p.insert_hover_m
-        hover = np.array([rx, ry, min(z_release + hover_m, z_carry)])
-        plan.append(Waypoint(hover, q_rel, CLOSED, p.descend_speed, 0.3))
-        guard = (p.insert_stop_force_n, p.insert_search_radius_m) if guarded else (0.0, 0.0)
-        plan.append(Waypoint(release, q_rel, CLOSED, p.insert_speed, 0.2, *guard))
+        plan += insert.descent(release, q_rel, z_carry, p, guarded, CLOSED)
     else:
         plan.append(Waypoint(release, q_rel, CLOSED, p.descend_speed, 0.2))
     plan.append(Waypoint(release, q_rel, OPEN, p.descend_speed, p.release_time))
