@@ -33,7 +33,9 @@ With the compliant descent (dev 5000:5100): oracle 98/100 (95 straight), expert 
 100/100 and 99/100. A uniform spiral 2.5 mm apart first mended two of the three oracle wedges only: on 5096 its
 first probes went along the fingers' closing axis and the wrong way across, each pushing the peg further off in the
 grip (3.3 -> 6.7 mm, tilting 4 -> 8 deg) until it pivoted without the hand feeling 2.5 N; the wiggle across the
-fingers first mends it. Left: a peg that slipped 1.6 cm in the grip on the carry (5017), a lift that failed (5085)."""
+fingers first mends it. The guarded descent starts 2 cm higher than the straight one (`insert_guard_clear_m`, as
+refined's): from the straight hover a peg swung lower in the grip touched before the sensor's tare, unseen (expert
+97/100, 5052 and 5084 lost). Left: a peg that slipped 1.6 cm in the grip on the carry (5017), a lift that failed (5085)."""
 
 
 def descent(release: np.ndarray, quat: np.ndarray, z_carry: float, p, guarded: bool, gripper: float) -> list[Waypoint]:
