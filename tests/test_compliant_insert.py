@@ -4,11 +4,11 @@ square peg released 5 mm off its hole's centre that still goes in."""
 
 import numpy as np
 import pytest
+from contact_fakes import Board, FakeServo
 
 from sim2d3d.execute.contact import spiral_search, wiggle_offsets
 from sim2d3d.execute.interpolate import Pose
 from sim2d3d.skills.insert import COMPLIANT_STEP_M
-from test_refined_insert import _Board, _FakeServo
 
 
 @pytest.mark.parametrize("across", [(1.0, 0.0), (0.6, -0.8)])
@@ -34,8 +34,8 @@ def test_the_search_finds_a_hole_off_the_release_across_the_fingers_within_its_r
     goal = Pose(np.array([0.5, 0.0, 0.05]), q)
     across = np.array([0.6, 0.8])
     hole = goal.pos[:2] - 0.0045 * across
-    servo = _FakeServo(max_time=30.0)
-    board = _Board(servo, 0.08, hole, 0.0012, floor_z=0.0)
+    servo = FakeServo(max_time=30.0)
+    board = Board(servo, 0.08, hole, 0.0012, floor_z=0.0)
     offsets = wiggle_offsets(0.006, COMPLIANT_STEP_M, across)
     end, off = spiral_search(servo, 0, Pose(goal.pos + [0.0, 0.0, 0.05], q), goal, 0.025, 1.0, board, 2.5, 0.006,
                              offsets=offsets)

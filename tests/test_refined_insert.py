@@ -1,42 +1,11 @@
 """`execution.assist=refined`'s insertion: the spiral search bounded by the horizon, the guarded descent's
 hover and the validated search parameters (what the refined plan reads is checked in test_refined.py)."""
 
-import types
-
 import numpy as np
 import pytest
+from contact_fakes import Board, FakeServo
 
 from sim2d3d.skills import get_skill
-
-
-class _FakeServo:
-    """A servo whose every control step takes `dt` of simulated time and moves the hand to its target."""
-
-    def __init__(self, max_time: float, dt: float = 0.02):
-        self.dt, self.max_time, self.t_start = dt, max_time, 0.0
-        self.data = types.SimpleNamespace(time=0.0)
-        self.targets = []
-
-    def step(self, i, target):
-        self.data.time += self.dt
-        self.targets.append(target.pos.copy())
-
-
-class _Board:
-    """A wrist sensor over a board at height `top_z`: a contact force once the hand's target is below it; within
-    `hole_r` of `hole_xy` the surface is `floor_z` instead (a through-slot's floor)."""
-
-    def __init__(self, servo: _FakeServo, top_z: float, hole_xy=(9.0, 9.0), hole_r: float = 0.0,
-                 floor_z: float = -1.0):
-        self.servo, self.top_z, self.floor_z = servo, top_z, floor_z
-        self.hole_xy, self.hole_r = np.array(hole_xy), hole_r
-
-    def vector(self, data):
-        if not self.servo.targets:
-            return np.zeros(3)
-        t = self.servo.targets[-1]
-        surface = self.floor_z if np.linalg.norm(t[:2] - self.hole_xy) < self.hole_r else self.top_z
-        return np.array([0.0, 0.0, 20.0 if t[2] < surface else 0.0])
 
 
 def test_the_spiral_search_stops_while_the_reserve_of_the_horizon_is_left():
@@ -47,8 +16,8 @@ def test_the_spiral_search_stops_while_the_reserve_of_the_horizon_is_left():
 
     q = np.array([0.0, 1.0, 0.0, 0.0])
     here, goal = Pose(np.array([0.5, 0.0, 0.1]), q), Pose(np.array([0.5, 0.0, 0.05]), q)
-    servo = _FakeServo(max_time=12.0)
-    end, off = spiral_search(servo, 0, here, goal, 0.025, 1.0, _Board(servo, 0.09), 2.5, 0.04)
+    servo = FakeServo(max_time=12.0)
+    end, off = spiral_search(servo, 0, here, goal, 0.025, 1.0, Board(servo, 0.09), 2.5, 0.04)
     assert off is None
     used = servo.data.time
     assert used <= 12.0 - SEARCH_RESERVE_S + 2.0  # the last probe started inside the budget less the reserve ...
@@ -121,8 +90,8 @@ def test_the_search_stops_at_the_first_probe_over_the_slot_seen_by_its_drop():
     q = np.array([0.0, 1.0, 0.0, 0.0])
     here, goal = Pose(np.array([0.5, 0.0, 0.1]), q), Pose(np.array([0.5, 0.0, 0.03]), q)
     hole = np.array([0.5 - 0.018, 0.019])
-    servo = _FakeServo(max_time=60.0)
-    end, off = spiral_search(servo, 0, here, goal, 0.025, 1.0, _Board(servo, 0.09, hole, 0.008, 0.055), 2.5, 0.045)
+    servo = FakeServo(max_time=60.0)
+    end, off = spiral_search(servo, 0, here, goal, 0.025, 1.0, Board(servo, 0.09, hole, 0.008, 0.055), 2.5, 0.045)
     probes = search_offsets(0.045)
     first = next(o for o in probes if np.linalg.norm(goal.pos[:2] + o - hole) < 0.008)
     assert off is not None and np.allclose(off, first)
