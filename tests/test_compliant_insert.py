@@ -72,6 +72,10 @@ def test_the_insert_family_descends_compliantly_and_insert_round_peg_straight():
     assert [w.search_step_m for w in refined if w.stop_force_n > 0] == [0.0]  # refined searches its own pattern
     with pytest.raises(ValueError, match="compliant_radius_m"):
         PickPlaceParams.resolve({"compliant_radius_m": -0.001})
+    from sim2d3d.families.insert import InsertConfig
+
+    with pytest.raises(ValueError, match="search_radius_m"):
+        InsertConfig(search_radius_m=-0.001)
 
 
 def test_a_square_peg_released_5_mm_off_its_hole_across_the_fingers_still_goes_in():

@@ -143,7 +143,8 @@ class InsertConfig(TaskConfig):
     grasp_from_top_m: float = 0.02  # the fingers 2 cm below the peg's top: nearer its centre of mass, it
     # swings and slips less in the weak grip than at insert_round_peg's 1.4 cm
     carry_height_m: float = 0.2
-    search_radius_m: float = 0.006  # the compliant descent's fine search for the hole, this wide (skills.insert)
+    search_radius_m: float = 0.006  # the compliant descent's fine search for the hole, this wide [m] (skills.insert;
+    # 0: a straight descent)
     insert_depth_m: float = 0.02  # inserted: the peg's bottom this far below the top
     top_fraction: float = 0.95  # a model's answer: the peg's top face, its points above this share of its height
 
@@ -176,6 +177,8 @@ class InsertConfig(TaskConfig):
                              f"for end), got {self.periods}")
         if len(self.colors) < 2 + self.n_decoy_pegs:  # a painted receptacle may take one
             raise ValueError(f"colors needs 2 + n_decoy_pegs = {2 + self.n_decoy_pegs} names, got {self.colors}")
+        if not self.search_radius_m >= 0.0:
+            raise ValueError(f"search_radius_m must be >= 0 (0: a straight descent), got {self.search_radius_m}")
         if not 0.0 < self.release_depth_m < 0.05 or not 0.0 < self.insert_depth_m < 0.05:
             raise ValueError("release_depth_m and insert_depth_m must be in (0, 0.05) m")
         try:
