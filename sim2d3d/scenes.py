@@ -25,12 +25,13 @@ def make_tasks(scenes=None, overrides=()) -> list:
 
 def describe(overrides=(), scenes=None) -> list[dict]:
     """One row per scene of `scenes` (default: all): name, skill, horizon, distractor count, rounds needed
-    and the seed-0 instruction."""
+    (and `rounds=auto`'s budget: a sequence task's spare rounds shown as "2+1") and the seed-0 instruction."""
     rows = []
     for task in make_tasks(scenes, overrides):
         ep = task.build(0)
         rows.append({"scene": task.name, "skill": task.skill, "horizon_s": task.horizon_s,
                      "n_distractors": task.config.n_distractors, "min_rounds": task.min_rounds,
+                     "round_budget": task.round_budget(task.config),
                      "instruction": ep.instruction})
     return rows
 
@@ -140,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     width = max(len(r["scene"]) for r in rows)
     for r in rows:
         print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
-              f"distractors={r['n_distractors']}  rounds={r['min_rounds']}  {r['instruction']!r}")
+              f"distractors={r['n_distractors']}  rounds={r['min_rounds']}{f"+{r['round_budget'] - r['min_rounds']}" if r['round_budget'] > r['min_rounds'] else ""}  {r['instruction']!r}")
     if "sheet" in args:
         contact_sheet(args["sheet"], seeds=args["seeds"], scenes=args["scenes"], overrides=overrides, camera=args["camera"],
                       look=args["robot.look"], style=args["style"], shadows=args["shadows"])

@@ -238,9 +238,14 @@ def test_some_scene_needs_more_than_one_round():
     assert MULTI, "no multi-step scene registered: the rounds=auto tests below test nothing"
 
 
+def _budget(scene: str) -> int:
+    cls = task_class(scene)
+    return cls.round_budget(cls.config_class())
+
+
 @pytest.mark.parametrize("scene", SCENE_SAMPLE)
 def test_rounds_default_to_the_scenes_min_rounds(scene):
-    assert load_config([f"scene={scene}"]).rounds == task_class(scene).min_rounds
+    assert load_config([f"scene={scene}"]).rounds == _budget(scene) == task_class(scene).min_rounds
     assert load_config([f"scene={scene}", "rounds=auto"]).rounds == task_class(scene).min_rounds
     assert load_config([f"scene={scene}", "rounds=3"]).rounds == 3
 
@@ -258,7 +263,7 @@ def test_a_sweep_of_every_scene_runs_each_with_its_own_rounds():
 
     plan = make_plan(["scenes=all", "seeds=0"])
     cfgs = _run_configs(plan.specs)
-    assert {s.scene: cfgs[s.key].rounds for s in plan.specs} == {n: task_class(n).min_rounds for n in scene_names()}
+    assert {s.scene: cfgs[s.key].rounds for s in plan.specs} == {n: _budget(n) for n in scene_names()}
     assert plan.base_config["rounds"] == "auto"
     explicit = make_plan(["scenes=all", "seeds=0", "rounds=1"])
     assert {c.rounds for c in _run_configs(explicit.specs).values()} == {1}

@@ -32,13 +32,21 @@ def test_success_at_k_and_recovery_by_hand():
     a, b, both = rows
     assert a["group"] == ("a",) and (a["episodes"], a["max_rounds"]) == (5, 3)
     assert [a[f"success@{k}"] for k in (1, 2, 3)] == [2 / 5, 3 / 5, 4 / 5]
-    assert (a["failed_round1"], a["recovered"], a["recovery_rate"]) == (3, 2, 2 / 3)
+    assert (a["failed_planned"], a["recovered"], a["recovery_rate"]) == (3, 2, 2 / 3)
     assert [b[f"success@{k}"] for k in (1, 2, 3)] == [0.0, 0.5, 0.5] and b["recovery_rate"] == 0.5
     assert both["group"] is None and both["success@3"] == 5 / 7 and both["recovered"] == 3
     lo, hi = a["success@1_ci"]  # Wilson 95%, 2 of 5, by the textbook formula
     z, n, p = 1.959963984540054, 5, 0.4
     c, h = (p + z * z / (2 * n)) / (1 + z * z / n), z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     assert math.isclose(lo, c - h) and math.isclose(hi, c + h)
+
+
+def test_a_multi_step_task_recovers_only_past_its_planned_rounds():
+    """A two-step task's episode done in round 2 is on plan, one done in round 3 (a spare) recovered."""
+    scene = "drawer_then_place"  # min_rounds 2
+    (row,) = rounds_rows([_made_up(scene, s) for s in (2, 2, 3, None)], lambda r: (r.scene,))
+    assert (row["planned_rounds"], row["success@1"], row["success@2"], row["success@3"]) == (2, 0.0, 0.5, 0.75)
+    assert (row["failed_planned"], row["recovered"], row["recovery_rate"]) == (2, 1, 0.5)
 
 
 def test_oracle_sweep_over_rounds(tmp_path):

@@ -42,6 +42,21 @@ def test_a_sequence_config_names_what_is_wrong(steps, instruction, says):
         SequenceConfig(steps=tuple(steps), instruction=instruction)
 
 
+@pytest.mark.parametrize("spare", [-1, 4, 1.5])
+def test_a_bad_spare_rounds_names_the_choices(spare):
+    with pytest.raises(ValueError, match=re.escape("spare_rounds must be one of (0, 1, 2, 3)")):
+        SequenceConfig(steps=(PUSH, PRESS), spare_rounds=spare)
+
+
+def test_rounds_auto_gives_every_step_a_round_and_one_to_spare():
+    names = suite_scenes("sequence")
+    for name in names:
+        steps = len(task_class(name).config_class.steps)
+        assert load_config([f"scene={name}"]).rounds == steps + 1
+        assert load_config([f"scene={name}", "scene.spare_rounds=0"]).rounds == steps
+        assert load_config([f"scene={name}", "rounds=7"]).rounds == 7
+
+
 def test_the_sequence_tasks_and_the_long_horizon_suite():
     names = suite_scenes("sequence")
     assert len(names) >= 4 and set(suite_scenes("long_horizon")) == {*names, "drawer_then_place", "put_both_in_bowl"}
@@ -129,12 +144,13 @@ def test_the_oracle_plays_one_step_a_round_and_a_stay_answer_fails():
     small = [f"scene={scene}", "render.width=320", "render.height=240", "seed=5001"]  # a cap is a few pixels at 160
     task = make_task(scene)
     r = run_episode(load_config([*small, "policy=oracle"]), pictures=False).result
+    assert load_config(small).rounds == 3  # two steps and a spare round; done in two, the episode stops
     assert r.success and r.success_round == 2 and [x.skill for x in r.rounds] == ["push", "press"]
     assert list(r.subgoals) == [g.name for g in task.subgoals] and all(r.subgoals.values())
     assert [x.outcome["steps_done"] for x in r.rounds] == [[True, False], [True, True]]  # one step a round
     stay = run_episode(load_config(small), policy=FixedAnswer(_stay), pictures=False).result
     flags = list(stay.subgoals.values())
-    assert not stay.success and len(stay.rounds) == 2 and stay.outcome["steps_done"] == [False, False]
+    assert not stay.success and len(stay.rounds) == 3 and stay.outcome["steps_done"] == [False, False]
     assert not stay.subgoals["step1_at_target"] and flags == sorted(flags, reverse=True)
 
 

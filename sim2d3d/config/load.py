@@ -238,7 +238,7 @@ def load_config(overrides: Sequence[str] = (), schema: type = RunConfig, *, tool
 
 
 AUTO_ROUNDS = "auto"
-"""`rounds=auto`: as many rounds as the scene needs (its task's `min_rounds`)."""
+"""`rounds=auto`: the scene's round budget (its task's `min_rounds`, and a sequence task's spare rounds)."""
 
 
 MAX_ROUNDS = 100
@@ -246,11 +246,12 @@ MAX_ROUNDS = 100
 
 
 def resolve_rounds(cfg: Any) -> Any:
-    """`cfg` with `rounds=auto` replaced by its scene's `min_rounds` (what a record shows: the rounds used)."""
+    """`cfg` with `rounds=auto` replaced by its scene's round budget (`Task.round_budget` of its config:
+    `min_rounds`, plus a sequence task's `spare_rounds`; what a record shows: the rounds allowed)."""
     if OmegaConf.select(cfg, "rounds", default=None) == AUTO_ROUNDS:
         from sim2d3d.tasks.registry import task_class
 
-        cfg.rounds = int(task_class(str(cfg.scene)).min_rounds)
+        cfg.rounds = int(task_class(str(cfg.scene)).round_budget(task_config(cfg)))
     return cfg
 
 

@@ -201,7 +201,7 @@ class RunConfig:
     lift: LiftConfig = field(default_factory=LiftConfig)
     perturb: PerturbConfig = field(default_factory=PerturbConfig)
     rounds: Any = "auto"  # >= 1: look, answer and act up to this many times, until the task is done; auto: the
-    # scene's min_rounds (1, or 2 for a two-step scene)
+    # scene's round budget (its min_rounds: 1, or one per step; a sequence task adds its spare_rounds)
     video: bool = False
     video_fps: int = 25
     out: str = "outputs/${scene}/seed${seed}"

@@ -16,7 +16,9 @@ near the table), or two objects where they start (an item and its own reference 
 out on opposite sides, a sequence's ranges may put them on one), come within `step.STEP_GAP_M` is drawn
 again, up to `layout_tries` times. One set of
 library clutter is scattered clear of every step's keepouts, none going by a name an instruction uses.
-Play: `min_rounds` = the number of steps, one trace per round with the same instruction; each round's
+Play: `min_rounds` = the number of steps, one trace per round with the same instruction; `rounds=auto`
+gives `spare_rounds` (1) more, a LIBERO-style budget (a step that needs a second try still leaves the
+others theirs); the episode ends after the round that leaves every step done. Each round's
 step is the first one whose own success does not hold now, and its expert, skill, skill parameters
 and ground-truth box are that step's family's, planned from the live state (`replan_state`).
 Success: every step's own success predicate holds at the end (a step done first and undone later, the
@@ -49,6 +51,8 @@ STEP_FAMILIES = ("pick_place", "stack", "push_to", "press", "open", "close")
 """The families a step may be of (pick_up is none: its success holds the item up, which a next step undoes)."""
 STEPS = (2, 3)
 """How many steps a sequence has."""
+SPARE_ROUNDS = (0, 1, 2, 3)
+"""How many rounds past one per step a sequence task's budget (`rounds=auto`) may give."""
 
 
 def step_families(steps) -> tuple[str, ...]:
@@ -73,6 +77,7 @@ class SequenceConfig(TaskConfig):
     distractor_objects: tuple[str, ...] = ("banana", "carrot", "lemon", "sponge", "can_soda", "cup_green")
     n_distractors: int = 1
     layout_tries: int = 200
+    spare_rounds: int = 1  # rounds=auto gives one round per step and this many more (of SPARE_ROUNDS)
 
     def __post_init__(self):
         super().__post_init__()
@@ -94,6 +99,9 @@ class SequenceConfig(TaskConfig):
         missing = sorted(n for n in names if "{" + n + "}" not in self.instruction)
         if missing:
             raise ValueError(f"instruction must say every step, {missing} missing in {self.instruction!r}")
+        if self.spare_rounds not in SPARE_ROUNDS:
+            raise ValueError(f"spare_rounds must be one of {SPARE_ROUNDS} (rounds past one per step), "
+                             f"got {self.spare_rounds!r}")
         if self.layout_tries < 1:
             raise ValueError(f"layout_tries must be >= 1, got {self.layout_tries}")
 
@@ -176,6 +184,11 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
             cls.subgoals = sequence_subgoals(cls.families)
             cls.skill = family_base(cls.families[0]).skill if cls.families else cls.skill
         super().__init_subclass__(**kwargs)
+
+    @classmethod
+    def round_budget(cls, config: SequenceConfig) -> int:
+        """`rounds=auto`: one round per step and the config's `spare_rounds` (a step may take two)."""
+        return len(step_families(config.steps)) + int(config.spare_rounds)
 
     def __init__(self, config: SequenceConfig | None = None):
         super().__init__(config)

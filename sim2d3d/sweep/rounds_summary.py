@@ -2,8 +2,9 @@
 
 Per scene and swept value: success@k for k = 1..K (the fraction of episodes done after at most k
 rounds, `success_round <= k`) with its Wilson 95% interval, and the recovery rate: of the episodes
-not done after round 1, the fraction done in a later round. K is the group's largest `rounds`
-(a record without it, an older one, played one round). Written only when some episode had K > 1.
+not done in their planned rounds (the scene's `min_rounds`: 1, or one per step of a multi-step task),
+the fraction done in a later one (a retry, or a sequence task's spare round). K is the group's largest
+`rounds` (a record without it, an older one, played one round). Written only when some episode had K > 1.
 """
 
 from __future__ import annotations
@@ -18,6 +19,13 @@ from sim2d3d.sweep.stats import wilson_interval
 def max_rounds(r: EpisodeResult) -> int:
     """The `rounds` the episode ran with (1 for a record older than rounds)."""
     return max(int((r.config or {}).get("rounds", 1) or 1), len(r.rounds), 1)
+
+
+def planned_rounds(r: EpisodeResult) -> int:
+    """The rounds the episode's scene needs at least (its task's `min_rounds`; 1 for a scene not registered)."""
+    from sim2d3d.tasks.registry import scene_names, task_class
+
+    return int(task_class(r.scene).min_rounds) if r.scene in scene_names() else 1
 
 
 def success_at(records: Sequence[EpisodeResult], k: int) -> int:
@@ -35,11 +43,13 @@ def rounds_row(records: Sequence[EpisodeResult]) -> dict:
         row[f"success@{k}"] = s / n if n else None
         row[f"success@{k}_ci"] = (lo, hi)
         row[f"successes@{k}"] = s
-    failed_1 = n - success_at(records, 1)
-    recovered = sum(1 for r in records if r.success_round is not None and r.success_round > 1)
-    lo, hi = wilson_interval(recovered, failed_1)
-    row.update({"failed_round1": failed_1, "recovered": recovered,
-                "recovery_rate": recovered / failed_1 if failed_1 else None, "recovery_ci": (lo, hi)})
+    planned = [planned_rounds(r) for r in records]
+    late = [r.success_round is None or r.success_round > p for r, p in zip(records, planned)]
+    failed = sum(late)
+    recovered = sum(1 for r, x in zip(records, late) if x and r.success_round is not None)
+    lo, hi = wilson_interval(recovered, failed)
+    row.update({"planned_rounds": max(planned, default=1), "failed_planned": failed, "recovered": recovered,
+                "recovery_rate": recovered / failed if failed else None, "recovery_ci": (lo, hi)})
     return row
 
 
@@ -71,22 +81,23 @@ def write_rounds(out: Path, records: Sequence[EpisodeResult], group_key, swept_k
     names = ["scene", *swept_keys]
     header = [*names, "episodes", "max_rounds", *[f"success@{k}" for k in range(1, K + 1)],
               *[f"success@{k}_ci_{e}" for k in range(1, K + 1) for e in ("low", "high")],
-              "failed_round1", "recovered", "recovery_rate"]
+              "planned_rounds", "failed_planned", "recovered", "recovery_rate"]
     table, lines = [], ["", "## Rounds: success after k rounds, recovery", "",
-                        "success@k: done after at most k rounds (Wilson 95% interval); recovery: of the episodes "
-                        "not done after round 1, those done in a later round.", "",
-                        "| " + " | ".join([*names, "n", "K", *[f"success@{k}" for k in range(1, K + 1)],
+                        "success@k: done after at most k rounds (Wilson 95% interval); planned: the rounds the "
+                        "task needs (1, or one per step); recovery: of the episodes not done in their planned "
+                        "rounds, those done in a later round (a retry, a spare round).", "",
+                        "| " + " | ".join([*names, "n", "K", "planned", *[f"success@{k}" for k in range(1, K + 1)],
                                            "recovered", "recovery"]) + " |",
-                        "|" + "---|" * (len(names) + K + 4)]
+                        "|" + "---|" * (len(names) + K + 5)]
     for row in rows:
         g = list(row["group"]) if row["group"] is not None else ["ALL"] * len(names)
         ats = [row.get(f"success@{k}") for k in range(1, K + 1)]
         cis = [v for k in range(1, K + 1) for v in row.get(f"success@{k}_ci", (None, None))]
-        table.append([*g, row["episodes"], row["max_rounds"], *ats, *cis, row["failed_round1"], row["recovered"],
-                      row["recovery_rate"]])
-        cells = [*map(str, g), str(row["episodes"]), str(row["max_rounds"]),
+        table.append([*g, row["episodes"], row["max_rounds"], *ats, *cis, row["planned_rounds"], row["failed_planned"],
+                      row["recovered"], row["recovery_rate"]])
+        cells = [*map(str, g), str(row["episodes"]), str(row["max_rounds"]), str(row["planned_rounds"]),
                  *[_pct(row.get(f"success@{k}"), row.get(f"success@{k}_ci")) for k in range(1, K + 1)],
-                 f"{row['recovered']}/{row['failed_round1']}", _pct(row["recovery_rate"], row["recovery_ci"])]
+                 f"{row['recovered']}/{row['failed_planned']}", _pct(row["recovery_rate"], row["recovery_ci"])]
         lines.append("| " + " | ".join(cells) + " |")
     path = out / "rounds.csv"
     write_csv(path, header, table)

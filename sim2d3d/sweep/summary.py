@@ -17,7 +17,7 @@ A sweep that swept perturbations (`perturb=suite`, `perturb.<axis>=[...]`) also 
 robustness_axes.csv / robustness.png and a summary.md section (:mod:`sim2d3d.sweep.robustness`).
 
 With `rounds=K` (rounds.csv, summary.md's "Rounds" table; :mod:`sim2d3d.sweep.rounds_summary`):
-success@1..K with Wilson intervals and the recovery rate (failed at round 1, done later).
+success@1..K with Wilson intervals and the recovery rate (not done in the task's planned rounds, done later).
 
 Correlation of each open-loop metric with success (point-biserial r and Spearman rho, with
 p-values) is computed over the episodes whose answer has that metric (parsed answers): does a

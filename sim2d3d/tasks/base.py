@@ -168,6 +168,12 @@ class Task(abc.ABC):
     """The task's stages in order (see `sim2d3d.tasks.subgoals`), latched while the episode runs."""
     min_rounds: ClassVar[int] = 1
     """How many rounds (answer -> motion) the task needs at least: one trace per step (`rounds=`)."""
+
+    @classmethod
+    def round_budget(cls, config: TaskConfig) -> int:
+        """How many rounds `rounds=auto` gives an episode of `config`: `min_rounds` (a task with rounds to
+        spare, the sequence family's `spare_rounds`, adds them)."""
+        return cls.min_rounds
     _models: tuple | None = None  # (ModelCache, key) while `build` runs with one (see `compose`)
     _look: str = "auto"  # while `build` runs: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`)
     _view: str | None = None  # while `build` runs: the camera asked for (None: the task's `camera`)
