@@ -30,8 +30,9 @@ PRESS = {"family": "press", "instruction": "press the {button}", "panel_y": [-0.
 
 @pytest.mark.parametrize("steps, instruction, says", [
     ([PUSH], "{step1}", "a sequence has 2 or 3 steps"),
-    ([PUSH, {"family": "pick_up"}], "{step1} and {step2}", "`family:` one of"),
-    ([PUSH, {**PUSH, "family": "pick_place"}], "{step1} and {step2}", "share the bodies ['item', 'reference']"),
+    ([PUSH, {"family": "wipe"}], "{step1} and {step2}", "`family:` one of"),
+    ([{"family": "pick_up"}, PUSH], "{step1} and {step2}", "steps[1]: a pick_up step may only be the last one"),
+    ([{**PUSH, "family": "pick_place"}, PUSH], "{step1} and {step2}", "share the bodies ['item', 'reference']"),
     ([PUSH, {**PRESS, "naming": "size"}], "{step1} and {step2}", "steps[2]: naming must be one of"),
     ([PUSH, {**PRESS, "colour": "red"}], "{step1} and {step2}", "steps[2]: "),
     ([PUSH, PRESS], "{step1} and then", "instruction must say every step, ['step2'] missing"),

@@ -8,7 +8,7 @@ is fixed: every free body is clutter).
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple, Sequence
 
 import mujoco
 import numpy as np
@@ -55,6 +55,18 @@ def knob_of(model: mujoco.MjModel, data: mujoco.MjData, body: str, joint: str) -
                     float(data.qpos[adr]))
 
 
+class KnobDraft(NamedTuple):
+    """What a turn or slide step's `roles` drew for its `made` (`families.step`): the object's words, its
+    built part (the lever, the lid), the categories its instruction names, and (slide) the part's
+    opening at the start [m] and the rail's unit direction (x, y) (world, the lid's opening way)."""
+
+    words: str
+    part: Any
+    categories: tuple
+    start_q: float = 0.0
+    rail_xy: Any = None
+
+
 class Clutter(NamedTuple):
     """The free bodies' qpos addresses and their start (x, y) [m]."""
 
@@ -69,9 +81,12 @@ class Clutter(NamedTuple):
         return float(np.max(np.hypot(*(now - self.start_xy).T)))
 
 
-def clutter_of(model: mujoco.MjModel, data: mujoco.MjData) -> Clutter:
-    """Every free body's place now (the robot is fixed to the table: they are the scene's clutter)."""
-    adr = [int(model.jnt_qposadr[j]) for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+def clutter_of(model: mujoco.MjModel, data: mujoco.MjData, placed: Sequence | None = None) -> Clutter:
+    """The free bodies' places now: those of `placed` (the distractors, `Placed`: a sequence's other
+    steps' objects are no clutter), or, without it, every free body's (the robot is fixed to the table)."""
+    names = None if placed is None else {p.name for p in placed}
+    adr = [int(model.jnt_qposadr[j]) for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
+           and (names is None or model.body(int(model.jnt_bodyid[j])).name in names)]
     return Clutter(np.array(adr, int), np.array([data.qpos[a:a + 2] for a in adr], float).reshape(-1, 2))
 
 

@@ -193,6 +193,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
 
     role_bodies = ("item", "reference")
     """The bodies its roles add (`families.step`)."""
+    renames_bodies = True
+    """It reads them as `self.body(role)`: a later step of a sequence may have its own ("item2")."""
 
     def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
         """The item, the reference and the relation drawn and laid out, both added to `spec` (`families.step`)."""
@@ -211,8 +213,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             reference_yaw=0.0, reference_radius=reach_radius(ref), region=region_of(ref), relation=relation,
             axis=axis, goal_xy=np.zeros(2), distractors=())
         state = self._layout(draw, state)
-        add_object(spec, "item", item, state.item_xy, state.item_yaw, item_colour)
-        add_object(spec, "reference", ref, state.reference_xy, state.reference_yaw, ref_colour)
+        add_object(spec, self.body("item"), item, state.item_xy, state.item_yaw, item_colour)
+        add_object(spec, self.body("reference"), ref, state.reference_xy, state.reference_yaw, ref_colour)
         foot = rel.foot_at(state.foot_centre, state.item_xy, state.item_yaw)
         r = float(np.hypot(*box.half))
         keep = [Keepout(*foot, r + 0.05), Keepout(*state.reference_xy, state.reference_radius + 0.04),
@@ -229,7 +231,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         s = dataclasses.replace(roles.draft, distractors=distractors)
         words = {"item": _words(s.item, s.item_colour), "relation": rel.WORDS[s.relation],
                  "reference": _words(s.reference, s.reference_colour)}
-        return Made(s, self.config.instruction.format(**words), drawn_geom_ids(model, "item"), words)
+        return Made(s, self.config.instruction.format(**words), drawn_geom_ids(model, self.body("item")), words)
 
     def _layout(self, draw: Draw, s: PickPlaceState, tries: int = 200) -> PickPlaceState:
         """The item's and the reference's poses: the goal spot on the table (`TABLE_AREA`), at least
@@ -308,23 +310,22 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
 
     def replan_state(self, episode: Episode) -> PickPlaceState:
         """The item and the reference where they are now (the goal spot moves with the reference)."""
-        xy, yaw = body_xy_yaw(episode, "item")
-        ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
+        xy, yaw = body_xy_yaw(episode, self.body("item"))
+        ref_xy, ref_yaw = body_xy_yaw(episode, self.body("reference"))
         s = dataclasses.replace(episode.state, item_xy=xy, item_yaw=yaw, reference_xy=ref_xy, reference_yaw=ref_yaw,
-                                support_z=support_z(episode, "item", 0.0))  # its origin: its bottom
+                                support_z=support_z(episode, self.body("item"), 0.0))  # its origin: its bottom
         return dataclasses.replace(s, goal_xy=self._goal_xy(s))
 
     def own_objects(self, episode: Episode) -> tuple:
         """The item and its reference (library categories)."""
-        m, s = episode.model, episode.state
-        return (scene_object("item", catalog.load(s.item).category, "task_object", drawn_geoms(m, "item")),
-                scene_object("reference", catalog.load(s.reference).category, "reference",
-                             drawn_geoms(m, "reference")))
+        m, s, item, ref = episode.model, episode.state, self.body("item"), self.body("reference")
+        return (scene_object(item, catalog.load(s.item).category, "task_object", drawn_geoms(m, item)),
+                scene_object(ref, catalog.load(s.reference).category, "reference", drawn_geoms(m, ref)))
 
     def _now(self, episode: Episode) -> Now:
         """The item and the reference read from the simulation now."""
         s, m, d = episode.state, episode.model, episode.data
-        bid = m.body("item").id
+        bid = m.body(self.body("item")).id
         pos, R = d.xpos[bid], d.xmat[bid].reshape(3, 3)
         yaw = float(np.arctan2(R[1, 0], R[0, 0]))
         if s.lying:  # long axis (body x) vs horizontal: a lemon may roll on its side
@@ -332,13 +333,13 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         else:
             tilt = float(np.degrees(np.arccos(np.clip(R[2, 2], -1, 1))))
         speed = float(np.linalg.norm(d.cvel[bid, 3:]))
-        ref_xy, ref_yaw = body_xy_yaw(episode, "reference")
+        ref_xy, ref_yaw = body_xy_yaw(episode, self.body("reference"))
         return Now(rel.foot_at(s.foot_centre, pos[:2], yaw), yaw, tilt, speed, ref_xy, ref_yaw)
 
     def _touches(self, episode: Episode) -> tuple[bool, bool]:
         """Whether the item touches the table, and the reference, now."""
         m = episode.model
-        item, ref = set(body_geoms(episode, "item")), set(body_geoms(episode, "reference"))
+        item, ref = set(body_geoms(episode, self.body("item"))), set(body_geoms(episode, self.body("reference")))
         table = m.geom("table_top").id
         on_table = on_ref = False
         for g1, g2 in contact_geoms(episode.data):
@@ -363,7 +364,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
             "speed_mps": round(now.speed_mps, 4), "to_goal_m": round(to_goal, 4)}
 
     subgoals = pick_place_subgoals(
-        "item", rest_z=lambda task, ep: ep.state.support_z,  # the item's origin is its bottom
+        lambda task: task.body("item"), rest_z=lambda task, ep: ep.state.support_z,  # the item's origin is its bottom
         over_goal=lambda task, ep: task._near_goal(ep),
         placed=lambda task, ep: task._placed(ep)[0])
 
@@ -380,7 +381,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
     def evaluate(self, episode: Episode) -> Outcome:
         s, m, d = episode.state, episode.model, episode.data
         placed, details = self._placed(episode)
-        released = not touches_robot(m, d, m.body("item").id, episode.robot.root_body)
+        released = not touches_robot(m, d, m.body(self.body("item")).id, episode.robot.root_body)
         start = float(np.hypot(*(rel.foot_at(s.foot_centre, s.item_xy, s.item_yaw) - s.goal_xy)))
         measure = 1.0 if placed else float(np.clip(1.0 - details["to_goal_m"] / max(start, 1e-6), 0.0, 1.0))
         return Outcome(success=bool(placed and released), measure=measure,

@@ -20,8 +20,9 @@ import mujoco
 import numpy as np
 
 import sim2d3d.skills.pick_up as _pu
-from sim2d3d.families.items import clutter, grip_of, unlike, words
+from sim2d3d.families.items import clutter, grip_of, named_item, unlike, words
 from sim2d3d.families.relations import rot
+from sim2d3d.families.step import Made, Roles
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
@@ -95,23 +96,42 @@ class PickUpTask(Task, skill="pick_up", config=PickUpConfig, state=PickUpState):
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        s = roles.draft
+        distractors = clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts), s.item,
+                              s.item_colour, self.view_name)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("item",)
+    """The bodies its roles add (`families.step`)."""
+    renames_bodies = True
+    """It reads them as `self.body(role)`: a later step of a sequence may have its own ("item2")."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The item and its pose drawn, the item added to `spec` (`families.step`)."""
+        c = self.config
         item, item_colour = bowl_choice(draw.choice(c.items))
         grip = grip_of(item)
         xy = np.array([draw.uniform(c.item_x), draw.uniform(c.item_y)])
         yaw = draw.uniform(c.grasp_yaw) - grip.angle  # the closing axis within grasp_yaw of world x
         state = PickUpState(item=item, item_colour=item_colour, item_xy=xy, item_yaw=yaw, height=grip.box.height,
                             grasp_angle=grip.angle, grasp_point=grip.point, grasp_at_m=grip.at_m, distractors=())
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        add_object(spec, "item", item, xy, yaw, item_colour)
+        add_object(spec, self.body("item"), item, xy, yaw, item_colour)
         foot = xy + rot(yaw) @ grip.box.centre
-        keep = [Keepout(*foot, float(np.hypot(*grip.box.half)) + 0.06)]
-        distractors = clutter(spec, draw.rng, unlike(c.distractor_objects, item, item_colour), c.n_distractors, keep,
-                              item, item_colour, self.view_name)
-        state = dataclasses.replace(state, distractors=distractors)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        said = {"item": words(item, item_colour)}
-        return self.episode(seed, model, data, robot, instruction=c.instruction.format(**said),
-                            affordance_geom_ids=drawn_geom_ids(model, "item"), attributes=said, state=state)
+        r = float(np.hypot(*grip.box.half))
+        disc = (Keepout(*foot, r),)
+        return Roles(disc, disc, (Keepout(*foot, r + 0.06),), named_item(item, item_colour), (),
+                     tuple(unlike(c.distractor_objects, item, item_colour)), state)
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The drawn state with its clutter, the instruction and the item as the affordance (`families.step`)."""
+        s = dataclasses.replace(roles.draft, distractors=distractors)
+        said = {"item": words(s.item, s.item_colour)}
+        return Made(s, self.config.instruction.format(**said), drawn_geom_ids(model, self.body("item")), said)
 
     def skill_params(self, episode: Episode) -> dict:
         return {"grasp_height_frac": self.config.grasp_height_frac, "hold_s": self.config.hold_s}
@@ -126,39 +146,39 @@ class PickUpTask(Task, skill="pick_up", config=PickUpConfig, state=PickUpState):
 
     def replan_state(self, episode: Episode) -> PickUpState:
         """The item where it is now."""
-        xy, yaw = body_xy_yaw(episode, "item")
+        xy, yaw = body_xy_yaw(episode, self.body("item"))
         return dataclasses.replace(episode.state, item_xy=xy, item_yaw=yaw)
 
     def own_objects(self, episode: Episode) -> tuple:
         """The item (its library category)."""
-        return (scene_object("item", catalog.load(episode.state.item).category, "task_object",
-                             drawn_geoms(episode.model, "item")),)
+        return (scene_object(self.body("item"), catalog.load(episode.state.item).category, "task_object",
+                             drawn_geoms(episode.model, self.body("item"))),)
 
     def _bottom_m(self, episode: Episode) -> float:
         """The item's bottom (its body origin) above the table now [m]."""
-        return float(episode.data.xpos[episode.model.body("item").id][2]) - TABLE_TOP_Z
+        return float(episode.data.xpos[episode.model.body(self.body("item")).id][2]) - TABLE_TOP_Z
 
     def _on_table(self, episode: Episode) -> bool:
         """Whether the item touches the table now."""
-        item, table = set(body_geoms(episode, "item")), episode.model.geom("table_top").id
+        item, table = set(body_geoms(episode, self.body("item"))), episode.model.geom("table_top").id
         return any((g1 in item and g2 == table) or (g2 in item and g1 == table)
                    for g1, g2 in contact_geoms(episode.data))
 
     def _held(self, episode: Episode) -> bool:
         """Held up: the bottom at least `lift_height_m` above the table, in both fingers, off the table."""
-        return (self._bottom_m(episode) >= self.config.lift_height_m and fingers_hold(episode, "item")
+        return (self._bottom_m(episode) >= self.config.lift_height_m and fingers_hold(episode, self.body("item"))
                 and not self._on_table(episode))
 
     subgoals = (
-        Subgoal("reached", lambda t, ep: tcp_near_body(ep, "item")),
-        Subgoal("grasped", lambda t, ep: fingers_hold(ep, "item")),
-        Subgoal("lifted", lambda t, ep: lifted(ep, "item", TABLE_TOP_Z)),
+        Subgoal("reached", lambda t, ep: tcp_near_body(ep, t.body("item"))),
+        Subgoal("grasped", lambda t, ep: fingers_hold(ep, t.body("item"))),
+        Subgoal("lifted", lambda t, ep: lifted(ep, t.body("item"), TABLE_TOP_Z)),
         Subgoal("held", lambda t, ep: t._held(ep)),
     )
 
     def evaluate(self, episode: Episode) -> Outcome:
         bottom = self._bottom_m(episode)
-        held, on_table = fingers_hold(episode, "item"), self._on_table(episode)
+        held, on_table = fingers_hold(episode, self.body("item")), self._on_table(episode)
         success = bottom >= self.config.lift_height_m and held and not on_table
         return Outcome(success=bool(success), measure=float(np.clip(bottom / self.config.lift_height_m, 0.0, 1.0)),
                        details={"bottom_m": round(bottom, 4), "lift_height_m": self.config.lift_height_m,

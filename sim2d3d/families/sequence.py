@@ -40,15 +40,18 @@ import numpy as np
 
 from sim2d3d.families import family_base
 from sim2d3d.families.declared import as_field
-from sim2d3d.families.step import STEP_GAP_M, Roles, clear_of, merge_named, step_view
+from sim2d3d.families.step import STEP_GAP_M, Roles, clear_of, merge_named, step_bodies, step_view
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import clutter_bank, extra_distractors
 from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.library_objects import check_objects, scatter_clutter
 from sim2d3d.tasks.subgoals import Subgoal
 
-STEP_FAMILIES = ("pick_place", "stack", "push_to", "press", "open", "close")
-"""The families a step may be of (pick_up is none: its success holds the item up, which a next step undoes)."""
+STEP_FAMILIES = ("pick_place", "stack", "push_to", "press", "open", "close", "pick_up", "turn", "slide")
+"""The families a step may be of."""
+LAST_ONLY = ("pick_up",)
+"""Families a step may be of only as the last step (pick_up: its success holds the item up, which a
+next step's motion would undo)."""
 STEPS = (2, 3)
 """How many steps a sequence has."""
 SPARE_ROUNDS = (0, 1, 2, 3)
@@ -62,6 +65,9 @@ def step_families(steps) -> tuple[str, ...]:
         family = step.get("family") if isinstance(step, Mapping) else None
         if family not in STEP_FAMILIES:
             raise ValueError(f"steps[{k}]: a step is a mapping with `family:` one of {STEP_FAMILIES}, got {step!r}")
+        if family in LAST_ONLY and k < len(steps):
+            raise ValueError(f"steps[{k}]: a {family} step may only be the last one (its success holds the item "
+                             "up, which a later step's motion would undo)")
         out.append(family)
     return tuple(out)
 
@@ -86,11 +92,7 @@ class SequenceConfig(TaskConfig):
         if len(families) not in STEPS:
             raise ValueError(f"steps: a sequence has {' or '.join(map(str, STEPS))} steps, got {len(families)}")
         configs = self.step_configs()
-        bodies = [b for f in families for b in family_base(f).role_bodies]
-        shared = sorted({b for b in bodies if bodies.count(b) > 1})
-        if shared:
-            raise ValueError(f"steps: {families} share the bodies {shared}: two steps of one sequence need "
-                             "families with distinct roles (item / reference, panel, cabinet)")
+        step_bodies([family_base(f) for f in families])  # ValueError: two steps would share a body
         names = {f"step{k}" for k in range(1, len(configs) + 1)}
         try:
             self.instruction.format(**{n: "x" for n in names})
@@ -163,10 +165,13 @@ def sequence_subgoals(families) -> tuple[Subgoal, ...]:
 
 
 @functools.lru_cache(maxsize=None)
-def _step_class(name: str, k: int, family: str) -> type:
-    """The task class step `k` of sequence `name` runs: its family's, named `<name>_step<k>`."""
+def _step_class(name: str, k: int, family: str, bodies: tuple) -> type:
+    """The task class step `k` of sequence `name` runs: its family's, named `<name>_step<k>`, its roles'
+    bodies named `bodies` ((role, body) pairs: `families.step.step_bodies`)."""
     base = family_base(family)
-    return type(f"{base.__name__}Step", (base,), {"__module__": __name__}, name=f"{name}_step{k}")
+    renamed = {r: b for r, b in bodies if r != b}
+    return type(f"{base.__name__}Step", (base,), {"__module__": __name__, "body_names": renamed},
+                name=f"{name}_step{k}")
 
 
 class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=SequenceState):
@@ -195,8 +200,9 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
         families = step_families(self.config.steps)
         if families != self.families:  # the steps changed on the command line
             self.families, self.subgoals = families, sequence_subgoals(families)
-        self.steps = tuple(_step_class(self.name, k, f)(c)
-                           for k, (f, c) in enumerate(zip(families, self.config.step_configs()), 1))
+        bodies = step_bodies([family_base(f) for f in families])
+        self.steps = tuple(_step_class(self.name, k, f, tuple(b.items()))(c)
+                           for k, (f, c, b) in enumerate(zip(families, self.config.step_configs(), bodies), 1))
 
     # --- building: every step's roles on one table ----------------------------------------------------
 

@@ -21,10 +21,12 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
+from sim2d3d.families.grip_knob import Clutter, GripKnob, KnobDraft, clutter_of, knob_of, knob_part, scatter_around
 from sim2d3d.families.relations import rot, view_axis
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
@@ -133,30 +135,50 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        distractors = scatter_around(spec, draw, c, list(roles.keepouts), list(roles.draft.categories), self.view_name)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("box",)
+    """The bodies its roles add (`families.step`): the box, its lid inside it."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The box's place, its rail's direction, its words and (shut) the lid's opening drawn, the box added
+        to `spec` (`families.step`); its footprint: the box and the lid's travel, the hand at its knob."""
+        c = self.config
         xy = np.array([draw.uniform(c.box_x), draw.uniform(c.box_y)])
         way = draw.choice((1.0, -1.0))  # the lid opens towards the picture's right or its left
         rail = rot(np.radians(draw.uniform(c.rail_yaw_deg))) @ (way * view_axis(self.view_name, "right_of"))
         lib = catalog.load(c.box)
         words = f"{draw.choice(lib.adjectives)} {draw.choice(lib.nouns)}"
         q0 = draw.uniform(c.start_fraction) * c.travel_m if c.to == "shut" else 0.0
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         part = lid_part(c.box)
         box = catalog.build(spec, c.box, name="box", pos=(*xy, TABLE_TOP_Z), yaw=float(np.arctan2(rail[1], rail[0])))
         built = next(p for p in box.parts if p.name == part.name)
         fx, fy, _ = footprint(c.box)
-        keep = [Keepout(*(xy + rail * c.travel_m / 2), float(np.hypot(fx + c.travel_m, fy)) / 2 + 0.04),
-                *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
-        distractors = scatter_around(spec, draw, c, keep, [lib.category, part.category, "knob"], self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        qadr = int(model.joint(built.joint).qposadr[0])
-        data.qpos[qadr] = q0
+        centre, radius = xy + rail * c.travel_m / 2, float(np.hypot(fx + c.travel_m, fy)) / 2
+        keep = (Keepout(*centre, radius + 0.04), *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
+        categories = (lib.category, part.category, "knob")
+        return Roles((Keepout(*centre, radius + HAND_HALF_WIDTH_M / 2),), (Keepout(*xy, float(np.hypot(fx, fy)) / 2),),
+                     keep, Named.of(categories=list(categories)), (), tuple(c.distractor_objects),
+                     KnobDraft(words, built, categories, q0, rail))
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The lid set to its opening at the start, its knob, the clutter (`distractors`: what must not
+        move), the instruction and the knob as the affordance (`families.step`)."""
+        c, d = self.config, roles.draft
+        qadr = int(model.joint(d.part.joint).qposadr[0])
+        data.qpos[qadr] = d.start_q
         mujoco.mj_forward(model, data)
-        knob = knob_of(model, data, built.body, built.joint)
-        state = SlideState(words=words, rail_xy=rail, qpos_adr=qadr, start_q=knob.q, knob=knob,
-                           clutter=clutter_of(model, data), distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=self.say(words),
-                            affordance_geom_ids=knob.drawn, attributes={"object": words, **({"to": c.to} if "{to}" in c.instruction else {})},
-                            state=state)
+        knob = knob_of(model, data, d.part.body, d.part.joint)
+        state = SlideState(words=d.words, rail_xy=d.rail_xy, qpos_adr=qadr, start_q=knob.q, knob=knob,
+                           clutter=clutter_of(model, data, distractors), distractors=distractors)
+        said = {"object": d.words, **({"to": c.to} if "{to}" in c.instruction else {})}
+        return Made(state, self.say(d.words), knob.drawn, said)
 
     def own_objects(self, episode: Episode) -> tuple:
         """The lid (its knob the affordance), the box holding it."""

@@ -55,9 +55,9 @@ class StackTask(PickPlaceTask, config=StackConfig):
     def _base_standing(self, episode: Episode) -> tuple[bool, float]:
         """The base upright (within `base_upright_deg`) and touching the table; with its tilt [deg]."""
         m, d = episode.model, episode.data
-        R = d.xmat[m.body("reference").id].reshape(3, 3)
+        R = d.xmat[m.body(self.body("reference")).id].reshape(3, 3)
         tilt = float(np.degrees(np.arccos(np.clip(R[2, 2], -1.0, 1.0))))
-        base, table = set(body_geoms(episode, "reference")), m.geom("table_top").id
+        base, table = set(body_geoms(episode, self.body("reference"))), m.geom("table_top").id
         on_table = any((g1 in base and g2 == table) or (g2 in base and g1 == table) for g1, g2 in contact_geoms(d))
         return bool(tilt <= self.config.base_upright_deg and on_table), tilt
 

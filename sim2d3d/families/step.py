@@ -18,7 +18,10 @@ The rest is the family's usual task interface, run on a view of the shared episo
 `affordance_geom_ids` are the step's (`step_view`): its expert (from the live state, `replan_state`),
 `skill_for`, `skill_params`, `affordance_for`, `own_objects`, `on_control_step`, its `subgoals` and
 its `evaluate` (the done-predicate: `success`, and a `measure` for partial credit). Each family also
-names the bodies its roles add (`role_bodies`: two steps of one sequence must not share one).
+names the bodies its roles add (`role_bodies`: two steps of one sequence must not share one). A family
+that reads its bodies through `Task.body(role)` (`renames_bodies`: pick_place, pick_up) may be a later
+step whose roles' bodies an earlier step's already use: that step's bodies are then named
+`<role><k>` (`item2`, `reference2`; `step_bodies`).
 """
 
 from __future__ import annotations
@@ -81,3 +84,24 @@ def clear_of(footprints: Sequence[Keepout], keepouts: Sequence[Keepout], margin_
     """Every footprint disc clears every keepout disc by `margin_m` [m]."""
     return all(((f.x - k.x) ** 2 + (f.y - k.y) ** 2) ** 0.5 > f.radius + k.radius + margin_m
                for f in footprints for k in keepouts)
+
+
+def step_bodies(families: Sequence[Any]) -> tuple[dict[str, str], ...]:
+    """Each step's role -> body name for the step family classes `families` in order: a role's own name,
+    but a later step's (`<role><k>`, k its 1-based number) whose family `renames_bodies` and whose roles
+    an earlier step already uses. ValueError naming the bodies two steps would share otherwise."""
+    used: set[str] = set()
+    out = []
+    for k, fam in enumerate(families, 1):
+        roles = tuple(fam.role_bodies)
+        names = {r: r for r in roles}
+        if used & set(roles) and getattr(fam, "renames_bodies", False):
+            names = {r: f"{r}{k}" for r in roles}
+        shared = sorted(used & set(names.values()))
+        if shared:
+            raise ValueError(f"steps: {[f.family for f in families]} share the bodies {shared}: two steps of one "
+                             "sequence need families with distinct roles (item / reference, panel, cabinet), or a "
+                             "later one whose family renames its bodies (pick_place, pick_up)")
+        used |= set(names.values())
+        out.append(names)
+    return tuple(out)

@@ -22,10 +22,12 @@ import mujoco
 import numpy as np
 
 from sim2d3d.camera.views import camera_view
-from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
+from sim2d3d.families.grip_knob import Clutter, GripKnob, KnobDraft, clutter_of, knob_of, knob_part, scatter_around
 from sim2d3d.families.relations import view_axis
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
 from sim2d3d.library import catalog
 from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
@@ -147,32 +149,50 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
         c = self.config
+        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+        roles = self.roles(draw, spec)
+        distractors = scatter_around(spec, draw, c, list(roles.keepouts), list(roles.draft.categories), self.view_name)
+        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        made = self.made(roles, model, data, distractors)
+        return self.episode(seed, model, data, robot, instruction=made.instruction,
+                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+
+    role_bodies = ("tap",)
+    """The bodies its roles add (`families.step`): the object, its lever inside it."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The object's place, the lever's rest direction and the object's words drawn, the object added to
+        `spec` (`families.step`); its footprint: the knob's circle round the hinge, the hand at it."""
+        c = self.config
         xy = np.array([draw.uniform(c.tap_x), draw.uniform(c.tap_y)])
         cam = np.subtract(camera_view(self.view_name).pos[:2], xy)
         lever_rad = float(np.arctan2(cam[1], cam[0])) + np.radians(draw.uniform(c.lever_yaw_deg))
         lib = catalog.load(c.tap)
         words = f"{draw.choice(lib.adjectives)} {draw.choice(lib.nouns)}"
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         part = lever_part(c.tap)
         knob_local = np.asarray(part.collision[-1].pos[:2], float)  # the knob at hinge 0, in the object's frame
         tap = catalog.build(spec, c.tap, name="tap", pos=(*xy, TABLE_TOP_Z),
                             yaw=lever_rad - float(np.arctan2(knob_local[1], knob_local[0])))
         built = next(p for p in tap.parts if p.name == part.name)
-        reach = float(np.hypot(*knob_local))
-        keep = [Keepout(*xy, max(footprint_radius(c.tap), reach) + 0.07),
-                *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
-        distractors = scatter_around(spec, draw, c, keep, [lib.category, part.category, "knob"], self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        reach = max(footprint_radius(c.tap), float(np.hypot(*knob_local)))
+        keep = (Keepout(*xy, reach + 0.07), *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
+        categories = [lib.category, part.category, "knob"]
+        return Roles((Keepout(*xy, reach + HAND_HALF_WIDTH_M),), (Keepout(*xy, footprint_radius(c.tap)),), keep,
+                     Named.of(categories=categories), (), tuple(c.distractor_objects),
+                     KnobDraft(words, built, tuple(categories)))
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The lever's knob, the sign that turns it to the stated side, the clutter (`distractors`: what
+        must not move), the instruction and the knob as the affordance (`families.step`)."""
+        c = self.config
+        words, built = roles.draft.words, roles.draft.part
         knob = lever_knob(model, data, built.body, built.joint)
-        qadr = knob.grip.qpos_adr
         tangent = np.array([-np.sin(knob.zero_rad), np.cos(knob.zero_rad)])  # the knob's way at +angle
         right = float(np.sign(tangent @ view_axis(self.view_name, "right_of")))
         sign = right if c.side == "right" else -right
-        state = TurnState(words=words, qpos_adr=qadr, start_q=knob.grip.q, sign=sign, knob=knob,
-                          clutter=clutter_of(model, data), distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=self.say(words),
-                            affordance_geom_ids=knob.grip.drawn, attributes={"object": words, "side": c.side},
-                            state=state)
+        state = TurnState(words=words, qpos_adr=knob.grip.qpos_adr, start_q=knob.grip.q, sign=sign, knob=knob,
+                          clutter=clutter_of(model, data, distractors), distractors=distractors)
+        return Made(state, self.say(words), knob.grip.drawn, {"object": words, "side": c.side})
 
     def own_objects(self, episode: Episode) -> tuple:
         """The lever (its knob the affordance), the object holding it."""

@@ -169,6 +169,13 @@ class Task(abc.ABC):
     min_rounds: ClassVar[int] = 1
     """How many rounds (answer -> motion) the task needs at least: one trace per step (`rounds=`)."""
 
+    body_names: ClassVar[Mapping[str, str]] = {}
+    """Role -> the scene's body name, where not the role's own (a later step of a sequence: "item2")."""
+
+    def body(self, role: str) -> str:
+        """The scene's body name of `role` ("item", "reference"; `body_names` where a sequence renamed it)."""
+        return self.body_names.get(role, role)
+
     @classmethod
     def round_budget(cls, config: TaskConfig) -> int:
         """How many rounds `rounds=auto` gives an episode of `config`: `min_rounds` (a task with rounds to

@@ -192,16 +192,17 @@ def carry_subgoals(carried: Bodies, rest_z: Callable[[Any, Any, str], float], ov
     )
 
 
-def pick_place_subgoals(body: str, rest_z: Callable[[Any, Any], float], over_goal: Test, placed: Test,
+def pick_place_subgoals(body: str | Callable[[Any], str], rest_z: Callable[[Any, Any], float], over_goal: Test, placed: Test,
                         *, over_name: str = "transported", placed_name: str = "placed",
                         prefix: str = "") -> tuple[Subgoal, ...]:
     """reached, grasped, lifted, `over_name` (carried over the goal), `placed_name`, released.
 
-    body: the object's body name; rest_z(task, episode): its resting height [m]; over_goal and
+    body: the object's body name (or body(task) -> it: a sequence step's renamed body); rest_z(task,
+    episode): its resting height [m]; over_goal and
     placed: the scene's tests (task, episode) -> bool of being over the goal and of being placed;
     prefix: before every name (a step of a multi-step task).
     """
-    one = lambda t, ep: (body,)  # noqa: E731
+    one = (lambda t, ep: (body(t),)) if callable(body) else (lambda t, ep: (body,))
     return carry_subgoals(one, lambda t, ep, b: rest_z(t, ep), lambda t, ep, b: over_goal(t, ep), placed, one,
                           over_name=over_name, placed_name=placed_name, prefix=prefix)
 
