@@ -121,9 +121,17 @@ FAMILY_TASKS = ("put_apple_on_plate", "push_block_next_to_bowl", "push_block_ont
                 "press_button_by_place", "open_top_drawer", "close_drawer", "close_door", "turn_faucet_right",
                 "slide_lid_shut", "insert_square_peg", "insert_peg_in_board")
 """Family tasks whose frames the family makes (language_family): each verb, a zone and a side relation."""
+SEQUENCE_TASKS = ("put_apple_in_bowl_and_orange_on_plate", "turn_tap_left_and_put_mug_on_plate")
+"""Sequence tasks (language_sequence: the steps' frames joined): two pick-and-place steps, a turn and a placing."""
 
 
-@pytest.mark.parametrize("scene", [*sorted(bank().scenes), *FAMILY_TASKS])
+def _first_at(text: str, words) -> int:
+    """Where the first of `words` (whole words) is in `text` (len(text) when none is)."""
+    return min([m.start() for w in words for m in re.finditer(rf"\b{re.escape(w)}\b", text, re.IGNORECASE)]
+               or [len(text)])
+
+
+@pytest.mark.parametrize("scene", [*sorted(bank().scenes), *FAMILY_TASKS, *SEQUENCE_TASKS])
 def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
     b = bank()
     out_words = {w for p in (b.politeness, b.lead, b.trail, b.on_table) for w in p.held_out}
@@ -145,6 +153,11 @@ def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
         if scene == "put_both_in_bowl" and not placed:  # the first named block stays first
             a, bb = colours(original)[:2]
             assert text.lower().index(f" {a} ") < text.lower().index(f" {bb} ")
+        if scene in SEQUENCE_TASKS:  # every step's thing moved is named, in step order
+            moved = [t for t in frame.things.values() if t.role == "task_object"]
+            at = [_first_at(text, _category_words(catalog.load(t.library).category if t.library else t.category, t))
+                  for t in moved]
+            assert len(moved) == len(task.steps) and at == sorted(at) and at[-1] < len(text), (original, text)
         if scene == "drawer_then_place":  # the drawer is opened first, then the block put in it
             block = min(m.start() for n in _category_words("block", frame.things["object"])
                         for m in re.finditer(rf"\b{n}\b", text.lower()))
@@ -231,6 +244,16 @@ def test_a_scene_with_its_own_template_is_refused_in_one_line():
     with pytest.raises(ValueError) as e:
         language.apply(task, ep, language.draw(1, axis_rng(5000, "language")), None)
     assert "perturb.language" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_sequence_naming_more_things_than_a_paraphrase_draws_for_has_no_frame():
+    """The three-step task names five things (language.MAX_THINGS = 4): recorded excluded, its instruction kept."""
+    task = make_task("put_block_on_coaster_press_button_and_close_drawer")
+    ep = task.build(5000)
+    said = ep.instruction
+    assert not language.has_frame(task, ep)
+    values = language.apply(task, ep, language.draw(2, axis_rng(5000, "language")), None)
+    assert values["excluded"] is True and ep.instruction == said == values["original"]
 
 
 def test_a_task_the_bank_cannot_paraphrase_keeps_its_instruction_and_is_excluded(monkeypatch):

@@ -252,6 +252,24 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
         raise RuntimeError(f"{self.name}: no layout of its steps without overlap in {self.config.layout_tries} "
                            "draws (narrow the steps' ranges apart)")
 
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: one paraphrase per step, joined in step order
+        (`perturb.language_sequence`); None when a step has no frame or the steps name too much."""
+        from sim2d3d.perturb import language
+        from sim2d3d.perturb.language_scene import library_object
+        from sim2d3d.perturb.language_sequence import sequence_frame
+
+        frames, libraries = [], []
+        for k, step in enumerate(self.steps):
+            view = self.view(episode, k)
+            if not language.has_frame(step, view):
+                return None
+            frame = language.frame_of(step, view)
+            frames.append(frame)
+            libraries.append({key: library_object(t.library, step, view) for key, t in frame.things.items()})
+        return sequence_frame(self.config.instruction, frames, libraries, [s.body_names for s in self.steps],
+                              language.MAX_THINGS, language.MAX_VERBS)
+
     def sentence(self, sentences) -> str:
         """The instruction: the steps' own `sentences`, joined by the template, the first letter upper case."""
         said = {f"step{k}": m[:1].lower() + m[1:] for k, m in enumerate(sentences, 1)}

@@ -156,15 +156,19 @@ def paraphrase(frame: Frame, refs, level: int, split: str, u, b: Bank, relations
 def has_frame(task, episode=None) -> bool:
     """Whether the bank (or, for a family task, its sentence template or its own frame) can paraphrase
     `task`'s scene."""
-    made = hasattr(task, "sentence_template") or hasattr(task, "language_frame")
-    return (episode is not None and made) or task.name in bank().scenes
+    if episode is not None and hasattr(task, "language_frame"):  # None: a task whose frame cannot be made
+        return task.language_frame(episode) is not None
+    return (episode is not None and hasattr(task, "sentence_template")) or task.name in bank().scenes
 
 
 def frame_of(task, episode=None) -> Frame:
     """The bank's entry of `task`'s scene (a family task's: made from its episode's sentence template,
     `language_family`); ValueError when it has none or its template is not the scene's."""
     if episode is not None and hasattr(task, "language_frame"):
-        return task.language_frame(episode)
+        frame = task.language_frame(episode)
+        if frame is None:
+            raise ValueError(f"perturb.language: the bank has no paraphrases for scene {task.name!r}")
+        return frame
     if episode is not None and hasattr(task, "sentence_template"):
         from sim2d3d.perturb.language_family import family_frame
 

@@ -63,7 +63,8 @@ def library_object(path: str, task, episode) -> str:
     head, *rest = path.split(".")
     value = {"state": episode.state, "config": task.config}[head]
     for part in rest:
-        value = value[part] if isinstance(value, Mapping) else getattr(value, part)
+        value = (value[part] if isinstance(value, Mapping) else value[int(part)] if isinstance(value, tuple)
+                 else getattr(value, part))
     if value not in catalog.names():
         raise ValueError(f"perturb.language: {path} of {task.name} is {value!r}, not a library object")
     return str(value)
