@@ -140,8 +140,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     width = max(len(r["scene"]) for r in rows)
     for r in rows:
+        spare = r["round_budget"] - r["min_rounds"]
+        rounds = f"{r['min_rounds']}+{spare}" if spare else str(r["min_rounds"])
         print(f"{r['scene']:<{width}}  skill={r['skill']:<10} horizon={r['horizon_s']:.0f}s  "
-              f"distractors={r['n_distractors']}  rounds={r['min_rounds']}{f"+{r['round_budget'] - r['min_rounds']}" if r['round_budget'] > r['min_rounds'] else ""}  {r['instruction']!r}")
+              f"distractors={r['n_distractors']}  rounds={rounds}  {r['instruction']!r}")
     if "sheet" in args:
         contact_sheet(args["sheet"], seeds=args["seeds"], scenes=args["scenes"], overrides=overrides, camera=args["camera"],
                       look=args["robot.look"], style=args["style"], shadows=args["shadows"])
