@@ -11,6 +11,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+import yaml
 
 from answers import FixedAnswer, default_answer
 from sim2d3d.config import load_config
@@ -76,7 +77,7 @@ def _step_bodies(task, ep) -> list[set[int]]:
     m = ep.model
     out = []
     for step in task.steps:
-        roots = {m.body(b).id for b in step.role_bodies}
+        roots = {m.body(step.body(b)).id for b in step.role_bodies}
         bodies = {b for b in range(m.nbody) if any(_under(m, b, r) for r in roots)}
         out.append({g for b in bodies for g in body_geoms(ep, b)})
     return out
@@ -164,3 +165,39 @@ def test_the_docs_sequence_example_declares_and_builds(tmp_path):
     cls = declare(path)
     ep = cls().build(5005)
     assert cls.min_rounds == len(cls.config_class.steps) >= 2 and ep.instruction.count(" the ") >= 2
+
+
+SLIDE = {"family": "slide", "instruction": "slide the {part} of the {object} {to}", "box_y": [-0.2, -0.12]}
+PICK_UP = {"family": "pick_up", "instruction": "pick up the {item}", "items": ["block_red"], "item_y": [0.14, 0.22]}
+PLACE = {"family": "pick_place", "relations": ["on"], "items": ["mug_red"], "references": ["plate_white"],
+         "item_abs_y": [0.2, 0.3], "reference_y": [-0.3, -0.22]}
+
+
+@pytest.mark.parametrize("steps, bodies", [
+    ([SLIDE, PICK_UP], [{}, {}]),
+    ([PLACE, PICK_UP], [{}, {"item": "item2"}]),  # pick_up's item renamed: pick_place has one
+    ([PLACE, {**PLACE, "items": ["apple"], "references": ["bowl_white"], "relations": ["in"]}],
+     [{}, {"item": "item2", "reference": "reference2"}]),
+])
+def test_new_step_kinds_and_renamed_bodies_lay_out_apart(tmp_path, steps, bodies):
+    """A slide, a pick_up (last) and a second pick_place step: their bodies (renamed where an earlier step's
+    roles have them), no step's objects touching another's, none done at the start, a knob step's clutter
+    only the distractors (another step's item is no clutter)."""
+    folder = tmp_path / "my_sequence"
+    folder.mkdir()
+    (folder / "task.yaml").write_text(yaml.safe_dump({"family": "sequence", "instruction": "{step1} and {step2}",
+                                                      "steps": steps}))
+    task = declare(folder / "task.yaml")()
+    assert [s.body_names for s in task.steps] == bodies
+    ep = task.build(5003)
+    mujoco.mj_forward(ep.model, ep.data)
+    geoms = _step_bodies(task, ep)
+    assert all(geoms) and not geoms[0] & geoms[1]
+    pairs = [{int(c.geom1), int(c.geom2)} for c in ep.data.contact[:ep.data.ncon]]
+    assert not [c for c in pairs if c & geoms[0] and c & geoms[1]]
+    assert task.done(ep) == (False, False) and task.current(ep) == 0
+    for step, state in zip(task.steps, ep.state.steps):
+        if hasattr(state, "clutter"):
+            assert len(state.clutter.qpos_adr) == len(ep.state.distractors)
+    names = [o.name for o in task.own_objects(ep)]
+    assert len(names) == len(set(names)) and {b for r in bodies for b in r.values()} <= set(names)
