@@ -97,7 +97,8 @@ SAYS = {"pick_place": r"(Put|Place) the [a-z ]+ (in|on|next to|to the left of|to
         "close": r"(Close|Shut) the ((top|middle|bottom|left|right) drawer|door) of the [a-z ]+",
         "turn": r"(Turn|Push) the lever of the [a-z ]+ (over )?to the (left|right)",
         "slide": r"(Slide the lid of the [a-z ]+ (open|shut)|Close the sliding lid of the [a-z ]+)",
-        "sequence": r"(Put|Push|Open|Press|Close) the [a-z ]+((, then |, | and )(put|push|open|press|close) the [a-z ]+){1,2}",
+        "sequence": r"(Put|Push|Open|Press|Close|Turn|Slide) the [a-z ]+((, then |, | and )"
+                    r"(put|push|open|press|close|turn|slide|pick up) the [a-z ]+){1,2}",
         "wipe": r"Wipe (the (coffee|tea|orange juice|grape juice) spill (to the left of|to the right of) the [a-z ]+|up the "
                 r"(orange juice|grape juice)) with the [a-z ]+",
         "insert": r"(Insert|Put) the [a-z]+ (round|square) peg (into|in) the (round|square) hole of the [a-z ]+"}

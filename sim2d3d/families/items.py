@@ -10,6 +10,7 @@ import numpy as np
 from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.tasks import palette
+from sim2d3d.tasks.distractors import Keepout
 from sim2d3d.tasks.library_objects import FootBox, colour_of, describe, foot_box, scatter_clutter
 
 
@@ -62,3 +63,20 @@ def named_item(item: str, item_colour: str = "", references: Sequence[str] = (),
     own = item_colour or colour_of(item)
     return Named.of([item], own if own in palette.COLORS else "", by_colour=False, references=list(references),
                     named_colours=list(reference_colours))
+
+
+def role_clutter(spec, rng, roles, n: int, camera: str) -> tuple:
+    """An item step's own clutter (pick_place, push_to, pick_up: `roles.draft` names the item and, but
+    for pick_up, the reference): `clutter` of its roles' clutter objects outside their keepouts."""
+    s = roles.draft
+    refs = [s.reference] if hasattr(s, "reference") else []
+    colours = [s.reference_colour or colour_of(s.reference)] if refs else []
+    return clutter(spec, rng, roles.clutter_objects, n, list(roles.keepouts), s.item, s.item_colour, camera, refs,
+                   colours)
+
+
+def item_and_reference(s, foot, item_radius_m: float) -> tuple:
+    """(what the instruction names, the discs where they start) of an item step's draft `s` whose item's
+    footprint disc is at `foot` with radius `item_radius_m` [m] and whose reference is `s.reference`."""
+    named = named_item(s.item, s.item_colour, [s.reference], [s.reference_colour or colour_of(s.reference)])
+    return named, (Keepout(*foot, item_radius_m), Keepout(*s.reference_xy, s.reference_radius))

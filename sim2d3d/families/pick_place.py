@@ -24,15 +24,14 @@ import numpy as np
 
 import sim2d3d.skills.pick_place as _pp
 from sim2d3d.families import relations as rel
-from sim2d3d.families.items import clutter, named_item, unlike
+from sim2d3d.families.items import item_and_reference, role_clutter, unlike
 from sim2d3d.families.items import words as _words
-from sim2d3d.families.step import Made, Roles
+from sim2d3d.families.step import Made, Roles, own_episode
 from sim2d3d.families.supports import check_reference, region_of
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects, colour_of,
+from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects,
                                            drawn_geom_ids, foot_box, reach_radius)
 from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
@@ -180,16 +179,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         return self.config.instruction.replace("{relation}", rel.WORDS[episode.state.relation])
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        c = self.config
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        roles = self.roles(draw, spec)
-        s = roles.draft
-        distractors = clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts), s.item,
-                              s.item_colour, self.view_name, [s.reference], [s.reference_colour or colour_of(s.reference)])
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        made = self.made(roles, model, data, distractors)
-        return self.episode(seed, model, data, robot, instruction=made.instruction,
-                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+        return own_episode(self, draw, seed, robot_kind, robot_path,
+                           lambda spec, roles: role_clutter(spec, draw.rng, roles, self.config.n_distractors, self.view_name))
 
     role_bodies = ("item", "reference")
     """The bodies its roles add (`families.step`)."""
@@ -221,8 +212,7 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
                 Keepout(*state.goal_xy, r + 0.05)]
         keep += segment_keepouts(foot, state.goal_xy, 0.08)
         sweep = (Keepout(*state.reference_xy, state.reference_radius), *segment_keepouts(foot, state.goal_xy, r))
-        named = named_item(item, item_colour, [ref], [ref_colour or colour_of(ref)])
-        starts = (Keepout(*foot, r), Keepout(*state.reference_xy, state.reference_radius))
+        named, starts = item_and_reference(state, foot, r)
         others = unlike(unlike(c.distractor_objects, item, item_colour), ref, ref_colour)  # no second "apple"
         return Roles(sweep, starts, tuple(keep), named, (), tuple(others), state)
 

@@ -20,15 +20,14 @@ import mujoco
 import numpy as np
 
 import sim2d3d.skills.pick_up as _pu
-from sim2d3d.families.items import clutter, grip_of, named_item, unlike, words
+from sim2d3d.families.items import grip_of, named_item, role_clutter, unlike, words
 from sim2d3d.families.relations import rot
-from sim2d3d.families.step import Made, Roles
+from sim2d3d.families.step import Made, Roles, own_episode
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.contacts import contact_geoms
 from sim2d3d.tasks.distractors import Keepout
-from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects, colour_of,
+from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects,
                                            drawn_geom_ids)
 from sim2d3d.tasks.objects import body_xy_yaw
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
@@ -95,16 +94,8 @@ class PickUpTask(Task, skill="pick_up", config=PickUpConfig, state=PickUpState):
         return lift_frame(self.config.instruction)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        c = self.config
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        roles = self.roles(draw, spec)
-        s = roles.draft
-        distractors = clutter(spec, draw.rng, roles.clutter_objects, c.n_distractors, list(roles.keepouts), s.item,
-                              s.item_colour, self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        made = self.made(roles, model, data, distractors)
-        return self.episode(seed, model, data, robot, instruction=made.instruction,
-                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+        return own_episode(self, draw, seed, robot_kind, robot_path,
+                           lambda spec, roles: role_clutter(spec, draw.rng, roles, self.config.n_distractors, self.view_name))
 
     role_bodies = ("item",)
     """The bodies its roles add (`families.step`)."""

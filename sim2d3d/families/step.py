@@ -14,6 +14,8 @@ sequence runs once per step on one spec:
 3. `made(roles, model, data, distractors) -> Made`: after compiling, its state (with ids read from the
    model), its instruction, its affordance geoms and its instruction words.
 
+`own_episode` runs the three for a family's own task (its clutter rule passed in).
+
 The rest is the family's usual task interface, run on a view of the shared episode whose `state` and
 `affordance_geom_ids` are the step's (`step_view`): its expert (from the live state, `replan_state`),
 `skill_for`, `skill_params`, `affordance_for`, `own_objects`, `on_control_step`, its `subgoals` and
@@ -27,8 +29,11 @@ step whose roles' bodies an earlier step's already use: that step's bodies are t
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Mapping, NamedTuple, Sequence
+from typing import Any, Callable, Mapping, NamedTuple, Sequence
 
+import mujoco
+
+from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import Named, Occluder
 from sim2d3d.tasks.base import Episode, TaskState
 from sim2d3d.tasks.distractors import Keepout
@@ -64,6 +69,19 @@ class Made(NamedTuple):
     instruction: str
     affordance_geom_ids: tuple[int, ...]
     attributes: Mapping[str, str]
+
+
+def own_episode(task, draw, seed: int, robot_kind: str, robot_path: str | None,
+                scatter: Callable[[mujoco.MjSpec, Roles], tuple]) -> Episode:
+    """A family task's own episode, built from its step parts: the table, its `roles`, its clutter
+    (`scatter(spec, roles)`: the family's own rule), compiled, then its `made`."""
+    spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
+    roles = task.roles(draw, spec)
+    distractors = scatter(spec, roles)
+    model, data, robot = task.compose(spec, draw.rng, robot_kind, robot_path)
+    made = task.made(roles, model, data, distractors)
+    return task.episode(seed, model, data, robot, instruction=made.instruction,
+                        affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
 
 
 def step_view(episode: Episode, state: TaskState, affordance_geom_ids: Sequence[int]) -> Episode:

@@ -24,9 +24,8 @@ import numpy as np
 from sim2d3d.camera.views import camera_view
 from sim2d3d.families.grip_knob import Clutter, GripKnob, KnobDraft, clutter_of, knob_of, knob_part, scatter_around
 from sim2d3d.families.relations import view_axis
-from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles, own_episode
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
@@ -148,14 +147,9 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         return moved_part_frame(sentence, "turn", end, self.config.tap, self.knob_part().category)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        c = self.config
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
-        roles = self.roles(draw, spec)
-        distractors = scatter_around(spec, draw, c, list(roles.keepouts), list(roles.draft.categories), self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        made = self.made(roles, model, data, distractors)
-        return self.episode(seed, model, data, robot, instruction=made.instruction,
-                            affordance_geom_ids=made.affordance_geom_ids, attributes=made.attributes, state=made.state)
+        return own_episode(self, draw, seed, robot_kind, robot_path,
+                           lambda spec, roles: scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
+                                                              self.view_name))
 
     role_bodies = ("tap",)
     """The bodies its roles add (`families.step`): the object, its lever inside it."""
