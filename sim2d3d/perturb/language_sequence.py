@@ -4,7 +4,7 @@ own frames (`language.frame_of` of each step, on the step's view of the episode)
 The frame's template is the task's sentence template with each step's frame template in its place
 (as `SequenceTask.sentence` joins the steps' sentences). Its paraphrases join one paraphrase per step,
 in step order, as a person joins them: `plain` ("..., then ...", "... and then ...") from the steps'
-plain templates, `reordered` ("First, ..., and then ...") from their reordered ones, each split's from
+plain templates, `reordered` ("First, ..., then ...") from their reordered ones, each split's from
 that split's steps' templates and joiners only (`JOINS`); inside the sentence only a step's templates
 that start with its action (none with a fronted phrase, "On the panel, press ...": its plain ones
 where it has no other). Every step's template keeps its meaning (its
@@ -24,10 +24,10 @@ from sim2d3d.perturb.language_bank import Frame, Parts, Thing
 
 JOINS = {
     2: {"plain": (("{0} and {1}", "{0}, then {1}", "{0}, and then {1}"), ("{0}; after that, {1}",)),
-        "reordered": (("First, |{0}, and then {1}", "First, |{0}; then {1}"),
+        "reordered": (("First, |{0}, then {1}", "First, |{0}; then {1}"),
                       ("To begin, |{0}; once that is done, {1}",))},
     3: {"plain": (("{0}, {1} and {2}", "{0}, then {1}, then {2}"), ("{0}; after that, {1}; finally, {2}",)),
-        "reordered": (("First, |{0}, then {1}, and then {2}",),
+        "reordered": (("First, |{0}, then {1}, then {2}",),
                       ("To begin, |{0}; next, {1}; once that is done, {2}",))},
 }
 """Per number of steps and template kind: (joiners split=in may use, held-out joiners); {k}: step k+1;
