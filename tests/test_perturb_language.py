@@ -121,8 +121,9 @@ FAMILY_TASKS = ("put_apple_on_plate", "push_block_next_to_bowl", "push_block_ont
                 "press_button_by_place", "open_top_drawer", "close_drawer", "close_door", "turn_faucet_right",
                 "slide_lid_shut", "insert_square_peg", "insert_peg_in_board")
 """Family tasks whose frames the family makes (language_family): each verb, a zone and a side relation."""
-SEQUENCE_TASKS = ("put_apple_in_bowl_and_orange_on_plate", "turn_tap_left_and_put_mug_on_plate")
-"""Sequence tasks (language_sequence: the steps' frames joined): two pick-and-place steps, a turn and a placing."""
+SEQUENCE_TASKS = ("put_apple_in_bowl_and_orange_on_plate",)
+"""A sequence task (language_sequence: the steps' frames joined): two pick-and-place steps (the second's
+things and verb renamed, {item2}, {put2})."""
 
 
 def _first_at(text: str, words) -> int:

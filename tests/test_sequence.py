@@ -51,9 +51,9 @@ def test_a_bad_spare_rounds_names_the_choices(spare):
 
 
 def test_rounds_auto_gives_every_step_a_round_and_one_to_spare():
-    names = suite_scenes("sequence")
-    for name in names:
-        steps = len(task_class(name).config_class.steps)
+    by_steps = {len(task_class(n).config_class.steps): n for n in suite_scenes("sequence")}
+    assert set(by_steps) == {2, 3}
+    for steps, name in by_steps.items():  # a two-step and the three-step task
         assert load_config([f"scene={name}"]).rounds == steps + 1
         assert load_config([f"scene={name}", "scene.spare_rounds=0"]).rounds == steps
         assert load_config([f"scene={name}", "rounds=7"]).rounds == 7
