@@ -179,8 +179,8 @@ class PickPlaceTask(Task, skill="pick_place", config=PickPlaceConfig, state=Pick
         return self.config.instruction.replace("{relation}", rel.WORDS[episode.state.relation])
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        return own_episode(self, draw, seed, robot_kind, robot_path,
-                           lambda spec, roles: role_clutter(spec, draw.rng, roles, self.config.n_distractors, self.view_name))
+        return own_episode(self, draw, seed, robot_kind, robot_path, lambda spec, roles: role_clutter(
+            spec, draw.rng, roles, self.config.n_distractors, self.view_name))
 
     role_bodies = ("item", "reference")
     """The bodies its roles add (`families.step`)."""

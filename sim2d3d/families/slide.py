@@ -133,9 +133,11 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         return moved_part_frame(sentence, "slide", self.config.to, self.config.box, self.knob_part().category)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        return own_episode(self, draw, seed, robot_kind, robot_path,
-                           lambda spec, roles: scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
-                                                              self.view_name))
+        def scatter(spec, roles):
+            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
+                                  self.view_name)
+
+        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
 
     role_bodies = ("box",)
     """The bodies its roles add (`families.step`): the box, its lid inside it."""

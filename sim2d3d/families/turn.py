@@ -147,9 +147,11 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         return moved_part_frame(sentence, "turn", end, self.config.tap, self.knob_part().category)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        return own_episode(self, draw, seed, robot_kind, robot_path,
-                           lambda spec, roles: scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
-                                                              self.view_name))
+        def scatter(spec, roles):
+            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
+                                  self.view_name)
+
+        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
 
     role_bodies = ("tap",)
     """The bodies its roles add (`families.step`): the object, its lever inside it."""

@@ -40,7 +40,8 @@ def rename(template: str, names: Mapping[str, str]) -> str:
     for literal, field, spec, conv in string.Formatter().parse(template):
         out.append(literal.replace("{", "{{").replace("}", "}}"))
         if field is not None:
-            out.append("{" + names.get(field, field) + (f"!{conv}" if conv else "") + (f":{spec}" if spec else "") + "}")
+            tail = (f"!{conv}" if conv else "") + (f":{spec}" if spec else "")
+            out.append("{" + names.get(field, field) + tail + "}")
     return "".join(out)
 
 
