@@ -22,15 +22,15 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families.relations import view_axis
-from sim2d3d.families.step import Made, Roles, step_episode
+from sim2d3d.families.step import Made, Roles, own_episode
 from sim2d3d.library import catalog
-from sim2d3d.perturb.distractors import Named
+from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.skills.press import PressParams, press_plan
 from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.button_panel import library_pieces
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, footprint_radius
+from sim2d3d.tasks.library_objects import check_objects, footprint_radius, scatter_clutter
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
 from sim2d3d.tasks.subgoals import Subgoal, body_geoms, robot_touches_geoms, tcp_near_body
 
@@ -160,7 +160,12 @@ class PressTask(Task, skill="press", config=PressConfig, state=PressState):
         return press_frame(self.config.instruction)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        return step_episode(self, draw, seed, robot_kind, robot_path)
+        def scatter(spec, roles):  # its clutter objects, then the perturbation's extras, clear of one keepout list
+            keep = list(roles.keepouts)
+            distractors = scatter_clutter(spec, draw.rng, roles.clutter_objects, self.config.n_distractors, keep)
+            return distractors + extra_distractors(spec, keep, roles.named, distractors, camera=self.view_name)
+
+        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
 
     role_bodies = ("panel",)
     """The bodies its roles add (`families.step`)."""

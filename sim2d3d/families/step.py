@@ -14,29 +14,29 @@ sequence runs once per step on one spec:
 3. `made(roles, model, data, distractors) -> Made`: after compiling, its state (with ids read from the
    model), its instruction, its affordance geoms and its instruction words.
 
-A family whose episode is its one step alone builds it with `step_episode` (pick_place, stack, push_to,
-press: the table, its roles, `n_distractors` of its `clutter_objects` and the extra ones clear of its
-keepouts, compiled, made).
+`own_episode` runs the three for a family's own task (its clutter rule passed in).
 
 The rest is the family's usual task interface, run on a view of the shared episode whose `state` and
 `affordance_geom_ids` are the step's (`step_view`): its expert (from the live state, `replan_state`),
 `skill_for`, `skill_params`, `affordance_for`, `own_objects`, `on_control_step`, its `subgoals` and
 its `evaluate` (the done-predicate: `success`, and a `measure` for partial credit). Each family also
-names the bodies its roles add (`role_bodies`: two steps of one sequence must not share one).
+names the bodies its roles add (`role_bodies`: two steps of one sequence must not share one). A family
+that reads its bodies through `Task.body(role)` (`renames_bodies`: pick_place, pick_up) may be a later
+step whose roles' bodies an earlier step's already use: that step's bodies are then named
+`<role><k>` (`item2`, `reference2`; `step_bodies`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Mapping, NamedTuple, Sequence
+from typing import Any, Callable, Mapping, NamedTuple, Sequence
 
 import mujoco
 
 from sim2d3d.paths import assets_dir
-from sim2d3d.perturb.distractors import Named, Occluder, extra_distractors
-from sim2d3d.tasks.base import Draw, Episode, TaskState
+from sim2d3d.perturb.distractors import Named, Occluder
+from sim2d3d.tasks.base import Episode, TaskState
 from sim2d3d.tasks.distractors import Keepout
-from sim2d3d.tasks.library_objects import scatter_clutter
 
 HAND_HALF_WIDTH_M = 0.05
 """The gripper's half width across its motion near the table [m] (a push, a drawer's handle pulled or pushed)."""
@@ -71,15 +71,13 @@ class Made(NamedTuple):
     attributes: Mapping[str, str]
 
 
-def step_episode(task, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-    """`task`'s episode of its one step: its roles on the table, `task.config.n_distractors` of their
-    clutter objects then the perturbation's extra ones (one keepout list, which each placed object
-    joins), the robot composed, the step made."""
+def own_episode(task, draw, seed: int, robot_kind: str, robot_path: str | None,
+                scatter: Callable[[mujoco.MjSpec, Roles], tuple]) -> Episode:
+    """A family task's own episode, built from its step parts: the table, its `roles`, its clutter
+    (`scatter(spec, roles)`: the family's own rule), compiled, then its `made`."""
     spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
     roles = task.roles(draw, spec)
-    keep = list(roles.keepouts)
-    distractors = scatter_clutter(spec, draw.rng, roles.clutter_objects, task.config.n_distractors, keep)
-    distractors += extra_distractors(spec, keep, roles.named, distractors, roles.occluders, camera=task.view_name)
+    distractors = scatter(spec, roles)
     model, data, robot = task.compose(spec, draw.rng, robot_kind, robot_path)
     made = task.made(roles, model, data, distractors)
     return task.episode(seed, model, data, robot, instruction=made.instruction,
@@ -104,3 +102,24 @@ def clear_of(footprints: Sequence[Keepout], keepouts: Sequence[Keepout], margin_
     """Every footprint disc clears every keepout disc by `margin_m` [m]."""
     return all(((f.x - k.x) ** 2 + (f.y - k.y) ** 2) ** 0.5 > f.radius + k.radius + margin_m
                for f in footprints for k in keepouts)
+
+
+def step_bodies(families: Sequence[Any]) -> tuple[dict[str, str], ...]:
+    """Each step's role -> body name for the step family classes `families` in order: a role's own name,
+    but a later step's (`<role><k>`, k its 1-based number) whose family `renames_bodies` and whose roles
+    an earlier step already uses. ValueError naming the bodies two steps would share otherwise."""
+    used: set[str] = set()
+    out = []
+    for k, fam in enumerate(families, 1):
+        roles = tuple(fam.role_bodies)
+        names = {r: r for r in roles}
+        if used & set(roles) and getattr(fam, "renames_bodies", False):
+            names = {r: f"{r}{k}" for r in roles}
+        shared = sorted(used & set(names.values()))
+        if shared:
+            raise ValueError(f"steps: {[f.family for f in families]} share the bodies {shared}: two steps of one "
+                             "sequence need families with distinct roles (item / reference, panel, cabinet), or a "
+                             "later one whose family renames its bodies (pick_place, pick_up)")
+        used |= set(names.values())
+        out.append(names)
+    return tuple(out)

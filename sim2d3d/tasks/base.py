@@ -168,6 +168,19 @@ class Task(abc.ABC):
     """The task's stages in order (see `sim2d3d.tasks.subgoals`), latched while the episode runs."""
     min_rounds: ClassVar[int] = 1
     """How many rounds (answer -> motion) the task needs at least: one trace per step (`rounds=`)."""
+
+    body_names: ClassVar[Mapping[str, str]] = {}
+    """Role -> the scene's body name, where not the role's own (a later step of a sequence: "item2")."""
+
+    def body(self, role: str) -> str:
+        """The scene's body name of `role` ("item", "reference"; `body_names` where a sequence renamed it)."""
+        return self.body_names.get(role, role)
+
+    @classmethod
+    def round_budget(cls, config: TaskConfig) -> int:
+        """How many rounds `rounds=auto` gives an episode of `config`: `min_rounds` (a task with rounds to
+        spare, the sequence family's `spare_rounds`, adds them)."""
+        return cls.min_rounds
     _models: tuple | None = None  # (ModelCache, key) while `build` runs with one (see `compose`)
     _look: str = "auto"  # while `build` runs: how the robot is drawn (`sim2d3d.robot.ROBOT_LOOKS`)
     _view: str | None = None  # while `build` runs: the camera asked for (None: the task's `camera`)
