@@ -238,9 +238,14 @@ def test_some_scene_needs_more_than_one_round():
     assert MULTI, "no multi-step scene registered: the rounds=auto tests below test nothing"
 
 
+def _budget(scene: str) -> int:
+    cls = task_class(scene)
+    return cls.round_budget(cls.config_class())
+
+
 @pytest.mark.parametrize("scene", SCENE_SAMPLE)
 def test_rounds_default_to_the_scenes_min_rounds(scene):
-    assert load_config([f"scene={scene}"]).rounds == task_class(scene).min_rounds
+    assert load_config([f"scene={scene}"]).rounds == _budget(scene) == task_class(scene).min_rounds
     assert load_config([f"scene={scene}", "rounds=auto"]).rounds == task_class(scene).min_rounds
     assert load_config([f"scene={scene}", "rounds=3"]).rounds == 3
 
@@ -258,7 +263,7 @@ def test_a_sweep_of_every_scene_runs_each_with_its_own_rounds():
 
     plan = make_plan(["scenes=all", "seeds=0"])
     cfgs = _run_configs(plan.specs)
-    assert {s.scene: cfgs[s.key].rounds for s in plan.specs} == {n: task_class(n).min_rounds for n in scene_names()}
+    assert {s.scene: cfgs[s.key].rounds for s in plan.specs} == {n: _budget(n) for n in scene_names()}
     assert plan.base_config["rounds"] == "auto"
     explicit = make_plan(["scenes=all", "seeds=0", "rounds=1"])
     assert {c.rounds for c in _run_configs(explicit.specs).values()} == {1}
@@ -336,3 +341,18 @@ def test_sweep_summarize_of_a_broken_manifest_is_one_line(capsys, tmp_path, mani
     (tmp_path / "sweep.json").write_bytes(manifest)
     line = _one_error_line(capsys, "sweep", ["summarize", str(tmp_path)])
     assert "sweep.json" in line, line
+
+
+@pytest.mark.parametrize("tool", ["library", "perturb"])
+def test_a_small_tool_reads_its_keys_and_refuses_a_bare_word_or_an_unknown_key_in_one_line(tool):
+    import importlib
+
+    from sim2d3d.config.keys import key_values
+
+    parse = importlib.import_module(f"sim2d3d.{tool}.__main__").parse
+    for argv, says in ((["sheet"], "arguments are key=value ("),
+                       (["shet=a.png"], f"not a key of python -m sim2d3d.{tool}; did you mean sheet=?")):
+        with pytest.raises(ConfigError) as e:
+            parse(argv)
+        assert says in str(e.value) and "\n" not in str(e.value), str(e.value)
+    assert key_values(["-h", "sheet=a=b.png", "--help"], ("sheet", "tile"), tool) == {"sheet": "a=b.png"}

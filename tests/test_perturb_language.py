@@ -119,11 +119,38 @@ def _paraphrases(scene):
 
 FAMILY_TASKS = ("put_apple_on_plate", "push_block_next_to_bowl", "push_block_onto_mat", "pick_up_mug",
                 "press_button_by_place", "open_top_drawer", "close_drawer", "close_door", "turn_faucet_right",
-                "slide_lid_shut", "insert_square_peg", "insert_peg_in_board")
+                "slide_lid_shut", "insert_square_peg", "insert_peg_in_board", "wipe_spill_beside_mug",
+                "wipe_juice_with_sponge")
 """Family tasks whose frames the family makes (language_family): each verb, a zone and a side relation."""
+SEQUENCE_TASKS = ("put_apple_in_bowl_and_orange_on_plate",)
+"""A sequence task (language_sequence: the steps' frames joined): two pick-and-place steps (the second's
+things and verb renamed, {item2}, {put2})."""
 
 
-@pytest.mark.parametrize("scene", [*sorted(bank().scenes), *FAMILY_TASKS])
+def _wipe_meaning_kept(ep, original: str, text: str) -> None:
+    """A wipe's paraphrase names what spilled (its kind's words), the spill's side before the reference
+    (naming side) and no word of another kind of spill (no "tea towel" by a coffee spill)."""
+    from sim2d3d.tasks.spill import SPILLS
+
+    s, low = ep.state, text.lower()
+    assert _has(text, s.spill), (s.spill, text)
+    if s.relation:
+        side = {"left_of": "left", "right_of": "right"}[s.relation]
+        category = catalog.load(s.reference).category
+        ref = "|".join({category, *(n for o in catalog.names() if catalog.load(o).category == category
+                                    for n in catalog.load(o).nouns)})
+        assert re.search(rf"\b{s.spill}\b.*\b{side}\b.*\b({ref})\b", low), text
+    others = {w for k in SPILLS for w in k.split()} - set(s.spill.split()) - set(original.lower().split())
+    assert not any(_has(text, w) for w in others), (others, text)
+
+
+def _first_at(text: str, words) -> int:
+    """Where the first of `words` (whole words) is in `text` (len(text) when none is)."""
+    return min([m.start() for w in words for m in re.finditer(rf"\b{re.escape(w)}\b", text, re.IGNORECASE)]
+               or [len(text)])
+
+
+@pytest.mark.parametrize("scene", [*sorted(bank().scenes), *FAMILY_TASKS, *SEQUENCE_TASKS])
 def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
     b = bank()
     out_words = {w for p in (b.politeness, b.lead, b.trail, b.on_table) for w in p.held_out}
@@ -145,6 +172,11 @@ def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
         if scene == "put_both_in_bowl" and not placed:  # the first named block stays first
             a, bb = colours(original)[:2]
             assert text.lower().index(f" {a} ") < text.lower().index(f" {bb} ")
+        if scene in SEQUENCE_TASKS:  # every step's thing moved is named, in step order
+            moved = [t for t in frame.things.values() if t.role == "task_object"]
+            at = [_first_at(text, _category_words(catalog.load(t.library).category if t.library else t.category, t))
+                  for t in moved]
+            assert len(moved) == len(task.steps) and at == sorted(at) and at[-1] < len(text), (original, text)
         if scene == "drawer_then_place":  # the drawer is opened first, then the block put in it
             block = min(m.start() for n in _category_words("block", frame.things["object"])
                         for m in re.finditer(rf"\b{n}\b", text.lower()))
@@ -163,10 +195,12 @@ def test_a_paraphrase_keeps_the_meaning_and_its_split(scene):
             assert (not held if split == "in" else held) or _has(original, noun), (key, noun, split)
         if split == "in":
             assert not any(w.strip() in text for w in out_words if len(w.strip()) > 8)
+        if getattr(task, "family", "") == "wipe":
+            _wipe_meaning_kept(ep, original, text)
         if getattr(task, "language_verb", "put") == "push":  # a push never lifts: no "pick up", no "put"
             assert not _has(text, "pick up") and not _has(text, "put") and not _has(text, "place"), text
         # a particle verb takes no pronoun after its particle ("pick up it")
-        assert not re.search(r"\b(pick|take|lift|push|pull|swing|slide) (up|in|down|shut|open|out) it\b", text), text
+        assert not re.search(r"\b(pick|take|lift|push|pull|swing|slide|wipe|mop) (up|in|down|shut|open|out) it\b", text), text
 
 
 def _centroid_x(seg, geom_ids):
@@ -231,6 +265,16 @@ def test_a_scene_with_its_own_template_is_refused_in_one_line():
     with pytest.raises(ValueError) as e:
         language.apply(task, ep, language.draw(1, axis_rng(5000, "language")), None)
     assert "perturb.language" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_sequence_naming_more_things_than_a_paraphrase_draws_for_has_no_frame():
+    """The three-step task names five things (language.MAX_THINGS = 4): recorded excluded, its instruction kept."""
+    task = make_task("put_block_on_coaster_press_button_and_close_drawer")
+    ep = task.build(5000)
+    said = ep.instruction
+    assert not language.has_frame(task, ep)
+    values = language.apply(task, ep, language.draw(2, axis_rng(5000, "language")), None)
+    assert values["excluded"] is True and ep.instruction == said == values["original"]
 
 
 def test_a_task_the_bank_cannot_paraphrase_keeps_its_instruction_and_is_excluded(monkeypatch):

@@ -11,6 +11,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+import yaml
 
 from answers import FixedAnswer, default_answer
 from sim2d3d.config import load_config
@@ -30,8 +31,9 @@ PRESS = {"family": "press", "instruction": "press the {button}", "panel_y": [-0.
 
 @pytest.mark.parametrize("steps, instruction, says", [
     ([PUSH], "{step1}", "a sequence has 2 or 3 steps"),
-    ([PUSH, {"family": "pick_up"}], "{step1} and {step2}", "`family:` one of"),
-    ([PUSH, {**PUSH, "family": "pick_place"}], "{step1} and {step2}", "share the bodies ['item', 'reference']"),
+    ([PUSH, {"family": "wipe"}], "{step1} and {step2}", "`family:` one of"),
+    ([{"family": "pick_up"}, PUSH], "{step1} and {step2}", "steps[1]: a pick_up step may only be the last one"),
+    ([{**PUSH, "family": "pick_place"}, PUSH], "{step1} and {step2}", "share the bodies ['item', 'reference']"),
     ([PUSH, {**PRESS, "naming": "size"}], "{step1} and {step2}", "steps[2]: naming must be one of"),
     ([PUSH, {**PRESS, "colour": "red"}], "{step1} and {step2}", "steps[2]: "),
     ([PUSH, PRESS], "{step1} and then", "instruction must say every step, ['step2'] missing"),
@@ -40,6 +42,21 @@ PRESS = {"family": "press", "instruction": "press the {button}", "panel_y": [-0.
 def test_a_sequence_config_names_what_is_wrong(steps, instruction, says):
     with pytest.raises(ValueError, match=re.escape(says)):
         SequenceConfig(steps=tuple(steps), instruction=instruction)
+
+
+@pytest.mark.parametrize("spare", [-1, 4, 1.5])
+def test_a_bad_spare_rounds_names_the_choices(spare):
+    with pytest.raises(ValueError, match=re.escape("spare_rounds must be one of (0, 1, 2, 3)")):
+        SequenceConfig(steps=(PUSH, PRESS), spare_rounds=spare)
+
+
+def test_rounds_auto_gives_every_step_a_round_and_one_to_spare():
+    by_steps = {len(task_class(n).config_class.steps): n for n in suite_scenes("sequence")}
+    assert set(by_steps) == {2, 3}
+    for steps, name in by_steps.items():  # a two-step and the three-step task
+        assert load_config([f"scene={name}"]).rounds == steps + 1
+        assert load_config([f"scene={name}", "scene.spare_rounds=0"]).rounds == steps
+        assert load_config([f"scene={name}", "rounds=7"]).rounds == 7
 
 
 def test_the_sequence_tasks_and_the_long_horizon_suite():
@@ -60,7 +77,7 @@ def _step_bodies(task, ep) -> list[set[int]]:
     m = ep.model
     out = []
     for step in task.steps:
-        roots = {m.body(b).id for b in step.role_bodies}
+        roots = {m.body(step.body(b)).id for b in step.role_bodies}
         bodies = {b for b in range(m.nbody) if any(_under(m, b, r) for r in roots)}
         out.append({g for b in bodies for g in body_geoms(ep, b)})
     return out
@@ -129,12 +146,13 @@ def test_the_oracle_plays_one_step_a_round_and_a_stay_answer_fails():
     small = [f"scene={scene}", "render.width=320", "render.height=240", "seed=5001"]  # a cap is a few pixels at 160
     task = make_task(scene)
     r = run_episode(load_config([*small, "policy=oracle"]), pictures=False).result
+    assert load_config(small).rounds == 3  # two steps and a spare round; done in two, the episode stops
     assert r.success and r.success_round == 2 and [x.skill for x in r.rounds] == ["push", "press"]
     assert list(r.subgoals) == [g.name for g in task.subgoals] and all(r.subgoals.values())
     assert [x.outcome["steps_done"] for x in r.rounds] == [[True, False], [True, True]]  # one step a round
     stay = run_episode(load_config(small), policy=FixedAnswer(_stay), pictures=False).result
     flags = list(stay.subgoals.values())
-    assert not stay.success and len(stay.rounds) == 2 and stay.outcome["steps_done"] == [False, False]
+    assert not stay.success and len(stay.rounds) == 3 and stay.outcome["steps_done"] == [False, False]
     assert not stay.subgoals["step1_at_target"] and flags == sorted(flags, reverse=True)
 
 
@@ -147,3 +165,39 @@ def test_the_docs_sequence_example_declares_and_builds(tmp_path):
     cls = declare(path)
     ep = cls().build(5005)
     assert cls.min_rounds == len(cls.config_class.steps) >= 2 and ep.instruction.count(" the ") >= 2
+
+
+SLIDE = {"family": "slide", "instruction": "slide the {part} of the {object} {to}", "box_y": [-0.2, -0.12]}
+PICK_UP = {"family": "pick_up", "instruction": "pick up the {item}", "items": ["block_red"], "item_y": [0.14, 0.22]}
+PLACE = {"family": "pick_place", "relations": ["on"], "items": ["mug_red"], "references": ["plate_white"],
+         "item_abs_y": [0.2, 0.3], "reference_y": [-0.3, -0.22]}
+
+
+@pytest.mark.parametrize("steps, bodies", [
+    ([SLIDE, PICK_UP], [{}, {}]),
+    ([PLACE, PICK_UP], [{}, {"item": "item2"}]),  # pick_up's item renamed: pick_place has one
+    ([PLACE, {**PLACE, "items": ["apple"], "references": ["bowl_white"], "relations": ["in"]}],
+     [{}, {"item": "item2", "reference": "reference2"}]),
+])
+def test_new_step_kinds_and_renamed_bodies_lay_out_apart(tmp_path, steps, bodies):
+    """A slide, a pick_up (last) and a second pick_place step: their bodies (renamed where an earlier step's
+    roles have them), no step's objects touching another's, none done at the start, a knob step's clutter
+    only the distractors (another step's item is no clutter)."""
+    folder = tmp_path / "my_sequence"
+    folder.mkdir()
+    (folder / "task.yaml").write_text(yaml.safe_dump({"family": "sequence", "instruction": "{step1} and {step2}",
+                                                      "steps": steps}))
+    task = declare(folder / "task.yaml")()
+    assert [s.body_names for s in task.steps] == bodies
+    ep = task.build(5003)
+    mujoco.mj_forward(ep.model, ep.data)
+    geoms = _step_bodies(task, ep)
+    assert all(geoms) and not geoms[0] & geoms[1]
+    pairs = [{int(c.geom1), int(c.geom2)} for c in ep.data.contact[:ep.data.ncon]]
+    assert not [c for c in pairs if c & geoms[0] and c & geoms[1]]
+    assert task.done(ep) == (False, False) and task.current(ep) == 0
+    for step, state in zip(task.steps, ep.state.steps):
+        if hasattr(state, "clutter"):
+            assert len(state.clutter.qpos_adr) == len(ep.state.distractors)
+    names = [o.name for o in task.own_objects(ep)]
+    assert len(names) == len(set(names)) and {b for r in bodies for b in r.values()} <= set(names)

@@ -22,6 +22,8 @@ class Waypoint(NamedTuple):
     search_radius_m: > 0 (with stop_force_n): a contact that stops the move short of its goal starts a
         bounded spiral search around it out to this radius [m] (execute.contact.spiral_search); later
         waypoints at the same (x, y) keep the offset found.
+    search_step_m: > 0 (with search_radius_m): the search probes a grid this fine [m], first across the
+        fingers (execute.contact.wiggle_offsets: a tight hole); 0: the spiral (execute.contact.SEARCH_PATTERN).
     gripper_ramp_s: > 0: the opening is not commanded at the start of the move but, once the waypoint is
         reached, moved linearly from the current command to `gripper` over this time [s] (the fingers
         meet a grasped object slowly: see skills.pick_place.CLOSE_NOTE), then `settle` follows; 0: a step.
@@ -39,6 +41,7 @@ class Waypoint(NamedTuple):
     settle: float = 0.0
     stop_force_n: float = 0.0
     search_radius_m: float = 0.0
+    search_step_m: float = 0.0
     gripper_ramp_s: float = 0.0
     hold_posture: bool = False
 

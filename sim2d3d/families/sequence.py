@@ -16,7 +16,9 @@ near the table), or two objects where they start (an item and its own reference 
 out on opposite sides, a sequence's ranges may put them on one), come within `step.STEP_GAP_M` is drawn
 again, up to `layout_tries` times. One set of
 library clutter is scattered clear of every step's keepouts, none going by a name an instruction uses.
-Play: `min_rounds` = the number of steps, one trace per round with the same instruction; each round's
+Play: `min_rounds` = the number of steps, one trace per round with the same instruction; `rounds=auto`
+gives `spare_rounds` (1) more, a LIBERO-style budget (a step that needs a second try still leaves the
+others theirs); the episode ends after the round that leaves every step done. Each round's
 step is the first one whose own success does not hold now, and its expert, skill, skill parameters
 and ground-truth box are that step's family's, planned from the live state (`replan_state`).
 Success: every step's own success predicate holds at the end (a step done first and undone later, the
@@ -38,17 +40,22 @@ import numpy as np
 
 from sim2d3d.families import family_base
 from sim2d3d.families.declared import as_field
-from sim2d3d.families.step import STEP_GAP_M, Roles, clear_of, merge_named, step_view
+from sim2d3d.families.step import STEP_GAP_M, Roles, clear_of, merge_named, step_bodies, step_view
 from sim2d3d.paths import assets_dir
 from sim2d3d.perturb.distractors import clutter_bank, extra_distractors
 from sim2d3d.tasks.base import Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.library_objects import check_objects, scatter_clutter
 from sim2d3d.tasks.subgoals import Subgoal
 
-STEP_FAMILIES = ("pick_place", "stack", "push_to", "press", "open", "close")
-"""The families a step may be of (pick_up is none: its success holds the item up, which a next step undoes)."""
+STEP_FAMILIES = ("pick_place", "stack", "push_to", "press", "open", "close", "pick_up", "turn", "slide")
+"""The families a step may be of."""
+LAST_ONLY = ("pick_up",)
+"""Families a step may be of only as the last step (pick_up: its success holds the item up, which a
+next step's motion would undo)."""
 STEPS = (2, 3)
 """How many steps a sequence has."""
+SPARE_ROUNDS = (0, 1, 2, 3)
+"""How many rounds past one per step a sequence task's budget (`rounds=auto`) may give."""
 
 
 def step_families(steps) -> tuple[str, ...]:
@@ -58,6 +65,9 @@ def step_families(steps) -> tuple[str, ...]:
         family = step.get("family") if isinstance(step, Mapping) else None
         if family not in STEP_FAMILIES:
             raise ValueError(f"steps[{k}]: a step is a mapping with `family:` one of {STEP_FAMILIES}, got {step!r}")
+        if family in LAST_ONLY and k < len(steps):
+            raise ValueError(f"steps[{k}]: a {family} step may only be the last one (its success holds the item "
+                             "up, which a later step's motion would undo)")
         out.append(family)
     return tuple(out)
 
@@ -73,6 +83,7 @@ class SequenceConfig(TaskConfig):
     distractor_objects: tuple[str, ...] = ("banana", "carrot", "lemon", "sponge", "can_soda", "cup_green")
     n_distractors: int = 1
     layout_tries: int = 200
+    spare_rounds: int = 1  # rounds=auto gives one round per step and this many more (of SPARE_ROUNDS)
 
     def __post_init__(self):
         super().__post_init__()
@@ -81,11 +92,7 @@ class SequenceConfig(TaskConfig):
         if len(families) not in STEPS:
             raise ValueError(f"steps: a sequence has {' or '.join(map(str, STEPS))} steps, got {len(families)}")
         configs = self.step_configs()
-        bodies = [b for f in families for b in family_base(f).role_bodies]
-        shared = sorted({b for b in bodies if bodies.count(b) > 1})
-        if shared:
-            raise ValueError(f"steps: {families} share the bodies {shared}: two steps of one sequence need "
-                             "families with distinct roles (item / reference, panel, cabinet)")
+        step_bodies([family_base(f) for f in families])  # ValueError: two steps would share a body
         names = {f"step{k}" for k in range(1, len(configs) + 1)}
         try:
             self.instruction.format(**{n: "x" for n in names})
@@ -94,6 +101,9 @@ class SequenceConfig(TaskConfig):
         missing = sorted(n for n in names if "{" + n + "}" not in self.instruction)
         if missing:
             raise ValueError(f"instruction must say every step, {missing} missing in {self.instruction!r}")
+        if self.spare_rounds not in SPARE_ROUNDS:
+            raise ValueError(f"spare_rounds must be one of {SPARE_ROUNDS} (rounds past one per step), "
+                             f"got {self.spare_rounds!r}")
         if self.layout_tries < 1:
             raise ValueError(f"layout_tries must be >= 1, got {self.layout_tries}")
 
@@ -155,10 +165,13 @@ def sequence_subgoals(families) -> tuple[Subgoal, ...]:
 
 
 @functools.lru_cache(maxsize=None)
-def _step_class(name: str, k: int, family: str) -> type:
-    """The task class step `k` of sequence `name` runs: its family's, named `<name>_step<k>`."""
+def _step_class(name: str, k: int, family: str, bodies: tuple) -> type:
+    """The task class step `k` of sequence `name` runs: its family's, named `<name>_step<k>`, its roles'
+    bodies named `bodies` ((role, body) pairs: `families.step.step_bodies`)."""
     base = family_base(family)
-    return type(f"{base.__name__}Step", (base,), {"__module__": __name__}, name=f"{name}_step{k}")
+    renamed = {r: b for r, b in bodies if r != b}
+    return type(f"{base.__name__}Step", (base,), {"__module__": __name__, "body_names": renamed},
+                name=f"{name}_step{k}")
 
 
 class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=SequenceState):
@@ -177,13 +190,19 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
             cls.skill = family_base(cls.families[0]).skill if cls.families else cls.skill
         super().__init_subclass__(**kwargs)
 
+    @classmethod
+    def round_budget(cls, config: SequenceConfig) -> int:
+        """`rounds=auto`: one round per step and the config's `spare_rounds` (a step may take two)."""
+        return len(step_families(config.steps)) + int(config.spare_rounds)
+
     def __init__(self, config: SequenceConfig | None = None):
         super().__init__(config)
         families = step_families(self.config.steps)
         if families != self.families:  # the steps changed on the command line
             self.families, self.subgoals = families, sequence_subgoals(families)
-        self.steps = tuple(_step_class(self.name, k, f)(c)
-                           for k, (f, c) in enumerate(zip(families, self.config.step_configs()), 1))
+        bodies = step_bodies([family_base(f) for f in families])
+        self.steps = tuple(_step_class(self.name, k, f, tuple(b.items()))(c)
+                           for k, (f, c, b) in enumerate(zip(families, self.config.step_configs(), bodies), 1))
 
     # --- building: every step's roles on one table ----------------------------------------------------
 
@@ -232,6 +251,24 @@ class SequenceTask(Task, skill="pick_place", config=SequenceConfig, state=Sequen
                 return spec, [roles[k] for k in range(len(self.steps))]
         raise RuntimeError(f"{self.name}: no layout of its steps without overlap in {self.config.layout_tries} "
                            "draws (narrow the steps' ranges apart)")
+
+    def language_frame(self, episode: Episode):
+        """What perturb.language paraphrases: one paraphrase per step, joined in step order
+        (`perturb.language_sequence`); None when a step has no frame or the steps name too much."""
+        from sim2d3d.perturb import language
+        from sim2d3d.perturb.language_scene import library_object
+        from sim2d3d.perturb.language_sequence import sequence_frame
+
+        frames, libraries = [], []
+        for k, step in enumerate(self.steps):
+            view = self.view(episode, k)
+            if not language.has_frame(step, view):
+                return None
+            frame = language.frame_of(step, view)
+            frames.append(frame)
+            libraries.append({key: library_object(t.library, step, view) for key, t in frame.things.items()})
+        return sequence_frame(self.config.instruction, frames, libraries, [s.body_names for s in self.steps],
+                              language.MAX_THINGS, language.MAX_VERBS)
 
     def sentence(self, sentences) -> str:
         """The instruction: the steps' own `sentences`, joined by the template, the first letter upper case."""

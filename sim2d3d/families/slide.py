@@ -21,16 +21,16 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
+from sim2d3d.families.grip_knob import (Clutter, GripKnob, KnobDraft, KnobPartTask, clutter_of, knob_of, knob_part,
+                                        knob_subgoals, scatter_around)
 from sim2d3d.families.relations import rot, view_axis
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles, own_episode
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
-from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint
-from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
-from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
+from sim2d3d.tasks.library_objects import check_objects, footprint
 
 GOALS = ("open", "shut")
 """Where the lid is slid to."""
@@ -108,30 +108,26 @@ class SlideState(TaskState):
     clutter: Clutter
 
 
-class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
+class SlideTask(KnobPartTask, skill="slide", config=SlideConfig, state=SlideState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "slide"
-    body_name = "box"  # the library object's name in the scene
-
-    def knob_part(self):
-        """The library part whose knob the task moves: the lid."""
-        return lid_part(self.config.box)
-
-    def say(self, object_words: str, part_words: str = "") -> str:
-        """The instruction, naming the object `object_words` and the part `part_words` (default: its
-        library category, "lid")."""
-        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
-                                              to=self.config.to)
-
-    def language_frame(self, episode: Episode):
-        """What perturb.language paraphrases: the sentence, the lid's end kept ("open", "shut")."""
-        from sim2d3d.perturb.language_family import moved_part_frame
-
-        sentence = self.config.instruction.replace("{to}", self.config.to)
-        return moved_part_frame(sentence, "slide", self.config.to, self.config.box, self.knob_part().category)
+    body_name, object_field, end_field, part_name = "box", "box", "to", "lid"
+    find_part = staticmethod(lid_part)
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+        def scatter(spec, roles):
+            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
+                                  self.view_name)
+
+        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
+
+    role_bodies = ("box",)
+    """The bodies its roles add (`families.step`): the box, its lid inside it."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The box's place, its rail's direction, its words and (shut) the lid's opening drawn, the box added
+        to `spec` (`families.step`); its footprint: the box and the lid's travel, the hand at its knob."""
         c = self.config
         xy = np.array([draw.uniform(c.box_x), draw.uniform(c.box_y)])
         way = draw.choice((1.0, -1.0))  # the lid opens towards the picture's right or its left
@@ -139,33 +135,29 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         lib = catalog.load(c.box)
         words = f"{draw.choice(lib.adjectives)} {draw.choice(lib.nouns)}"
         q0 = draw.uniform(c.start_fraction) * c.travel_m if c.to == "shut" else 0.0
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         part = lid_part(c.box)
         box = catalog.build(spec, c.box, name="box", pos=(*xy, TABLE_TOP_Z), yaw=float(np.arctan2(rail[1], rail[0])))
         built = next(p for p in box.parts if p.name == part.name)
         fx, fy, _ = footprint(c.box)
-        keep = [Keepout(*(xy + rail * c.travel_m / 2), float(np.hypot(fx + c.travel_m, fy)) / 2 + 0.04),
-                *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
-        distractors = scatter_around(spec, draw, c, keep, [lib.category, part.category, "knob"], self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
-        qadr = int(model.joint(built.joint).qposadr[0])
-        data.qpos[qadr] = q0
-        mujoco.mj_forward(model, data)
-        knob = knob_of(model, data, built.body, built.joint)
-        state = SlideState(words=words, rail_xy=rail, qpos_adr=qadr, start_q=knob.q, knob=knob,
-                           clutter=clutter_of(model, data), distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=self.say(words),
-                            affordance_geom_ids=knob.drawn, attributes={"object": words, **({"to": c.to} if "{to}" in c.instruction else {})},
-                            state=state)
+        centre, radius = xy + rail * c.travel_m / 2, float(np.hypot(fx + c.travel_m, fy)) / 2
+        keep = (Keepout(*centre, radius + 0.04), *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
+        categories = (lib.category, part.category, "knob")
+        return Roles((Keepout(*centre, radius + HAND_HALF_WIDTH_M / 2),), (Keepout(*xy, float(np.hypot(fx, fy)) / 2),),
+                     keep, Named.of(categories=list(categories)), (), tuple(c.distractor_objects),
+                     KnobDraft(words, built, categories, q0, rail))
 
-    def own_objects(self, episode: Episode) -> tuple:
-        """The lid (its knob the affordance), the box holding it."""
-        m = episode.model
-        part = lid_part(self.config.box)
-        return (scene_object("lid", part.category, "task_object", drawn_geom_ids(m, f"box/{part.name}")),
-                scene_object("knob", "knob", "task_object", episode.affordance_geom_ids),
-                scene_object("box", catalog.load(self.config.box).category, "furniture",
-                             drawn_geoms(m, "box", subtree=False)))
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The lid set to its opening at the start, its knob, the clutter (`distractors`: what must not
+        move), the instruction and the knob as the affordance (`families.step`)."""
+        c, d = self.config, roles.draft
+        qadr = int(model.joint(d.part.joint).qposadr[0])
+        data.qpos[qadr] = d.start_q
+        mujoco.mj_forward(model, data)
+        knob = knob_of(model, data, d.part.body, d.part.joint)
+        state = SlideState(words=d.words, rail_xy=d.rail_xy, qpos_adr=qadr, start_q=knob.q, knob=knob,
+                           clutter=clutter_of(model, data, distractors), distractors=distractors)
+        said = {"object": d.words, **({"to": c.to} if "{to}" in c.instruction else {})}
+        return Made(state, self.say(d.words), knob.drawn, said)
 
     def opening(self, episode: Episode) -> float:
         """The lid's opening now [m] (0: shut)."""
@@ -190,19 +182,13 @@ class SlideTask(Task, skill="slide", config=SlideConfig, state=SlideState):
         return Expert(plan=turn_plan(path, np.vstack([d, d]), p, retreat_world=episode.robot.retreat_position),
                       trace_world=path)
 
-    subgoals = (
-        Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
-        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.collider])),
-        Subgoal("slid_half", lambda t, ep: t.progress(ep) >= 0.5),
-        Subgoal("slid", lambda t, ep: t.progress(ep) >= 1.0),
-    )
+    subgoals = knob_subgoals("slid_half", "slid")
 
-    def evaluate(self, episode: Episode) -> Outcome:
-        moved = episode.state.clutter.moved_m(episode.data)
-        bumped = moved > self.config.others_max_m
-        progress = self.progress(episode)
-        return Outcome(success=progress >= 1.0 and not bumped,
-                       measure=0.0 if bumped else float(np.clip(progress, 0.0, 1.0)),
-                       details={"opening_m": round(self.opening(episode), 4), "to": self.config.to,
-                                "start_m": round(episode.state.start_q, 4), "clutter_moved_m": round(moved, 4),
-                                "clutter_bumped": bumped})
+    def grip_knob(self, episode: Episode) -> GripKnob:
+        """The lid's knob as the state holds it."""
+        return episode.state.knob
+
+    def progress_details(self, episode: Episode) -> dict:
+        """The outcome's details before the clutter's: how far the lid went and its band."""
+        return {"opening_m": round(self.opening(episode), 4), "to": self.config.to,
+                "start_m": round(episode.state.start_q, 4)}

@@ -22,16 +22,16 @@ import mujoco
 import numpy as np
 
 from sim2d3d.camera.views import camera_view
-from sim2d3d.families.grip_knob import Clutter, GripKnob, clutter_of, knob_of, knob_part, scatter_around
+from sim2d3d.families.grip_knob import (Clutter, GripKnob, KnobDraft, KnobPartTask, clutter_of, knob_of, knob_part,
+                                        knob_subgoals, scatter_around)
 from sim2d3d.families.relations import view_axis
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles, own_episode
 from sim2d3d.library import catalog
-from sim2d3d.paths import assets_dir
+from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
-from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
+from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
-from sim2d3d.tasks.library_objects import check_objects, drawn_geom_ids, footprint_radius
-from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
-from sim2d3d.tasks.subgoals import Subgoal, robot_touches_geoms, tcp_near_geoms
+from sim2d3d.tasks.library_objects import check_objects, footprint_radius
 
 SIDES = ("left", "right")
 """The sides of the picture a lever is turned to."""
@@ -121,67 +121,60 @@ class TurnState(TaskState):
     clutter: Clutter
 
 
-class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
+class TurnTask(KnobPartTask, skill="turn", config=TurnConfig, state=TurnState):
     """The family's task; a declared task is a named subclass with its own config defaults."""
 
     family = "turn"
-    body_name = "tap"  # the library object's name in the scene
+    body_name, object_field, end_field, part_name = "tap", "tap", "side", "lever"
+    find_part = staticmethod(lever_part)
 
-    def knob_part(self):
-        """The library part whose knob the task moves: the lever."""
-        return lever_part(self.config.tap)
-
-    def say(self, object_words: str, part_words: str = "") -> str:
-        """The instruction, naming the object `object_words` and the part `part_words` (default: its
-        library category, "lever")."""
-        return self.config.instruction.format(part=part_words or self.knob_part().category, object=object_words,
-                                              side=self.config.side)
-
-    def language_frame(self, episode: Episode):
-        """What perturb.language paraphrases: the sentence, its side kept ("... to the left")."""
-        from sim2d3d.perturb.language_family import moved_part_frame
-
-        sentence = self.config.instruction.replace("{side}", self.config.side)
-        end = sentence[sentence.index("{object}") + len("{object}"):].strip() or f"to the {self.config.side}"
-        return moved_part_frame(sentence, "turn", end, self.config.tap, self.knob_part().category)
+    def language_end(self, sentence: str) -> str:
+        """The sentence's words after the object ("to the left"), else "to the <side>"."""
+        return sentence[sentence.index("{object}") + len("{object}"):].strip() or f"to the {self.config.side}"
 
     def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+        def scatter(spec, roles):
+            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
+                                  self.view_name)
+
+        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
+
+    role_bodies = ("tap",)
+    """The bodies its roles add (`families.step`): the object, its lever inside it."""
+
+    def roles(self, draw: Draw, spec: mujoco.MjSpec) -> Roles:
+        """The object's place, the lever's rest direction and the object's words drawn, the object added to
+        `spec` (`families.step`); its footprint: the knob's circle round the hinge, the hand at it."""
         c = self.config
         xy = np.array([draw.uniform(c.tap_x), draw.uniform(c.tap_y)])
         cam = np.subtract(camera_view(self.view_name).pos[:2], xy)
         lever_rad = float(np.arctan2(cam[1], cam[0])) + np.radians(draw.uniform(c.lever_yaw_deg))
         lib = catalog.load(c.tap)
         words = f"{draw.choice(lib.adjectives)} {draw.choice(lib.nouns)}"
-        spec = mujoco.MjSpec.from_file(str(assets_dir() / "tabletop" / "tabletop.xml"))
         part = lever_part(c.tap)
         knob_local = np.asarray(part.collision[-1].pos[:2], float)  # the knob at hinge 0, in the object's frame
         tap = catalog.build(spec, c.tap, name="tap", pos=(*xy, TABLE_TOP_Z),
                             yaw=lever_rad - float(np.arctan2(knob_local[1], knob_local[0])))
         built = next(p for p in tap.parts if p.name == part.name)
-        reach = float(np.hypot(*knob_local))
-        keep = [Keepout(*xy, max(footprint_radius(c.tap), reach) + 0.07),
-                *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m)]
-        distractors = scatter_around(spec, draw, c, keep, [lib.category, part.category, "knob"], self.view_name)
-        model, data, robot = self.compose(spec, draw.rng, robot_kind, robot_path)
+        reach = max(footprint_radius(c.tap), float(np.hypot(*knob_local)))
+        keep = (Keepout(*xy, reach + 0.07), *segment_keepouts((0.0, 0.0), xy, c.path_clearance_m))
+        categories = [lib.category, part.category, "knob"]
+        return Roles((Keepout(*xy, reach + HAND_HALF_WIDTH_M),), (Keepout(*xy, footprint_radius(c.tap)),), keep,
+                     Named.of(categories=categories), (), tuple(c.distractor_objects),
+                     KnobDraft(words, built, tuple(categories)))
+
+    def made(self, roles: Roles, model, data, distractors: tuple) -> Made:
+        """The lever's knob, the sign that turns it to the stated side, the clutter (`distractors`: what
+        must not move), the instruction and the knob as the affordance (`families.step`)."""
+        c = self.config
+        words, built = roles.draft.words, roles.draft.part
         knob = lever_knob(model, data, built.body, built.joint)
-        qadr = knob.grip.qpos_adr
         tangent = np.array([-np.sin(knob.zero_rad), np.cos(knob.zero_rad)])  # the knob's way at +angle
         right = float(np.sign(tangent @ view_axis(self.view_name, "right_of")))
         sign = right if c.side == "right" else -right
-        state = TurnState(words=words, qpos_adr=qadr, start_q=knob.grip.q, sign=sign, knob=knob,
-                          clutter=clutter_of(model, data), distractors=distractors)
-        return self.episode(seed, model, data, robot, instruction=self.say(words),
-                            affordance_geom_ids=knob.grip.drawn, attributes={"object": words, "side": c.side},
-                            state=state)
-
-    def own_objects(self, episode: Episode) -> tuple:
-        """The lever (its knob the affordance), the object holding it."""
-        m = episode.model
-        part = lever_part(self.config.tap)
-        return (scene_object("lever", part.category, "task_object", drawn_geom_ids(m, f"tap/{part.name}")),
-                scene_object("knob", "knob", "task_object", episode.affordance_geom_ids),
-                scene_object("tap", catalog.load(self.config.tap).category, "furniture",
-                             drawn_geoms(m, "tap", subtree=False)))
+        state = TurnState(words=words, qpos_adr=knob.grip.qpos_adr, start_q=knob.grip.q, sign=sign, knob=knob,
+                          clutter=clutter_of(model, data, distractors), distractors=distractors)
+        return Made(state, self.say(words), knob.grip.drawn, {"object": words, "side": c.side})
 
     def turned_rad(self, episode: Episode) -> float:
         """How far the lever has turned towards the stated side [rad] (negative: the other way)."""
@@ -204,19 +197,13 @@ class TurnTask(Task, skill="turn", config=TurnConfig, state=TurnState):
         tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
         return Expert(plan=turn_plan(path, tangents, p, retreat_world=episode.robot.retreat_position), trace_world=path)
 
-    subgoals = (
-        Subgoal("reached", lambda t, ep: tcp_near_geoms(ep, ep.affordance_geom_ids)),
-        Subgoal("knob_grasped", lambda t, ep: robot_touches_geoms(ep, [ep.state.knob.grip.collider])),
-        Subgoal("turned_half", lambda t, ep: t.progress(ep) >= 0.5),
-        Subgoal("turned", lambda t, ep: t.progress(ep) >= 1.0),
-    )
+    subgoals = knob_subgoals("turned_half", "turned")
 
-    def evaluate(self, episode: Episode) -> Outcome:
-        moved = episode.state.clutter.moved_m(episode.data)
-        bumped = moved > self.config.others_max_m
-        progress = self.progress(episode)
-        return Outcome(success=progress >= 1.0 and not bumped,
-                       measure=0.0 if bumped else float(np.clip(progress, 0.0, 1.0)),
-                       details={"turned_deg": round(float(np.degrees(self.turned_rad(episode))), 2),
-                                "turn_deg": self.config.turn_deg, "side": self.config.side,
-                                "clutter_moved_m": round(moved, 4), "clutter_bumped": bumped})
+    def grip_knob(self, episode: Episode) -> GripKnob:
+        """The lever's knob as the state holds it."""
+        return episode.state.knob.grip
+
+    def progress_details(self, episode: Episode) -> dict:
+        """The outcome's details before the clutter's: how far the lever went and its band."""
+        return {"turned_deg": round(float(np.degrees(self.turned_rad(episode))), 2),
+                "turn_deg": self.config.turn_deg, "side": self.config.side}

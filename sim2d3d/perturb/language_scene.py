@@ -63,7 +63,8 @@ def library_object(path: str, task, episode) -> str:
     head, *rest = path.split(".")
     value = {"state": episode.state, "config": task.config}[head]
     for part in rest:
-        value = value[part] if isinstance(value, Mapping) else getattr(value, part)
+        value = (value[part] if isinstance(value, Mapping) else value[int(part)] if isinstance(value, tuple)
+                 else getattr(value, part))
     if value not in catalog.names():
         raise ValueError(f"perturb.language: {path} of {task.name} is {value!r}, not a library object")
     return str(value)
@@ -105,10 +106,11 @@ def referents(task, episode, frame: Frame, slots: Mapping[str, str], objects) ->
 
 def synonyms(ref: Referent, split: str, bank: Bank) -> tuple[str, ...]:
     """The nouns `split` may call `ref` by, its own first: the library's (those that name no object of
-    another category), the in-domain ones without `bank.heldout_nouns`; "out": only held-out ones
+    another category and have no word of `ref.thing.avoid`), the in-domain ones without `bank.heldout_nouns`; "out": only held-out ones
     (its own noun when it has none)."""
     if ref.library:
-        pool = [n for n in library_entry(ref.library).nouns if n != ref.noun and catalog_unambiguous(n, ref.category)]
+        pool = [n for n in library_entry(ref.library).nouns if n != ref.noun and catalog_unambiguous(n, ref.category)
+                and not set(n.split()) & set(ref.thing.avoid)]
         inside = [n for n in pool if n not in bank.heldout_nouns]
         held = [n for n in pool if n in bank.heldout_nouns]
     else:
