@@ -354,9 +354,9 @@ def rounded_box(size, radius: float, segments: int = 4) -> Mesh:
 
 
 def add_mesh(spec, name: str, mesh: Mesh) -> str:
-    """Add `mesh` (vertices, faces, texture coordinates) to an `mujoco.MjSpec` as mesh `name`."""
-    m = spec.add_mesh(name=name)
-    m.uservert = mesh.vertices.ravel().tolist()
-    m.userface = mesh.faces.ravel().tolist()
-    m.usertexcoord = mesh.uv.ravel().tolist()
+    """Add `mesh` (vertices, faces, texture coordinates) to an `mujoco.MjSpec` as mesh `name`, an asset
+    MuJoCo processes once per process (sim2d3d.library.mesh_assets)."""
+    from sim2d3d.library.mesh_assets import add_mesh_asset
+
+    add_mesh_asset(spec, name, mesh)
     return name

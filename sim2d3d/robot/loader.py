@@ -168,7 +168,7 @@ MAX_LOADED = 8
 """Robots (kind, file, gravcomp, look) whose loaded spec a process keeps."""
 
 _LOADED: dict[tuple, tuple[mujoco.MjSpec, RobotInfo]] = {}
-"""This process's loaded specs of our Panda (its shells are generated in code, no file assets), never handed
+"""This process's loaded specs of our Panda (its shells are generated in code, in-memory assets), never handed
 out themselves: `load_robot` returns a copy (parsing the MJCF and generating the shells took ~45 ms a
 build, a copy takes ~0.3 ms and compiles to the same model)."""
 
@@ -273,6 +273,7 @@ def attach_robot(
     _sync_options(scene_spec, robot_spec)
     frame = parent.add_frame(pos=pos, quat=quat / np.linalg.norm(quat))
     frame.attach_body(robot_spec.body(info.root_body), prefix, "")
+    scene_spec.assets.update(robot_spec.assets)  # its in-memory mesh files (library.mesh_assets), named by content
     return info.with_prefix(prefix)
 
 

@@ -16,6 +16,7 @@ from functools import lru_cache
 import mujoco
 import numpy as np
 
+from sim2d3d.library.mesh_assets import add_mesh_asset
 from sim2d3d.robot.shells import Mesh, frame_z, lathe, merged, placed, rounded_box, rounded_profile, tube
 
 ROBOT_LOOKS = ("auto", "plain", "shells")
@@ -177,8 +178,8 @@ def apply_look(spec: mujoco.MjSpec, look: str) -> None:
         spec.add_material(name=name, rgba=list(rgba), specular=specular, shininess=shininess)
     for body, mat, mesh in shell_meshes():
         mname = f"shell_{body}_{mat.removeprefix('shell_')}"
-        spec.add_mesh(name=mname, uservert=mesh.vertices.ravel().tolist(), userface=mesh.faces.ravel().tolist(),
-                      inertia=mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL)  # massless: the cheapest of MuJoCo's
+        add_mesh_asset(spec, mname, mesh, texcoords=False,  # processed once per process (library.mesh_assets)
+                       inertia=mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL)  # massless: the cheapest of MuJoCo's
         # mesh inertia computations (half the compile time of the default); the body's own <inertial> rules
         b = spec.body(body)
         if b is None:
