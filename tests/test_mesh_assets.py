@@ -100,3 +100,16 @@ def test_a_task_build_with_mesh_assets_is_bitwise_the_build_with_vertex_lists(mo
     assert lists.nmesh == cached[0].nmesh > 20 and all(lists.mesh_pathadr == -1)
     for model in cached:
         assert_same(model, lists)
+
+
+def test_a_writable_mesh_changed_in_place_is_written_afresh_a_read_only_one_once():
+    mesh = M.Mesh(BLOCK.vertices.copy(), BLOCK.faces.copy(), BLOCK.uv.copy())
+    spec = mujoco.MjSpec()
+    first = mesh_assets.add_mesh_asset(spec, "a", mesh).file
+    mesh.vertices[:, 2] += 0.01  # the same arrays, new contents
+    second = mesh_assets.add_mesh_asset(spec, "b", mesh).file
+    assert first != second and spec.assets[second] == mesh_assets.msh_bytes(mesh)
+    for a in mesh:
+        a.flags.writeable = False
+    kept = [mesh_assets.add_mesh_asset(mujoco.MjSpec(), "c", mesh).file for _ in range(2)]
+    assert kept == [second, second]

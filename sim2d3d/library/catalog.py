@@ -129,14 +129,14 @@ def load(name: str) -> schema.ObjectDef:
     one of `names()`: a plain folder name whose `object.yaml` exists (checked with one `stat`, not a
     listing of the library: a perturbed scene build loads ~150 times)."""
     plain = isinstance(name, str) and name not in ("", ".", "..") and os.path.basename(name) == name
-    path = objects_dir() / name / "object.yaml" if plain else None
+    path = os.path.join(objects_dir(), name, "object.yaml") if plain else None  # strings: ~30 loads a build
     try:
-        st = path.stat() if path is not None else None
+        st = os.stat(path) if path is not None else None
     except OSError:
         st = None
     if st is None or not stat.S_ISREG(st.st_mode):
         raise ValueError(f"unknown library object {name!r}; valid: {', '.join(names())}")
-    return _load(str(path), st.st_mtime_ns)
+    return _load(path, st.st_mtime_ns)
 
 
 def listing() -> list[tuple[str, str, tuple]]:

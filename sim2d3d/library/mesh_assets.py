@@ -59,8 +59,30 @@ def add_mesh_asset(spec: mujoco.MjSpec, name: str, mesh: Mesh, *, texcoords: boo
         if texcoords:
             m.usertexcoord = mesh.uv.ravel().tolist()
         return m
-    data = msh_bytes(mesh, texcoords)
-    file = asset_name(data, m.inertia)
+    data, file = _asset_of(mesh, texcoords, m.inertia)
     spec.assets[file] = data
     m.file = file
     return m
+
+
+MAX_KEPT = 2048
+"""Read-only meshes whose MSH bytes a process keeps (the library's and the robot's: ~1 MB a scene)."""
+
+_kept: dict[tuple, tuple] = {}
+
+
+def _asset_of(mesh: Mesh, texcoords: bool, inertia: mujoco.mjtMeshInertia) -> tuple[bytes, str]:
+    """(MSH bytes, asset name) of the mesh, made once for a mesh of read-only arrays (the generators'
+    cached meshes, the robot's shells: the same objects every build); a writable one is written afresh."""
+    arrays = (mesh.vertices, mesh.faces, mesh.uv)
+    if any(a.flags.writeable for a in arrays):
+        data = msh_bytes(mesh, texcoords)
+        return data, asset_name(data, inertia)
+    key = (*map(id, arrays), texcoords, int(inertia))
+    kept = _kept.get(key)
+    if kept is None or any(a is not b for a, b in zip(kept[0], arrays)):
+        if len(_kept) >= MAX_KEPT:
+            _kept.clear()
+        data = msh_bytes(mesh, texcoords)
+        kept = _kept[key] = (arrays, data, asset_name(data, inertia))  # the arrays held: their ids stay theirs
+    return kept[1], kept[2]
