@@ -134,11 +134,16 @@ def texture_params(kind: str, **params: Any) -> dict[str, Any]:
 
 def make_texture(kind: str, seed: int = 0, size: int = 256, **params: Any) -> np.ndarray:
     """(size, size, 3) uint8 RGB texture of `kind` (TEXTURE_KINDS), the same bytes for the same args."""
+    return _kept_texture(kind, seed, size, **params).copy()
+
+
+def _kept_texture(kind: str, seed: int, size: int, **params: Any) -> np.ndarray:
+    """`make_texture`'s texture as this process keeps it (read-only, not copied)."""
     p = texture_params(kind, **params)
     seed = _check_int("seed", seed, 0, MAX_SEED)
     size = _check_int("size", size, MIN_SIZE, MAX_SIZE)
     key = tuple((k, p[k]) for k in sorted(p))
-    return _cached(kind, seed, size, key).copy()
+    return _cached(kind, seed, size, key)
 
 
 TEXTURE_CACHE_SIZE = 128
@@ -202,7 +207,7 @@ def add_texture(spec, name: str, kind: str, seed: int = 0, size: int = 256, **pa
         raise ValueError(f"the spec already has a texture or material named {name!r}")
     material = {k: params.pop(k) for k in list(params) if k in MATERIAL_DEFAULTS}
     fields = _material_fields(**material)
-    rgb = make_texture(kind, seed=seed, size=size, **params)
+    rgb = _kept_texture(kind, seed, size, **params)  # its bytes copied once, into the spec
     tex = spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, width=rgb.shape[1],
                            height=rgb.shape[0], nchannel=3)
     tex.data = rgb.tobytes()
