@@ -10,10 +10,10 @@ steps:
     relations: [in]
     items: [apple, apple_green]
     references: [bowl_white, bowl_wood]
-    item_x: [0.48, 0.6]
-    item_abs_y: [0.2, 0.3]
-    reference_x: [0.36, 0.46]
-    reference_y: [-0.3, -0.22]
+    item_x: [0.46, 0.55]
+    item_abs_y: [0.2, 0.26]
+    reference_x: [0.34, 0.44]
+    reference_y: [-0.28, -0.2]
   - family: pick_place
     instruction: "put the {item} {relation} the {reference}"
     relations: [on]

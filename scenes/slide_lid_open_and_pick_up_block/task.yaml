@@ -3,6 +3,10 @@
 # wood) on the +y side picked up and held above the table.
 family: sequence
 instruction: "{step1}, then {step2}"
+# Low clutter only (the sequence's default minus can_soda and cup_green, as the pick_up family's own list
+# has none tall): a can or cup in front of the 3.2 cm cube hides it, and a box lifted from the picture
+# then lands on the can (dev seeds 5024, 5033, 5042: the oracle's pick_up never reached the block).
+distractor_objects: [banana, carrot, lemon, sponge]
 steps:
   - family: slide
     instruction: "Slide the {part} of the {object} {to}"
