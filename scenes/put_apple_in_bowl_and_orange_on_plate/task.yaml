@@ -2,6 +2,8 @@
 # own reference on one side of the table (the bowl nearer the robot than the apple: farther from the
 # camera, where it hides no apple behind it), the two steps on opposite sides (the layout draws them
 # again until their footprints clear). The second step's bodies are item2 / reference2.
+# The apple at most 0.605 m from the robot's base (as the one-step put_apple_on_plate's 0.61 m): at x 0.6,
+# |y| 0.3 (0.67 m) the carry tracked badly and dropped it beside the bowl (docs/tasks.md, issue 25).
 family: sequence
 instruction: "{step1} and {step2}"
 steps:
