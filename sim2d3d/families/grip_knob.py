@@ -14,6 +14,7 @@ from typing import Any, Callable, NamedTuple, Sequence
 import mujoco
 import numpy as np
 
+from sim2d3d.families.step import own_episode
 from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Named, extra_distractors
 from sim2d3d.tasks.base import Episode, Outcome, Task
@@ -140,6 +141,15 @@ class KnobPartTask(Task):
     def language_end(self, sentence: str) -> str:
         """Where the sentence says the part ends up, which every paraphrase keeps (default: the end field)."""
         return getattr(self.config, self.end_field)
+
+    def make_episode(self, draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
+        """Its own episode from its step parts (`families.step.own_episode`), the clutter scattered round
+        the object clear of its roles' keepouts (`scatter_around`)."""
+        def scatter(spec, roles):
+            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
+                                  self.view_name)
+
+        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
 
     def language_frame(self, episode: Episode):
         """What perturb.language paraphrases: the sentence, where the part ends up kept."""

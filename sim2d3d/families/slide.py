@@ -22,9 +22,9 @@ import mujoco
 import numpy as np
 
 from sim2d3d.families.grip_knob import (Clutter, GripKnob, KnobDraft, KnobPartTask, clutter_of, knob_of, knob_part,
-                                        knob_subgoals, scatter_around)
+                                        knob_subgoals)
 from sim2d3d.families.relations import rot, view_axis
-from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles, own_episode
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
 from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
@@ -114,13 +114,6 @@ class SlideTask(KnobPartTask, skill="slide", config=SlideConfig, state=SlideStat
     family = "slide"
     body_name, object_field, end_field, part_name = "box", "box", "to", "lid"
     find_part = staticmethod(lid_part)
-
-    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        def scatter(spec, roles):
-            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
-                                  self.view_name)
-
-        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
 
     role_bodies = ("box",)
     """The bodies its roles add (`families.step`): the box, its lid inside it."""

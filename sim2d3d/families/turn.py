@@ -23,9 +23,9 @@ import numpy as np
 
 from sim2d3d.camera.views import camera_view
 from sim2d3d.families.grip_knob import (Clutter, GripKnob, KnobDraft, KnobPartTask, clutter_of, knob_of, knob_part,
-                                        knob_subgoals, scatter_around)
+                                        knob_subgoals)
 from sim2d3d.families.relations import view_axis
-from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles, own_episode
+from sim2d3d.families.step import HAND_HALF_WIDTH_M, Made, Roles
 from sim2d3d.library import catalog
 from sim2d3d.perturb.distractors import Named
 from sim2d3d.skills.turn import TurnParams, turn_plan
@@ -131,13 +131,6 @@ class TurnTask(KnobPartTask, skill="turn", config=TurnConfig, state=TurnState):
     def language_end(self, sentence: str) -> str:
         """The sentence's words after the object ("to the left"), else "to the <side>"."""
         return sentence[sentence.index("{object}") + len("{object}"):].strip() or f"to the {self.config.side}"
-
-    def make_episode(self, draw: Draw, seed: int, robot_kind: str, robot_path: str | None) -> Episode:
-        def scatter(spec, roles):
-            return scatter_around(spec, draw, self.config, list(roles.keepouts), list(roles.draft.categories),
-                                  self.view_name)
-
-        return own_episode(self, draw, seed, robot_kind, robot_path, scatter)
 
     role_bodies = ("tap",)
     """The bodies its roles add (`families.step`): the object, its lever inside it."""
