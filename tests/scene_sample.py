@@ -12,6 +12,7 @@ HAND_WRITTEN = tuple(n for n in scene_names() if n not in declared_names())
 SCENES = tuple(sorted(HAND_WRITTEN + FAMILY_SAMPLE))
 """What a per-scene test parametrizes over."""
 SEEDED = tuple(sorted(HAND_WRITTEN + ("pick_place_random",)))
-"""What the 20-seed expert and do-nothing tests (tests/test_scenes.py) run: the family once, by its
-random draw (the 20-seed oracle test runs the hand-written scenes); each declared task's expert and
+"""What the sampled-seed expert and do-nothing tests (tests/test_scenes.py) run: the family once, by its
+random draw (the sampled-seed oracle test runs the hand-written scenes); every hand-written scene's rates
+on 30 held-out seeds are a sweep (docs/tasks.md); each declared task's expert and
 oracle rates are a sweep (docs/tasks.md), the oracle on the sample runs in test_progress / test_perturb_stack."""

@@ -59,7 +59,7 @@ def test_trace_off_the_table_out_of_reach_is_classified():
 
 def test_run_cli_writes_the_output_folder(tmp_path, capsys):
     out = tmp_path / "ep"
-    assert main(["seed=1", f"out={out}", "video=true"]) == 0
+    assert main(["seed=1", f"out={out}", "video=true", "video_fps=6"]) == 0  # a few frames: each a full render
     text = capsys.readouterr().out
     assert "success" in text and str(out) in text
     for name in ("result.json", "prompt.png", "overlay.png", "episode.mp4"):
@@ -70,6 +70,9 @@ def test_run_cli_writes_the_output_folder(tmp_path, capsys):
 
     img = cv2.imread(str(out / "prompt.png"))
     assert img.shape == (480, 640, 3)
+    video = cv2.VideoCapture(str(out / "episode.mp4"))
+    frames = int(video.get(cv2.CAP_PROP_FRAME_COUNT))
+    assert video.get(cv2.CAP_PROP_FPS) == 6 and abs(frames - 6 * r["execution"]["sim_time_s"]) <= 2, frames
 
 
 def test_run_cli_rejects_bad_names(capsys):

@@ -73,7 +73,7 @@ def test_smoke_runs_every_stage_and_sft_learns(smoke):
     assert [(r["set"], r["policy"]) for r in rows] == [(s, p) for s in ("ID", "OOD") for p in POLICIES]
     oracle = [r for r in rows if r["policy"] == "oracle"]
     assert all(float(r["iou"]) > 0.9 and float(r["answer_failure_rate"]) == 0 for r in oracle), oracle
-    assert all(int(float(r["episodes"])) == 6 for r in rows)
+    assert all(int(float(r["episodes"])) == 4 for r in rows)  # 2 scenes x 2 seeds
     for set_name in ("test", "ood"):
         assert (out / "compare" / set_name / "compare.md").is_file()
     for png in ("sft_loss.png", "grpo_reward.png", "val_curves.png"):
@@ -130,6 +130,6 @@ def test_the_grounding_check_reads_the_runs_records(smoke):
 
     out, _ = smoke
     found = grounding(out, "test")
-    assert [x.arm for x in found] == list(ARM_NAMES) and all(x.episodes == 6 for x in found)
+    assert [x.arm for x in found] == list(ARM_NAMES) and all(x.episodes == 4 for x in found)
     assert all(0 <= x.prior_iou[0] <= 1 and 0 <= x.iou[0] <= 1 for x in found)
     assert write(out, "ood").read_text().count("\n| ") == 1 + len(ARM_NAMES)

@@ -94,6 +94,14 @@ def test_placement_reads_the_reference_where_it_is_now_and_a_lying_item_may_roll
     half = np.sqrt(0.5)
     _put(ep, "object", [*spot, 0.0], (half, half, 0, 0))  # rolled a quarter turn about its long axis: still lying
     assert task._placed(ep)
+    # resting so, its origin (the unrolled lemon's bottom) stands half its width above the table: still on it
+    lemon = foot_box("lemon")
+    rolled_rest = lemon.half[1] - lemon.centre[1]  # body y turned to world z: its lowest point at the table
+    assert rolled_rest > task.config.on_table_m
+    _put(ep, "object", [*spot, rolled_rest], (half, half, 0, 0))
+    assert task._placed(ep)
+    _put(ep, "object", [*spot, rolled_rest + task.config.on_table_m + 0.005], (half, half, 0, 0))  # held above it
+    assert not task._placed(ep)
     _put(ep, "object", [*spot, 0.0], (half, 0, half, 0))  # stood on its end: not lying any more
     assert not task._placed(ep)
     _put(ep, "object", [*spot, 0.0])

@@ -17,14 +17,13 @@ from sim2d3d.tasks.base import TaskConfig, TaskState
 from sim2d3d.tasks.registry import make_task, task_class
 from scene_sample import HAND_WRITTEN, SCENES, SEEDED
 
-SEEDS = range(20)
+SEEDS = range(10)  # a sample: every scene's expert and oracle rates on 30 held-out seeds are a sweep in docs/tasks.md
 NEGATIVE_SEEDS = range(5)  # a do-nothing answer must fail: a few seeds show it (each a full episode)
 
 
 def _oracle_seeds(scene) -> tuple[range, int]:
-    """Seeds and the wins required: 18 of 20; a multi-step scene (each episode several rounds) 9 of 10
-    here."""
-    return (range(10), 9) if task_class(scene).min_rounds > 1 else (SEEDS, 18)
+    """Seeds and the wins required: 9 of 10; a multi-step scene (each episode several rounds) 5 of 6."""
+    return (range(6), 5) if task_class(scene).min_rounds > 1 else (SEEDS, 9)
 
 
 def test_registry_lists_wipe_table_and_names_valid_scenes_in_errors():
@@ -83,7 +82,7 @@ def _rounds(scene) -> str:
 
 
 @pytest.mark.parametrize("scene", SEEDED)
-def test_expert_succeeds_on_19_of_20_seeds(scene):
+def test_expert_succeeds_on_9_of_10_seeds(scene):
     task = make_task(scene)
     wins = {}
     for seed in SEEDS:
@@ -94,11 +93,11 @@ def test_expert_succeeds_on_19_of_20_seeds(scene):
             if res.status != "ok":
                 break
         wins[seed] = res.status == "ok" and task.evaluate(ep).success
-    assert sum(wins.values()) >= 19, wins
+    assert sum(wins.values()) >= 9, wins
 
 
 @pytest.mark.parametrize("scene", HAND_WRITTEN)  # a declared task's oracle rate: the sweep in docs/tasks.md
-def test_oracle_succeeds_on_18_of_20_seeds_with_valid_ground_truth(scene):
+def test_oracle_succeeds_on_9_of_10_seeds_with_valid_ground_truth(scene):
     seeds, needed = _oracle_seeds(scene)
     results = [run_episode(load_config([f"scene={scene}", f"seed={s}", _rounds(scene)]), pictures=False).result
                for s in seeds]

@@ -208,7 +208,7 @@ def plugin(tmp_path, monkeypatch):
 
 def test_failures_are_records_and_hung_workers_replaced(plugin, tmp_path):
     out = tmp_path / "fail"
-    res = run_sweep(BASE + ["seeds=0:5", "policy=sweeptest_flaky_oracle", "workers=2", "episode_timeout_s=12",
+    res = run_sweep(BASE + ["seeds=0:5", "policy=sweeptest_flaky_oracle", "workers=2", "episode_timeout_s=5",
                             f"imports=[{plugin}]", f"out={out}"])
     recs = {r.seed: r for r in iter_records(out / "episodes.jsonl")}
     assert sorted(recs) == [0, 1, 2, 3, 4]

@@ -34,7 +34,7 @@ from sim2d3d.tasks import palette
 from sim2d3d.tasks.base import TABLE_TOP_Z, Draw, Episode, Expert, Outcome, Task, TaskConfig, TaskState
 from sim2d3d.tasks.distractors import Keepout, segment_keepouts
 from sim2d3d.tasks.library_objects import (add_object, bowl_choice, check_choices, check_objects, colour_of,
-                                           describe, drawn_geom_ids, foot_box, reach_radius,
+                                           describe, drawn_geom_ids, drawn_points, foot_box, reach_radius,
                                            scatter_clutter)
 from sim2d3d.tasks.objects import body_xy_yaw, support_z, touches_robot
 from sim2d3d.tasks.scene_objects import drawn_geoms, scene_object
@@ -240,7 +240,8 @@ class PlaceNextTo(Task, name="place_next_to", skill="pick_place", config=PlaceNe
             tilt = np.degrees(np.arcsin(min(1.0, abs(R[2, 0]))))
         else:
             tilt = np.degrees(np.arccos(np.clip(R[2, 2], -1, 1)))
-        return gap, tilt, bool(pos[2] < TABLE_TOP_Z + self.config.on_table_m)
+        bottom = float(drawn_points(m, d, drawn_geom_ids(m, "object"))[:, 2].min())  # a rolled lemon: not its origin
+        return gap, tilt, bool(bottom < TABLE_TOP_Z + self.config.on_table_m)
 
     def _placed(self, episode: Episode) -> bool:
         """In the gap band, upright and on the table (success, but for the release)."""

@@ -75,18 +75,26 @@ def foot_box(obj: str) -> FootBox:
     m = spec.compile()
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
-    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-    pts = []
-    for g in drawn_geom_ids(m, "o"):
-        mesh = int(m.geom_dataid[g])
-        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH and mesh >= 0:  # its vertices (exact)
-            local = m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]]
-        else:  # a primitive: its bounding box
-            local = m.geom_aabb[g, :3] + corners * m.geom_aabb[g, 3:]
-        pts.append(d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T)
-    pts = np.vstack(pts)
+    pts = drawn_points(m, d, drawn_geom_ids(m, "o"))
     lo, hi = pts.min(0), pts.max(0)
     return FootBox((lo[:2] + hi[:2]) / 2, (hi[:2] - lo[:2]) / 2, float(hi[2]))
+
+
+_CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+
+
+def drawn_points(m: mujoco.MjModel, d: mujoco.MjData, geoms) -> np.ndarray:
+    """World points [m] (n, 3) of `geoms` where they stand now: a mesh's vertices (exact), a primitive's
+    bounding-box corners."""
+    pts = []
+    for g in geoms:
+        mesh = int(m.geom_dataid[g])
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH and mesh >= 0:
+            local = m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]]
+        else:
+            local = m.geom_aabb[g, :3] + _CORNERS * m.geom_aabb[g, 3:]
+        pts.append(d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T)
+    return np.vstack(pts)
 
 
 def reach_radius(obj: str) -> float:

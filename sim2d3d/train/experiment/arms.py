@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from sim2d3d.train.experiment.data import Context, base_model_dir, dataset_dir
+from sim2d3d.train.experiment.stages import torch_threads
 
 
 class Arm(NamedTuple):
@@ -55,7 +56,8 @@ def train_arm(ctx: Context, name: str) -> dict:
         st = SFTSettings(model=str(base_model_dir(ctx)), dataset=str(dataset_dir(ctx, a.data)), out=str(out),
                          steps=int(s.sft_steps), lr=float(s.sft_lr), batch_size=int(s.sft_batch), seed=int(s.sft_seed),
                          logging_steps=max(1, int(s.sft_steps) // 50), save_steps=save_steps(s.sft_steps, s.curve_points))
-        result = train_sft(st)
+        with torch_threads(s.sft_threads):  # SFT has no simulator beside it: every core by default
+            result = train_sft(st)
         budget = {"steps": st.steps, "batch_size": st.batch_size, "rows_seen": st.steps * st.batch_size}
         start = "untrained"
     else:

@@ -11,7 +11,7 @@ from typing import NamedTuple
 
 from sim2d3d.train.experiment import arms, data, evaluate, plots, table
 from sim2d3d.train.experiment.settings import ExperimentSettings, identity, resolved
-from sim2d3d.train.experiment.stages import Stage, done, run_stages, write_json
+from sim2d3d.train.experiment.stages import Stage, done, run_stages, torch_threads, write_json
 
 OOD_NOTE = ("OOD: the test split's episodes at other seeds, seen through {ood} (a viewpoint no training, val or "
             "ID-test image has); ID: the test split, the training camera.")
@@ -98,11 +98,9 @@ def run_experiment(s: ExperimentSettings, log=print) -> ExperimentResult:
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "manifest.json", manifest(out, s))
     ctx = data.Context(out, s)
-    from sim2d3d.policies.hf import import_torch
-
-    import_torch()[0].set_num_threads(int(s.torch_threads))
     try:
-        outcomes = run_stages(ctx, STAGES, s.stop_after, log)
+        with torch_threads(s.torch_threads):
+            outcomes = run_stages(ctx, STAGES, s.stop_after, log)
     finally:
         write_json(out / "manifest.json", manifest(out, s))
     return ExperimentResult(str(out), outcomes, manifest(out, s))

@@ -29,7 +29,7 @@ class ExperimentSettings:
         *((k, int_at_least(1), "an integer >= 1") for k in (
             "sft_steps", "sft_batch", "grpo_steps", "grpo_prompts", "layers", "vision_depth", "eval_max_new_tokens",
             "eval_batch", "grpo_max_completion", "curve_points", "sim_workers", "eval_workers", "torch_threads")),
-        *((k, int_at_least(0), "an integer >= 0") for k in ("model_seed", "sft_seed", "grpo_seed")),
+        *((k, int_at_least(0), "an integer >= 0") for k in ("model_seed", "sft_seed", "grpo_seed", "sft_threads")),
         ("num_generations", int_at_least(2, 1024), "an integer in 2..1024"),
         ("hidden", int_at_least(16), "a multiple of 16 >= 16"), ("vision_hidden", int_at_least(8), "a multiple of 8 >= 8"),
         ("max_pixels", int_at_least(3136), "an integer >= 3136 (56 x 56)"),
@@ -71,6 +71,7 @@ class ExperimentSettings:
     grpo_seed: int = 0
     sim_workers: int = 2
     torch_threads: int = 1  # torch's intra-op threads in this process (1: no spinning against the simulator)
+    sft_threads: int = 0  # torch's threads while an SFT arm trains (0: every core; no simulator runs beside it)
     # evaluation (the same sweep for every policy)
     eval_max_new_tokens: int | None = None
     eval_batch: int = 8
@@ -79,8 +80,8 @@ class ExperimentSettings:
 
 
 SMOKE = dict(
-    scenes=["open_door", "push_to_target"], train_seeds="20000:20008", val_seeds="20000:20003",
-    test_seeds="20000:20003", ood_seeds="25000:25003", ood=["camera=front"],
+    scenes=["open_door", "push_to_target"], train_seeds="20000:20008", val_seeds="20000:20002",
+    test_seeds="20000:20002", ood_seeds="25000:25002", ood=["camera=front"],
     hidden=128, layers=2, vision_hidden=32, vision_depth=2, max_pixels=50176,
     sft_steps=120, sft_lr=3e-3, sft_batch=4, grpo_steps=2, grpo_prompts=2, num_generations=4, grpo_lr=1e-4,
     beta=0.0, temperature=1.0, grpo_max_completion=128, eval_max_new_tokens=128, curve_points=2)
@@ -117,5 +118,5 @@ def resolved(s: ExperimentSettings) -> ExperimentSettings:
 
 def identity(s: ExperimentSettings) -> dict:
     """What makes two runs the same experiment (a rerun must match it; `stop_after` and workers do not)."""
-    skip = {"stop_after", "sim_workers", "eval_workers", "torch_threads", "out"}
+    skip = {"stop_after", "sim_workers", "eval_workers", "torch_threads", "sft_threads", "out"}
     return {f.name: getattr(s, f.name) for f in fields(s) if f.name not in skip}

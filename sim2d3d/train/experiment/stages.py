@@ -12,6 +12,7 @@ import json
 import os
 import resource
 import time
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Callable, NamedTuple
 
@@ -54,6 +55,21 @@ def cpu_time() -> float:
     time overstates what a stage costs; this does not)."""
     own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
     return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+@contextmanager
+def torch_threads(n: int):
+    """torch's intra-op threads set to `n` (0: every core this process may use) inside the block, the
+    previous count restored after it."""
+    from sim2d3d.policies.hf import import_torch
+
+    torch = import_torch()[0]
+    before = torch.get_num_threads()
+    torch.set_num_threads(int(n) or len(os.sched_getaffinity(0)))
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
 
 
 def run_stages(ctx, stages: list[Stage], stop_after: str = "", log: Callable = print) -> list[StageOutcome]:
