@@ -77,6 +77,26 @@ def test_stray_points_behind_the_object_leave_its_top_face_with_top_cluster_m():
     assert patch.n_points == plain.n_points and patch.top_z == plain.top_z  # only the top face changes
 
 
+def test_a_taller_thing_in_the_boxs_edge_leaves_the_object_with_object_cluster_m():
+    """An apple-sized object fills the box; the top of a taller can in front reaches into its edge
+    (seed 9304 of put_apple_in_bowl_and_orange_on_plate): the highest points are the can's."""
+    centre, table = np.array([0.517, -0.203]), 0.0
+    apple = np.vstack([_grid(centre, (0.03, 0.03), 0.0, z) for z in (0.03, 0.05, 0.07)])  # faces up to 7 cm
+    can_xy = centre + [0.148, 0.072]  # 16 cm nearer the camera
+    can_top = _grid(can_xy + [-0.02, 0], (0.01, 0.02), 0.0, 0.12)  # the part of its top inside the box
+    lift = _lift([apple, can_top], table)
+    plain = estimate_object_in_box(lift, top_cluster_m=0.03)
+    assert np.linalg.norm(plain.centre_xy - can_xy) < 0.03 and abs(plain.top_z - 0.12) < 1e-9  # the can's top won
+    obj = estimate_object_in_box(lift, top_cluster_m=0.03, object_cluster_m=0.03)
+    assert np.allclose(obj.centre_xy, centre, atol=1e-3) and abs(obj.top_z - 0.07) < 1e-9
+    assert obj.n_points == len(apple)
+    # one object alone: the option changes nothing
+    alone = _lift([apple], table)
+    a, b = estimate_object_in_box(alone, top_cluster_m=0.03), estimate_object_in_box(alone, top_cluster_m=0.03,
+                                                                                       object_cluster_m=0.03)
+    assert np.array_equal(a.centre_xy, b.centre_xy) and a.top_z == b.top_z and a.n_points == b.n_points
+
+
 def test_largest_patch_is_single_linkage_against_brute_force():
     from scipy.cluster.hierarchy import fcluster, linkage
 

@@ -6,3 +6,6 @@ instruction: "Wipe up the {spill} with the {tool}"
 tools: [sponge]
 spills: [orange juice, grape juice]
 references: [bowl_white, bowl_wood, plate_white]
+# the sponge held at a fixed press rides up in the pads: 2 mm below the grasp height wipes more than 4
+# (oracle, dev seeds 5000:5060: 1 mm 58/60, 2 mm 58/60, 3 mm 57/60, 4 mm 55/60, 6 mm 36/60)
+press_depth_m: 0.002

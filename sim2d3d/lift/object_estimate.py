@@ -59,6 +59,7 @@ def estimate_object_in_box(
     min_top_points: int = 5,
     min_top_height_m: float | None = None,
     top_cluster_m: float | None = None,
+    object_cluster_m: float | None = None,
 ) -> ObjectInBox:
     """Support, top height, top-face centre and footprint of the object seen inside the box.
 
@@ -71,6 +72,10 @@ def estimate_object_in_box(
     - top face: object points above ``support + top_fraction * height``, or, with `top_band_m`
       set, within `top_band_m` of top_z (a thin cap over a panel, where a fraction of the height
       above the table would take in the panel);
+    - with `object_cluster_m` set, the object is the largest patch of those points linking in xy at
+      that spacing: a taller thing standing in front of it, whose top reaches into the box's edge
+      (a soda can before an apple), is a patch of its own and leaves (its top, the box's highest
+      points, took the grasp 16 cm off);
     - with `top_cluster_m` set, the top face is its largest patch whose points link in xy at that
       spacing (`largest_patch`): stray points of whatever stands behind the object, in the box's
       corners at its top's height, leave it (from a low view a few such points 10-20 cm away moved a
@@ -85,6 +90,8 @@ def estimate_object_in_box(
         support = float(fallback_support_z)
     pts = lift.box_points_world
     obj = pts if min_height_m is None else pts[pts[:, 2] > support + min_height_m]
+    if object_cluster_m is not None and len(obj) >= min_points:
+        obj = obj[largest_patch(obj[:, :2], object_cluster_m)]
     if len(obj) < min_points:
         return _not_found(support, len(obj), flags)
     top_z = float(np.percentile(obj[:, 2], top_percentile))

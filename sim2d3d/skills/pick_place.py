@@ -254,7 +254,7 @@ class PickPlaceSkill(Skill):
                   top_fraction: float | None = None) -> SkillPlan:
         obj = estimate_object_in_box(lift, fallback_support_z=p.fallback_support_z_m, min_height_m=p.min_object_height_m,
                                      top_fraction=p.top_fraction if top_fraction is None else top_fraction,
-                                     top_cluster_m=TOP_PATCH_LINK_M)
+                                     top_cluster_m=TOP_PATCH_LINK_M, object_cluster_m=TOP_PATCH_LINK_M)
         flags = obj.flags
         if not obj.found:
             return SkillPlan.failed(Failure.INVALID_OUTPUT, flags)
